@@ -1,0 +1,31 @@
+# flightsim: set-up, demo, tests and benchmark. Every target creates .venv in the repo when it is missing.
+PYTHON ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed
+OUT ?= out
+
+.PHONY: demo test lint bench clean
+
+$(STAMP): pyproject.toml
+	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e '.[dev]'
+	touch $(STAMP)
+
+demo: $(STAMP)
+	$(BIN)/flightsim run scenarios/climb.yaml --output-dir $(OUT)
+	@echo "Log and figure are in $(OUT)/ (open $(OUT)/climb.mcap in Foxglove)."
+
+lint: $(STAMP)
+	$(BIN)/ruff check .
+	$(BIN)/ruff format --check .
+
+test: lint
+	$(BIN)/python -m pytest
+
+bench: $(STAMP)
+	$(BIN)/python -m flightsim_cli.benchmark
+
+clean:
+	rm -rf $(OUT) .pytest_cache .ruff_cache

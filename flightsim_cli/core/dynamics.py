@@ -1,0 +1,54 @@
+"""The interface every flight model offers to the integrators and the simulation loop.
+
+A model (``PaperModel``, later others) is configuration; ``model.prepare(heading_rad)`` gives its
+:class:`Dynamics` for one flight. The integrators only ever call ``Dynamics.acceleration`` on plain floats
+(fast in a Python loop); logging calls ``Dynamics.diagnostics`` once, vectorised over the logged samples.
+
+Stage inputs are the player inputs at one instant, with the trigonometry done once, vectorised, for the whole
+flight: ``(t_s, thrust_n, sin_pitch, cos_pitch, sin_bank, cos_bank)``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+
+StageInputs = tuple[float, float, float, float, float, float]
+StageInputArrays = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]
+
+
+@dataclass(frozen=True)
+class Diagnostics:
+    """What a model reports along a trajectory, each an array over the samples (SI units as named)."""
+
+    airspeed_mps: np.ndarray
+    density_kgpm3: np.ndarray
+    heading_rad: np.ndarray
+    angle_of_attack_rad: np.ndarray
+    lift_n: np.ndarray
+    drag_n: np.ndarray
+    weight_n: np.ndarray
+    f_vertical_n: np.ndarray
+    f_forward_n: np.ndarray
+    f_side_n: np.ndarray
+    acceleration_mps2: np.ndarray  # shape (3, N): east, north, up
+
+
+class Dynamics(Protocol):
+    """Equations of motion of one flight: x'' = acceleration(inputs, x, x')."""
+
+    def acceleration(
+        self, u: StageInputs, x: float, y: float, z: float, vx: float, vy: float, vz: float
+    ) -> tuple[float, float, float]: ...
+
+    def diagnostics(self, u: StageInputArrays, position: np.ndarray, velocity: np.ndarray) -> Diagnostics: ...
+
+
+class FlightModel(Protocol):
+    """A named model with its parameters; ``prepare`` binds it to a flight's initial heading (rad)."""
+
+    name: str
+
+    def prepare(self, heading_rad: float) -> Dynamics: ...

@@ -1,0 +1,60 @@
+"""Fixed-step integrators for x'' = a(u, x, x') with x, x' in the world frame (m, m/s).
+
+Each step function takes the acceleration function, the stage inputs at the start, middle and end of the
+step, the step dt (s) and the state (x, y, z, vx, vy, vz); it returns the state one step later.
+
+* classical Runge-Kutta (RK4): 4th order, four evaluations per step (Hairer, Norsett & Wanner,
+  *Solving Ordinary Differential Equations I*, section II.1, table 1.2);
+* semi-implicit (symplectic) Euler: velocity first, then position with the new velocity, one evaluation
+  per step, 1st order; what game engines' physics ticks do (Hairer, Lubich & Wanner, *Geometric Numerical
+  Integration*, section I.1.2).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Literal
+
+from flightsim_cli.core.dynamics import StageInputs
+
+State = tuple[float, float, float, float, float, float]
+AccelerationFn = Callable[[StageInputs, float, float, float, float, float, float], tuple[float, float, float]]
+StepFn = Callable[[AccelerationFn, StageInputs, StageInputs, StageInputs, float, State], State]
+IntegratorName = Literal["rk4", "semi-implicit-euler"]
+
+
+def rk4_step(
+    acc: AccelerationFn, u0: StageInputs, u_mid: StageInputs, u1: StageInputs, dt: float, state: State
+) -> State:
+    """One classical RK4 step of the first-order system (x, v)' = (v, a)."""
+    x, y, z, vx, vy, vz = state
+    h = 0.5 * dt
+    a1x, a1y, a1z = acc(u0, x, y, z, vx, vy, vz)
+    v2x, v2y, v2z = vx + h * a1x, vy + h * a1y, vz + h * a1z
+    a2x, a2y, a2z = acc(u_mid, x + h * vx, y + h * vy, z + h * vz, v2x, v2y, v2z)
+    v3x, v3y, v3z = vx + h * a2x, vy + h * a2y, vz + h * a2z
+    a3x, a3y, a3z = acc(u_mid, x + h * v2x, y + h * v2y, z + h * v2z, v3x, v3y, v3z)
+    v4x, v4y, v4z = vx + dt * a3x, vy + dt * a3y, vz + dt * a3z
+    a4x, a4y, a4z = acc(u1, x + dt * v3x, y + dt * v3y, z + dt * v3z, v4x, v4y, v4z)
+    s = dt / 6.0
+    return (
+        x + s * (vx + 2.0 * v2x + 2.0 * v3x + v4x),
+        y + s * (vy + 2.0 * v2y + 2.0 * v3y + v4y),
+        z + s * (vz + 2.0 * v2z + 2.0 * v3z + v4z),
+        vx + s * (a1x + 2.0 * a2x + 2.0 * a3x + a4x),
+        vy + s * (a1y + 2.0 * a2y + 2.0 * a3y + a4y),
+        vz + s * (a1z + 2.0 * a2z + 2.0 * a3z + a4z),
+    )
+
+
+def semi_implicit_euler_step(
+    acc: AccelerationFn, u0: StageInputs, u_mid: StageInputs, u1: StageInputs, dt: float, state: State
+) -> State:
+    """One semi-implicit Euler step: v1 = v0 + dt a(u0, x0, v0), then x1 = x0 + dt v1."""
+    x, y, z, vx, vy, vz = state
+    ax, ay, az = acc(u0, x, y, z, vx, vy, vz)
+    vx, vy, vz = vx + dt * ax, vy + dt * ay, vz + dt * az
+    return x + dt * vx, y + dt * vy, z + dt * vz, vx, vy, vz
+
+
+INTEGRATORS: dict[str, StepFn] = {"rk4": rk4_step, "semi-implicit-euler": semi_implicit_euler_step}

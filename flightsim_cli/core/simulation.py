@@ -1,0 +1,170 @@
+"""The simulation loop: integrate a model under its inputs from an initial state, at a fixed step.
+
+It stops at the duration, at ground contact (altitude <= 0, located by linear interpolation within the last
+step) or on a non-finite state (:class:`SimulationDiverged`). Ctrl-C ends the loop early with the samples
+so far (termination ``"interrupted"``), so the caller can keep them as a partial result.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+
+from flightsim_cli.core.channels import InputChannels
+from flightsim_cli.core.dynamics import Dynamics, FlightModel, StageInputArrays
+from flightsim_cli.core.integrators import State, StepFn
+from flightsim_cli.core.trajectory import Event, Trajectory
+from flightsim_cli.core.vehicle import InitialState
+
+Termination = Literal["duration", "ground_contact", "interrupted"]
+STATE_NAMES = ("east_m", "north_m", "altitude_m", "velocity_east_mps", "velocity_north_mps", "velocity_up_mps")
+
+
+class SimulationDiverged(ArithmeticError):
+    """The state became non-finite at ``time_s`` (s); ``quantities`` names the offending state components."""
+
+    def __init__(self, time_s: float, quantities: dict[str, float]) -> None:
+        self.time_s = time_s
+        self.quantities = quantities
+        names = ", ".join(f"{name}={value}" for name, value in quantities.items())
+        super().__init__(f"the simulation diverged at t = {time_s:.6g} s: non-finite {names}")
+
+
+@dataclass(frozen=True)
+class SimulationResult:
+    """The logged trajectory, why the run stopped, and how many integration steps it took."""
+
+    trajectory: Trajectory
+    termination: Termination
+    steps: int
+
+
+def step_times(duration_s: float, dt_s: float) -> np.ndarray:
+    """Step boundaries 0, dt, 2 dt, ... up to ``duration_s`` (the last step is shortened to end there)."""
+    n_steps = max(1, math.ceil(duration_s / dt_s - 1e-9))
+    times = np.arange(n_steps + 1, dtype=float) * dt_s
+    times[-1] = duration_s
+    return times
+
+
+def stage_inputs(inputs: InputChannels, time_s: np.ndarray) -> StageInputArrays:
+    """Thrust (N) and the sines and cosines of pitch and bank at ``time_s``, vectorised."""
+    pitch = inputs.pitch_rad(time_s)
+    bank = inputs.bank_rad(time_s)
+    return time_s, inputs.thrust_n(time_s), np.sin(pitch), np.cos(pitch), np.sin(bank), np.cos(bank)
+
+
+def initial_state_vector(initial: InitialState) -> State:
+    """(x, y, z, vx, vy, vz) in the world frame (m, m/s) from the initial state."""
+    psi = initial.heading_rad
+    return (
+        initial.east_m,
+        initial.north_m,
+        initial.height_m,
+        initial.speed_mps * math.sin(psi),
+        initial.speed_mps * math.cos(psi),
+        initial.vertical_speed_mps,
+    )
+
+
+def simulate(
+    model: FlightModel,
+    inputs: InputChannels,
+    initial: InitialState,
+    duration_s: float,
+    dt_s: float,
+    step: StepFn,
+    log_every_steps: int = 1,
+    progress: Callable[[float], None] | None = None,
+) -> SimulationResult:
+    """Integrate ``model`` from ``initial`` for ``duration_s`` (s) at step ``dt_s`` (s), keeping every n-th state.
+
+    ``progress`` (if given) is called with the simulated time about a hundred times during the run.
+    """
+    dynamics = model.prepare(initial.heading_rad)
+    times = step_times(duration_s, dt_s)
+    n_steps = len(times) - 1
+    grid = np.empty(2 * n_steps + 1)
+    grid[0::2] = times
+    grid[1::2] = 0.5 * (times[:-1] + times[1:])
+    u = list(zip(*(column.tolist() for column in stage_inputs(inputs, grid)), strict=True))
+    t = times.tolist()  # Python floats: numpy scalars would make every operation in the loop slow
+    acc = dynamics.acceleration
+    state = initial_state_vector(initial)
+    logged_t, logged = [0.0], [state]
+    report_every = max(1, n_steps // 100)
+    termination: Termination = "duration"
+    t_state, steps_done = 0.0, 0
+    try:
+        for n in range(n_steps):
+            previous = state
+            state = step(acc, u[2 * n], u[2 * n + 1], u[2 * n + 2], t[n + 1] - t[n], previous)
+            steps_done, t_state = n + 1, t[n + 1]
+            if not math.isfinite(sum(state)):
+                bad = {name: v for name, v in zip(STATE_NAMES, state, strict=True) if not math.isfinite(v)}
+                raise SimulationDiverged(t_state, bad)
+            if state[2] <= 0.0:
+                fraction = previous[2] / (previous[2] - state[2])
+                t_state = t[n] + fraction * (t[n + 1] - t[n])
+                state = tuple(a + fraction * (b - a) for a, b in zip(previous, state, strict=True))  # type: ignore[assignment]
+                termination = "ground_contact"
+                break
+            if steps_done % log_every_steps == 0:
+                logged_t.append(t_state)
+                logged.append(state)
+            if progress is not None and n % report_every == 0:
+                progress(t_state)
+    except KeyboardInterrupt:
+        termination = "interrupted"
+    if logged_t[-1] != t_state:
+        logged_t.append(t_state)
+        logged.append(state)
+    trajectory = build_trajectory(dynamics, inputs, np.array(logged_t), np.array(logged).T)
+    return SimulationResult(trajectory, termination, steps_done)
+
+
+def build_trajectory(
+    dynamics: Dynamics, inputs: InputChannels, time_s: np.ndarray, state: np.ndarray
+) -> Trajectory:
+    """The full state record (:data:`~flightsim_cli.core.trajectory.COLUMNS`) from states of shape (6, N)."""
+    position, velocity = state[:3], state[3:]
+    u = stage_inputs(inputs, time_s)
+    d = dynamics.diagnostics(u, position, velocity)
+    ground_speed = np.hypot(velocity[0], velocity[1])
+    columns = {
+        "time_s": time_s,
+        "east_m": position[0],
+        "north_m": position[1],
+        "altitude_m": position[2],
+        "velocity_east_mps": velocity[0],
+        "velocity_north_mps": velocity[1],
+        "velocity_up_mps": velocity[2],
+        "speed_mps": np.sqrt(ground_speed**2 + velocity[2] ** 2),
+        "ground_speed_mps": ground_speed,
+        "airspeed_mps": d.airspeed_mps,
+        "pitch_rad": inputs.pitch_rad(time_s),
+        "bank_rad": inputs.bank_rad(time_s),
+        "heading_rad": np.mod(d.heading_rad, 2 * np.pi),
+        "track_rad": np.mod(np.arctan2(velocity[0], velocity[1]), 2 * np.pi),
+        "flight_path_rad": np.arctan2(velocity[2], ground_speed),
+        "angle_of_attack_rad": d.angle_of_attack_rad,
+        "pitch_rate_radps": inputs.pitch_rad.rate(time_s),
+        "roll_rate_radps": inputs.bank_rad.rate(time_s),
+        "thrust_n": u[1],
+        "lift_n": d.lift_n,
+        "drag_n": d.drag_n,
+        "weight_n": d.weight_n,
+        "f_vertical_n": d.f_vertical_n,
+        "f_forward_n": d.f_forward_n,
+        "f_side_n": d.f_side_n,
+        "accel_east_mps2": d.acceleration_mps2[0],
+        "accel_north_mps2": d.acceleration_mps2[1],
+        "accel_up_mps2": d.acceleration_mps2[2],
+        "load_factor": d.lift_n / d.weight_n,
+        "density_kgpm3": d.density_kgpm3,
+    }
+    return Trajectory({name: np.asarray(values, dtype=float) for name, values in columns.items()})
