@@ -15,6 +15,18 @@ from pathlib import Path
 from typing import IO
 
 
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def _publish(temporary: str, path: Path) -> None:
+    """Give the temporary file ordinary permissions (mkstemp makes it private) and rename it to ``path``."""
+    os.chmod(temporary, 0o666 & ~_umask())
+    os.replace(temporary, path)
+
+
 @contextlib.contextmanager
 def atomic_output(path: Path, mode: str = "wb") -> Iterator[IO[bytes]]:
     """Open a temporary file beside ``path``; on success rename it to ``path``, on any failure delete it."""
@@ -23,7 +35,7 @@ def atomic_output(path: Path, mode: str = "wb") -> Iterator[IO[bytes]]:
     try:
         with os.fdopen(handle, mode) as stream:
             yield stream
-        os.replace(temporary, path)
+        _publish(temporary, path)
     except BaseException:
         with contextlib.suppress(FileNotFoundError):
             Path(temporary).unlink()
@@ -38,7 +50,7 @@ def atomic_path(path: Path) -> Iterator[Path]:
     os.close(handle)
     try:
         yield Path(temporary)
-        os.replace(temporary, path)
+        _publish(temporary, path)
     except BaseException:
         with contextlib.suppress(FileNotFoundError):
             Path(temporary).unlink()
