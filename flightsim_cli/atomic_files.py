@@ -23,8 +23,8 @@ def _umask() -> int:
 
 def _publish(temporary: str, path: Path) -> None:
     """Give the temporary file ordinary permissions (mkstemp makes it private) and rename it to ``path``."""
-    os.chmod(temporary, 0o666 & ~_umask())
-    os.replace(temporary, path)
+    Path(temporary).chmod(0o666 & ~_umask())
+    Path(temporary).replace(path)
 
 
 @contextlib.contextmanager

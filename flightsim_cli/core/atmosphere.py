@@ -20,7 +20,9 @@ class Atmosphere(Protocol):
 
     name: str
 
-    def density_kgpm3(self, altitude_msl_m: ArrayOrFloat) -> ArrayOrFloat: ...
+    def density_kgpm3(self, altitude_msl_m: ArrayOrFloat) -> ArrayOrFloat:
+        """Density (kg/m^3) at ``altitude_msl_m`` (m); floats and numpy arrays alike."""
+        ...
 
 
 @dataclass(frozen=True)

@@ -41,9 +41,13 @@ class Dynamics(Protocol):
 
     def acceleration(
         self, u: StageInputs, x: float, y: float, z: float, vx: float, vy: float, vz: float
-    ) -> tuple[float, float, float]: ...
+    ) -> tuple[float, float, float]:
+        """World-frame acceleration (m/s^2) at stage inputs ``u``, position (m) and velocity (m/s)."""
+        ...
 
-    def diagnostics(self, u: StageInputArrays, position: np.ndarray, velocity: np.ndarray) -> Diagnostics: ...
+    def diagnostics(self, u: StageInputArrays, position: np.ndarray, velocity: np.ndarray) -> Diagnostics:
+        """The model's forces and derived quantities along a trajectory; arrays of shape (N,) and (3, N)."""
+        ...
 
 
 class FlightModel(Protocol):
@@ -51,4 +55,6 @@ class FlightModel(Protocol):
 
     name: str
 
-    def prepare(self, heading_rad: float) -> Dynamics: ...
+    def prepare(self, heading_rad: float) -> Dynamics:
+        """The equations of motion of a flight that starts at heading ``heading_rad`` (rad)."""
+        ...

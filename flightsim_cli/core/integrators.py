@@ -48,7 +48,12 @@ def rk4_step(
 
 
 def semi_implicit_euler_step(
-    acc: AccelerationFn, u0: StageInputs, u_mid: StageInputs, u1: StageInputs, dt: float, state: State
+    acc: AccelerationFn,
+    u0: StageInputs,
+    u_mid: StageInputs,  # noqa: ARG001 - the common step signature; Euler needs only the start
+    u1: StageInputs,  # noqa: ARG001
+    dt: float,
+    state: State,
 ) -> State:
     """One semi-implicit Euler step: v1 = v0 + dt a(u0, x0, v0), then x1 = x0 + dt v1."""
     x, y, z, vx, vy, vz = state

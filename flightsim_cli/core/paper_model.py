@@ -119,7 +119,7 @@ def weight_n(mass_kg: float, gravity_mps2: float) -> float:
 
 
 def _acceleration_function(model: PaperModel, heading_rad: float) -> AccelerationFn:
-    """a = F/m in the world frame (m/s^2), paper section 4.1, as a closure over the model's constants.
+    """Acceleration a = F/m in the world frame (m/s^2), paper section 4.1, as a closure over the model's constants.
 
     F_vertical acts along the world vertical k, F_side along the right-hand horizontal r and F_forward
     along the body forward vector f or the horizontal heading i (section 4.2, ``forward_axis``).
@@ -138,7 +138,13 @@ def _acceleration_function(model: PaperModel, heading_rad: float) -> Acceleratio
     along_body = model.forward_axis == "body"
 
     def acceleration(
-        u: StageInputs, x: float, y: float, z: float, vx: float, vy: float, vz: float
+        u: StageInputs,
+        x: float,
+        y: float,
+        z: float,
+        vx: float,
+        vy: float,
+        vz: float,  # noqa: ARG001 - common signature; x, y, vz unused
     ) -> tuple[float, float, float]:
         _, thrust, sin_pitch, cos_pitch, sin_bank, cos_bank = u
         speed = vx * si + vy * ci  # V = v . i

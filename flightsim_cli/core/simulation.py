@@ -1,7 +1,7 @@
 """The simulation loop: integrate a model under its inputs from an initial state, at a fixed step.
 
 It stops at the duration, at ground contact (altitude <= 0, located by linear interpolation within the last
-step) or on a non-finite state (:class:`SimulationDiverged`). Ctrl-C ends the loop early with the samples
+step) or on a non-finite state (:class:`SimulationDivergedError`). Ctrl-C ends the loop early with the samples
 so far (termination ``"interrupted"``), so the caller can keep them as a partial result.
 """
 
@@ -17,14 +17,14 @@ import numpy as np
 from flightsim_cli.core.channels import InputChannels
 from flightsim_cli.core.dynamics import Dynamics, FlightModel, StageInputArrays
 from flightsim_cli.core.integrators import State, StepFn
-from flightsim_cli.core.trajectory import Event, Trajectory
+from flightsim_cli.core.trajectory import Trajectory
 from flightsim_cli.core.vehicle import InitialState
 
 Termination = Literal["duration", "ground_contact", "interrupted"]
 STATE_NAMES = ("east_m", "north_m", "altitude_m", "velocity_east_mps", "velocity_north_mps", "velocity_up_mps")
 
 
-class SimulationDiverged(ArithmeticError):
+class SimulationDivergedError(ArithmeticError):
     """The state became non-finite at ``time_s`` (s); ``quantities`` names the offending state components."""
 
     def __init__(self, time_s: float, quantities: dict[str, float]) -> None:
@@ -106,7 +106,7 @@ def simulate(
             steps_done, t_state = n + 1, t[n + 1]
             if not math.isfinite(sum(state)):
                 bad = {name: v for name, v in zip(STATE_NAMES, state, strict=True) if not math.isfinite(v)}
-                raise SimulationDiverged(t_state, bad)
+                raise SimulationDivergedError(t_state, bad)
             if state[2] <= 0.0:
                 fraction = previous[2] / (previous[2] - state[2])
                 t_state = t[n] + fraction * (t[n + 1] - t[n])
@@ -127,9 +127,7 @@ def simulate(
     return SimulationResult(trajectory, termination, steps_done)
 
 
-def build_trajectory(
-    dynamics: Dynamics, inputs: InputChannels, time_s: np.ndarray, state: np.ndarray
-) -> Trajectory:
+def build_trajectory(dynamics: Dynamics, inputs: InputChannels, time_s: np.ndarray, state: np.ndarray) -> Trajectory:
     """The full state record (:data:`~flightsim_cli.core.trajectory.COLUMNS`) from states of shape (6, N)."""
     position, velocity = state[:3], state[3:]
     u = stage_inputs(inputs, time_s)

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from flightsim_cli.core.atmosphere import Atmosphere, ConstantAtmosphere
 
@@ -31,7 +31,7 @@ class World:
     """
 
     gravity_mps2: float = STANDARD_GRAVITY_MPS2
-    atmosphere: Atmosphere = ConstantAtmosphere(SEA_LEVEL_DENSITY_KGPM3)
+    atmosphere: Atmosphere = field(default_factory=lambda: ConstantAtmosphere(SEA_LEVEL_DENSITY_KGPM3))
     ground_altitude_m: float = 0.0
 
 
