@@ -24,6 +24,7 @@ Kind = Literal[
     "density",
     "acceleration",
     "force_rate",
+    "frequency",
     "dimensionless",
 ]
 
@@ -40,6 +41,7 @@ SI_UNITS: dict[str, tuple[str, str, str]] = {
     "density": ("kilogram / meter ** 3", "kg/m^3", "0.0023769 slug/ft^3"),
     "acceleration": ("meter / second ** 2", "m/s^2", "32.174 ft/s^2"),
     "force_rate": ("newton / second", "N/s", "100 lbf/s"),
+    "frequency": ("hertz", "Hz", "20 Hz"),
     "dimensionless": ("dimensionless", "1", "0.4"),
 }
 

@@ -137,14 +137,8 @@ def _acceleration_function(model: PaperModel, heading_rad: float) -> Acceleratio
     ground = world.ground_altitude_m
     along_body = model.forward_axis == "body"
 
-    def acceleration(
-        u: StageInputs,
-        x: float,
-        y: float,
-        z: float,
-        vx: float,
-        vy: float,
-        vz: float,  # noqa: ARG001 - common signature; x, y, vz unused
+    def acceleration(  # the common signature; this model's forces do not depend on x, y or vz
+        u: StageInputs, _x: float, _y: float, z: float, vx: float, vy: float, _vz: float
     ) -> tuple[float, float, float]:
         _, thrust, sin_pitch, cos_pitch, sin_bank, cos_bank = u
         speed = vx * si + vy * ci  # V = v . i

@@ -1,0 +1,145 @@
+"""The scenario file format, declared once: every field, its unit, its default and what it means.
+
+The loader (:mod:`flightsim_cli.scenario`) reads fields through these declarations, ``flightsim schema``
+turns them into a JSON Schema, and the README's scenario reference is checked against them by a test.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+from flightsim_cli.units import SI_UNITS, Kind
+
+VALUE_KINDS = ("string", "choice", "integer", "boolean", "mapping", "list", "degrees")
+
+
+@dataclass(frozen=True)
+class FieldSpec:
+    """One field: ``kind`` is a unit kind (see :mod:`flightsim_cli.units`) or one of :data:`VALUE_KINDS`."""
+
+    key: str
+    kind: Kind | str
+    description: str
+    default: Any = None  # None: required or optional without default (see ``required``)
+    required: bool = False
+    choices: tuple[str, ...] = ()
+
+    @property
+    def is_quantity(self) -> bool:
+        """Whether the field is a physical quantity (a number in SI or a string with a unit)."""
+        return self.kind in SI_UNITS
+
+
+def _specs(*fields: FieldSpec) -> dict[str, FieldSpec]:
+    return {spec.key: spec for spec in fields}
+
+
+INTEGRATOR_NAMES = ("rk4", "semi-implicit-euler")
+MODEL_NAMES = ("paper",)
+FORWARD_AXES = ("body", "horizontal")
+PLOT_FORMATS = ("png", "svg", "pdf")
+KEYS = ("W", "S", "A", "D")
+
+TOP = _specs(
+    FieldSpec("name", "string", "name of the run; names its output files", "the file name without .yaml"),
+    FieldSpec("description", "string", "free text, shown in the summary and the log", ""),
+    FieldSpec("duration", "time", "simulated time to run", required=True),
+    FieldSpec("dt", "time", "integration step", 0.01),
+    FieldSpec("integrator", "choice", "fixed-step integrator", "rk4", choices=INTEGRATOR_NAMES),
+    FieldSpec("model", "mapping", "the flight model and its options (or just its name)", "paper"),
+    FieldSpec("world", "mapping", "gravity, air and the map origin"),
+    FieldSpec("aircraft", "mapping", "the aircraft (or the name of a preset in aircraft/)", required=True),
+    FieldSpec("initial", "mapping", "the initial state", required=True),
+    FieldSpec("controls", "mapping", "the script of player inputs, their limits and the keyboard"),
+    FieldSpec("outputs", "mapping", "what to write"),
+)
+MODEL = _specs(
+    FieldSpec("name", "choice", "the flight model", "paper", choices=MODEL_NAMES),
+    FieldSpec(
+        "forward_axis",
+        "choice",
+        "paper model: F_forward along the pitched body axis (section 4.2 literally) or the horizontal heading",
+        "body",
+        choices=FORWARD_AXES,
+    ),
+)
+WORLD = _specs(
+    FieldSpec("density", "density", "air density rho, constant with altitude (paper section 4.1)", 1.225),
+    FieldSpec("gravity", "acceleration", "gravitational acceleration g", 9.80665),
+    FieldSpec("origin", "mapping", "where the world origin is on the map (the log's LocationFix)"),
+)
+ORIGIN = _specs(
+    FieldSpec("latitude_deg", "degrees", "geodetic latitude of the origin, degrees north", 0.0),
+    FieldSpec("longitude_deg", "degrees", "longitude of the origin, degrees east", 0.0),
+    FieldSpec("altitude", "length", "altitude above mean sea level of the origin and of the flat ground", 0.0),
+)
+AIRCRAFT = _specs(
+    FieldSpec("preset", "string", "name of a preset file aircraft/NAME.yaml (beside the scenario) to start from"),
+    FieldSpec("name", "string", "aircraft name", "the preset's name or 'aircraft'"),
+    FieldSpec("mass", "mass", "mass m", required=True),
+    FieldSpec("wing_area", "area", "wing area S (lift, eq. 1)", required=True),
+    FieldSpec("lift_coefficient", "dimensionless", "fixed lift coefficient C_L (eq. 1)", required=True),
+    FieldSpec("drag_coefficient", "dimensionless", "fixed drag coefficient C_D (eq. 2)", required=True),
+    FieldSpec("frontal_area", "area", "frontal area A (drag, eq. 2)", required=True),
+)
+INITIAL = _specs(
+    FieldSpec("east", "length", "position east of the origin", 0.0),
+    FieldSpec("north", "length", "position north of the origin", 0.0),
+    FieldSpec("altitude", "length", "height above the ground", required=True),
+    FieldSpec("speed", "speed", "horizontal speed along the heading", required=True),
+    FieldSpec("vertical_speed", "speed", "vertical speed, up positive", 0.0),
+    FieldSpec("heading", "angle", "heading, clockwise from north", 0.0),
+    FieldSpec("pitch", "angle", "pitch angle alpha, nose up positive", 0.0),
+    FieldSpec("bank", "angle", "bank angle phi, right wing down positive", 0.0),
+    FieldSpec("thrust", "force", "thrust T", 0.0),
+)
+CONTROLS = _specs(
+    FieldSpec("limits", "mapping", "bounds on pitch, bank and thrust"),
+    FieldSpec("keyboard", "mapping", "what held keys do (W/S thrust, A/D roll)"),
+    FieldSpec("script", "list", "time-ordered control commands", []),
+)
+LIMITS = _specs(
+    FieldSpec("pitch", "angle", "largest pitch angle either way", math.pi / 2),
+    FieldSpec("bank", "angle", "largest bank angle either way", math.pi),
+    FieldSpec("max_thrust", "force", "largest thrust (thrust is never below 0)", math.inf),
+)
+KEYBOARD = _specs(
+    FieldSpec("thrust_rate", "force_rate", "how fast W raises and S lowers thrust while held", 0.0),
+    FieldSpec("roll_rate", "angular_rate", "how fast D rolls right and A rolls left while held", 0.0),
+)
+COMMAND = _specs(
+    FieldSpec("at", "time", "when the command takes effect", required=True),
+    FieldSpec("thrust", "force", "set thrust; or {to: FORCE, over: TIME} to ramp linearly"),
+    FieldSpec("pitch_rate", "angular_rate", "set the pitch rate (held until changed)"),
+    FieldSpec("roll_rate", "angular_rate", "set the roll rate (held until changed)"),
+    FieldSpec("press", "choice", "press and hold a key", choices=KEYS),
+    FieldSpec("release", "choice", "release a held key", choices=KEYS),
+)
+RAMP = _specs(
+    FieldSpec("to", "force", "thrust at the end of the ramp", required=True),
+    FieldSpec("over", "time", "duration of the ramp", required=True),
+)
+OUTPUTS = _specs(
+    FieldSpec("log", "boolean", "write the MCAP log", True),
+    FieldSpec("plot", "boolean", "write the report figure", True),
+    FieldSpec("plot_format", "choice", "format of the report figure", "png", choices=PLOT_FORMATS),
+    FieldSpec("log_rate", "frequency", "samples per second in the log (at most 1/dt)", 20.0),
+)
+COMMAND_ACTIONS = ("thrust", "pitch_rate", "roll_rate", "press", "release")
+
+SECTIONS: dict[str, dict[str, FieldSpec]] = {
+    "": TOP,
+    "model": MODEL,
+    "world": WORLD,
+    "world.origin": ORIGIN,
+    "aircraft": AIRCRAFT,
+    "initial": INITIAL,
+    "controls": CONTROLS,
+    "controls.limits": LIMITS,
+    "controls.keyboard": KEYBOARD,
+    "controls.script[]": COMMAND,
+    "controls.script[].thrust": RAMP,
+    "outputs": OUTPUTS,
+}
