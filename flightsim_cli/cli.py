@@ -1,0 +1,223 @@
+"""The ``flightsim`` command line: run, check, schema and plot (validate and compare plug in here too).
+
+Exit codes: 0 success; 1 a run failed (the simulation diverged) or a check found differences; 2 bad input
+(a scenario, log or option); 130 interrupted (Ctrl-C). Errors are one clear line each, never a traceback.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from pathlib import Path
+
+import click
+
+from flightsim_cli import __version__
+from flightsim_cli.core.simulation import SimulationDivergedError
+from flightsim_cli.runner import RunOutcome, output_paths, run_scenario
+from flightsim_cli.scenario import Scenario, load_scenario
+from flightsim_cli.summary import format_table, write_summary_json
+from flightsim_cli.yaml_source import InputFileError
+
+EXIT_FAILED = 1
+EXIT_BAD_INPUT = 2
+EXIT_INTERRUPTED = 130
+PROGRESS_MIN_STEPS = 200_000  # show a progress bar (on a terminal) for runs longer than this
+
+InputFile = click.Path(exists=False, dir_okay=False, path_type=Path)
+
+
+def fail(message: str, code: int = EXIT_BAD_INPUT) -> None:
+    """Print ``message`` to stderr as an error and exit with ``code``."""
+    click.echo(f"error: {message}", err=True)
+    raise SystemExit(code)
+
+
+def load_all(paths: tuple[Path, ...]) -> list[Scenario]:
+    """Load every scenario; if any is bad, print all their problems and exit 2 before running anything."""
+    scenarios, problems = [], []
+    for path in paths:
+        try:
+            scenarios.append(load_scenario(path))
+        except InputFileError as error:
+            problems.append(str(error))
+    if problems:
+        click.echo("\n".join(problems), err=True)
+        raise SystemExit(EXIT_BAD_INPUT)
+    names: dict[str, Path] = {}
+    for scenario in scenarios:
+        if scenario.name in names:
+            fail(
+                f"{scenario.path}: name {scenario.name!r} is also the name of {names[scenario.name]}: "
+                "their outputs would overwrite each other (give one a different 'name')"
+            )
+        names[scenario.name] = scenario.path
+    return scenarios
+
+
+@contextmanager
+def progress_reporter(scenario: Scenario) -> Iterator[Callable[[float], None] | None]:
+    """A progress bar on stderr for long runs when stderr is a terminal; nothing otherwise."""
+    steps = scenario.duration_s / scenario.dt_s
+    if steps < PROGRESS_MIN_STEPS or not sys.stderr.isatty():
+        yield None
+        return
+    with click.progressbar(length=1000, label=scenario.name, file=sys.stderr) as bar:
+
+        def update(time_s: float) -> None:
+            bar.update(int(1000 * time_s / scenario.duration_s) - bar.pos)
+
+        yield update
+
+
+@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(__version__, prog_name="flightsim")
+def main() -> None:
+    """flightsim: batch flight simulation of the simplified model of Folfas, Kwok & Toh.
+
+    Scenarios are YAML files (see `flightsim schema` and the README); runs write an MCAP log (open it in
+    Foxglove) and a report figure, and print a summary.
+    """
+
+
+@main.command()
+@click.argument("scenarios", nargs=-1, required=True, type=InputFile)
+@click.option(
+    "-o",
+    "--output-dir",
+    type=click.Path(file_okay=False, path_type=Path),
+    default=Path("out"),
+    show_default=True,
+    help="Folder for the logs and figures.",
+)
+@click.option("--no-log", is_flag=True, help="Do not write the MCAP log.")
+@click.option("--no-plot", is_flag=True, help="Do not write the report figure.")
+@click.option(
+    "--plot-format",
+    type=click.Choice(["png", "svg", "pdf"]),
+    default=None,
+    help="Figure format (overrides the scenario's outputs.plot_format).",
+)
+@click.option(
+    "--summary-json",
+    type=click.Path(dir_okay=False, path_type=Path),
+    default=None,
+    help="Also write the summary figures of every run to this JSON file.",
+)
+@click.option("-q", "--quiet", is_flag=True, help="Print only errors.")
+def run(
+    scenarios: tuple[Path, ...],
+    output_dir: Path,
+    no_log: bool,
+    no_plot: bool,
+    plot_format: str | None,
+    summary_json: Path | None,
+    quiet: bool,
+) -> None:
+    """Run SCENARIOS (YAML files): write NAME.mcap and NAME.png into the output folder, print a summary."""
+    loaded = load_all(scenarios)
+    if plot_format is not None:
+        from dataclasses import replace  # noqa: PLC0415
+
+        loaded = [replace(s, outputs=replace(s.outputs, plot_format=plot_format)) for s in loaded]
+    outcomes: list[RunOutcome] = []
+    for scenario in loaded:
+        outcome = _run_one(scenario, output_dir, log=not no_log, plot=not no_plot)
+        outcomes.append(outcome)
+        if not quiet:
+            _print_outcome(outcome)
+        if outcome.result.termination == "interrupted":
+            break
+    if summary_json is not None:
+        write_summary_json(summary_json, [o.summary for o in outcomes])
+    if outcomes and outcomes[-1].result.termination == "interrupted":
+        raise SystemExit(EXIT_INTERRUPTED)
+
+
+def _run_one(scenario: Scenario, output_dir: Path, *, log: bool, plot: bool) -> RunOutcome:
+    try:
+        with progress_reporter(scenario) as progress:
+            return run_scenario(scenario, output_dir, log=log, plot=plot, progress=progress)
+    except SimulationDivergedError as error:
+        fail(f"{scenario.path}: {error}; no output written", EXIT_FAILED)
+    except KeyboardInterrupt:
+        log_path, _ = output_paths(scenario, output_dir, partial=False)
+        fail(
+            f"{scenario.path}: interrupted while writing outputs; {log_path.parent} keeps its earlier files",
+            EXIT_INTERRUPTED,
+        )
+    except OSError as error:
+        fail(f"{scenario.path}: cannot write outputs: {error}", EXIT_FAILED)
+    raise AssertionError("unreachable")
+
+
+def _print_outcome(outcome: RunOutcome) -> None:
+    click.echo(f"{outcome.scenario.path}:")
+    click.echo(format_table(outcome.summary))
+    for label, path in (("log", outcome.log_path), ("figure", outcome.figure_path)):
+        if path is not None:
+            click.echo(f"  {label:<20}  {path}")
+    if outcome.result.termination == "interrupted":
+        click.echo("  interrupted: the log above holds the flight up to the interruption", err=True)
+
+
+@main.command()
+@click.argument("scenarios", nargs=-1, required=True, type=InputFile)
+def check(scenarios: tuple[Path, ...]) -> None:
+    """Validate SCENARIOS without running them (exit 0 if all are valid, 2 otherwise)."""
+    for scenario in load_all(scenarios):
+        click.echo(
+            f"{scenario.path}: ok ({scenario.name}: {scenario.duration_s:g} s at dt {scenario.dt_s:g} s, "
+            f"{len(scenario.commands)} control commands)"
+        )
+
+
+@main.command()
+def schema() -> None:
+    """Print the JSON Schema of the scenario format (for editor completion and validation)."""
+    from flightsim_cli.scenario_schema import scenario_json_schema  # noqa: PLC0415
+
+    click.echo(json.dumps(scenario_json_schema(), indent=2))
+
+
+@main.command()
+@click.argument("log", type=InputFile)
+@click.option(
+    "-o",
+    "--output",
+    type=click.Path(dir_okay=False, path_type=Path),
+    default=None,
+    help="Figure file (default: the log's name with .png); the suffix picks png, svg or pdf.",
+)
+def plot(log: Path, output: Path | None) -> None:
+    """Draw the report figure of an existing LOG (an MCAP file written by flightsim run)."""
+    from flightsim_cli.mcap_log import LogError, read_log  # noqa: PLC0415
+    from flightsim_cli.plotting import report_figure  # noqa: PLC0415
+
+    try:
+        flight = read_log(log)
+    except LogError as error:
+        fail(str(error))
+    target = output if output is not None else log.with_suffix(".png")
+    meta = flight.metadata.get("flightsim", {})
+    title = f"{meta.get('scenario', log.stem)}: {meta.get('model', '?')} model, {meta.get('integrator', '?')}"
+    try:
+        report_figure(flight.trajectory, target, title=title, subtitle=meta.get("description", ""))
+    except ValueError as error:
+        fail(f"{target}: {error}")
+    click.echo(f"figure: {target}")
+
+
+def _register_optional_commands() -> None:
+    """Commands that live in their own modules (validation needs jsbsim) join the group here."""
+    from validation.cli import validate  # noqa: PLC0415
+
+    main.add_command(validate)
+
+
+try:
+    _register_optional_commands()
+except ImportError:  # pragma: no cover - validation not yet present in this tree
+    pass

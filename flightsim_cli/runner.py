@@ -1,0 +1,177 @@
+"""One run of a scenario: simulate it, then write its log and figure. The CLI calls this per scenario."""
+
+from __future__ import annotations
+
+import math
+import platform
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+import numpy as np
+
+from flightsim_cli import __version__
+from flightsim_cli.core.controls import (
+    Command,
+    KeyPress,
+    RampThrust,
+    SetPitchRate,
+    SetRollRate,
+    SetThrust,
+)
+from flightsim_cli.core.simulation import SimulationResult, simulate
+from flightsim_cli.core.trajectory import Event
+from flightsim_cli.scenario import Scenario
+from flightsim_cli.summary import RunSummary, summarize
+
+PARTIAL_SUFFIX = ".partial"  # an interrupted run's log is NAME.partial.mcap
+
+
+@dataclass(frozen=True)
+class RunOutcome:
+    """A finished run: its result, summary and the files it wrote."""
+
+    scenario: Scenario
+    result: SimulationResult
+    summary: RunSummary
+    log_path: Path | None
+    figure_path: Path | None
+
+
+def describe_command(command: Command) -> str:
+    """A control command as one line for the log's events (SI, angles in degrees)."""
+    if isinstance(command, SetThrust):
+        return f"thrust set to {command.thrust_n:g} N"
+    if isinstance(command, RampThrust):
+        return f"thrust ramp to {command.target_n:g} N over {command.duration_s:g} s"
+    if isinstance(command, SetPitchRate):
+        return f"pitch rate {math.degrees(command.rate_radps):g} deg/s"
+    if isinstance(command, SetRollRate):
+        return f"roll rate {math.degrees(command.rate_radps):g} deg/s"
+    if isinstance(command, KeyPress):
+        return f"key {command.key} pressed"
+    return f"key {command.key} released"
+
+
+def run_events(scenario: Scenario, result: SimulationResult) -> tuple[Event, ...]:
+    """Start, control and end events of a run, in time order, for the log."""
+    end_s = float(result.trajectory.time_s[-1])
+    events = [Event(0.0, "start", f"start of {scenario.name}: model {scenario.model_name}, {scenario.integrator}")]
+    events += [Event(c.time_s, "control", describe_command(c)) for c in scenario.commands if c.time_s <= end_s]
+    if result.termination == "ground_contact":
+        speed = float(result.trajectory["speed_mps"][-1])
+        events.append(Event(end_s, "ground_contact", f"ground contact at t = {end_s:.3f} s, speed {speed:.2f} m/s"))
+    elif result.termination == "interrupted":
+        events.append(Event(end_s, "interrupted", f"run interrupted at t = {end_s:.3f} s: partial result"))
+    else:
+        events.append(Event(end_s, "end", f"end of the run at t = {end_s:.3f} s"))
+    return tuple(events)
+
+
+def log_metadata(scenario: Scenario, result: SimulationResult) -> dict[str, str]:
+    """Deterministic run metadata for the log: model, options, integration settings and versions."""
+    import mcap  # noqa: PLC0415 - only for its version
+
+    options = ", ".join(f"{k}={v}" for k, v in scenario.model_options)
+    return {
+        "scenario": scenario.name,
+        "description": scenario.description,
+        "model": scenario.model_name,
+        "model_options": options,
+        "integrator": scenario.integrator,
+        "dt_s": repr(scenario.dt_s),
+        "duration_s": repr(scenario.duration_s),
+        "log_every_steps": str(scenario.log_every_steps),
+        "termination": result.termination,
+        "steps": str(result.steps),
+        "flightsim_version": __version__,
+        "python_version": platform.python_version(),
+        "numpy_version": np.__version__,
+        "mcap_version": getattr(mcap, "__version__", "unknown"),
+    }
+
+
+def simulate_scenario(scenario: Scenario, progress: Callable[[float], None] | None = None) -> SimulationResult:
+    """Fly ``scenario``; raises ``SimulationDivergedError`` on a non-finite state."""
+    result = simulate(
+        scenario.model(),
+        scenario.inputs(),
+        scenario.initial,
+        scenario.duration_s,
+        scenario.dt_s,
+        scenario.step,
+        scenario.log_every_steps,
+        progress,
+    )
+    return replace(result, trajectory=replace(result.trajectory, events=run_events(scenario, result)))
+
+
+def output_paths(scenario: Scenario, output_dir: Path, *, partial: bool) -> tuple[Path, Path]:
+    """Where the log and the figure of ``scenario`` go; an interrupted run's log says it is partial."""
+    stem = scenario.name + (PARTIAL_SUFFIX if partial else "")
+    return output_dir / f"{stem}.mcap", output_dir / f"{scenario.name}.{scenario.outputs.plot_format}"
+
+
+def write_outputs(
+    scenario: Scenario, result: SimulationResult, output_dir: Path, *, log: bool, plot: bool
+) -> tuple[Path | None, Path | None]:
+    """Write the log and the figure that the scenario (and the command line) ask for.
+
+    An interrupted run writes only its log, as a complete file named ``NAME.partial.mcap``.
+    """
+    partial = result.termination == "interrupted"
+    log_path, figure_path = output_paths(scenario, output_dir, partial=partial)
+    written_log = written_figure = None
+    if log and scenario.outputs.log:
+        from flightsim_cli.mcap_log import write_log  # noqa: PLC0415 - mcap is only needed when writing logs
+
+        write_log(
+            log_path,
+            result.trajectory,
+            origin_latitude_deg=scenario.origin.latitude_deg,
+            origin_longitude_deg=scenario.origin.longitude_deg,
+            origin_altitude_m=scenario.origin.altitude_m,
+            metadata=log_metadata(scenario, result),
+            attachment_name=scenario.path.name,
+            attachment_text=scenario.text,
+        )
+        written_log = log_path
+    if plot and scenario.outputs.plot and not partial:
+        from flightsim_cli.plotting import report_figure  # noqa: PLC0415 - matplotlib is slow to import
+
+        report_figure(result.trajectory, figure_path, title=figure_title(scenario), subtitle=scenario.description)
+        written_figure = figure_path
+    return written_log, written_figure
+
+
+def figure_title(scenario: Scenario) -> str:
+    """Title of a run's report figure: the scenario, the aircraft, the model and the integrator."""
+    options = ", ".join(f"{key} {value}" for key, value in scenario.model_options)
+    return (
+        f"{scenario.name}: {scenario.aircraft.name}, {scenario.model_name} model ({options}), "
+        f"{scenario.integrator}, dt = {scenario.dt_s:g} s"
+    )
+
+
+def run_scenario(
+    scenario: Scenario,
+    output_dir: Path,
+    *,
+    log: bool = True,
+    plot: bool = True,
+    progress: Callable[[float], None] | None = None,
+) -> RunOutcome:
+    """Simulate ``scenario`` and write its outputs into ``output_dir``."""
+    start = time.perf_counter()
+    result = simulate_scenario(scenario, progress)
+    log_path, figure_path = write_outputs(scenario, result, output_dir, log=log, plot=plot)
+    summary = summarize(
+        result.trajectory,
+        scenario=scenario.name,
+        model=scenario.model_name,
+        termination=result.termination,
+        steps=result.steps,
+        wall_time_s=time.perf_counter() - start,
+    )
+    return RunOutcome(scenario, result, summary, log_path, figure_path)

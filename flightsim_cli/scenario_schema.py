@@ -1,0 +1,79 @@
+"""The JSON Schema of the scenario format, generated from :mod:`flightsim_cli.scenario_fields`.
+
+``flightsim schema > scenario.schema.json`` gives editors (e.g. VS Code with the YAML extension) completion
+and checking. The schema describes shapes and units; the loader checks the rest (time order, limits...).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from flightsim_cli.scenario_fields import SECTIONS, FieldSpec
+from flightsim_cli.units import SI_UNITS
+
+SCHEMA_ID = "https://flightsim.invalid/scenario.schema.json"  # an identifier, not a download address
+
+
+def _quantity(spec: FieldSpec) -> dict[str, Any]:
+    _, unit, example = SI_UNITS[spec.kind]
+    return {
+        "description": f"{spec.description} ({unit}; a number is {unit}, or a string with a unit, e.g. '{example}')",
+        "anyOf": [{"type": "number"}, {"type": "string"}],
+    }
+
+
+def _field(spec: FieldSpec, path: str) -> dict[str, Any]:
+    if spec.is_quantity:
+        schema = _quantity(spec)
+    elif spec.kind == "degrees":
+        schema = {"description": f"{spec.description} (a number)", "type": "number"}
+    elif spec.kind == "choice":
+        schema = {"description": spec.description, "enum": list(spec.choices)}
+    elif spec.kind in ("string", "boolean", "integer"):
+        schema = {"description": spec.description, "type": spec.kind}
+    elif spec.kind == "list":
+        schema = {"description": spec.description, "type": "array", "items": _section(f"{path}[]")}
+    else:
+        schema = {"description": spec.description, **_section(path)}
+    if spec.default is not None and not spec.required and isinstance(spec.default, int | float | str | bool):
+        if spec.default == spec.default and spec.default not in (float("inf"), float("-inf")):
+            schema["default"] = spec.default
+    return schema
+
+
+def _section(path: str) -> dict[str, Any]:
+    specs = SECTIONS[path]
+    properties = {key: _field(spec, f"{path}.{key}".lstrip(".")) for key, spec in specs.items()}
+    schema: dict[str, Any] = {"type": "object", "properties": properties, "additionalProperties": False}
+    required = [key for key, spec in specs.items() if spec.required]
+    if required:
+        schema["required"] = required
+    return schema
+
+
+def scenario_json_schema() -> dict[str, Any]:
+    """A JSON Schema (draft 2020-12) of scenario files."""
+    root = _section("")
+    properties = root["properties"]
+    # Fields that take either a mapping or a short form.
+    properties["model"] = {
+        "description": properties["model"]["description"],
+        "anyOf": [{"enum": list(SECTIONS["model"]["name"].choices)}, _section("model")],
+    }
+    properties["aircraft"] = {
+        "description": properties["aircraft"]["description"],
+        "anyOf": [{"type": "string"}, _section("aircraft")],
+    }
+    aircraft = properties["aircraft"]["anyOf"][1]
+    aircraft.pop("required", None)  # a preset may supply them
+    command = properties["controls"]["properties"]["script"]["items"]
+    command["properties"]["thrust"] = {
+        "description": command["properties"]["thrust"]["description"],
+        "anyOf": [_quantity(SECTIONS["controls.script[]"]["thrust"]), _section("controls.script[].thrust")],
+    }
+    return {
+        "$schema": "https://json-schema.org/draft/2020-12/schema",
+        "$id": SCHEMA_ID,
+        "title": "flightsim scenario",
+        **root,
+    }

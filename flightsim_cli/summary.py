@@ -1,0 +1,111 @@
+"""The end-of-run summary: a few figures of a flight, as a terminal table and as JSON for CI."""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from flightsim_cli.atomic_files import atomic_output
+from flightsim_cli.core.trajectory import Trajectory
+
+M_PER_FT = 0.3048  # m, international foot (exact)
+MPS_PER_KT = 1852.0 / 3600.0  # m/s per knot (exact: 1852 m per nautical mile)
+FPM_PER_MPS = 60.0 / M_PER_FT  # ft/min per m/s
+
+
+@dataclass(frozen=True)
+class RunSummary:
+    """What a run did, in SI (angles in degrees, named so): the figures the table and the JSON show."""
+
+    scenario: str
+    model: str
+    termination: str
+    simulated_time_s: float
+    steps: int
+    wall_time_s: float
+    final_altitude_m: float
+    final_speed_mps: float
+    final_airspeed_mps: float
+    final_pitch_deg: float
+    final_bank_deg: float
+    final_heading_deg: float
+    final_track_deg: float
+    max_climb_rate_mps: float
+    min_climb_rate_mps: float
+    ground_contact_time_s: float | None
+
+    def as_dict(self) -> dict[str, object]:
+        """The figures as a JSON-ready mapping (wall time included: it is the only non-deterministic one)."""
+        return {name: getattr(self, name) for name in self.__dataclass_fields__}
+
+
+def summarize(
+    trajectory: Trajectory, *, scenario: str, model: str, termination: str, steps: int, wall_time_s: float
+) -> RunSummary:
+    """Figures of a finished (or interrupted) run from its logged trajectory."""
+    climb = trajectory["velocity_up_mps"]
+    return RunSummary(
+        scenario=scenario,
+        model=model,
+        termination=termination,
+        simulated_time_s=float(trajectory.time_s[-1]),
+        steps=steps,
+        wall_time_s=wall_time_s,
+        final_altitude_m=float(trajectory["altitude_m"][-1]),
+        final_speed_mps=float(trajectory["speed_mps"][-1]),
+        final_airspeed_mps=float(trajectory["airspeed_mps"][-1]),
+        final_pitch_deg=math.degrees(trajectory["pitch_rad"][-1]),
+        final_bank_deg=math.degrees(trajectory["bank_rad"][-1]),
+        final_heading_deg=math.degrees(trajectory["heading_rad"][-1]),
+        final_track_deg=math.degrees(trajectory["track_rad"][-1]),
+        max_climb_rate_mps=float(np.max(climb)),
+        min_climb_rate_mps=float(np.min(climb)),
+        ground_contact_time_s=float(trajectory.time_s[-1]) if termination == "ground_contact" else None,
+    )
+
+
+def format_table(summary: RunSummary) -> str:
+    """The summary as an aligned two-column table, SI first with aviation units beside."""
+    rows = [
+        ("scenario", summary.scenario),
+        ("model", summary.model),
+        ("stopped by", _termination_text(summary)),
+        ("simulated time", f"{summary.simulated_time_s:.2f} s"),
+        ("steps", f"{summary.steps}"),
+        ("wall time", f"{summary.wall_time_s:.3f} s"),
+        ("final altitude", f"{summary.final_altitude_m:.1f} m ({summary.final_altitude_m / M_PER_FT:.0f} ft)"),
+        ("final speed", f"{summary.final_speed_mps:.2f} m/s ({summary.final_speed_mps / MPS_PER_KT:.1f} kt)"),
+        (
+            "final airspeed V",
+            f"{summary.final_airspeed_mps:.2f} m/s ({summary.final_airspeed_mps / MPS_PER_KT:.1f} kt)",
+        ),
+        ("final pitch, bank", f"{summary.final_pitch_deg:.2f} deg, {summary.final_bank_deg:.2f} deg"),
+        ("final heading, track", f"{summary.final_heading_deg:.2f} deg, {summary.final_track_deg:.2f} deg"),
+        ("max climb rate", _climb_text(summary.max_climb_rate_mps)),
+        ("min climb rate", _climb_text(summary.min_climb_rate_mps)),
+    ]
+    width = max(len(label) for label, _ in rows)
+    return "\n".join(f"  {label:<{width}}  {value}" for label, value in rows)
+
+
+def _climb_text(rate_mps: float) -> str:
+    return f"{rate_mps:.2f} m/s ({rate_mps * FPM_PER_MPS:.0f} ft/min)"
+
+
+def _termination_text(summary: RunSummary) -> str:
+    if summary.termination == "ground_contact":
+        return f"GROUND CONTACT at t = {summary.simulated_time_s:.2f} s"
+    if summary.termination == "interrupted":
+        return f"interrupted at t = {summary.simulated_time_s:.2f} s (partial result)"
+    return "end of the duration"
+
+
+def write_summary_json(path: Path, summaries: list[RunSummary]) -> None:
+    """Write the summaries of one call as JSON: ``{"runs": [...]}`` (atomic)."""
+    text = json.dumps({"runs": [s.as_dict() for s in summaries]}, indent=2, allow_nan=False) + "\n"
+    with atomic_output(path, "w") as stream:
+        stream.write(text)
