@@ -128,7 +128,7 @@ def read(section: Section, specs: dict[str, FieldSpec], key: str, **bounds: floa
     if spec.is_quantity:
         return section.quantity(key, spec.kind, default, **bounds)  # type: ignore[arg-type]
     if spec.kind == "degrees":
-        return section.quantity(key, "dimensionless", default, **bounds)
+        return section.quantity(key, "dimensionless", default, shown_unit="deg", **bounds)
     if spec.kind == "choice":
         return section.string(key, default, spec.choices)
     if spec.kind == "boolean":
@@ -159,15 +159,17 @@ def load_scenario(path: Path) -> Scenario:
     commands = _read_script(controls, duration, keyboard)
     outputs = _read_outputs(root.section("outputs"), dt)
     _check_initial_against_limits(root, initial, thrust, limits)
+    description = read(root, TOP, "description")
+    integrator = read(root, TOP, "integrator")
     document.raise_if_errors()
     return Scenario(
         path=path,
         text=document.text,
         name=name,
-        description=read(root, TOP, "description"),
+        description=description,
         duration_s=duration,
         dt_s=dt,
-        integrator=read(root, TOP, "integrator"),
+        integrator=integrator,
         model_name=model_name,
         model_options=model_options,
         world=world,
@@ -183,9 +185,9 @@ def load_scenario(path: Path) -> Scenario:
 
 
 def _read_model(root: Section) -> tuple[str, tuple[tuple[str, str], ...]]:
-    if isinstance(root.data.get("model"), str):
-        root.string("model", "paper", MODEL["name"].choices)
-        section = Section(root.document, ("model",), {"name": root.data["model"]})
+    if isinstance(root.data.get("model"), str):  # the short form, model: NAME, reported as "model"
+        section = Section(root.document, (), {"model": root.data["model"]})
+        return read(section, {"model": MODEL["name"]}, "model"), (("forward_axis", MODEL["forward_axis"].default),)
     else:
         section = root.section("model")
     section.check_keys(MODEL)
@@ -296,9 +298,10 @@ def _read_keyboard(section: Section) -> Keyboard:
 
 def _check_initial_against_limits(root: Section, initial: InitialState, thrust: float, limits: ControlLimits) -> None:
     initial_section = root.section("initial")
-    if abs(initial.pitch_rad) > limits.pitch_limit_rad:
+    # Angles outside +-90 deg (pitch) and +-180 deg (bank) were reported already.
+    if limits.pitch_limit_rad < abs(initial.pitch_rad) <= math.pi / 2:
         initial_section.error("pitch", "is beyond controls.limits.pitch")
-    if abs(initial.bank_rad) > limits.bank_limit_rad:
+    if limits.bank_limit_rad < abs(initial.bank_rad) <= math.pi:
         initial_section.error("bank", "is beyond controls.limits.bank")
     if thrust > limits.max_thrust_n:
         initial_section.error("thrust", "is above controls.limits.max_thrust")

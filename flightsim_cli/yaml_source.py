@@ -183,6 +183,7 @@ class Section:
         minimum: float | None = None,
         maximum: float | None = None,
         exclusive_minimum: float | None = None,
+        shown_unit: str | None = None,
     ) -> float:
         """A number in the SI unit of ``kind`` (strings with units accepted), checked against the bounds.
 
@@ -196,7 +197,7 @@ class Section:
         except UnitError as error:
             self.error(key, str(error))
             return math.nan
-        unit = si_unit(kind)
+        unit = shown_unit or si_unit(kind)
         shown = f"{value!r}" if isinstance(value, str) else f"{number:g} {unit}"
         if exclusive_minimum is not None and not number > exclusive_minimum:
             self.error(key, f"must be greater than {exclusive_minimum:g} {unit}, got {shown}")

@@ -1,0 +1,276 @@
+"""Scenario files: the shipped ones load, units convert, presets merge, and bad files say where and why."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from pathlib import Path
+
+import pytest
+
+from flightsim_cli.core.controls import KeyPress, KeyRelease, RampThrust, SetPitchRate, SetRollRate, SetThrust
+from flightsim_cli.scenario import load_scenario
+from flightsim_cli.yaml_source import InputFileError
+from tests.conftest import MINIMAL_SCENARIO, SCENARIOS
+
+WriteScenario = Callable[..., Path]
+FT = 0.3048  # m
+KT = 1852.0 / 3600.0  # m/s
+LB = 0.45359237  # kg
+
+
+@pytest.mark.parametrize("name", ["climb", "turn", "level", "keyboard"])
+def test_shipped_scenarios_load(name: str) -> None:
+    scenario = load_scenario(SCENARIOS / f"{name}.yaml")
+    assert scenario.name == name
+    assert scenario.aircraft.name == "Cessna 172P"
+    assert scenario.aircraft.mass_kg == pytest.approx(1880 * LB)
+
+
+def test_aviation_units_are_converted_to_si(write_scenario: WriteScenario) -> None:
+    path = write_scenario(
+        """\
+        duration: 2 min
+        dt: 10 ms
+        aircraft:
+          mass: 2400 lb
+          wing_area: 174 ft^2
+          lift_coefficient: 0.4
+          drag_coefficient: 0.04
+          frontal_area: 10 ft^2
+        initial:
+          altitude: 3000 ft
+          speed: 95 kt
+          heading: 90 deg
+          pitch: 2 deg
+          thrust: 500 lbf
+        controls:
+          limits: {bank: 60 deg}
+          keyboard: {thrust_rate: 100 lbf/s, roll_rate: 10 deg/s}
+        outputs: {log_rate: 50 Hz}
+        """
+    )
+    s = load_scenario(path)
+    assert s.duration_s == 120.0
+    assert s.dt_s == pytest.approx(0.01)
+    assert s.aircraft.mass_kg == pytest.approx(2400 * LB)
+    assert s.aircraft.wing_area_m2 == pytest.approx(174 * FT**2)
+    assert s.initial.height_m == pytest.approx(3000 * FT)
+    assert s.initial.speed_mps == pytest.approx(95 * KT)
+    assert s.initial.heading_rad == pytest.approx(math.pi / 2)
+    assert s.initial.pitch_rad == pytest.approx(math.radians(2))
+    assert s.initial_thrust_n == pytest.approx(500 * 4.4482216152605)
+    assert s.limits.bank_limit_rad == pytest.approx(math.radians(60))
+    assert s.keyboard.thrust_rate_nps == pytest.approx(444.82216152605)
+    assert s.log_every_steps == 2
+
+
+def test_numbers_are_si_and_defaults_apply(write_scenario: WriteScenario) -> None:
+    s = load_scenario(write_scenario(MINIMAL_SCENARIO))
+    assert (s.initial.height_m, s.initial.speed_mps, s.initial.heading_rad) == (1000.0, 50.0, 0.0)
+    assert s.integrator == "rk4"
+    assert s.model_name == "paper"
+    assert dict(s.model_options) == {"forward_axis": "body"}
+    assert s.world.gravity_mps2 == 9.80665
+    assert s.world.atmosphere.density_kgpm3(0.0) == 1.225
+    assert s.outputs.log_rate_hz == 20.0
+    assert s.log_every_steps == 5
+
+
+def test_script_commands_in_order(write_scenario: WriteScenario) -> None:
+    path = write_scenario(
+        MINIMAL_SCENARIO
+        + """\
+controls:
+  keyboard: {thrust_rate: 100 N/s, roll_rate: 5 deg/s}
+  script:
+    - {at: 1 s, thrust: 900 N}
+    - {at: 2 s, thrust: {to: 1200 N, over: 4 s}}
+    - {at: 3 s, pitch_rate: 1 deg/s}
+    - {at: 3 s, roll_rate: -2 deg/s}
+    - {at: 4 s, press: W}
+    - {at: 5 s, release: W}
+"""
+    )
+    commands = load_scenario(path).commands
+    assert commands == (
+        SetThrust(1.0, 900.0),
+        RampThrust(2.0, 1200.0, 4.0),
+        SetPitchRate(3.0, math.radians(1)),
+        SetRollRate(3.0, math.radians(-2)),
+        KeyPress(4.0, "W"),
+        KeyRelease(5.0, "W"),
+    )
+
+
+def test_preset_with_override(write_scenario: WriteScenario, tmp_path: Path) -> None:
+    (tmp_path / "aircraft").mkdir()
+    (tmp_path / "aircraft" / "trainer.yaml").write_text(
+        "name: Trainer\nmass: 800 kg\nwing_area: 15 m^2\nlift_coefficient: 0.5\n"
+        "drag_coefficient: 0.05\nfrontal_area: 2 m^2\n"
+    )
+    path = write_scenario(
+        """\
+        duration: 10 s
+        aircraft: {preset: trainer, mass: 900 kg}
+        initial: {altitude: 100 m, speed: 40 m/s}
+        """
+    )
+    aircraft = load_scenario(path).aircraft
+    assert (aircraft.name, aircraft.mass_kg, aircraft.wing_area_m2) == ("Trainer", 900.0, 15.0)
+
+
+def test_shipped_preset_found_from_anywhere(write_scenario: WriteScenario) -> None:
+    path = write_scenario("duration: 10 s\naircraft: c172p\ninitial: {altitude: 100 m, speed: 40 m/s}\n")
+    assert load_scenario(path).aircraft.name == "Cessna 172P"
+
+
+def test_error_in_preset_names_the_preset_file(write_scenario: WriteScenario, tmp_path: Path) -> None:
+    (tmp_path / "aircraft").mkdir()
+    preset = tmp_path / "aircraft" / "bad.yaml"
+    preset.write_text("mass: -5 kg\nwing_area: 15 m^2\nlift_coefficient: 0.5\ndrag_coefficient: 0.05\nfrontal_area: 2\n")
+    path = write_scenario("duration: 10 s\naircraft: bad\ninitial: {altitude: 100 m, speed: 40 m/s}\n")
+    with pytest.raises(InputFileError) as caught:
+        load_scenario(path)
+    assert str(caught.value) == f"{preset}:1: mass: must be greater than 0 kg, got '-5 kg'"
+
+
+# Each bad scenario: (what is changed, YAML text, the exact message after "FILE:").
+BAD_SCENARIOS: list[tuple[str, str, str]] = [
+    ("unreadable YAML", "duration: [1, 2\n", "2: invalid YAML: expected ',' or ']', but got '<stream end>'"),
+    ("not a mapping", "- 1\n- 2\n", "1: a scenario file must be a YAML mapping of fields, not a list"),
+    ("unknown top-level key", MINIMAL_SCENARIO + "durration: 5\n", "13: durration: unknown field; did you mean 'duration'?"),
+    (
+        "unknown nested key",
+        MINIMAL_SCENARIO.replace("  speed: 50 m/s", "  speed: 50 m/s\n  headng: 5 deg"),
+        "13: initial.headng: unknown field; did you mean 'heading'?",
+    ),
+    ("missing duration", MINIMAL_SCENARIO.replace("duration: 10 s\n", ""), "1: duration: is required"),
+    ("missing aircraft mass", MINIMAL_SCENARIO.replace("  mass: 1000 kg\n", ""), "4: aircraft.mass: is required"),
+    ("missing initial", MINIMAL_SCENARIO.split("initial:")[0], "1: initial: is required"),
+    ("mass zero", MINIMAL_SCENARIO.replace("mass: 1000 kg", "mass: 0 kg"), "5: aircraft.mass: must be greater than 0 kg, got '0 kg'"),
+    ("negative mass as number", MINIMAL_SCENARIO.replace("mass: 1000 kg", "mass: -3"), "5: aircraft.mass: must be greater than 0 kg, got -3 kg"),
+    ("dt zero", MINIMAL_SCENARIO.replace("dt: 0.01 s", "dt: 0"), "3: dt: must be greater than 0 s, got 0 s"),
+    ("dt above duration", MINIMAL_SCENARIO.replace("dt: 0.01 s", "dt: 20 s"), "3: dt: must not exceed the duration (10 s), got 20 s"),
+    (
+        "negative wing area",
+        MINIMAL_SCENARIO.replace("wing_area: 16 m^2", "wing_area: -16 m^2"),
+        "6: aircraft.wing_area: must be greater than 0 m^2, got '-16 m^2'",
+    ),
+    (
+        "negative frontal area",
+        MINIMAL_SCENARIO.replace("frontal_area: 16 m^2", "frontal_area: -1"),
+        "9: aircraft.frontal_area: must be at least 0 m^2, got -1 m^2",
+    ),
+    ("non-finite number", MINIMAL_SCENARIO.replace("speed: 50 m/s", "speed: .nan"), "12: initial.speed: nan is not a finite number"),
+    ("infinite number", MINIMAL_SCENARIO.replace("speed: 50 m/s", "speed: .inf"), "12: initial.speed: inf is not a finite number"),
+    (
+        "wrong unit",
+        MINIMAL_SCENARIO.replace("speed: 50 m/s", "speed: 50 kg"),
+        "12: initial.speed: '50 kg' is not a speed (expected a unit convertible to m/s, e.g. '95 kt')",
+    ),
+    (
+        "unknown unit",
+        MINIMAL_SCENARIO.replace("speed: 50 m/s", "speed: 50 knotz"),
+        "12: initial.speed: cannot read '50 knotz' as a quantity ('knotz' is not defined in the unit registry); "
+        "write e.g. '95 kt'",
+    ),
+    (
+        "wrong type: boolean",
+        MINIMAL_SCENARIO.replace("altitude: 1000 m", "altitude: yes"),
+        "11: initial.altitude: expected a number or a string with a unit, got a boolean (true)",
+    ),
+    (
+        "wrong type: mapping for a section",
+        MINIMAL_SCENARIO + "world: 5\n",
+        "13: world: must be a mapping of fields, got the number 5",
+    ),
+    ("unknown integrator", MINIMAL_SCENARIO + "integrator: rk5\n", "13: integrator: must be one of rk4, semi-implicit-euler, got 'rk5'; did you mean 'rk4'?"),
+    ("unknown model", MINIMAL_SCENARIO + "model: papr\n", "13: model: must be one of paper, got 'papr'; did you mean 'paper'?"),
+    (
+        "controls out of time order",
+        MINIMAL_SCENARIO + "controls:\n  script:\n    - {at: 5 s, thrust: 1 N}\n    - {at: 2 s, thrust: 2 N}\n",
+        "16: controls.script[1].at: commands must be in time order: 2 s comes after 5 s",
+    ),
+    (
+        "control after the end",
+        MINIMAL_SCENARIO + "controls:\n  script:\n    - {at: 50 s, pitch_rate: 1 deg/s}\n",
+        "15: controls.script[0].at: is after the end of the run (10 s)",
+    ),
+    (
+        "command with two actions",
+        MINIMAL_SCENARIO + "controls:\n  script:\n    - {at: 1 s, thrust: 1 N, pitch_rate: 0}\n",
+        "15: controls.script[0]: a command needs exactly one of thrust, pitch_rate, roll_rate, press, release "
+        "(got thrust, pitch_rate)",
+    ),
+    (
+        "command without a time",
+        MINIMAL_SCENARIO + "controls:\n  script:\n    - {thrust: 1 N}\n",
+        "15: controls.script[0].at: is required",
+    ),
+    (
+        "key without keyboard rate",
+        MINIMAL_SCENARIO + "controls:\n  script:\n    - {at: 1 s, press: W}\n",
+        "15: controls.script[0].press: key W does nothing: set controls.keyboard.thrust_rate",
+    ),
+    (
+        "release of a key not held",
+        MINIMAL_SCENARIO + "controls:\n  script:\n    - {at: 1 s, release: A}\n",
+        "15: controls.script[0].release: key A is not held down (press it first)",
+    ),
+    (
+        "unknown key",
+        MINIMAL_SCENARIO + "controls:\n  keyboard: {roll_rate: 1 deg/s}\n  script:\n    - {at: 1 s, press: Q}\n",
+        "16: controls.script[0].press: must be one of W, S, A, D, got 'Q'",
+    ),
+    (
+        "ramp without duration",
+        MINIMAL_SCENARIO + "controls:\n  script:\n    - at: 1 s\n      thrust: {to: 5 N}\n",
+        "16: controls.script[0].thrust.over: is required",
+    ),
+    (
+        "initial bank beyond limit",
+        MINIMAL_SCENARIO + "  bank: 50 deg\ncontrols:\n  limits: {bank: 30 deg}\n",
+        "13: initial.bank: is beyond controls.limits.bank",
+    ),
+    (
+        "pitch number in radians out of range",
+        MINIMAL_SCENARIO + "  pitch: 10\n",
+        "13: initial.pitch: must be at most 1.5708 rad, got 10 rad",
+    ),
+    ("altitude at the ground", MINIMAL_SCENARIO.replace("altitude: 1000 m", "altitude: 0 m"), "11: initial.altitude: must be greater than 0 m, got '0 m'"),
+    ("log rate above 1/dt", MINIMAL_SCENARIO + "outputs: {log_rate: 500 Hz}\n", "13: outputs.log_rate: must be at most 1/dt = 100 Hz, got 500 Hz"),
+    ("duplicate key", MINIMAL_SCENARIO + "duration: 5 s\n", "13: duration: duplicate key (it is already given above)"),
+    (
+        "unknown preset",
+        MINIMAL_SCENARIO.replace("aircraft:\n  mass: 1000 kg", "aircraft: cessna\nxaircraft:\n  mass: 1000 kg"),
+        "4: aircraft.preset: no aircraft preset 'cessna' (looked in aircraft/ beside the scenario); available: c172p",
+    ),
+    ("bad plot format", MINIMAL_SCENARIO + "outputs: {plot_format: jpg}\n", "13: outputs.plot_format: must be one of png, svg, pdf, got 'jpg'; did you mean 'png'?"),
+    (
+        "latitude out of range",
+        MINIMAL_SCENARIO + "world:\n  origin: {latitude_deg: 95}\n",
+        "14: world.origin.latitude_deg: must be at most 90 deg, got 95 deg",
+    ),
+]
+
+
+@pytest.mark.parametrize(("case", "text", "message"), BAD_SCENARIOS, ids=[case for case, _, _ in BAD_SCENARIOS])
+def test_bad_scenario_message(case: str, text: str, message: str, write_scenario: WriteScenario) -> None:
+    path = write_scenario(text)
+    with pytest.raises(InputFileError) as caught:
+        load_scenario(path)
+    lines = str(caught.value).splitlines()
+    assert f"{path}:{message}" in lines, f"{case}: got {lines}"
+
+
+def test_all_problems_reported_at_once(write_scenario: WriteScenario) -> None:
+    text = MINIMAL_SCENARIO.replace("mass: 1000 kg", "mass: 0").replace("speed: 50 m/s", "speed: fast") + "foo: 1\n"
+    with pytest.raises(InputFileError) as caught:
+        load_scenario(write_scenario(text))
+    assert [e.field for e in caught.value.errors] == ["aircraft.mass", "initial.speed", "foo"]
+
+
+def test_missing_file(tmp_path: Path) -> None:
+    with pytest.raises(InputFileError, match=r"nope\.yaml:0: no such file"):
+        load_scenario(tmp_path / "nope.yaml")
