@@ -15,7 +15,7 @@ from typing import Literal
 import numpy as np
 
 from flightsim_cli.core.channels import InputChannels
-from flightsim_cli.core.dynamics import Dynamics, FlightModel, StageInputArrays
+from flightsim_cli.core.dynamics import Dynamics, FlightModel, StageInputArrays, StageInputs
 from flightsim_cli.core.integrators import State, StepFn
 from flightsim_cli.core.trajectory import Trajectory
 from flightsim_cli.core.vehicle import InitialState
@@ -43,11 +43,21 @@ class SimulationResult:
     steps: int
 
 
-def step_times(duration_s: float, dt_s: float) -> np.ndarray:
-    """Step boundaries 0, dt, 2 dt, ... up to ``duration_s`` (the last step is shortened to end there)."""
-    n_steps = max(1, math.ceil(duration_s / dt_s - 1e-9))
-    times = np.arange(n_steps + 1, dtype=float) * dt_s
-    times[-1] = duration_s
+CHUNK_STEPS = 4096  # stage inputs are prepared this many steps at a time, so memory stays bounded
+
+
+def step_count(duration_s: float, dt_s: float) -> int:
+    """Number of steps of ``dt_s`` (s) to cover ``duration_s`` (s); the last one may be shorter."""
+    return max(1, math.ceil(duration_s / dt_s - 1e-9))
+
+
+def step_times(duration_s: float, dt_s: float, first: int = 0, last: int | None = None) -> np.ndarray:
+    """Step boundaries ``first * dt ... last * dt`` (s), the final boundary of the run being ``duration_s``."""
+    n_steps = step_count(duration_s, dt_s)
+    last = n_steps if last is None else last
+    times = np.arange(first, last + 1, dtype=float) * dt_s
+    if last == n_steps:
+        times[-1] = duration_s
     return times
 
 
@@ -56,6 +66,21 @@ def stage_inputs(inputs: InputChannels, time_s: np.ndarray) -> StageInputArrays:
     pitch = inputs.pitch_rad(time_s)
     bank = inputs.bank_rad(time_s)
     return time_s, inputs.thrust_n(time_s), np.sin(pitch), np.cos(pitch), np.sin(bank), np.cos(bank)
+
+
+def _chunk(
+    inputs: InputChannels, duration_s: float, dt_s: float, first: int, last: int
+) -> tuple[list[float], list[StageInputs]]:
+    """Step boundaries and stage inputs (start, middle, end of each step) for steps ``first`` to ``last``.
+
+    Returned as Python floats and tuples: numpy scalars would make every operation in the loop slow.
+    """
+    times = step_times(duration_s, dt_s, first, last)
+    grid = np.empty(2 * len(times) - 1)
+    grid[0::2] = times
+    grid[1::2] = 0.5 * (times[:-1] + times[1:])
+    columns = (column.tolist() for column in stage_inputs(inputs, grid))
+    return times.tolist(), list(zip(*columns, strict=True))
 
 
 def initial_state_vector(initial: InitialState) -> State:
@@ -86,38 +111,36 @@ def simulate(
     ``progress`` (if given) is called with the simulated time about a hundred times during the run.
     """
     dynamics = model.prepare(initial.heading_rad)
-    times = step_times(duration_s, dt_s)
-    n_steps = len(times) - 1
-    grid = np.empty(2 * n_steps + 1)
-    grid[0::2] = times
-    grid[1::2] = 0.5 * (times[:-1] + times[1:])
-    u = list(zip(*(column.tolist() for column in stage_inputs(inputs, grid)), strict=True))
-    t = times.tolist()  # Python floats: numpy scalars would make every operation in the loop slow
     acc = dynamics.acceleration
+    n_steps = step_count(duration_s, dt_s)
     state = initial_state_vector(initial)
     logged_t, logged = [0.0], [state]
     report_every = max(1, n_steps // 100)
     termination: Termination = "duration"
     t_state, steps_done = 0.0, 0
     try:
-        for n in range(n_steps):
-            previous = state
-            state = step(acc, u[2 * n], u[2 * n + 1], u[2 * n + 2], t[n + 1] - t[n], previous)
-            steps_done, t_state = n + 1, t[n + 1]
-            if not math.isfinite(sum(state)):
-                bad = {name: v for name, v in zip(STATE_NAMES, state, strict=True) if not math.isfinite(v)}
-                raise SimulationDivergedError(t_state, bad)
-            if state[2] <= 0.0:
-                fraction = previous[2] / (previous[2] - state[2])
-                t_state = t[n] + fraction * (t[n + 1] - t[n])
-                state = tuple(a + fraction * (b - a) for a, b in zip(previous, state, strict=True))  # type: ignore[assignment]
-                termination = "ground_contact"
+        for first in range(0, n_steps, CHUNK_STEPS):
+            t, u = _chunk(inputs, duration_s, dt_s, first, min(first + CHUNK_STEPS, n_steps))
+            for k in range(len(t) - 1):
+                previous = state
+                state = step(acc, u[2 * k], u[2 * k + 1], u[2 * k + 2], t[k + 1] - t[k], previous)
+                steps_done, t_state = first + k + 1, t[k + 1]
+                if not math.isfinite(sum(state)):
+                    bad = {name: v for name, v in zip(STATE_NAMES, state, strict=True) if not math.isfinite(v)}
+                    raise SimulationDivergedError(t_state, bad)
+                if state[2] <= 0.0:
+                    fraction = previous[2] / (previous[2] - state[2])
+                    t_state = t[k] + fraction * (t[k + 1] - t[k])
+                    state = tuple(a + fraction * (b - a) for a, b in zip(previous, state, strict=True))  # type: ignore[assignment]
+                    termination = "ground_contact"
+                    break
+                if steps_done % log_every_steps == 0:
+                    logged_t.append(t_state)
+                    logged.append(state)
+                if progress is not None and steps_done % report_every == 0:
+                    progress(t_state)
+            if termination == "ground_contact":
                 break
-            if steps_done % log_every_steps == 0:
-                logged_t.append(t_state)
-                logged.append(state)
-            if progress is not None and n % report_every == 0:
-                progress(t_state)
     except KeyboardInterrupt:
         termination = "interrupted"
     if logged_t[-1] != t_state:
