@@ -8,7 +8,8 @@ is evaluated without approximation by the integrator (see :mod:`flightsim_cli.co
 Rules (documented in the README's model section):
 
 * ``SetThrust`` jumps thrust and cancels a running ramp; ``RampThrust`` changes it linearly to a target
-  over a duration. Held W/S keys add +-``thrust_rate_nps`` to whatever rate a ramp gives.
+  over a duration, replacing a running ramp from the value it has reached. Held W/S keys add
+  +-``thrust_rate_nps`` to whatever rate a ramp gives.
 * ``SetPitchRate``/``SetRollRate`` set a rate that holds until the next such command. Held A/D keys add
   -/+ ``roll_rate_radps`` to the commanded roll rate (A rolls left, i.e. towards negative bank).
 * Thrust is kept within [0, max_thrust]; pitch within +-pitch limit and bank within +-bank limit. At a
@@ -18,7 +19,7 @@ Rules (documented in the README's model section):
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Literal
 
 import numpy as np
@@ -154,6 +155,13 @@ def _rate_channel(initial: float, changes: list[_Change], low: float, high: floa
     return Channel(np.array(starts), np.array(values), np.array(slopes))
 
 
+def _end_running_ramps(thrust: list[_Change], time_s: float) -> None:
+    """End at ``time_s`` any thrust ramp still running then, so its scheduled end cannot stop a newer one."""
+    for i, change in enumerate(thrust):
+        if change.until_s is not None and change.until_s > time_s:
+            thrust[i] = replace(change, until_s=time_s)
+
+
 def compile_controls(
     commands: list[Command],
     initial_thrust_n: float,
@@ -178,8 +186,10 @@ def compile_controls(
     for command in commands:
         t = command.time_s
         if isinstance(command, SetThrust):
+            _end_running_ramps(thrust, t)
             thrust.append(_Change(t, "ramp", rate=0.0, value=command.thrust_n))
         elif isinstance(command, RampThrust):
+            _end_running_ramps(thrust, t)
             start_n = float(_rate_channel(initial_thrust_n, thrust, 0.0, limits.max_thrust_n)(t))
             rate = (command.target_n - start_n) / command.duration_s
             thrust.append(_Change(t, "ramp", rate=rate, until_s=t + command.duration_s))
