@@ -1,0 +1,5 @@
+"""``python -m flightsim_cli`` is the ``flightsim`` command."""
+
+from flightsim_cli.cli import main
+
+main()

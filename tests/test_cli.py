@@ -1,0 +1,219 @@
+"""The command line through click's runner (and one real Ctrl-C): outputs, exit codes and messages."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner, Result
+
+from flightsim_cli.cli import main
+from flightsim_cli.mcap_log import read_log
+from tests.conftest import MINIMAL_SCENARIO, SCENARIOS
+
+WriteScenario = Callable[..., Path]
+
+
+def invoke(*args: str | Path) -> Result:
+    """Run ``flightsim ARGS`` in-process; the failure message shows everything that came out."""
+    result = CliRunner().invoke(main, [str(a) for a in args])
+    assert "Traceback" not in result.output + result.stderr, result.output + result.stderr
+    return result
+
+
+def describe(result: Result) -> str:
+    return (
+        f"exit {result.exit_code}\nstdout:\n{result.stdout}\nstderr:\n{result.stderr}\nexception: {result.exception!r}"
+    )
+
+
+def test_run_writes_log_figure_and_summary(tmp_path: Path) -> None:
+    result = invoke("run", SCENARIOS / "climb.yaml", "-o", tmp_path)
+    assert result.exit_code == 0, describe(result)
+    log, figure = tmp_path / "climb.mcap", tmp_path / "climb.png"
+    assert log.is_file()
+    assert figure.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    flight = read_log(log)
+    assert flight.trajectory.time_s[-1] == pytest.approx(60.0)
+    assert [e.kind for e in flight.events] == ["start", "control", "control", "control", "end"]
+    final_altitude = flight.trajectory["altitude_m"][-1]
+    assert f"final altitude        {final_altitude:.1f} m" in result.stdout
+    assert "steps                 6000" in result.stdout
+    assert str(log) in result.stdout
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["climb.mcap", "climb.png"]  # no temporary files left
+
+
+def test_several_scenarios_each_to_its_own_outputs(tmp_path: Path) -> None:
+    scenarios = [SCENARIOS / f"{name}.yaml" for name in ("level", "turn", "keyboard")]
+    result = invoke("run", *scenarios, "-o", tmp_path, "--summary-json", tmp_path / "summary.json", "-q")
+    assert result.exit_code == 0, describe(result)
+    assert result.stdout == ""
+    runs = json.loads((tmp_path / "summary.json").read_text())["runs"]
+    assert [r["scenario"] for r in runs] == ["level", "turn", "keyboard"]
+    for run in runs:
+        assert (tmp_path / f"{run['scenario']}.mcap").is_file()
+        assert (tmp_path / f"{run['scenario']}.png").is_file()
+    level, turn, _ = runs
+    assert level["final_altitude_m"] == pytest.approx(1000.0, abs=1e-3)  # lift = weight: altitude holds
+    assert level["termination"] == "duration"
+    assert turn["termination"] == "ground_contact"
+    assert turn["ground_contact_time_s"] == pytest.approx(turn["simulated_time_s"])
+    assert turn["final_heading_deg"] == 0.0  # no yaw in the paper's model ...
+    assert turn["final_track_deg"] > 30.0  # ... but the bank slides it to the right
+
+
+def test_ground_contact_is_an_event_and_a_summary_line(tmp_path: Path) -> None:
+    result = invoke("run", SCENARIOS / "turn.yaml", "-o", tmp_path, "--no-plot")
+    assert result.exit_code == 0, describe(result)
+    flight = read_log(tmp_path / "turn.mcap")
+    contact = [e for e in flight.events if e.kind == "ground_contact"]
+    assert len(contact) == 1
+    assert contact[0].time_s == pytest.approx(flight.trajectory.time_s[-1])
+    assert flight.trajectory["altitude_m"][-1] == pytest.approx(0.0, abs=1e-9)
+    assert f"GROUND CONTACT at t = {contact[0].time_s:.2f} s" in result.stdout
+    assert not (tmp_path / "turn.png").exists()
+
+
+def test_same_input_same_bytes(tmp_path: Path) -> None:
+    for folder in ("a", "b"):
+        result = invoke("run", SCENARIOS / "keyboard.yaml", "-o", tmp_path / folder, "-q")
+        assert result.exit_code == 0, describe(result)
+    for name in ("keyboard.mcap", "keyboard.png"):
+        assert (tmp_path / "a" / name).read_bytes() == (tmp_path / "b" / name).read_bytes(), name
+
+
+@pytest.mark.parametrize("fmt", ["svg", "pdf"])
+def test_plot_format_option(tmp_path: Path, fmt: str) -> None:
+    result = invoke("run", SCENARIOS / "level.yaml", "-o", tmp_path, "--no-log", "--plot-format", fmt, "-q")
+    assert result.exit_code == 0, describe(result)
+    assert [p.name for p in tmp_path.iterdir()] == [f"level.{fmt}"]
+
+
+def test_bad_scenario_exit_2_with_file_line_field(write_scenario: WriteScenario, tmp_path: Path) -> None:
+    path = write_scenario(MINIMAL_SCENARIO.replace("mass: 1000 kg", "mass: -1 kg"))
+    result = invoke("run", path, "-o", tmp_path / "out")
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr.strip() == f"{path}:5: aircraft.mass: must be greater than 0 kg, got '-1 kg'"
+    assert not (tmp_path / "out").exists()
+
+
+def test_one_bad_scenario_stops_the_batch_before_running(write_scenario: WriteScenario, tmp_path: Path) -> None:
+    bad = write_scenario("duration: 5\n", name="bad")
+    result = invoke("run", SCENARIOS / "level.yaml", bad, "-o", tmp_path / "out")
+    assert result.exit_code == 2, describe(result)
+    assert f"{bad}:1: aircraft: is required" in result.stderr
+    assert not (tmp_path / "out").exists()
+
+
+def test_missing_file(tmp_path: Path) -> None:
+    result = invoke("run", tmp_path / "missing.yaml")
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr.strip() == f"{tmp_path / 'missing.yaml'}:0: no such file"
+
+
+def test_duplicate_names_refused(tmp_path: Path) -> None:
+    result = invoke("run", SCENARIOS / "level.yaml", SCENARIOS / "level.yaml", "-o", tmp_path)
+    assert result.exit_code == 2, describe(result)
+    assert "outputs would overwrite each other" in result.stderr
+
+
+def test_diverging_run_exit_1_keeps_earlier_outputs(write_scenario: WriteScenario, tmp_path: Path) -> None:
+    good = write_scenario(MINIMAL_SCENARIO, name="good")
+    out = tmp_path / "out"
+    assert invoke("run", good, "-o", out, "-q").exit_code == 0
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    diverging = write_scenario(MINIMAL_SCENARIO.replace("speed: 50 m/s", "speed: 50 m/s\n  thrust: 1e300 N"))
+    diverging.rename(tmp_path / "minimal.yaml")  # same scenario name "minimal": same output files
+    result = invoke("run", tmp_path / "minimal.yaml", "-o", out)
+    assert result.exit_code == 1, describe(result)
+    assert "the simulation diverged at t = " in result.stderr
+    assert "non-finite" in result.stderr
+    assert "velocity_north_mps" in result.stderr or "north_m" in result.stderr
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before
+
+
+def test_check_command(write_scenario: WriteScenario) -> None:
+    ok = invoke("check", SCENARIOS / "keyboard.yaml")
+    assert ok.exit_code == 0, describe(ok)
+    assert "keyboard.yaml: ok (keyboard: 40 s at dt 0.01 s, 8 control commands)" in ok.stdout
+    bad = invoke("check", write_scenario(MINIMAL_SCENARIO + "controls: {scrpt: []}\n"))
+    assert bad.exit_code == 2, describe(bad)
+    assert "13: controls.scrpt: unknown field; did you mean 'script'?" in bad.stderr
+
+
+def test_schema_validates_the_shipped_scenarios_and_rejects_a_typo() -> None:
+    import jsonschema
+    import yaml
+
+    result = invoke("schema")
+    assert result.exit_code == 0, describe(result)
+    schema = json.loads(result.stdout)
+    jsonschema.Draft202012Validator.check_schema(schema)
+    validator = jsonschema.Draft202012Validator(schema)
+    for path in sorted(SCENARIOS.glob("*.yaml")):
+        assert list(validator.iter_errors(yaml.safe_load(path.read_text()))) == [], path
+    typo = yaml.safe_load((SCENARIOS / "climb.yaml").read_text()) | {"duratoin": 5}
+    assert any("duratoin" in error.message for error in validator.iter_errors(typo))
+
+
+def test_plot_command_redraws_from_the_log(tmp_path: Path) -> None:
+    assert invoke("run", SCENARIOS / "level.yaml", "-o", tmp_path, "-q").exit_code == 0
+    original = (tmp_path / "level.png").read_bytes()
+    result = invoke("plot", tmp_path / "level.mcap", "-o", tmp_path / "again.png")
+    assert result.exit_code == 0, describe(result)
+    assert (tmp_path / "again.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert len(original) > 10_000
+
+
+def test_plot_of_a_file_that_is_not_a_log(tmp_path: Path) -> None:
+    path = tmp_path / "notes.mcap"
+    path.write_text("hello")
+    result = invoke("plot", path)
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr.startswith(f"error: {path}: ")
+    assert not path.with_suffix(".png").exists()
+
+
+def _cpu_seconds(pid: int) -> float:
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+@pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="needs Linux /proc to see the run has started")
+def test_ctrl_c_keeps_a_finished_partial_log_and_the_earlier_good_one(
+    write_scenario: WriteScenario, tmp_path: Path
+) -> None:
+    out = tmp_path / "out"
+    short = write_scenario(MINIMAL_SCENARIO.replace("lift_coefficient: 0.4", "lift_coefficient: 0.5"))
+    assert invoke("run", short, "-o", out, "-q").exit_code == 0
+    good = (out / "minimal.mcap").read_bytes()
+    # Level flight (L = W, T = D) for 10 hours: 3.6 million steps, far more than the test waits for.
+    level = "speed: 50.0169614088 m/s\n  thrust: 980.665 N"
+    long_text = MINIMAL_SCENARIO.replace("duration: 10 s", "duration: 10 h").replace("speed: 50 m/s", level)
+    long = write_scenario(long_text)
+    process = subprocess.Popen(
+        [sys.executable, "-m", "flightsim_cli", "run", str(long), "-o", str(out)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    deadline = time.monotonic() + 60
+    while _cpu_seconds(process.pid) < 2.5 and time.monotonic() < deadline:  # imports done, loop running
+        time.sleep(0.05)
+    process.send_signal(signal.SIGINT)
+    stdout, stderr = process.communicate(timeout=60)
+    assert process.returncode == 130, stdout + stderr
+    assert "Traceback" not in stderr
+    assert "interrupted at t = " in stdout
+    assert (out / "minimal.mcap").read_bytes() == good
+    partial = read_log(out / "minimal.partial.mcap")
+    assert partial.events[-1].kind == "interrupted"
+    assert 0.0 < partial.trajectory.time_s[-1] < 36000.0
+    assert sorted(p.name for p in out.iterdir()) == ["minimal.mcap", "minimal.partial.mcap", "minimal.png"]
