@@ -197,6 +197,7 @@ def test_ctrl_c_keeps_a_finished_partial_log_and_the_earlier_good_one(
     # Level flight (L = W, T = D) for 10 hours: 3.6 million steps, far more than the test waits for.
     level = "speed: 50.0169614088 m/s\n  thrust: 980.665 N"
     long_text = MINIMAL_SCENARIO.replace("duration: 10 s", "duration: 10 h").replace("speed: 50 m/s", level)
+    long_text += "outputs: {log_rate: 1 Hz}\n"
     long = write_scenario(long_text)
     process = subprocess.Popen(
         [sys.executable, "-m", "flightsim_cli", "run", str(long), "-o", str(out)],
@@ -205,7 +206,7 @@ def test_ctrl_c_keeps_a_finished_partial_log_and_the_earlier_good_one(
         text=True,
     )
     deadline = time.monotonic() + 60
-    while _cpu_seconds(process.pid) < 2.5 and time.monotonic() < deadline:  # imports done, loop running
+    while _cpu_seconds(process.pid) < 1.5 and time.monotonic() < deadline:  # imports done, loop running
         time.sleep(0.05)
     process.send_signal(signal.SIGINT)
     stdout, stderr = process.communicate(timeout=60)
