@@ -128,7 +128,9 @@ def test_shipped_preset_found_from_anywhere(write_scenario: WriteScenario) -> No
 def test_error_in_preset_names_the_preset_file(write_scenario: WriteScenario, tmp_path: Path) -> None:
     (tmp_path / "aircraft").mkdir()
     preset = tmp_path / "aircraft" / "bad.yaml"
-    preset.write_text("mass: -5 kg\nwing_area: 15 m^2\nlift_coefficient: 0.5\ndrag_coefficient: 0.05\nfrontal_area: 2\n")
+    preset.write_text(
+        "mass: -5 kg\nwing_area: 15 m^2\nlift_coefficient: 0.5\ndrag_coefficient: 0.05\nfrontal_area: 2\n"
+    )
     path = write_scenario("duration: 10 s\naircraft: bad\ninitial: {altitude: 100 m, speed: 40 m/s}\n")
     with pytest.raises(InputFileError) as caught:
         load_scenario(path)
@@ -139,7 +141,11 @@ def test_error_in_preset_names_the_preset_file(write_scenario: WriteScenario, tm
 BAD_SCENARIOS: list[tuple[str, str, str]] = [
     ("unreadable YAML", "duration: [1, 2\n", "2: invalid YAML: expected ',' or ']', but got '<stream end>'"),
     ("not a mapping", "- 1\n- 2\n", "1: a scenario file must be a YAML mapping of fields, not a list"),
-    ("unknown top-level key", MINIMAL_SCENARIO + "durration: 5\n", "13: durration: unknown field; did you mean 'duration'?"),
+    (
+        "unknown top-level key",
+        MINIMAL_SCENARIO + "durration: 5\n",
+        "13: durration: unknown field; did you mean 'duration'?",
+    ),
     (
         "unknown nested key",
         MINIMAL_SCENARIO.replace("  speed: 50 m/s", "  speed: 50 m/s\n  headng: 5 deg"),
@@ -148,10 +154,22 @@ BAD_SCENARIOS: list[tuple[str, str, str]] = [
     ("missing duration", MINIMAL_SCENARIO.replace("duration: 10 s\n", ""), "1: duration: is required"),
     ("missing aircraft mass", MINIMAL_SCENARIO.replace("  mass: 1000 kg\n", ""), "4: aircraft.mass: is required"),
     ("missing initial", MINIMAL_SCENARIO.split("initial:")[0], "1: initial: is required"),
-    ("mass zero", MINIMAL_SCENARIO.replace("mass: 1000 kg", "mass: 0 kg"), "5: aircraft.mass: must be greater than 0 kg, got '0 kg'"),
-    ("negative mass as number", MINIMAL_SCENARIO.replace("mass: 1000 kg", "mass: -3"), "5: aircraft.mass: must be greater than 0 kg, got -3 kg"),
+    (
+        "mass zero",
+        MINIMAL_SCENARIO.replace("mass: 1000 kg", "mass: 0 kg"),
+        "5: aircraft.mass: must be greater than 0 kg, got '0 kg'",
+    ),
+    (
+        "negative mass as number",
+        MINIMAL_SCENARIO.replace("mass: 1000 kg", "mass: -3"),
+        "5: aircraft.mass: must be greater than 0 kg, got -3 kg",
+    ),
     ("dt zero", MINIMAL_SCENARIO.replace("dt: 0.01 s", "dt: 0"), "3: dt: must be greater than 0 s, got 0 s"),
-    ("dt above duration", MINIMAL_SCENARIO.replace("dt: 0.01 s", "dt: 20 s"), "3: dt: must not exceed the duration (10 s), got 20 s"),
+    (
+        "dt above duration",
+        MINIMAL_SCENARIO.replace("dt: 0.01 s", "dt: 20 s"),
+        "3: dt: must not exceed the duration (10 s), got 20 s",
+    ),
     (
         "negative wing area",
         MINIMAL_SCENARIO.replace("wing_area: 16 m^2", "wing_area: -16 m^2"),
@@ -162,8 +180,16 @@ BAD_SCENARIOS: list[tuple[str, str, str]] = [
         MINIMAL_SCENARIO.replace("frontal_area: 16 m^2", "frontal_area: -1"),
         "9: aircraft.frontal_area: must be at least 0 m^2, got -1 m^2",
     ),
-    ("non-finite number", MINIMAL_SCENARIO.replace("speed: 50 m/s", "speed: .nan"), "12: initial.speed: nan is not a finite number"),
-    ("infinite number", MINIMAL_SCENARIO.replace("speed: 50 m/s", "speed: .inf"), "12: initial.speed: inf is not a finite number"),
+    (
+        "non-finite number",
+        MINIMAL_SCENARIO.replace("speed: 50 m/s", "speed: .nan"),
+        "12: initial.speed: nan is not a finite number",
+    ),
+    (
+        "infinite number",
+        MINIMAL_SCENARIO.replace("speed: 50 m/s", "speed: .inf"),
+        "12: initial.speed: inf is not a finite number",
+    ),
     (
         "wrong unit",
         MINIMAL_SCENARIO.replace("speed: 50 m/s", "speed: 50 kg"),
@@ -185,8 +211,16 @@ BAD_SCENARIOS: list[tuple[str, str, str]] = [
         MINIMAL_SCENARIO + "world: 5\n",
         "13: world: must be a mapping of fields, got the number 5",
     ),
-    ("unknown integrator", MINIMAL_SCENARIO + "integrator: rk5\n", "13: integrator: must be one of rk4, semi-implicit-euler, got 'rk5'; did you mean 'rk4'?"),
-    ("unknown model", MINIMAL_SCENARIO + "model: papr\n", "13: model: must be one of paper, got 'papr'; did you mean 'paper'?"),
+    (
+        "unknown integrator",
+        MINIMAL_SCENARIO + "integrator: rk5\n",
+        "13: integrator: must be one of rk4, semi-implicit-euler, got 'rk5'; did you mean 'rk4'?",
+    ),
+    (
+        "unknown model",
+        MINIMAL_SCENARIO + "model: papr\n",
+        "13: model: must be one of paper, got 'papr'; did you mean 'paper'?",
+    ),
     (
         "controls out of time order",
         MINIMAL_SCENARIO + "controls:\n  script:\n    - {at: 5 s, thrust: 1 N}\n    - {at: 2 s, thrust: 2 N}\n",
@@ -238,15 +272,27 @@ BAD_SCENARIOS: list[tuple[str, str, str]] = [
         MINIMAL_SCENARIO + "  pitch: 10\n",
         "13: initial.pitch: must be at most 1.5708 rad, got 10 rad",
     ),
-    ("altitude at the ground", MINIMAL_SCENARIO.replace("altitude: 1000 m", "altitude: 0 m"), "11: initial.altitude: must be greater than 0 m, got '0 m'"),
-    ("log rate above 1/dt", MINIMAL_SCENARIO + "outputs: {log_rate: 500 Hz}\n", "13: outputs.log_rate: must be at most 1/dt = 100 Hz, got 500 Hz"),
+    (
+        "altitude at the ground",
+        MINIMAL_SCENARIO.replace("altitude: 1000 m", "altitude: 0 m"),
+        "11: initial.altitude: must be greater than 0 m, got '0 m'",
+    ),
+    (
+        "log rate above 1/dt",
+        MINIMAL_SCENARIO + "outputs: {log_rate: 500 Hz}\n",
+        "13: outputs.log_rate: must be at most 1/dt = 100 Hz, got 500 Hz",
+    ),
     ("duplicate key", MINIMAL_SCENARIO + "duration: 5 s\n", "13: duration: duplicate key (it is already given above)"),
     (
         "unknown preset",
         MINIMAL_SCENARIO.replace("aircraft:\n  mass: 1000 kg", "aircraft: cessna\nxaircraft:\n  mass: 1000 kg"),
         "4: aircraft.preset: no aircraft preset 'cessna' (looked in aircraft/ beside the scenario); available: c172p",
     ),
-    ("bad plot format", MINIMAL_SCENARIO + "outputs: {plot_format: jpg}\n", "13: outputs.plot_format: must be one of png, svg, pdf, got 'jpg'; did you mean 'png'?"),
+    (
+        "bad plot format",
+        MINIMAL_SCENARIO + "outputs: {plot_format: jpg}\n",
+        "13: outputs.plot_format: must be one of png, svg, pdf, got 'jpg'; did you mean 'png'?",
+    ),
     (
         "latitude out of range",
         MINIMAL_SCENARIO + "world:\n  origin: {latitude_deg: 95}\n",
