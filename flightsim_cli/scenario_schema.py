@@ -6,6 +6,7 @@ and checking. The schema describes shapes and units; the loader checks the rest 
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 from flightsim_cli.scenario_fields import SECTIONS, FieldSpec
@@ -77,3 +78,40 @@ def scenario_json_schema() -> dict[str, Any]:
         "title": "flightsim scenario",
         **root,
     }
+
+
+def _default_text(spec: FieldSpec) -> str:
+    if spec.required:
+        return "required"
+    if spec.default is None or spec.kind in ("mapping", "list"):
+        return ""
+    if isinstance(spec.default, bool):
+        return str(spec.default).lower()
+    if isinstance(spec.default, float) and spec.kind in SI_UNITS:
+        if spec.default == float("inf"):
+            return "none"
+        if spec.kind == "angle":
+            return f"{math.degrees(spec.default):g} deg"
+        unit = SI_UNITS[spec.kind][1]
+        return f"{spec.default:g}" if unit == "1" else f"{spec.default:g} {unit}"
+    return f"{spec.default}"
+
+
+def _unit_text(spec: FieldSpec) -> str:
+    if spec.kind in SI_UNITS:
+        return SI_UNITS[spec.kind][1]
+    if spec.kind == "degrees":
+        return "deg"
+    if spec.kind == "choice":
+        return " \\| ".join(spec.choices)
+    return spec.kind
+
+
+def scenario_reference_markdown() -> str:
+    """The README's scenario reference: one table row per field (``tests/test_readme.py`` keeps them equal)."""
+    lines = ["| field | unit or type | default | meaning |", "|---|---|---|---|"]
+    for section, specs in SECTIONS.items():
+        for key, spec in specs.items():
+            name = f"{section}.{key}".lstrip(".")
+            lines.append(f"| `{name}` | {_unit_text(spec)} | {_default_text(spec)} | {spec.description} |")
+    return "\n".join(lines)
