@@ -43,7 +43,7 @@ PLOT_FORMATS = ("png", "svg", "pdf")
 KEYS = ("W", "S", "A", "D")
 
 TOP = _specs(
-    FieldSpec("name", "string", "name of the run; names its output files", "the file name without .yaml"),
+    FieldSpec("name", "string", "name of the run; names its output files (default: the file name without .yaml)"),
     FieldSpec("description", "string", "free text, shown in the summary and the log", ""),
     FieldSpec("duration", "time", "simulated time to run", required=True),
     FieldSpec("dt", "time", "integration step", 0.01),
@@ -77,7 +77,7 @@ ORIGIN = _specs(
 )
 AIRCRAFT = _specs(
     FieldSpec("preset", "string", "name of a preset file aircraft/NAME.yaml (beside the scenario) to start from"),
-    FieldSpec("name", "string", "aircraft name", "the preset's name or 'aircraft'"),
+    FieldSpec("name", "string", "aircraft name (default: the preset's name, or 'aircraft')"),
     FieldSpec("mass", "mass", "mass m", required=True),
     FieldSpec("wing_area", "area", "wing area S (lift, eq. 1)", required=True),
     FieldSpec("lift_coefficient", "dimensionless", "fixed lift coefficient C_L (eq. 1)", required=True),

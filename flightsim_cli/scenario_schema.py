@@ -36,10 +36,14 @@ def _field(spec: FieldSpec, path: str) -> dict[str, Any]:
         schema = {"description": spec.description, "type": "array", "items": _section(f"{path}[]")}
     else:
         schema = {"description": spec.description, **_section(path)}
-    if spec.default is not None and not spec.required and isinstance(spec.default, int | float | str | bool):
-        if spec.default == spec.default and spec.default not in (float("inf"), float("-inf")):
-            schema["default"] = spec.default
+    default = spec.default
+    if isinstance(default, int | float | str | bool) and not spec.required and _is_finite_or_text(default):
+        schema["default"] = default
     return schema
+
+
+def _is_finite_or_text(value: float | str | bool) -> bool:
+    return isinstance(value, str | bool) or math.isfinite(value)
 
 
 def _section(path: str) -> dict[str, Any]:
@@ -87,14 +91,18 @@ def _default_text(spec: FieldSpec) -> str:
         return ""
     if isinstance(spec.default, bool):
         return str(spec.default).lower()
-    if isinstance(spec.default, float) and spec.kind in SI_UNITS:
-        if spec.default == float("inf"):
-            return "none"
-        if spec.kind == "angle":
-            return f"{math.degrees(spec.default):g} deg"
-        unit = SI_UNITS[spec.kind][1]
-        return f"{spec.default:g}" if unit == "1" else f"{spec.default:g} {unit}"
-    return f"{spec.default}"
+    if not (isinstance(spec.default, float) and spec.kind in SI_UNITS):
+        return f"{spec.default}"
+    return _quantity_text(spec.default, spec.kind)
+
+
+def _quantity_text(value: float, kind: str) -> str:
+    if value == math.inf:
+        return "none"
+    if kind == "angle":
+        return f"{math.degrees(value):g} deg"
+    unit = SI_UNITS[kind][1]
+    return f"{value:g}" if unit == "1" else f"{value:g} {unit}"
 
 
 def _unit_text(spec: FieldSpec) -> str:
