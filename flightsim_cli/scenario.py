@@ -188,8 +188,7 @@ def _read_model(root: Section) -> tuple[str, tuple[tuple[str, str], ...]]:
     if isinstance(root.data.get("model"), str):  # the short form, model: NAME, reported as "model"
         section = Section(root.document, (), {"model": root.data["model"]})
         return read(section, {"model": MODEL["name"]}, "model"), (("forward_axis", MODEL["forward_axis"].default),)
-    else:
-        section = root.section("model")
+    section = root.section("model")
     section.check_keys(MODEL)
     name = read(section, MODEL, "name")
     return name, (("forward_axis", read(section, MODEL, "forward_axis")),)
