@@ -3,15 +3,11 @@
 from __future__ import annotations
 
 import math
-import platform
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
 
-import numpy as np
-
-from flightsim_cli import __version__
 from flightsim_cli.core.controls import (
     Command,
     KeyPress,
@@ -70,25 +66,18 @@ def run_events(scenario: Scenario, result: SimulationResult) -> tuple[Event, ...
 
 
 def log_metadata(scenario: Scenario, result: SimulationResult) -> dict[str, str]:
-    """Deterministic run metadata for the log: model, options, integration settings and versions."""
-    import mcap  # noqa: PLC0415 - only for its version
-
-    options = ", ".join(f"{k}={v}" for k, v in scenario.model_options)
+    """The run's description for the log's metadata (the writer adds the versions and the origin)."""
     return {
         "scenario": scenario.name,
         "description": scenario.description,
         "model": scenario.model_name,
-        "model_options": options,
+        "model_options": ", ".join(f"{k}={v}" for k, v in scenario.model_options),
         "integrator": scenario.integrator,
         "dt_s": repr(scenario.dt_s),
         "duration_s": repr(scenario.duration_s),
         "log_every_steps": str(scenario.log_every_steps),
         "termination": result.termination,
         "steps": str(result.steps),
-        "flightsim_version": __version__,
-        "python_version": platform.python_version(),
-        "numpy_version": np.__version__,
-        "mcap_version": getattr(mcap, "__version__", "unknown"),
     }
 
 
