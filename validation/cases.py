@@ -1,0 +1,469 @@
+"""Validation case files: YAML in, a frozen, checked, SI :class:`Case` out.
+
+A case says which JSBSim aircraft flies what: the start condition, the manoeuvre, how long, the window over
+which steady figures are measured, which of our models fly the same flight, and the tolerances. It is read
+like a scenario (:mod:`flightsim_cli.yaml_source`): numbers are SI, strings may carry units (``76 kt``), and
+every problem is reported as ``FILE:LINE: field.path: what is wrong``, all at once, by raising
+:class:`~flightsim_cli.yaml_source.InputFileError`. The format is described in ``validation/README.md``.
+
+Tolerances come in two kinds, kept apart:
+
+* ``regression``: a band around the committed reference results, for JSBSim's flight and each model's,
+  per figure. It catches any unintended change in our code or in JSBSim.
+* ``fidelity``: limits on ``|model - JSBSim|`` for models that claim them, per model and figure.
+
+A tolerance is ``"5%"`` (relative), a quantity (``0.5 deg``, absolute, in the figure's kind) or a mapping
+``{absolute: ..., relative: ...}``: the band is ``absolute + relative * |target|``.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+import os
+from dataclasses import dataclass, field, fields
+from pathlib import Path
+from typing import Any, Literal
+
+from flightsim_cli.units import Kind, UnitError, describe_value, parse_quantity
+from flightsim_cli.yaml_source import MISSING, Section, load_document
+from validation.autopilot import GAIN_UNITS, SETTLE_FIELDS, Gains, SettleLimits
+from validation.conversions import DEG_TO_RAD, FT_TO_M
+from validation.figures import FIGURES, MANOEUVRE_KINDS, FigureSpec, ManoeuvreKind, Window, figures_for
+
+AirspeedKind = Literal["calibrated", "true"]
+Loading = Literal["payload", "fuel"]
+LOADINGS: tuple[Loading, ...] = ("payload", "fuel")
+JSBSIM_FLIGHT = "jsbsim"  # the name of JSBSim's flight among the flights of a case
+DEFAULT_KEY = "default"
+
+TOP_KEYS = (
+    "description",
+    "aircraft",
+    "start",
+    "manoeuvre",
+    "duration",
+    "window",
+    "models",
+    "autopilot",
+    "regression",
+    "fidelity",
+    "reference",
+)
+START_KEYS = (
+    "altitude",
+    "calibrated_airspeed",
+    "true_airspeed",
+    "weight",
+    "loading",
+    "payload_stations",
+    "heading",
+    "latitude",
+    "longitude",
+)
+MANOEUVRE_KEYS: dict[str, tuple[str, ...]] = {"climb": ("kind", "throttle", "mixture"), "level_turn": ("kind", "bank")}
+WINDOW_KEYS = ("start", "end")
+TOLERANCE_KEYS = ("absolute", "relative")
+
+MAX_ALTITUDE_M = 100_000.0 * FT_TO_M  # above any aircraft JSBSim ships that these cases can trim
+MAX_DURATION_S = 3600.0  # s: a validation flight is minutes long
+MIN_WINDOW_S = 1.0  # s: a slope or a circle needs some samples
+MAX_LATITUDE_DEG = 89.0  # deg: the local east-north frame degenerates at the poles
+MIN_BANK_DEG, MAX_BANK_DEG = 5.0, 75.0  # deg: a level turn that is a turn, and that an aircraft can hold
+DEFAULT_REGRESSION_RELATIVE = 1e-4  # 0.01 %, when a case gives no regression default (runs are bit-identical)
+
+
+@dataclass(frozen=True)
+class Start:
+    """The start condition (SI): altitude above mean sea level (the ground), airspeed, gross weight, heading.
+
+    ``weight_kg`` is the gross weight as a mass (JSBSim's ``inertia/weight-lbs`` in lb); ``loading`` says how
+    it is reached from the aircraft's as-loaded weight: ``payload`` puts the difference on the point masses
+    ``payload_stations`` (default: every point mass that is empty as loaded) in equal shares, ``fuel``
+    scales every tank's contents by the same factor.
+    """
+
+    altitude_m: float
+    airspeed_mps: float
+    airspeed_kind: AirspeedKind
+    weight_kg: float
+    loading: Loading
+    payload_stations: tuple[int, ...] | None
+    heading_rad: float
+    latitude_deg: float
+    longitude_deg: float
+
+
+@dataclass(frozen=True)
+class Manoeuvre:
+    """What is flown: a climb or a level turn.
+
+    ``climb``: a fixed ``throttle`` (and ``mixture``), the start airspeed held by pitch, wings level.
+    ``level_turn``: ``bank_rad`` held (positive right), altitude held by pitch and airspeed by throttle.
+    """
+
+    kind: ManoeuvreKind
+    throttle: float = math.nan  # climb: throttle command, 0..1
+    mixture: float = 1.0  # climb: mixture command, 0..1 (piston engines)
+    bank_rad: float = 0.0  # level turn: bank angle, right wing down positive
+
+
+@dataclass(frozen=True)
+class Tolerance:
+    """A band ``absolute + relative * |target|`` (absolute in the figure's SI unit, relative a fraction)."""
+
+    absolute: float = 0.0
+    relative: float = 0.0
+
+    def band(self, target: float) -> float:
+        """The allowed |difference| around ``target`` (SI)."""
+        return self.absolute + self.relative * abs(target) if math.isfinite(target) else self.absolute
+
+    def describe(self, spec: FigureSpec) -> str:
+        """``0.5 deg``, ``5%`` or ``0.5 deg + 5%``, in the figure's display unit."""
+        parts = []
+        if self.absolute or not self.relative:
+            parts.append(f"{spec.to_display(self.absolute):.4g} {spec.display_unit}")
+        if self.relative:
+            parts.append(f"{100.0 * self.relative:.4g}%")
+        return " + ".join(parts)
+
+
+@dataclass(frozen=True)
+class RegressionBands:
+    """Regression bands: a default for every figure, per flight, per figure of a flight (most specific wins)."""
+
+    default: Tolerance
+    per_flight: dict[str, dict[str, Tolerance]] = field(default_factory=dict)
+
+    def band_for(self, flight: str, figure: str) -> Tolerance:
+        """The tolerance of ``figure`` of ``flight`` (``jsbsim`` or a model's name)."""
+        bands = self.per_flight.get(flight, {})
+        return bands.get(figure) or bands.get(DEFAULT_KEY) or self.default
+
+
+@dataclass(frozen=True)
+class Case:
+    """A validated case, SI. ``name`` is the file's stem; ``text`` its contents (attached to the logs)."""
+
+    path: Path
+    text: str
+    name: str
+    description: str
+    aircraft: str
+    start: Start
+    manoeuvre: Manoeuvre
+    duration_s: float
+    window: Window
+    models: tuple[str, ...]
+    gains: Gains
+    settle: SettleLimits
+    regression: RegressionBands
+    fidelity: dict[str, dict[str, Tolerance]]
+    reference_path: Path
+
+    @property
+    def flights(self) -> tuple[str, ...]:
+        """``jsbsim`` and then each model, in the order the case lists them."""
+        return (JSBSIM_FLIGHT, *self.models)
+
+
+# --- reading -----------------------------------------------------------------------------------------------
+
+
+def load_case(path: Path) -> Case:
+    """Read and check the case file ``path``; raises :class:`InputFileError` listing every problem."""
+    from validation.jsbsim_flight import aircraft_names  # noqa: PLC0415 - JSBSim only when a case is read
+    from validation.models import MODELS  # noqa: PLC0415 - models import cases' types
+
+    document = load_document(path)
+    root = document.root("validation case")
+    root.check_keys(TOP_KEYS)
+    description = root.string("description", "")
+    aircraft = _aircraft(root, aircraft_names())
+    start = _start(root.section("start", required=True))
+    manoeuvre = _manoeuvre(root.section("manoeuvre", required=True))
+    duration = root.quantity("duration", "time", exclusive_minimum=0.0, maximum=MAX_DURATION_S)
+    window = _window(root.section("window", required=True), duration)
+    models = _models(root, list(MODELS))
+    gains, settle = _autopilot(root.section("autopilot"))
+    regression = _regression(root.section("regression"), manoeuvre.kind, models)
+    fidelity = _fidelity(root.section("fidelity"), manoeuvre.kind, models, list(MODELS))
+    reference = root.string("reference", f"{path.stem}.reference.json")
+    document.raise_if_errors()
+    return Case(
+        path=path,
+        text=document.text,
+        name=path.stem,
+        description=description or path.stem,
+        aircraft=aircraft,
+        start=start,
+        manoeuvre=manoeuvre,
+        duration_s=duration,
+        window=window,
+        models=models,
+        gains=gains,
+        settle=settle,
+        regression=regression,
+        fidelity=fidelity,
+        reference_path=Path(os.path.normpath(path.parent / reference)),
+    )
+
+
+def _suggest(value: str, options: list[str]) -> str:
+    close = difflib.get_close_matches(value, options, n=1, cutoff=0.6)
+    return f"; did you mean '{close[0]}'?" if close else f"; expected one of: {', '.join(options)}"
+
+
+def _aircraft(root: Section, available: list[str]) -> str:
+    name = root.string("aircraft")
+    if name and name not in available:
+        root.error("aircraft", f"JSBSim has no aircraft {name!r}{_suggest(name, available)}")
+    return name
+
+
+def _start(section: Section) -> Start:
+    section.check_keys(START_KEYS)
+    altitude = section.quantity("altitude", "length", exclusive_minimum=0.0, maximum=MAX_ALTITUDE_M)
+    given = [key for key in ("calibrated_airspeed", "true_airspeed") if section.has(key)]
+    kind: AirspeedKind = "calibrated"
+    airspeed = math.nan
+    if len(given) != 1:
+        which = "both are given" if given else "neither is given"
+        section.error(None, f"give exactly one of calibrated_airspeed and true_airspeed ({which})")
+    else:
+        kind = "calibrated" if given[0] == "calibrated_airspeed" else "true"
+        airspeed = section.quantity(given[0], "speed", exclusive_minimum=0.0)
+    weight = section.quantity("weight", "mass", exclusive_minimum=0.0)
+    loading: Loading = section.string("loading", "payload", choices=LOADINGS)  # type: ignore[assignment]
+    stations = _stations(section, loading)
+    heading = section.quantity("heading", "angle", 0.0)
+    latitude = _degrees(section, "latitude", limit=MAX_LATITUDE_DEG)
+    longitude = _degrees(section, "longitude", limit=math.inf)
+    return Start(
+        altitude_m=altitude,
+        airspeed_mps=airspeed,
+        airspeed_kind=kind,
+        weight_kg=weight,
+        loading=loading,
+        payload_stations=stations,
+        heading_rad=math.fmod(heading, 2.0 * math.pi) % (2.0 * math.pi) if math.isfinite(heading) else heading,
+        latitude_deg=latitude,
+        longitude_deg=longitude,
+    )
+
+
+def _stations(section: Section, loading: str) -> tuple[int, ...] | None:
+    if not section.has("payload_stations"):
+        return None
+    if loading != "payload":
+        section.error("payload_stations", "applies only to loading: payload")
+        return None
+    if section.data["payload_stations"] == []:
+        section.error("payload_stations", "must list at least one point mass")
+        return ()
+    stations: list[int] = []
+    for path, value in section.items("payload_stations"):
+        if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+            section.document.error(path, f"must be a point-mass index (an integer >= 0), got {describe_value(value)}")
+        elif value in stations:
+            section.document.error(path, f"point mass {value} is listed twice")
+        else:
+            stations.append(value)
+    return tuple(stations)
+
+
+def _degrees(section: Section, key: str, *, limit: float) -> float:
+    """An angle field returned in degrees (JSBSim's ``ic/lat-geod-deg`` etc.), within +-``limit`` deg."""
+    radians = section.quantity(key, "angle", 0.0)
+    degrees = radians / DEG_TO_RAD
+    if math.isfinite(degrees) and abs(degrees) > limit:
+        section.error(key, f"must be within +-{limit:g} deg, got {degrees:g} deg")
+    return degrees
+
+
+def _fraction(section: Section, key: str, default: float | None = None) -> float:
+    return section.quantity(key, "dimensionless", MISSING if default is None else default, minimum=0.0, maximum=1.0)
+
+
+def _manoeuvre(section: Section) -> Manoeuvre:
+    kind = section.string("kind", choices=MANOEUVRE_KINDS)
+    if kind not in MANOEUVRE_KINDS:
+        return Manoeuvre("climb")
+    section.check_keys(MANOEUVRE_KEYS[kind])
+    if kind == "climb":
+        return Manoeuvre("climb", throttle=_fraction(section, "throttle"), mixture=_fraction(section, "mixture", 1.0))
+    bank = section.quantity("bank", "angle")
+    bank_deg = bank / DEG_TO_RAD
+    if math.isfinite(bank_deg) and not MIN_BANK_DEG <= abs(bank_deg) <= MAX_BANK_DEG:
+        section.error(
+            "bank", f"a level turn's bank must be {MIN_BANK_DEG:g} to {MAX_BANK_DEG:g} deg, got {bank_deg:g} deg"
+        )
+    return Manoeuvre("level_turn", bank_rad=bank)
+
+
+def _window(section: Section, duration_s: float) -> Window:
+    section.check_keys(WINDOW_KEYS)
+    start = section.quantity("start", "time", minimum=0.0)
+    end = section.quantity("end", "time", exclusive_minimum=0.0)
+    if math.isfinite(start) and math.isfinite(end):
+        if end - start < MIN_WINDOW_S:
+            section.error("end", f"the window must last at least {MIN_WINDOW_S:g} s (start {start:g} s, end {end:g} s)")
+        elif math.isfinite(duration_s) and end > duration_s * (1.0 + 1e-12):
+            section.error("end", f"the window ends at {end:g} s, after the flight ({duration_s:g} s)")
+    return Window(start, end)
+
+
+def _models(root: Section, registered: list[str]) -> tuple[str, ...]:
+    if not root.has("models"):
+        root.error("models", f"is required: the models of ours to compare (registered: {', '.join(registered)})")
+        return ()
+    names: list[str] = []
+    for path, value in root.items("models"):
+        if not isinstance(value, str):
+            root.document.error(path, f"must be a model name, got {describe_value(value)}")
+        elif value not in registered:
+            root.document.error(path, f"no model {value!r} is registered{_suggest(value, registered)}")
+        elif value in names:
+            root.document.error(path, f"model {value!r} is listed twice")
+        else:
+            names.append(value)
+    if not names and not root.document.errors:
+        root.error("models", "must list at least one model")
+    return tuple(names)
+
+
+def _autopilot(section: Section) -> tuple[Gains, SettleLimits]:
+    section.check_keys([*GAIN_UNITS, "settle"])
+    defaults = Gains()
+    gains = {}
+    for name in GAIN_UNITS:
+        if section.has(name):
+            gains[name] = section.quantity(name, "dimensionless", minimum=0.0)
+    settle_section = section.section("settle")
+    settle_section.check_keys([key for _, key, _, _ in SETTLE_FIELDS])
+    settle_defaults = SettleLimits()
+    settle = {
+        name: settle_section.quantity(key, kind, getattr(settle_defaults, name), exclusive_minimum=0.0)  # type: ignore[arg-type]
+        for name, key, kind, _ in SETTLE_FIELDS
+    }
+    values = {f.name: gains.get(f.name, getattr(defaults, f.name)) for f in fields(Gains)}
+    return Gains(**values), SettleLimits(**settle)
+
+
+# --- tolerances ----------------------------------------------------------------------------------------------
+
+
+def _relative(value: Any) -> float:
+    """``"5%"`` -> 0.05; a plain number is a fraction already. Raises ValueError with the message to show."""
+    if isinstance(value, str) and value.strip().endswith("%"):
+        try:
+            number = float(value.strip()[:-1])
+        except ValueError:
+            raise ValueError(f"cannot read {value!r} as a percentage; write e.g. '5%'") from None
+        return number / 100.0
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise ValueError(
+            f"a relative tolerance is a percentage ('5%') or a fraction (0.05), got {describe_value(value)}"
+        )
+    return float(value)
+
+
+def _tolerance(section: Section, key: str, kind: Kind | None) -> Tolerance | None:
+    """The tolerance at ``key``; ``kind`` None means only a relative one makes sense (a default for all figures)."""
+    value = section.data[key]
+    if isinstance(value, dict):
+        inner = section.section(key)
+        inner.check_keys(TOLERANCE_KEYS)
+        if not inner.data:
+            inner.error(None, "give absolute, relative or both")
+            return None
+        absolute = 0.0
+        if inner.has("absolute"):
+            if kind is None:
+                inner.error("absolute", "a default applies to figures of different units: give it as a percentage")
+            else:
+                absolute = inner.quantity("absolute", kind, minimum=0.0)
+        relative = inner.custom("relative", _relative, 0.0)
+        if relative < 0.0:
+            inner.error("relative", "must not be negative")
+        return Tolerance(absolute, relative)
+    if isinstance(value, str) and value.strip().endswith("%"):
+        relative = section.custom(key, _relative, math.nan)
+        if relative < 0.0:
+            section.error(key, "must not be negative")
+        return Tolerance(relative=relative) if math.isfinite(relative) else None
+    if kind is None:
+        section.error(key, f"a default applies to figures of different units: give it as a percentage, got {value!r}")
+        return None
+    try:
+        absolute = parse_quantity(value, kind)
+    except UnitError as error:
+        section.error(key, f"{error}; or give a percentage ('1%')")
+        return None
+    if absolute < 0.0:
+        section.error(key, "must not be negative")
+    return Tolerance(absolute=absolute)
+
+
+def _figure_tolerances(section: Section, manoeuvre: ManoeuvreKind, *, flight: str) -> dict[str, Tolerance]:
+    """``figure: tolerance`` entries of one flight (or model), each figure checked against the manoeuvre."""
+    measured = [spec.name for spec in figures_for(manoeuvre) if not (flight == JSBSIM_FLIGHT and spec.comparison)]
+    result: dict[str, Tolerance] = {}
+    for key in section.data:
+        if key == DEFAULT_KEY:
+            tolerance = _tolerance(section, key, None)
+        elif key not in FIGURES:
+            section.error(key, f"no figure {key!r}{_suggest(key, measured)}")
+            continue
+        elif key not in measured:
+            spec = FIGURES[key]
+            why = (
+                "compares a model with JSBSim, so JSBSim's flight has no value of it"
+                if spec.comparison
+                else f"is not measured in a {manoeuvre.replace('_', ' ')}"
+            )
+            section.error(key, why)
+            continue
+        else:
+            tolerance = _tolerance(section, key, FIGURES[key].kind)
+        if tolerance is not None:
+            result[key] = tolerance
+    return result
+
+
+def _regression(section: Section, manoeuvre: ManoeuvreKind, models: tuple[str, ...]) -> RegressionBands:
+    flights = [JSBSIM_FLIGHT, *models]
+    default = Tolerance(relative=DEFAULT_REGRESSION_RELATIVE)
+    per_flight: dict[str, dict[str, Tolerance]] = {}
+    for key, value in section.data.items():
+        if key == DEFAULT_KEY:
+            default = _tolerance(section, key, None) or default
+        elif key not in flights:
+            section.error(key, f"no flight {key!r} in this case{_suggest(key, [DEFAULT_KEY, *flights])}")
+        elif not isinstance(value, dict):
+            section.error(key, f"must be a mapping of figure: tolerance, got {describe_value(value)}")
+        else:
+            per_flight[key] = _figure_tolerances(section.section(key), manoeuvre, flight=key)
+    return RegressionBands(default, per_flight)
+
+
+def _fidelity(
+    section: Section, manoeuvre: ManoeuvreKind, models: tuple[str, ...], registered: list[str]
+) -> dict[str, dict[str, Tolerance]]:
+    limits: dict[str, dict[str, Tolerance]] = {}
+    for key, value in section.data.items():
+        if key not in models:
+            if key in registered:
+                section.error(key, f"model {key!r} is not flown in this case: add it to models")
+            else:
+                section.error(key, f"no model {key!r} in this case{_suggest(key, list(models))}")
+        elif not isinstance(value, dict):
+            section.error(key, f"must be a mapping of figure: limit, got {describe_value(value)}")
+        else:
+            inner = section.section(key)
+            if DEFAULT_KEY in inner.data:
+                inner.error(DEFAULT_KEY, "fidelity limits are per figure: name each figure the model must meet")
+                inner.data = {k: v for k, v in inner.data.items() if k != DEFAULT_KEY}
+            limits[key] = _figure_tolerances(inner, manoeuvre, flight=key)
+    return limits

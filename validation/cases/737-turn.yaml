@@ -1,0 +1,21 @@
+# 737 level turn at 30 degrees of bank at cruise altitude. The rudder loop's default gain (0.2) is the one
+# that holds here: jsbsim-notes.md's 0.5 drove a growing Dutch roll on the 737 at 30000 ft.
+description: 737 level turn at 30 deg of bank, 250 KCAS, 30000 ft, 107000 lb
+aircraft: "737"
+start:
+  altitude: 30000 ft
+  calibrated_airspeed: 250 kt
+  weight: 107000 lb   # the 737 as loaded: 83000 lb empty and 24000 lb of fuel
+  loading: fuel
+  heading: 90 deg
+manoeuvre:
+  kind: level_turn
+  bank: 30 deg
+duration: 90 s
+window: {start: 30 s, end: 90 s}
+models: [paper, paper_gamma]
+regression:
+  default: 0.01%   # runs are bit-identical; this only allows for floating-point noise across platforms
+fidelity: {}
+# A model claiming fidelity adds e.g.  point_mass: {turn_rate: 10%, turn_radius: 10%}
+reference: ../reference/737-turn.json

@@ -1,0 +1,22 @@
+# c172p level turn at 45 degrees of bank. JSBSim trims a steady turn at the bank (do_trim mode 5), then the
+# autopilot holds the bank, 3000 ft by pitch, 95 KCAS by throttle and zero sideslip by rudder.
+# Between the 30 and 60 degree cases: the load factor is sqrt(2).
+description: c172p level turn at 45 deg of bank, 95 KCAS, 3000 ft, 1880 lb
+aircraft: c172p
+start:
+  altitude: 3000 ft
+  calibrated_airspeed: 95 kt
+  weight: 1880 lb   # the c172p as loaded: 1500 lb empty, a 180 lb pilot, 200 lb of fuel
+  heading: 0 deg
+manoeuvre:
+  kind: level_turn
+  bank: 45 deg
+duration: 60 s
+window: {start: 30 s, end: 60 s}
+models: [paper, paper_gamma]
+regression:
+  default: 0.01%   # runs are bit-identical; this only allows for floating-point noise across platforms
+fidelity: {}
+# The paper's models claim no fidelity (they cannot turn). A model that does adds e.g.
+#   point_mass: {turn_rate: 2%, turn_radius: 3%}
+reference: ../reference/c172p-turn-45.json

@@ -1,0 +1,155 @@
+"""``flightsim validate``: fly climbs and turns with JSBSim and with our models, compare, report, exit code.
+
+Exit codes: 0 every case within its tolerances; 1 a case failed a check, has no reference, or could not be
+compared (trim failure, autopilot not settled...); 2 bad input (a case file, a reference file, an output
+path). Problems are printed one per line on stderr, never as a traceback.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import click
+
+from flightsim_cli.yaml_source import InputFileError
+from validation.cases import Case, load_case
+from validation.reference import Reference, ReferenceError, read_reference
+from validation.report import case_text, summary_line, summary_text, write_junit, write_report, write_results_json
+from validation.runner import CaseResult, SuiteResult, run_suite, shipped_case_paths
+
+EXIT_FAILED = 1
+EXIT_BAD_INPUT = 2
+
+
+def fail(message: str, code: int = EXIT_BAD_INPUT) -> None:
+    """Print ``message`` as one error line on stderr and exit with ``code``."""
+    click.echo(f"error: {message}", err=True)
+    raise SystemExit(code)
+
+
+def expand_case_paths(paths: list[Path]) -> list[Path]:
+    """The case files named, with a folder standing for the ``*.yaml`` files in it (sorted)."""
+    expanded: list[Path] = []
+    for path in paths:
+        expanded += sorted(path.glob("*.yaml")) if path.is_dir() else [path]
+    return expanded
+
+
+def load_cases(paths: list[Path]) -> list[Case]:
+    """Load every case; print every problem of every bad file and exit 2 if there is any."""
+    cases, problems = [], []
+    for path in paths:
+        try:
+            cases.append(load_case(path))
+        except InputFileError as error:
+            problems.append(str(error))
+    if problems:
+        click.echo("\n".join(problems), err=True)
+        raise SystemExit(EXIT_BAD_INPUT)
+    seen: dict[str, Path] = {}
+    for case in cases:
+        if case.name in seen:
+            fail(f"{case.path}: its name {case.name!r} is also that of {seen[case.name]}: their outputs would collide")
+        seen[case.name] = case.path
+    return cases
+
+
+def load_references(cases: list[Case], *, update: bool) -> list[Reference | None]:
+    """Each case's committed reference (None when absent, or when it is about to be rewritten)."""
+    if update:
+        return [None] * len(cases)
+    references, problems = [], []
+    for case in cases:
+        try:
+            references.append(read_reference(case.reference_path))
+        except ReferenceError as error:
+            problems.append(f"{error} (flightsim validate --update-reference rewrites it)")
+    if problems:
+        click.echo("\n".join(f"error: {problem}" for problem in problems), err=True)
+        raise SystemExit(EXIT_BAD_INPUT)
+    return references
+
+
+def check_output_paths(report: Path | None, files: list[Path | None]) -> None:
+    """Exit 2 before flying anything if an output cannot be written where it is asked for."""
+    if report is not None and report.exists() and not report.is_dir():
+        fail(f"--report {report}: exists and is not a folder")
+    for path in files:
+        if path is None:
+            continue
+        if path.is_dir():
+            fail(f"{path}: is a folder; give a file name")
+        parent = path.parent
+        while not parent.exists() and parent != parent.parent:
+            parent = parent.parent
+        if parent.exists() and not parent.is_dir():
+            fail(f"{path}: {parent} is not a folder")
+
+
+def write_outputs(suite: SuiteResult, report: Path | None, junit: Path | None, json_file: Path | None) -> list[Path]:
+    """Write the report folder, the JUnit XML and the JSON asked for; exit 2 with one line if one cannot be."""
+    written = []
+    try:
+        if report is not None:
+            written.append(write_report(report, suite))
+        if junit is not None:
+            write_junit(junit, suite)
+            written.append(junit)
+        if json_file is not None:
+            write_results_json(json_file, suite)
+            written.append(json_file)
+    except OSError as error:
+        fail(f"cannot write {error.filename or 'an output'}: {error.strerror or error}")
+    except ValueError as error:
+        fail(f"cannot write the outputs: {error}", EXIT_FAILED)
+    return written
+
+
+@click.command(context_settings={"help_option_names": ["-h", "--help"]})
+@click.argument("cases", nargs=-1, type=click.Path(path_type=Path))
+@click.option(
+    "--report",
+    "report",
+    type=click.Path(path_type=Path),
+    default=None,
+    help="Write a Markdown report, overlay and difference figures and every flight's MCAP log into this folder.",
+)
+@click.option("--junit", type=click.Path(path_type=Path), default=None, help="Write JUnit XML (one testcase per case).")
+@click.option("--json", "json_file", type=click.Path(path_type=Path), default=None, help="Write every figure as JSON.")
+@click.option(
+    "--update-reference",
+    is_flag=True,
+    help="Rewrite the reference results of the cases run (the golden files in validation/reference/).",
+)
+@click.option("-q", "--quiet", is_flag=True, help="Print only one line per case and the summary.")
+def validate(
+    cases: tuple[Path, ...],
+    report: Path | None,
+    junit: Path | None,
+    json_file: Path | None,
+    update_reference: bool,
+    quiet: bool,
+) -> None:
+    """Fly CASES (case YAML files or folders of them; default: every shipped case) with JSBSim and our models.
+
+    Prints a table of figures per case (JSBSim, each model, and their differences) and a summary with the
+    wall time. Exit 0 when every case is within its tolerances, 1 when one is not, 2 on bad input.
+    """
+    paths = expand_case_paths(list(cases)) if cases else shipped_case_paths()
+    if not paths:
+        fail("no validation cases to run (a folder given holds no *.yaml files)")
+    check_output_paths(report, [junit, json_file])
+    loaded = load_cases(paths)
+    references = load_references(loaded, update=update_reference)
+
+    def show(result: CaseResult) -> None:
+        click.echo(summary_line(result) if quiet else case_text(result) + "\n")
+        sys.stdout.flush()
+
+    suite = run_suite(loaded, references, update_reference=update_reference, on_result=show)
+    for path in write_outputs(suite, report, junit, json_file):
+        if not quiet:
+            click.echo(f"wrote {path}")
+    click.echo(summary_text(suite).splitlines()[-1] if quiet else summary_text(suite))
+    raise SystemExit(0 if suite.passed else EXIT_FAILED)

@@ -1,0 +1,219 @@
+"""Our models, built from JSBSim's trimmed aircraft and flown through JSBSim's flight.
+
+A model is registered by name with :func:`register_model`: a function that builds a
+:class:`~flightsim_cli.core.dynamics.FlightModel` from a :class:`ModelContext` (the case, the parameters
+derived from JSBSim's trim, and a way to ask JSBSim for more trims, for models that are calibrated), and a
+function that gives its inputs from JSBSim's recorded flight. A case lists the models it compares by name.
+
+Derived parameters (:func:`derive_parameters`), all at the case's start, after JSBSim's trim:
+
+* mass m: ``inertia/mass-slugs``; wing area S: ``metrics/Sw-sqft``;
+* C_L = L / (q S) and C_D = D / (q S) from JSBSim's wind-axis lift ``forces/fwz-aero-lbs``, drag
+  ``forces/fwx-aero-lbs`` and dynamic pressure ``aero/qbar-psf``. In a level turn the trim is JSBSim's
+  steady turn at the case's bank, so C_L carries the turn's load factor;
+* frontal area A = S, by convention: the paper's drag is D = 1/2 rho V^2 A C_D (eq. 2) with A the frontal
+  area, and with A = S that D equals JSBSim's trimmed drag, which is what matters. (A true frontal area
+  would need a C_D referred to it; JSBSim's coefficients are referred to S.);
+* gravity g: the effective gravity at the start (gravitation less the centrifugal part of Earth's rotation,
+  :func:`validation.jsbsim_flight.effective_gravity_mps2`), about 0.35% below standard gravity: the weight
+  JSBSim's trimmed lift balances, so that our model's trim is JSBSim's trim;
+* density: ``atmosphere/rho-slugs_ft3`` at the start, held constant (the paper's assumption);
+* the ground at mean sea level (JSBSim's terrain elevation 0), so altitudes compare directly.
+
+Inputs (:func:`jsbsim_inputs`): JSBSim's thrust history, and its pitch (theta) and bank (phi) histories as
+the paper's alpha and phi, sampled every JSBSim step and interpolated linearly. The model flies the same
+attitudes at the same thrust as JSBSim's aircraft, so any difference is the model's, not the pilot's. (The
+paper's alpha is both the pitch and the angle of attack; feeding theta keeps its thrust direction right and
+shows its lift-direction error, which is the model's.) The initial state is JSBSim's at t = 0: position,
+horizontal speed, vertical speed, and the heading of the velocity (JSBSim's track; its nose is within the
+trimmed sideslip of it), because the paper's model flies with the air coming from straight ahead.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from flightsim_cli.core.atmosphere import ConstantAtmosphere
+from flightsim_cli.core.channels import Channel, InputChannels
+from flightsim_cli.core.dynamics import FlightModel
+from flightsim_cli.core.integrators import INTEGRATORS
+from flightsim_cli.core.paper_model import PaperModel
+from flightsim_cli.core.simulation import SimulationResult, simulate
+from flightsim_cli.core.trajectory import Trajectory
+from flightsim_cli.core.vehicle import Aircraft, InitialState, World
+
+if TYPE_CHECKING:
+    from validation.cases import Case, Start
+    from validation.jsbsim_flight import TrimPoint
+
+
+@dataclass(frozen=True)
+class DerivedParameters:
+    """Our models' parameters from JSBSim's trimmed aircraft at the case's start (SI; see the module doc)."""
+
+    aircraft: str
+    mass_kg: float
+    wing_area_m2: float
+    lift_coefficient: float
+    drag_coefficient: float
+    frontal_area_m2: float
+    gravity_mps2: float
+    density_kgpm3: float
+    ground_altitude_m: float
+    trim: TrimPoint
+
+
+def derive_parameters(aircraft: str, trim: TrimPoint) -> DerivedParameters:
+    """Mass, S, C_L, C_D, A = S, g and rho from JSBSim's trim (see the module docstring)."""
+    return DerivedParameters(
+        aircraft=aircraft,
+        mass_kg=trim.mass_kg,
+        wing_area_m2=trim.wing_area_m2,
+        lift_coefficient=trim.lift_coefficient,
+        drag_coefficient=trim.drag_coefficient,
+        frontal_area_m2=trim.wing_area_m2,  # the convention A = S: D = q S C_D is JSBSim's trimmed drag
+        gravity_mps2=trim.gravity_mps2,
+        density_kgpm3=trim.density_kgpm3,
+        ground_altitude_m=0.0,  # JSBSim's terrain is at sea level; altitude_m is height above it
+        trim=trim,
+    )
+
+
+@dataclass(frozen=True)
+class ModelContext:
+    """What a model builder gets: the case, the derived parameters, and JSBSim trims on demand.
+
+    ``trim_at(start, bank_rad)`` trims a fresh JSBSim instance of the case's aircraft at another start
+    condition (e.g. other speeds, for a drag polar) and returns its :class:`TrimPoint`; it raises
+    :class:`validation.jsbsim_flight.JsbsimError` when JSBSim cannot trim there.
+    """
+
+    case: Case
+    parameters: DerivedParameters
+    trim_at: Callable[[Start, float], TrimPoint]
+
+
+ModelBuilder = Callable[[ModelContext], FlightModel]
+InputsBuilder = Callable[[Trajectory], InputChannels]
+InitialBuilder = Callable[[Trajectory], InitialState]
+
+
+def jsbsim_inputs(jsbsim: Trajectory) -> InputChannels:
+    """JSBSim's thrust (N), pitch theta and bank phi (rad) histories as input channels, linear between samples."""
+    time = jsbsim.time_s
+    return InputChannels(
+        thrust_n=Channel.from_samples(time, jsbsim["thrust_n"]),
+        pitch_rad=Channel.from_samples(time, jsbsim["pitch_rad"]),
+        bank_rad=Channel.from_samples(time, np.unwrap(jsbsim["bank_rad"])),
+    )
+
+
+def jsbsim_flight_path_inputs(jsbsim: Trajectory) -> InputChannels:
+    """JSBSim's thrust (N), flight-path angle gamma (as the paper's alpha) and bank phi (rad) histories."""
+    time = jsbsim.time_s
+    return InputChannels(
+        thrust_n=Channel.from_samples(time, jsbsim["thrust_n"]),
+        pitch_rad=Channel.from_samples(time, jsbsim["flight_path_rad"]),
+        bank_rad=Channel.from_samples(time, np.unwrap(jsbsim["bank_rad"])),
+    )
+
+
+def jsbsim_initial_state(jsbsim: Trajectory) -> InitialState:
+    """JSBSim's state at t = 0: position, horizontal and vertical speed, heading of the velocity, attitude."""
+    return InitialState(
+        east_m=float(jsbsim["east_m"][0]),
+        north_m=float(jsbsim["north_m"][0]),
+        height_m=float(jsbsim["altitude_m"][0]),
+        speed_mps=float(jsbsim["ground_speed_mps"][0]),
+        vertical_speed_mps=float(jsbsim["velocity_up_mps"][0]),
+        heading_rad=float(jsbsim["track_rad"][0]),
+        pitch_rad=float(jsbsim["pitch_rad"][0]),
+        bank_rad=float(jsbsim["bank_rad"][0]),
+    )
+
+
+@dataclass(frozen=True)
+class ModelSpec:
+    """A registered model: how to build it, what it is fed, where it starts, and which integrator flies it."""
+
+    name: str
+    description: str
+    build: ModelBuilder
+    inputs: InputsBuilder = jsbsim_inputs
+    initial: InitialBuilder = jsbsim_initial_state
+    integrator: str = "rk4"
+
+
+MODELS: dict[str, ModelSpec] = {}
+
+
+def register_model(
+    name: str,
+    description: str,
+    *,
+    inputs: InputsBuilder = jsbsim_inputs,
+    initial: InitialBuilder = jsbsim_initial_state,
+    integrator: str = "rk4",
+) -> Callable[[ModelBuilder], ModelBuilder]:
+    """Register the decorated builder as model ``name`` (what case files list under ``models``)."""
+    if integrator not in INTEGRATORS:
+        raise ValueError(f"unknown integrator {integrator!r}; known: {', '.join(INTEGRATORS)}")
+
+    def decorate(build: ModelBuilder) -> ModelBuilder:
+        if name in MODELS:
+            raise ValueError(f"a model named {name!r} is registered already")
+        MODELS[name] = ModelSpec(name, description, build, inputs, initial, integrator)
+        return build
+
+    return decorate
+
+
+def paper_aircraft(parameters: DerivedParameters) -> Aircraft:
+    """The paper's "flyable object" with the derived m, S, C_L, C_D and A."""
+    return Aircraft(
+        name=parameters.aircraft,
+        mass_kg=parameters.mass_kg,
+        wing_area_m2=parameters.wing_area_m2,
+        lift_coefficient=parameters.lift_coefficient,
+        drag_coefficient=parameters.drag_coefficient,
+        frontal_area_m2=parameters.frontal_area_m2,
+    )
+
+
+def constant_world(parameters: DerivedParameters) -> World:
+    """The paper's world: the derived g, the start's density held constant, the ground at sea level."""
+    return World(
+        gravity_mps2=parameters.gravity_mps2,
+        atmosphere=ConstantAtmosphere(parameters.density_kgpm3),
+        ground_altitude_m=parameters.ground_altitude_m,
+    )
+
+
+@register_model("paper", "the seed paper's model (Folfas, Kwok & Toh), F_forward along the body (sec. 4.2)")
+def build_paper(context: ModelContext) -> FlightModel:
+    """:class:`~flightsim_cli.core.paper_model.PaperModel` as flightsim runs it by default."""
+    return PaperModel(paper_aircraft(context.parameters), constant_world(context.parameters))
+
+
+@register_model(
+    "paper_gamma",
+    "the paper's model fed JSBSim's flight-path angle as its pitch: lift and drag where JSBSim's act",
+    inputs=jsbsim_flight_path_inputs,
+)
+def build_paper_gamma(context: ModelContext) -> FlightModel:
+    """The same :class:`~flightsim_cli.core.paper_model.PaperModel` as ``paper``; only its inputs differ."""
+    return PaperModel(paper_aircraft(context.parameters), constant_world(context.parameters))
+
+
+def fly_model(spec: ModelSpec, context: ModelContext, jsbsim: Trajectory, dt_s: float) -> SimulationResult:
+    """Fly model ``spec`` from JSBSim's initial state with its inputs, at JSBSim's step ``dt_s`` (s).
+
+    Every step is logged, so the model's samples fall on JSBSim's sample times.
+    """
+    model = spec.build(context)
+    duration = float(jsbsim.time_s[-1] - jsbsim.time_s[0])
+    return simulate(model, spec.inputs(jsbsim), spec.initial(jsbsim), duration, dt_s, INTEGRATORS[spec.integrator])

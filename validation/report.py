@@ -1,0 +1,458 @@
+"""What a validation run shows and writes: terminal tables, a Markdown report, JUnit XML, JSON, logs, figures.
+
+All of it reads :class:`validation.runner.CaseResult`; nothing here computes physics. Values are shown in
+the display units of :data:`validation.figures.FIGURES` (ft/min, deg, kt, ft, m) and kept SI in the JSON.
+Every file is written atomically (:mod:`flightsim_cli.atomic_files`).
+
+JUnit XML is written with the standard library's ``xml.etree.ElementTree``: the format needs a handful of
+elements (testsuites/testsuite/testcase/failure/error/system-out), which does not justify a dependency.
+"""
+
+from __future__ import annotations
+
+import math
+import xml.etree.ElementTree as ET
+from collections.abc import Iterable
+from pathlib import Path
+from typing import Any
+
+from flightsim_cli import __version__
+from flightsim_cli.atomic_files import atomic_output
+from flightsim_cli.mcap_log import write_log
+from flightsim_cli.plotting import difference_figure, overlay_figure
+from flightsim_cli.units import si_unit
+from validation.cases import JSBSIM_FLIGHT, Case
+from validation.conversions import DEG_TO_RAD, FT_TO_M, KT_TO_MPS
+from validation.figures import FIGURES, figures_for
+from validation.jsbsim_flight import jsbsim_version
+from validation.reference import json_number, write_json
+from validation.runner import CaseResult, FlightResult, SuiteResult, parameter_values
+
+RESULTS_FORMAT = "flightsim validation results 1"
+REPORT_NAME = "report.md"
+STATUS_WORDS = {"pass": "PASS", "fail": "FAIL", "error": "ERROR"}
+DIFFERENCE_FIELDS = ["altitude_m", "speed_mps", "east_m", "north_m", "track_rad"]
+MISSING = "-"  # how a figure that could not be measured is shown
+
+
+def display_name(flight: str) -> str:
+    """``JSBSim`` for JSBSim's flight, the model's name otherwise."""
+    return "JSBSim" if flight == JSBSIM_FLIGHT else flight
+
+
+def _number(value: float, digits: int = 5) -> str:
+    if not math.isfinite(value):
+        return MISSING
+    return f"{value:.{digits}g}" if abs(value) < 1e6 else f"{value:.4e}"
+
+
+def _signed(value: float, digits: int = 4) -> str:
+    if not math.isfinite(value):
+        return MISSING
+    return f"{value:+.{digits}g}"
+
+
+def relative_difference(value: float, reference: float) -> float:
+    """(value - reference) / |reference|; NaN when the reference is 0 or either is not finite."""
+    if not (math.isfinite(value) and math.isfinite(reference)) or reference == 0.0:
+        return math.nan
+    return (value - reference) / abs(reference)
+
+
+def _percent(fraction: float) -> str:
+    return MISSING if not math.isfinite(fraction) else f"{100.0 * fraction:+.3g}%"
+
+
+# --- the rows of a case's table (terminal and Markdown share them) -----------------------------------------
+
+
+def table_rows(result: CaseResult) -> tuple[list[str], list[list[str]]]:
+    """Header and rows: figure, unit, JSBSim, then per model its value, value - JSBSim and the relative difference.
+
+    Comparison figures (RMS and final differences) have no JSBSim value: their value is the difference.
+    """
+    models = [flight for flight in result.flights if flight.name != JSBSIM_FLIGHT]
+    jsbsim = result.flight(JSBSIM_FLIGHT)
+    header = ["figure", "unit", "JSBSim"]
+    for model in models:
+        header += [model.name, f"{model.name}-JSBSim", "rel."]
+    rows = []
+    for spec in figures_for(result.case.manoeuvre.kind):
+        row = [spec.label, spec.display_unit]
+        reference = jsbsim.figures.get(spec.name, math.nan)
+        row.append(MISSING if spec.comparison else _number(spec.to_display(reference)))
+        for model in models:
+            value = model.figures.get(spec.name, math.nan)
+            row.append(_number(spec.to_display(value)))
+            if spec.comparison:
+                row += ["", ""]
+            else:
+                relative = relative_difference(value, reference) if spec.relative else math.nan
+                row += [_signed(spec.to_display(value - reference)), _percent(relative) if spec.relative else ""]
+        rows.append(row)
+    return header, rows
+
+
+def coordinated_turn_lines(result: CaseResult) -> list[str]:
+    """Each flight's turn rate and radius against the level coordinated-turn relations (Anderson sec. 6.17)."""
+    lines = []
+    for flight in result.flights:
+        f = flight.figures
+        if "turn_rate" not in f or not math.isfinite(f["turn_rate"]):
+            continue
+        rate = relative_difference(f["turn_rate"], f["turn_rate_coordinated"])
+        radius = relative_difference(f["turn_radius"], f["turn_radius_coordinated"])
+        lines.append(
+            f"{display_name(flight.name)}: turn rate {_percent(rate)} from g tan(phi)/V, "
+            f"radius {_percent(radius)} from V^2/(g tan(phi))"
+        )
+    return lines
+
+
+def parameter_line(result: CaseResult) -> str:
+    """The derived parameters our models flew with, as one line."""
+    p = result.parameters
+    if p is None:
+        return ""
+    return (
+        f"our models' parameters from JSBSim's trim: m = {p.mass_kg:.6g} kg, S = {p.wing_area_m2:.5g} m^2, "
+        f"C_L = {p.lift_coefficient:.5g}, C_D = {p.drag_coefficient:.5g}, A = S = {p.frontal_area_m2:.5g} m^2, "
+        f"g = {p.gravity_mps2:.6g} m/s^2, rho = {p.density_kgpm3:.5g} kg/m^3 (constant)"
+    )
+
+
+def trim_line(result: CaseResult) -> str:
+    """JSBSim's trimmed state and how well its autopilot held the manoeuvre in the window."""
+    if result.jsbsim is None:
+        return ""
+    trim, errors = result.jsbsim.trim, result.jsbsim.settle_errors
+    held = [
+        f"bank {errors['bank_rad'] / DEG_TO_RAD:.2g} deg",
+        f"airspeed {errors['airspeed_mps'] / KT_TO_MPS:.2g} kt",
+        f"sideslip {errors['sideslip_rad'] / DEG_TO_RAD:.2g} deg",
+    ]
+    if "altitude_m" in errors:
+        held.append(f"altitude {errors['altitude_m'] / FT_TO_M:.2g} ft")
+    return (
+        f"JSBSim trim: {trim.calibrated_airspeed_mps / KT_TO_MPS:.4g} KCAS "
+        f"({trim.true_airspeed_mps / KT_TO_MPS:.4g} KTAS), "
+        f"alpha {trim.alpha_rad / DEG_TO_RAD:.3g} deg, thrust {trim.thrust_n:.5g} N, throttle {trim.throttle:.3g}; "
+        f"largest errors in the window: {', '.join(held)}"
+    )
+
+
+def regression_summary(result: CaseResult) -> str:
+    """``regression: 31 of 31 figures within their bands`` and the fidelity counterpart."""
+    parts = []
+    for kind in ("regression", "fidelity"):
+        checks = [check for check in result.checks if check.kind == kind]
+        if not checks:
+            if kind == "fidelity":
+                parts.append("fidelity: no model of this case claims fidelity limits")
+            continue
+        within = sum(check.passed for check in checks)
+        parts.append(f"{kind}: {within} of {len(checks)} within")
+    return "; ".join(parts)
+
+
+def _format_table(header: list[str], rows: list[list[str]]) -> list[str]:
+    widths = [max(len(row[i]) for row in [header, *rows]) for i in range(len(header))]
+
+    def line(cells: list[str]) -> str:
+        first = cells[0].ljust(widths[0])
+        rest = [cell.rjust(width) for cell, width in zip(cells[1:], widths[1:], strict=True)]
+        return "  ".join([first, *rest]).rstrip()
+
+    return [line(header), *(line(row) for row in rows)]
+
+
+def case_text(result: CaseResult) -> str:
+    """The terminal report of one case: heading, trim, parameters, the table, notes, checks, status."""
+    case = result.case
+    lines = [f"{case.name}: {case.description}"]
+    if result.jsbsim is not None:
+        lines.append("  " + trim_line(result))
+        lines.append("  " + parameter_line(result))
+    if result.flights:
+        header, rows = table_rows(result)
+        lines += ["  " + line for line in _format_table(header, rows)]
+        lines += ["  " + line for line in coordinated_turn_lines(result)]
+        lines += [f"  {flight.name}: {flight.note}" for flight in result.flights if flight.note]
+    if result.checks:
+        lines.append("  " + regression_summary(result))
+        lines += ["  " + check.describe() for check in result.failed_checks]
+    if result.reference_written is not None:
+        lines.append(f"  reference written: {result.reference_written}")
+    status = STATUS_WORDS[result.status]
+    lines.append(f"  {status}: {result.problem}" if result.problem else f"  {status}")
+    return "\n".join(lines)
+
+
+def summary_line(result: CaseResult) -> str:
+    """One line per case for the summary: status, name, wall time and the problem, if any."""
+    text = f"{STATUS_WORDS[result.status]:5s} {result.case.name} ({result.wall_time_s:.2f} s)"
+    return f"{text}: {result.problem}" if result.problem else text
+
+
+def summary_text(suite: SuiteResult) -> str:
+    """The run's summary: one line per case, then the counts and the wall time."""
+    lines = [summary_line(result) for result in suite.results]
+    lines.append(
+        f"validation: {len(suite.results)} case(s): {suite.count('pass')} passed, {suite.count('fail')} failed, "
+        f"{suite.count('error')} error(s); JSBSim {suite.jsbsim_version}; wall time {suite.wall_time_s:.2f} s"
+    )
+    return "\n".join(lines)
+
+
+# --- JSON --------------------------------------------------------------------------------------------------
+
+
+def case_json(result: CaseResult) -> dict[str, Any]:
+    """One case's results as JSON-ready data (SI; null where not measured)."""
+    return {
+        "name": result.case.name,
+        "file": str(result.case.path),
+        "description": result.case.description,
+        "aircraft": result.case.aircraft,
+        "manoeuvre": result.case.manoeuvre.kind,
+        "status": result.status,
+        "problem": result.problem,
+        "wall_time_s": result.wall_time_s,
+        "parameters": (
+            {k: json_number(v) for k, v in parameter_values(result.parameters).items()}
+            if result.parameters is not None
+            else None
+        ),
+        "settle_errors": (
+            {k: json_number(v) for k, v in result.jsbsim.settle_errors.items()} if result.jsbsim is not None else None
+        ),
+        "flights": {
+            flight.name: {
+                "figures": {k: json_number(v) for k, v in flight.figures.items()},
+                "note": flight.note,
+            }
+            for flight in result.flights
+        },
+        "checks": [
+            {
+                "kind": check.kind,
+                "flight": check.flight,
+                "figure": check.figure,
+                "value": json_number(check.value),
+                "target": json_number(check.target),
+                "absolute_tolerance": check.tolerance.absolute,
+                "relative_tolerance": check.tolerance.relative,
+                "passed": check.passed,
+                "note": check.note,
+            }
+            for check in result.checks
+        ],
+    }
+
+
+def suite_json(suite: SuiteResult) -> dict[str, Any]:
+    """The whole run as JSON-ready data: versions, figure units, every case."""
+    used = {name for result in suite.results for flight in result.flights for name in flight.figures}
+    return {
+        "format": RESULTS_FORMAT,
+        "flightsim_version": __version__,
+        "jsbsim_version": suite.jsbsim_version,
+        "wall_time_s": suite.wall_time_s,
+        "passed": suite.passed,
+        "figures": {
+            name: {"label": spec.label, "unit": si_unit(spec.kind)} for name, spec in FIGURES.items() if name in used
+        },
+        "cases": [case_json(result) for result in suite.results],
+    }
+
+
+def write_results_json(path: Path, suite: SuiteResult) -> None:
+    """``--json FILE``: every figure of every case (SI)."""
+    write_json(path, suite_json(suite))
+
+
+# --- JUnit XML ---------------------------------------------------------------------------------------------
+
+
+def junit_tree(suite: SuiteResult) -> ET.ElementTree:
+    """One ``testsuite`` with one ``testcase`` per case: ``failure`` for a failed check, ``error`` for an error."""
+    root = ET.Element("testsuites", name="flightsim validate", time=f"{suite.wall_time_s:.3f}")
+    testsuite = ET.SubElement(
+        root,
+        "testsuite",
+        name="flightsim validate",
+        tests=str(len(suite.results)),
+        failures=str(suite.count("fail")),
+        errors=str(suite.count("error")),
+        skipped="0",
+        time=f"{suite.wall_time_s:.3f}",
+    )
+    properties = ET.SubElement(testsuite, "properties")
+    ET.SubElement(properties, "property", name="jsbsim_version", value=suite.jsbsim_version)
+    ET.SubElement(properties, "property", name="flightsim_version", value=__version__)
+    for result in suite.results:
+        testcase = ET.SubElement(
+            testsuite, "testcase", classname="validation", name=result.case.name, time=f"{result.wall_time_s:.3f}"
+        )
+        if result.status == "fail":
+            failure = ET.SubElement(testcase, "failure", message=result.problem, type="tolerance")
+            failure.text = "\n".join(check.describe() for check in result.failed_checks) or result.problem
+        elif result.status == "error":
+            error = ET.SubElement(testcase, "error", message=result.problem, type="not compared")
+            error.text = result.problem
+        ET.SubElement(testcase, "system-out").text = case_text(result)
+    ET.indent(root)
+    return ET.ElementTree(root)
+
+
+def write_junit(path: Path, suite: SuiteResult) -> None:
+    """``--junit FILE``: JUnit XML that CI systems show per case."""
+    with atomic_output(path) as stream:
+        junit_tree(suite).write(stream, encoding="utf-8", xml_declaration=True)
+        stream.write(b"\n")
+
+
+# --- the Markdown report, its figures and logs -------------------------------------------------------------
+
+
+def _markdown_table(header: list[str], rows: Iterable[list[str]]) -> list[str]:
+    def escape(cell: str) -> str:
+        return cell.replace("|", "\\|")
+
+    lines = ["| " + " | ".join(escape(c) for c in header) + " |"]
+    lines.append("|" + "|".join("---" if i == 0 else "---:" for i in range(len(header))) + "|")
+    lines += ["| " + " | ".join(escape(c) for c in row) + " |" for row in rows]
+    return lines
+
+
+def case_files(case: Case) -> dict[str, str]:
+    """The names of the figures the report writes for ``case``: the overlay and the differences."""
+    return {"overlay": f"{case.name}-overlay.png", "difference": f"{case.name}-difference.png"}
+
+
+def log_name(case: Case, flight: str) -> str:
+    """The MCAP log of one flight of a case: ``CASE-jsbsim.mcap``, ``CASE-paper.mcap``."""
+    return f"{case.name}-{flight}.mcap"
+
+
+def flight_metadata(result: CaseResult, flight: FlightResult) -> dict[str, str]:
+    """What a log says about its flight: case, aircraft, which flight, manoeuvre, versions, parameters."""
+    case = result.case
+    metadata = {
+        "validation_case": case.name,
+        "description": case.description,
+        "aircraft": case.aircraft,
+        "flight": flight.name,
+        "manoeuvre": case.manoeuvre.kind,
+        "jsbsim_package_version": jsbsim_version(),
+        "flight_note": flight.note,
+    }
+    if flight.name == JSBSIM_FLIGHT:
+        metadata["source"] = "JSBSim six-degree-of-freedom model, flown by validation.autopilot"
+    else:
+        metadata["source"] = "flightsim model flown with JSBSim's thrust and attitude histories"
+        metadata["parameters"] = parameter_line(result)
+    return metadata
+
+
+def write_logs(directory: Path, result: CaseResult) -> list[Path]:
+    """One MCAP log per flight of the case (JSBSim's and each model's), same channels, for Foxglove overlays."""
+    case = result.case
+    paths = []
+    for flight in result.flights:
+        path = directory / log_name(case, flight.name)
+        write_log(
+            path,
+            flight.trajectory,
+            origin_latitude_deg=case.start.latitude_deg,
+            origin_longitude_deg=case.start.longitude_deg,
+            origin_altitude_m=0.0,  # the ground is at sea level; WGS 84 height of sea level taken as 0
+            metadata=flight_metadata(result, flight),
+            attachment_name=case.path.name,
+            attachment_text=case.text,
+        )
+        paths.append(path)
+    return paths
+
+
+def write_figures(directory: Path, result: CaseResult) -> list[Path]:
+    """The overlay of every flight and the difference of each model from JSBSim, as PNG."""
+    if not result.flights:
+        return []
+    names = case_files(result.case)
+    flights = [(display_name(flight.name), flight.trajectory) for flight in result.flights]
+    overlay = directory / names["overlay"]
+    overlay_figure(flights, overlay, title=f"{result.case.name}: {result.case.description}")
+    paths = [overlay]
+    if len(flights) > 1:
+        difference = directory / names["difference"]
+        difference_figure(
+            flights[0], flights[1:], difference, title=f"{result.case.name}: models - JSBSim", fields=DIFFERENCE_FIELDS
+        )
+        paths.append(difference)
+    return paths
+
+
+def case_markdown(result: CaseResult) -> list[str]:
+    """The report's section of one case."""
+    case = result.case
+    lines = [f"## {case.name}: {STATUS_WORDS[result.status]}", "", case.description, ""]
+    lines.append(
+        f"Case file `{case.path.name}`; aircraft `{case.aircraft}`; manoeuvre `{case.manoeuvre.kind}`; "
+        f"window {case.window.start_s:g}-{case.window.end_s:g} s of {case.duration_s:g} s."
+    )
+    lines.append("")
+    if result.problem:
+        lines += [f"**{STATUS_WORDS[result.status]}:** {result.problem}", ""]
+    if result.jsbsim is not None:
+        lines += [f"- {trim_line(result)}", f"- {parameter_line(result)}", ""]
+    if result.flights:
+        header, rows = table_rows(result)
+        lines += [*_markdown_table(header, rows), ""]
+        notes = coordinated_turn_lines(result) + [f"{f.name}: {f.note}" for f in result.flights if f.note]
+        lines += [f"- {note}" for note in notes]
+        if notes:
+            lines.append("")
+        names = case_files(case)
+        lines += [f"![{case.name} overlay]({names['overlay']})", ""]
+        if len(result.flights) > 1:
+            lines += [f"![{case.name} differences]({names['difference']})", ""]
+        logs = ", ".join(f"`{log_name(case, flight.name)}`" for flight in result.flights)
+        lines += [f"Logs (open together in Foxglove to overlay): {logs}.", ""]
+    if result.checks:
+        lines += [f"Checks: {regression_summary(result)}.", ""]
+        lines += [f"- {check.describe()}" for check in result.failed_checks]
+        if result.failed_checks:
+            lines.append("")
+    return lines
+
+
+def report_markdown(suite: SuiteResult) -> str:
+    """The whole Markdown report: summary table, then a section per case."""
+    lines = [
+        "# flightsim validation report",
+        "",
+        f"flightsim {__version__}, JSBSim {suite.jsbsim_version}; {len(suite.results)} case(s), "
+        f"{suite.count('pass')} passed, {suite.count('fail')} failed, {suite.count('error')} error(s); "
+        f"wall time {suite.wall_time_s:.2f} s.",
+        "",
+        "Figures are defined in `validation/README.md`; differences are model minus JSBSim.",
+        "",
+    ]
+    rows = [[r.case.name, STATUS_WORDS[r.status], f"{r.wall_time_s:.2f} s", r.problem or ""] for r in suite.results]
+    lines += [*_markdown_table(["case", "status", "time", "problem"], rows), ""]
+    for result in suite.results:
+        lines += case_markdown(result)
+    return "\n".join(lines).rstrip() + "\n"
+
+
+def write_report(directory: Path, suite: SuiteResult) -> Path:
+    """``--report DIR``: ``report.md``, per case the overlay and difference figures, and every flight's log."""
+    directory.mkdir(parents=True, exist_ok=True)
+    for result in suite.results:
+        write_figures(directory, result)
+        write_logs(directory, result)
+    path = directory / REPORT_NAME
+    with atomic_output(path) as stream:
+        stream.write(report_markdown(suite).encode("utf-8"))
+    return path
