@@ -185,7 +185,12 @@ def build_trajectory(dynamics: Dynamics, inputs: InputChannels, time_s: np.ndarr
         "accel_east_mps2": d.acceleration_mps2[0],
         "accel_north_mps2": d.acceleration_mps2[1],
         "accel_up_mps2": d.acceleration_mps2[2],
-        "load_factor": d.lift_n / d.weight_n,
+        "load_factor": load_factor(d.lift_n, d.weight_n),
         "density_kgpm3": d.density_kgpm3,
     }
     return Trajectory({name: np.asarray(values, dtype=float) for name, values in columns.items()})
+
+
+def load_factor(lift_n: np.ndarray, weight_n: np.ndarray) -> np.ndarray:
+    """Lift over weight (1); NaN where there is no weight (a world with g = 0), without numpy's divide warning."""
+    return np.divide(lift_n, weight_n, out=np.full(np.shape(lift_n), np.nan), where=weight_n != 0.0)
