@@ -244,3 +244,13 @@ def test_runs_are_deterministic(integrator: str) -> None:
     assert first.termination == second.termination == "duration"
     for name in COLUMN_NAMES:
         assert np.array_equal(first.trajectory[name], second.trajectory[name]), name
+
+
+def test_load_factor_is_lift_over_weight_and_nan_without_weight() -> None:
+    """L / W along the run; with g = 0 there is no weight, so no load factor (and no divide warning)."""
+    traj = fly(manoeuvre(), InitialState(speed_mps=50.0), 2.0, 0.01, log_every_steps=10).trajectory
+    assert traj["load_factor"] == pytest.approx(traj["lift_n"] / (PLANE.mass_kg * G), rel=1e-14)
+    weightless = PaperModel(PLANE, World(0.0, ConstantAtmosphere(RHO)))
+    result = simulate(weightless, constant(), InitialState(speed_mps=50.0), 1.0, 0.01, INTEGRATORS["rk4"])
+    assert np.all(np.isnan(result.trajectory["load_factor"]))
+    assert np.all(result.trajectory["lift_n"] > 0.0)
