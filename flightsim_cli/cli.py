@@ -221,3 +221,9 @@ try:
     _register_optional_commands()
 except ImportError:  # pragma: no cover - validation not yet present in this tree
     pass
+
+
+from flightsim_cli.compare_cli import compare, regress  # noqa: E402 - registered after main is defined
+
+main.add_command(compare)
+main.add_command(regress)

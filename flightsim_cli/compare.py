@@ -1,0 +1,585 @@
+"""Comparison of two flights, a baseline and a candidate, field by field over time: the core of ``compare``.
+
+Pure functions of two :class:`~flightsim_cli.core.trajectory.Trajectory` objects and a
+:class:`~flightsim_cli.tolerances.Tolerances`, giving a :class:`Comparison`; the renderers at the end turn it
+into the terminal table, a JSON-ready mapping and JUnit XML. Fields are the log's (``altitude_m``,
+``pitch_deg``), in the log's units (angles in degrees).
+
+How two flights are lined up: only their common time span is compared, at the sample times of whichever log
+has fewer samples in it (the baseline's on a tie), the other log interpolated linearly onto them. A log at an
+integer multiple of the other's rate therefore compares exactly at shared sample times, with no
+interpolation error. Angles are unwrapped before interpolating and differenced the short way round (heading
+359 deg against 1 deg differs by 2 deg). A value that is not finite (``null`` in the log) equals a non-finite
+value in the other log and differs infinitely from a finite one.
+
+A field passes where ``|candidate - baseline| <= abs + rel * |baseline|`` at every compared time (the rule of
+``numpy.isclose``). The comparison passes when every field passes, the two spans end within the time
+tolerance of each other, the events match (same kinds in the same order, times within the time tolerance)
+and the final states (each log's last sample) agree within tolerance.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+from xml.etree import ElementTree as ET
+
+import numpy as np
+
+from flightsim_cli.core.trajectory import Event, Trajectory
+from flightsim_cli.tolerances import FIELDS, TIME_FIELD, Field, Tolerance, Tolerances
+
+TOLERANCE_RULE = "|candidate - baseline| <= abs + rel * |baseline|"  # numpy.isclose's rule
+
+
+class ComparisonError(ValueError):
+    """Two flights that cannot be compared at all (they share no time)."""
+
+
+# --- results ---
+
+
+@dataclass(frozen=True)
+class FieldComparison:
+    """One field over the compared times, in the field's unit (``unit``).
+
+    ``max_abs`` is the largest ``|candidate - baseline|``; ``max_rel`` the largest ``|d| / |baseline|``
+    (infinite where the baseline is 0 and d is not); ``rms`` the root mean square of d; ``worst_ratio`` the
+    largest ``|d| / (abs + rel |baseline|)`` (beyond tolerance when > 1) at ``worst_time_s`` (s);
+    ``first_beyond_s`` the first time (s) the tolerance is exceeded, None if never.
+    """
+
+    field: str
+    unit: str
+    tolerance: Tolerance
+    max_abs: float
+    max_rel: float
+    rms: float
+    worst_ratio: float
+    worst_time_s: float
+    first_beyond_s: float | None
+
+    @property
+    def passed(self) -> bool:
+        """Whether the field is within tolerance at every compared time."""
+        return self.first_beyond_s is None
+
+
+@dataclass(frozen=True)
+class FinalValue:
+    """A field's value at each log's last sample (its own final state), the difference and whether it passes."""
+
+    field: str
+    unit: str
+    baseline: float
+    candidate: float
+    difference: float
+    passed: bool
+
+
+@dataclass(frozen=True)
+class Span:
+    """The time spans (s) of the two logs, the span compared and how many times in it were compared."""
+
+    baseline_start_s: float
+    baseline_end_s: float
+    candidate_start_s: float
+    candidate_end_s: float
+    baseline_samples: int
+    candidate_samples: int
+    compared_times: int
+    grid: str  # "baseline" or "candidate": whose sample times were compared
+    tolerance_s: float
+
+    @property
+    def start_s(self) -> float:
+        """Start of the common span (s)."""
+        return max(self.baseline_start_s, self.candidate_start_s)
+
+    @property
+    def end_s(self) -> float:
+        """End of the common span (s)."""
+        return min(self.baseline_end_s, self.candidate_end_s)
+
+    @property
+    def passed(self) -> bool:
+        """Whether both ends of the spans agree within the time tolerance."""
+        return (
+            abs(self.candidate_start_s - self.baseline_start_s) <= self.tolerance_s
+            and abs(self.candidate_end_s - self.baseline_end_s) <= self.tolerance_s
+        )
+
+
+@dataclass(frozen=True)
+class EventDifference:
+    """An event of one log without its match in the other (a time of None), or matched at a different time."""
+
+    kind: str
+    baseline_time_s: float | None
+    candidate_time_s: float | None
+    text: str
+
+    def describe(self) -> str:
+        """One line: ``ground_contact at 49.293 s in the baseline, 47.102 s in the candidate (-2.191 s)``."""
+        if self.candidate_time_s is None:
+            return f"{self.kind} at {self.baseline_time_s:.6g} s only in the baseline ({self.text})"
+        if self.baseline_time_s is None:
+            return f"{self.kind} at {self.candidate_time_s:.6g} s only in the candidate ({self.text})"
+        shift = self.candidate_time_s - self.baseline_time_s
+        return (
+            f"{self.kind} at {self.baseline_time_s:.6g} s in the baseline, {self.candidate_time_s:.6g} s in the "
+            f"candidate ({shift:+.6g} s)"
+        )
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """Everything compared: ``fields`` worst first (:func:`rank_fields`), spans, event differences, final states."""
+
+    fields: tuple[FieldComparison, ...]
+    span: Span
+    event_differences: tuple[EventDifference, ...]
+    events_compared: int
+    final: tuple[FinalValue, ...]
+
+    @property
+    def failed_fields(self) -> tuple[FieldComparison, ...]:
+        """The fields beyond tolerance, worst first."""
+        return tuple(f for f in self.fields if not f.passed)
+
+    @property
+    def largest(self) -> FieldComparison:
+        """The field with the largest ratio of its difference to its tolerance (the first on a tie)."""
+        return max(self.fields, key=lambda f: f.worst_ratio)
+
+    @property
+    def failed_final(self) -> tuple[FinalValue, ...]:
+        """The final values beyond tolerance, in field order."""
+        return tuple(f for f in self.final if not f.passed)
+
+    @property
+    def passed(self) -> bool:
+        """Within tolerance everywhere: fields, span, events and final state."""
+        return not (self.failed_fields or self.failed_final or self.event_differences) and self.span.passed
+
+
+# --- the comparison ---
+
+
+def compare_trajectories(baseline: Trajectory, candidate: Trajectory, tolerances: Tolerances) -> Comparison:
+    """Compare ``candidate`` with ``baseline`` (see the module docstring).
+
+    Raises :class:`ComparisonError` if they share no time.
+    """
+    times, grid = comparison_times(baseline.time_s, candidate.time_s)
+    time_tolerance = tolerances[TIME_FIELD].abs_tol
+    span = Span(
+        float(baseline.time_s[0]),
+        float(baseline.time_s[-1]),
+        float(candidate.time_s[0]),
+        float(candidate.time_s[-1]),
+        len(baseline),
+        len(candidate),
+        len(times),
+        grid,
+        time_tolerance,
+    )
+    fields = []
+    for item in FIELDS:
+        base_values = aligned_values(baseline, item, times)
+        candidate_values = aligned_values(candidate, item, times)
+        fields.append(compare_field(item, times, base_values, candidate_values, tolerances[item.name]))
+    differences = compare_events(baseline.events, candidate.events, time_tolerance)
+    final = tuple(final_value(item, baseline, candidate, tolerances[item.name]) for item in FIELDS)
+    events = max(len(baseline.events), len(candidate.events))
+    return Comparison(rank_fields(fields), span, differences, events, final)
+
+
+def comparison_times(baseline_s: np.ndarray, candidate_s: np.ndarray) -> tuple[np.ndarray, str]:
+    """The times (s) to compare at, and whose they are (``"baseline"`` or ``"candidate"``).
+
+    The sample times within the common span of the log that has fewer of them there (the baseline's on a
+    tie): the finer log is then interpolated, which errs less than interpolating the coarser one.
+    """
+    start, end = max(baseline_s[0], candidate_s[0]), min(baseline_s[-1], candidate_s[-1])
+    if start > end:
+        raise ComparisonError(
+            f"the logs share no time: the baseline spans {baseline_s[0]:g} to {baseline_s[-1]:g} s, "
+            f"the candidate {candidate_s[0]:g} to {candidate_s[-1]:g} s"
+        )
+    base = baseline_s[(baseline_s >= start) & (baseline_s <= end)]
+    other = candidate_s[(candidate_s >= start) & (candidate_s <= end)]
+    return (other, "candidate") if len(other) < len(base) else (base, "baseline")
+
+
+def aligned_values(trajectory: Trajectory, item: Field, times: np.ndarray) -> np.ndarray:
+    """``item`` of ``trajectory`` in its log unit at ``times`` (s), interpolated linearly between samples.
+
+    Angles are unwrapped first, so that interpolating across 359 -> 1 deg goes through 0, not 180. A sample
+    that is not finite makes the interpolated values next to it non-finite too.
+    """
+    values = trajectory[item.column] * item.per_si
+    if item.is_angle:
+        values = _unwrap_deg(values)
+    source = trajectory.time_s
+    if len(source) == len(times) and np.array_equal(source, times):
+        return values
+    return np.interp(times, source, values)
+
+
+def _unwrap_deg(values_deg: np.ndarray) -> np.ndarray:
+    """Angles (deg) with jumps of more than 180 deg between samples removed; non-finite samples kept as they are."""
+    finite = np.isfinite(values_deg)
+    if finite.all():
+        return np.unwrap(values_deg, period=360.0)
+    unwrapped = values_deg.copy()
+    unwrapped[finite] = np.unwrap(values_deg[finite], period=360.0)
+    return unwrapped
+
+
+def difference(baseline: np.ndarray, candidate: np.ndarray, *, angle: bool) -> np.ndarray:
+    """``candidate - baseline``; angles (deg) wrapped into [-180, 180), the short way round.
+
+    0 where both are non-finite and the same (nan and nan, inf and inf), infinite where only one is finite (or
+    they are opposite infinities).
+    """
+    both_finite = np.isfinite(baseline) & np.isfinite(candidate)
+    d = np.full(np.shape(baseline), np.inf)
+    d[both_finite] = candidate[both_finite] - baseline[both_finite]
+    if angle:
+        d[both_finite] = np.mod(d[both_finite] + 180.0, 360.0) - 180.0
+    same_non_finite = ~both_finite & ((np.isnan(baseline) & np.isnan(candidate)) | (baseline == candidate))
+    d[same_non_finite] = 0.0
+    return d
+
+
+def compare_field(
+    item: Field, times: np.ndarray, baseline: np.ndarray, candidate: np.ndarray, tolerance: Tolerance
+) -> FieldComparison:
+    """Statistics of ``candidate - baseline`` of one field at ``times`` (s), against ``tolerance``."""
+    size = np.abs(difference(baseline, candidate, angle=item.is_angle))
+    reference = np.where(np.isfinite(baseline), np.abs(baseline), 0.0)
+    relative = _ratio(size, reference)
+    allowed = np.where(np.isfinite(baseline), tolerance.allowed(reference), tolerance.abs_tol)
+    ratio = _ratio(size, allowed)
+    worst = int(np.argmax(ratio))
+    beyond = np.flatnonzero(size > allowed)
+    return FieldComparison(
+        field=item.name,
+        unit=item.unit,
+        tolerance=tolerance,
+        max_abs=float(np.max(size)),
+        max_rel=float(np.max(relative)),
+        rms=float(np.sqrt(np.mean(np.square(size)))),
+        worst_ratio=float(ratio[worst]),
+        worst_time_s=float(times[worst]),
+        first_beyond_s=float(times[beyond[0]]) if len(beyond) else None,
+    )
+
+
+def _ratio(numerator: np.ndarray, denominator: np.ndarray) -> np.ndarray:
+    """``numerator / denominator`` (both >= 0), with x / 0 infinite for x > 0 and 0 / 0 = 0."""
+    out = np.where(numerator > 0.0, np.inf, 0.0)
+    np.divide(numerator, denominator, out=out, where=denominator > 0.0)
+    return out
+
+
+# Where each field sits in the model's chain of cause and effect: an input or a parameter changes a force,
+# forces sum to resultants, resultants divided by the mass are accelerations, integrated once velocities,
+# twice positions. Fields that go beyond tolerance at the same sample are listed in this order, cause first.
+_STAGES: dict[str, int] = {
+    **dict.fromkeys(("thrust_n", "pitch_rate_degps", "roll_rate_degps", "pitch_deg", "bank_deg"), 0),
+    **dict.fromkeys(("heading_deg", "angle_of_attack_deg", "density_kgpm3"), 0),
+    **dict.fromkeys(("lift_n", "drag_n", "weight_n"), 1),
+    **dict.fromkeys(("f_vertical_n", "f_forward_n", "f_side_n", "load_factor"), 2),
+    **dict.fromkeys(("accel_east_mps2", "accel_north_mps2", "accel_up_mps2"), 3),
+    **dict.fromkeys(("velocity_east_mps", "velocity_north_mps", "velocity_up_mps", "speed_mps"), 4),
+    **dict.fromkeys(("ground_speed_mps", "airspeed_mps", "track_deg", "flight_path_deg"), 4),
+    **dict.fromkeys(("east_m", "north_m", "altitude_m"), 5),
+}
+UNSTAGED = 6  # a field not in the table above (a column added later) comes after all the others
+
+
+def field_stage(name: str) -> int:
+    """The field's place in the chain input -> force -> resultant -> acceleration -> velocity -> position."""
+    return _STAGES.get(name, UNSTAGED)
+
+
+def rank_fields(fields: Sequence[FieldComparison]) -> tuple[FieldComparison, ...]:
+    """Fields worst first: those beyond tolerance in the order they went beyond it, then those within it.
+
+    Beyond tolerance: earliest ``first_beyond_s`` first; at the same time, cause before effect
+    (:func:`field_stage`), then the larger ``worst_ratio``. Within tolerance: the larger ``worst_ratio`` first.
+
+    Why not simply the largest ratio first: in this model every change ends up in the altitude (its vertical
+    motion is undamped, so an unbalanced force of 1 N grows into metres), and the integrated fields
+    (positions, then velocities) always have the largest ratios. The field that departs first is the one
+    nearest the cause: a heavier aircraft shows first in ``weight_n``, more drag in ``drag_n``, a moved
+    control in that control's input. The largest ratio is kept as :attr:`Comparison.largest`.
+    """
+
+    def key(f: FieldComparison) -> tuple[bool, float, int, float]:
+        onset = math.inf if f.first_beyond_s is None else f.first_beyond_s
+        return (f.passed, onset, field_stage(f.field) if not f.passed else 0, -f.worst_ratio)
+
+    return tuple(sorted(fields, key=key))
+
+
+def final_value(item: Field, baseline: Trajectory, candidate: Trajectory, tolerance: Tolerance) -> FinalValue:
+    """``item`` at each log's last sample (its own final state, even if the spans differ) and whether they agree."""
+    base = np.array([baseline[item.column][-1] * item.per_si])
+    other = np.array([candidate[item.column][-1] * item.per_si])
+    d = difference(base, other, angle=item.is_angle)
+    allowed = tolerance.allowed(base) if np.isfinite(base[0]) else np.array([tolerance.abs_tol])
+    return FinalValue(item.name, item.unit, float(base[0]), float(other[0]), float(d[0]), bool(abs(d[0]) <= allowed[0]))
+
+
+def compare_events(
+    baseline: Sequence[Event], candidate: Sequence[Event], tolerance_s: float
+) -> tuple[EventDifference, ...]:
+    """The events that differ, in time order.
+
+    The two logs' events are aligned by kind in order (``difflib``), so one event more or less shows as that
+    event, not as a shift of all that follow; aligned events must agree in time within ``tolerance_s`` (s).
+    Texts are not compared: they quote rounded values (a contact speed) that may differ within tolerance.
+    """
+    kinds = difflib.SequenceMatcher(None, [e.kind for e in baseline], [e.kind for e in candidate], autojunk=False)
+    found: list[EventDifference] = []
+    for tag, b_start, b_end, c_start, c_end in kinds.get_opcodes():
+        if tag == "equal":
+            for b, c in zip(baseline[b_start:b_end], candidate[c_start:c_end], strict=True):
+                if not abs(c.time_s - b.time_s) <= tolerance_s:
+                    found.append(EventDifference(b.kind, b.time_s, c.time_s, c.text))
+            continue
+        found += [EventDifference(e.kind, e.time_s, None, e.text) for e in baseline[b_start:b_end]]
+        found += [EventDifference(e.kind, None, e.time_s, e.text) for e in candidate[c_start:c_end]]
+    return tuple(sorted(found, key=_event_time))
+
+
+def _event_time(item: EventDifference) -> float:
+    times = [t for t in (item.baseline_time_s, item.candidate_time_s) if t is not None]
+    return min(times)
+
+
+# --- rendering: the table, JSON and JUnit ---
+
+
+def _number(value: float) -> str:
+    """A statistic for the table: 4 significant digits, ``inf`` for infinity."""
+    return f"{value:.4g}"
+
+
+_HEADER = ("field", "unit", "max |Δ|", "max |Δ|/|b|", "RMS Δ", "abs tol", "rel tol", "worst Δ/tol", "first beyond", "")
+
+
+def format_table(comparison: Comparison) -> str:
+    """The fields worst first as an aligned table, then lines for the span, events, final state and verdict."""
+    rows = [_HEADER]
+    for f in comparison.fields:
+        first = "-" if f.first_beyond_s is None else f"{f.first_beyond_s:.6g} s"
+        rows.append(
+            (
+                f.field,
+                f.unit,
+                _number(f.max_abs),
+                _number(f.max_rel),
+                _number(f.rms),
+                f"{f.tolerance.abs_tol:g}",
+                f"{f.tolerance.rel_tol:g}",
+                _number(f.worst_ratio),
+                first,
+                "ok" if f.passed else "FAIL",
+            )
+        )
+    widths = [max(len(row[i]) for row in rows) for i in range(len(_HEADER))]
+    left = {0, 1}
+    lines = [_table_row(row, widths, left) for row in rows]
+    lines += ["", f"span    {describe_span(comparison.span)}"]
+    lines += [f"events  {line}" for line in describe_events(comparison)]
+    lines += [f"final   {describe_final(comparison)}"]
+    lines += [f"result  {verdict(comparison)}"]
+    return "\n".join(lines)
+
+
+def _table_row(cells: Sequence[str], widths: Sequence[int], left: set[int]) -> str:
+    """Cells padded to ``widths``: the columns in ``left`` left-aligned, the others (numbers) right-aligned."""
+    padded = (c.ljust(w) if i in left else c.rjust(w) for i, (c, w) in enumerate(zip(cells, widths, strict=True)))
+    return "  ".join(padded).rstrip()
+
+
+def describe_span(span: Span) -> str:
+    """The spans, and which times were compared."""
+    compared = (
+        f"compared at {span.compared_times} times from {span.start_s:.6g} to {span.end_s:.6g} s "
+        f"(the {span.grid}'s samples)"
+    )
+    if span.passed:
+        return f"same: {span.baseline_start_s:.6g} to {span.baseline_end_s:.6g} s; {compared}"
+    return (
+        f"DIFFERS: the baseline spans {span.baseline_start_s:.6g} to {span.baseline_end_s:.6g} s, the candidate "
+        f"{span.candidate_start_s:.6g} to {span.candidate_end_s:.6g} s (tolerance {span.tolerance_s:g} s); {compared}"
+    )
+
+
+def describe_events(comparison: Comparison) -> list[str]:
+    """One line if the events match, else a line per difference."""
+    if not comparison.event_differences:
+        return [f"same: {comparison.events_compared} events, times within {comparison.span.tolerance_s:g} s"]
+    return [f"DIFFER: {d.describe()}" for d in comparison.event_differences]
+
+
+def describe_final(comparison: Comparison) -> str:
+    """Whether the final states agree; if not, the first few fields that differ."""
+    failed = comparison.failed_final
+    if not failed:
+        return "same: every field within tolerance at each log's last sample"
+    shown = "; ".join(
+        f"{f.field} {f.baseline:.6g} -> {f.candidate:.6g} {f.unit} (Δ {f.difference:+.4g})" for f in failed[:3]
+    )
+    more = f"; and {len(failed) - 3} more" if len(failed) > 3 else ""
+    return f"DIFFERS in {len(failed)} fields: {shown}{more}"
+
+
+def verdict(comparison: Comparison) -> str:
+    """``PASS: ...`` or ``FAIL: ...`` with what failed: the first field beyond tolerance and the largest."""
+    if comparison.passed:
+        closest = comparison.fields[0]
+        detail = "no differences" if closest.worst_ratio == 0.0 else f"closest {describe_worst(closest)}"
+        return f"PASS: all {len(comparison.fields)} fields within tolerance ({detail})"
+    parts = []
+    failed = comparison.failed_fields
+    if failed:
+        count = f"{len(failed)} of {len(comparison.fields)} fields"
+        parts.append(f"{count} beyond tolerance, first {describe_worst(failed[0])}")
+        if comparison.largest is not failed[0]:
+            parts.append(f"largest {describe_worst(comparison.largest)}")
+    if not comparison.span.passed:
+        parts.append("the spans differ")
+    if comparison.event_differences:
+        count = len(comparison.event_differences)
+        parts.append(f"{count} event difference{'s' if count > 1 else ''}")
+    if comparison.failed_final:
+        parts.append(f"the final state differs in {len(comparison.failed_final)} fields")
+    return "FAIL: " + "; ".join(parts)
+
+
+def describe_worst(f: FieldComparison) -> str:
+    """``altitude_m: max |Δ| 3.2 m, 290x its tolerance, first beyond at t = 12.35 s``."""
+    text = f"{f.field}: max |Δ| {_number(f.max_abs)} {f.unit}, {_number(f.worst_ratio)}x its tolerance"
+    return text + (f", first beyond at t = {f.first_beyond_s:.6g} s" if f.first_beyond_s is not None else "")
+
+
+def _json_number(value: float | None) -> float | None:
+    """JSON has no infinity or NaN: those are written as null."""
+    return value if value is not None and math.isfinite(value) else None
+
+
+def comparison_dict(comparison: Comparison) -> dict[str, Any]:
+    """The comparison as JSON-ready data (fields worst first; non-finite numbers as null)."""
+    span = comparison.span
+    return {
+        "passed": comparison.passed,
+        "rule": TOLERANCE_RULE,
+        "span": {
+            "passed": span.passed,
+            "baseline_s": [span.baseline_start_s, span.baseline_end_s],
+            "candidate_s": [span.candidate_start_s, span.candidate_end_s],
+            "compared_s": [span.start_s, span.end_s],
+            "baseline_samples": span.baseline_samples,
+            "candidate_samples": span.candidate_samples,
+            "compared_times": span.compared_times,
+            "compared_at": span.grid,
+            "tolerance_s": span.tolerance_s,
+        },
+        "events": {
+            "passed": not comparison.event_differences,
+            "compared": comparison.events_compared,
+            "differences": [
+                {
+                    "kind": d.kind,
+                    "baseline_time_s": d.baseline_time_s,
+                    "candidate_time_s": d.candidate_time_s,
+                    "text": d.text,
+                }
+                for d in comparison.event_differences
+            ],
+        },
+        "fields": [
+            {
+                "field": f.field,
+                "unit": f.unit,
+                "passed": f.passed,
+                "abs_tolerance": f.tolerance.abs_tol,
+                "rel_tolerance": f.tolerance.rel_tol,
+                "max_abs_difference": _json_number(f.max_abs),
+                "max_rel_difference": _json_number(f.max_rel),
+                "rms_difference": _json_number(f.rms),
+                "worst_ratio": _json_number(f.worst_ratio),
+                "worst_time_s": f.worst_time_s,
+                "first_beyond_s": f.first_beyond_s,
+            }
+            for f in comparison.fields
+        ],
+        "final": [
+            {
+                "field": f.field,
+                "unit": f.unit,
+                "passed": f.passed,
+                "baseline": _json_number(f.baseline),
+                "candidate": _json_number(f.candidate),
+                "difference": _json_number(f.difference),
+            }
+            for f in comparison.final
+        ],
+    }
+
+
+def junit_testsuite(name: str, comparison: Comparison, properties: dict[str, str]) -> ET.Element:
+    """A JUnit ``testsuite`` named ``name``: one testcase per field (in log order), then span, events, final state.
+
+    A testcase beyond tolerance has a ``failure`` whose message is one line and whose text gives the figures.
+    """
+    suite = ET.Element("testsuite", name=name)
+    if properties:
+        holder = ET.SubElement(suite, "properties")
+        for key, value in properties.items():
+            ET.SubElement(holder, "property", name=key, value=value)
+    by_field = {f.field: f for f in comparison.fields}
+    cases: list[tuple[str, str | None, str]] = []
+    for item in FIELDS:
+        f = by_field[item.name]
+        text = (
+            f"max |Δ| {f.max_abs:.6g} {f.unit}, max rel {f.max_rel:.6g}, RMS {f.rms:.6g} {f.unit}; tolerance "
+            f"{f.tolerance.describe(f.unit)}; worst {f.worst_ratio:.6g}x at t = {f.worst_time_s:.6g} s"
+        )
+        cases.append((item.name, None if f.passed else describe_worst(f), text))
+    span = comparison.span
+    cases.append(("span", None if span.passed else describe_span(span), describe_span(span)))
+    events = describe_events(comparison)
+    cases.append(("events", events[0] if comparison.event_differences else None, "\n".join(events)))
+    final = describe_final(comparison)
+    cases.append(("final_state", final if comparison.failed_final else None, final))
+    for case_name, failure, text in cases:
+        case = ET.SubElement(suite, "testcase", classname=f"compare.{name}", name=case_name)
+        if failure is not None:
+            ET.SubElement(case, "failure", message=failure, type="beyond_tolerance").text = text
+        else:
+            ET.SubElement(case, "system-out").text = text
+    suite.set("tests", str(len(cases)))
+    suite.set("failures", str(sum(1 for _, failure, _ in cases if failure is not None)))
+    suite.set("errors", "0")
+    suite.set("skipped", "0")
+    return suite
+
+
+def junit_document(suites: Sequence[ET.Element], name: str) -> bytes:
+    """A JUnit XML file: ``testsuites`` with the totals of ``suites``, UTF-8, indented, newline-terminated."""
+    root = ET.Element("testsuites", name=name)
+    for key in ("tests", "failures", "errors"):
+        root.set(key, str(sum(int(s.get(key, "0")) for s in suites)))
+    root.extend(suites)
+    ET.indent(root)
+    return ET.tostring(root, encoding="utf-8", xml_declaration=True) + b"\n"

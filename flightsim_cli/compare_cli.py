@@ -1,0 +1,407 @@
+"""The ``compare`` and ``regress`` commands; :mod:`flightsim_cli.cli` adds them to ``flightsim``.
+
+They follow cli.py's conventions: exit 0 within tolerance, 1 beyond it (or a run failed), 2 bad input (a
+missing or damaged log, a bad tolerance, a bad scenario), 130 interrupted; errors are one line each on
+stderr, never a traceback.
+
+cli.py imports this module to register the commands, so this module does not import cli.py (that would be
+an import cycle); :func:`fail` and the exit codes repeat cli.py's, and a test checks that they agree.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable, Sequence
+from concurrent.futures.process import BrokenProcessPool
+from pathlib import Path
+from typing import Any, TypeVar
+
+import click
+
+from flightsim_cli.atomic_files import atomic_output
+from flightsim_cli.compare import (
+    TOLERANCE_RULE,
+    Comparison,
+    ComparisonError,
+    compare_trajectories,
+    comparison_dict,
+    format_table,
+    junit_document,
+    junit_testsuite,
+)
+from flightsim_cli.mcap_log import LogError, LoggedFlight, read_log
+from flightsim_cli.regress import (
+    Outcome,
+    Task,
+    baseline_path,
+    default_jobs,
+    exit_code,
+    orphan_baselines,
+    outcome_line,
+    results_dict,
+    run_tasks,
+    scenario_files,
+    summary_line,
+)
+from flightsim_cli.regress import junit_testsuite as regress_testsuite
+from flightsim_cli.scenario import Scenario, load_scenario
+from flightsim_cli.tolerances import (
+    DEFAULT_TOLERANCES,
+    Tolerances,
+    field_named,
+    load_tolerances,
+    parse_tolerance_option,
+)
+from flightsim_cli.yaml_source import InputFileError
+
+EXIT_FAILED = 1  # as cli.py
+EXIT_BAD_INPUT = 2  # as cli.py
+EXIT_INTERRUPTED = 130  # as cli.py
+PLOTTED_FIELDS = 4  # difference panels in the --plot figure
+
+InputFile = click.Path(exists=False, dir_okay=False, path_type=Path)  # read_log reports a missing file itself
+OutputFile = click.Path(dir_okay=False, path_type=Path)
+Folder = click.Path(file_okay=False, path_type=Path)
+F = TypeVar("F", bound=Callable[..., Any])
+
+
+def fail(message: str, code: int = EXIT_BAD_INPUT) -> None:
+    """Print ``message`` to stderr as an error and exit with ``code`` (as cli.py's ``fail``)."""
+    click.echo(f"error: {message}", err=True)
+    raise SystemExit(code)
+
+
+def tolerance_options(command: F) -> F:
+    """The ``--tolerance`` and ``--tolerances`` options shared by ``compare`` and ``regress``."""
+    command = click.option(
+        "--tolerances",
+        "tolerance_file",
+        type=InputFile,
+        default=None,
+        help="YAML file of tolerances: FIELD: ABS or FIELD: {abs: ..., rel: ...}, and a 'default' section.",
+    )(command)
+    return click.option(
+        "-t",
+        "--tolerance",
+        "tolerance_options",
+        metavar="FIELD=ABS[,REL]",
+        multiple=True,
+        help=(
+            "Tolerance of one field as the log names it (altitude_m=0.5, 'pitch_deg=0.01 deg', "
+            "speed_mps=0.01,1e-4; an empty ABS keeps the default). Repeatable; overrides --tolerances."
+        ),
+    )(command)
+
+
+def build_tolerances(tolerance_file: Path | None, options: Sequence[str]) -> Tolerances:
+    """Defaults, changed by the tolerance file, then by each ``--tolerance`` in order; exit 2 on a bad one."""
+    tolerances = DEFAULT_TOLERANCES
+    if tolerance_file is not None:
+        try:
+            tolerances = load_tolerances(tolerance_file)
+        except InputFileError as error:
+            click.echo(str(error), err=True)
+            raise SystemExit(EXIT_BAD_INPUT) from None
+    for text in options:
+        try:
+            name, change = parse_tolerance_option(text)
+        except ValueError as error:
+            fail(str(error))
+        tolerances = tolerances.changed({name: change})
+    return tolerances
+
+
+def _check_figure_path(path: Path | None) -> None:
+    """Refuse a ``--plot`` suffix that is not png, svg or pdf before any work is done."""
+    if path is None:
+        return
+    from flightsim_cli.plotting import figure_format  # noqa: PLC0415 - matplotlib is slow to import
+
+    try:
+        figure_format(path)
+    except ValueError as error:
+        fail(str(error))
+
+
+def _write_text(path: Path, text: str | bytes) -> None:
+    """Write an output file atomically; exit 1 naming the file if it cannot be written."""
+    data = text.encode("utf-8") if isinstance(text, str) else text
+    try:
+        with atomic_output(path) as stream:
+            stream.write(data)
+    except OSError as error:
+        fail(f"{path}: cannot be written: {error.strerror or error}", EXIT_FAILED)
+
+
+def _json_text(data: dict[str, Any]) -> str:
+    return json.dumps(data, indent=2, allow_nan=False) + "\n"
+
+
+# --- compare ---
+
+
+@click.command(context_settings={"help_option_names": ["-h", "--help"]})
+@click.argument("baseline", type=InputFile)
+@click.argument("candidate", type=InputFile)
+@tolerance_options
+@click.option("--json", "json_path", type=OutputFile, default=None, help="Also write the comparison as JSON.")
+@click.option(
+    "--junit",
+    "junit_path",
+    type=OutputFile,
+    default=None,
+    help="Also write a JUnit XML report: a testcase per field, then span, events and final state.",
+)
+@click.option(
+    "--plot",
+    "plot_path",
+    type=OutputFile,
+    default=None,
+    help=(
+        "Draw the two runs overlaid into this figure (png, svg or pdf from the suffix) and the differences of "
+        f"the {PLOTTED_FIELDS} worst fields against time into the same name with '-difference' before the suffix."
+    ),
+)
+def compare(
+    baseline: Path,
+    candidate: Path,
+    tolerance_file: Path | None,
+    tolerance_options: tuple[str, ...],
+    json_path: Path | None,
+    junit_path: Path | None,
+    plot_path: Path | None,
+) -> None:
+    """Compare the aircraft state of two logs, BASELINE and CANDIDATE, field by field over time.
+
+    Per field (as the log names them: altitude_m, pitch_deg, ...): the largest absolute and relative
+    difference, the RMS difference and the first time the tolerance is exceeded; then the time spans,
+    the events (kinds in order, and their times) and the final states. Logs of different rates or lengths
+    are compared over their common span, the finer interpolated onto the coarser's sample times; angles the
+    short way round.
+
+    A field passes where |candidate - baseline| <= abs + rel * |baseline| at every compared time (the rule
+    of numpy.isclose). Defaults, in the log's units: positions 0.01 m + 1e-6 rel, speeds 1e-3 m/s + 1e-6,
+    angles 1e-3 deg, rates 1e-3 deg/s + 1e-6, forces 0.1 N + 1e-6, accelerations 1e-4 m/s^2 + 1e-6, load
+    factor 1e-5 + 1e-6, density 1e-6 kg/m^3 + 1e-6, and time_s (span ends, event times) 1e-3 s.
+
+    The table lists the fields beyond tolerance first, in the order they went beyond it (the first is
+    nearest the cause), then the others, closest to their tolerance first.
+
+    Exit 0 within tolerance, 1 beyond it, 2 bad input (a missing, empty, truncated or corrupt log, a file
+    that is not a flightsim log, a bad tolerance).
+    """
+    tolerances = build_tolerances(tolerance_file, tolerance_options)
+    _check_figure_path(plot_path)
+    base, other = _read_logs(baseline, candidate)
+    try:
+        comparison = compare_trajectories(base.trajectory, other.trajectory, tolerances)
+    except ComparisonError as error:
+        fail(f"{candidate}: cannot be compared with {baseline}: {error}")
+    click.echo(f"baseline   {_describe_log(baseline, base)}")
+    click.echo(f"candidate  {_describe_log(candidate, other)}")
+    click.echo(f"rule       a field passes where {TOLERANCE_RULE} at every compared time")
+    click.echo()
+    click.echo(format_table(comparison))
+    if json_path is not None:
+        data = {"baseline": str(baseline), "candidate": str(candidate), **comparison_dict(comparison)}
+        _write_text(json_path, _json_text(data))
+        click.echo(f"json       {json_path}")
+    if junit_path is not None:
+        properties = {"baseline": str(baseline), "candidate": str(candidate), "rule": TOLERANCE_RULE}
+        suite = junit_testsuite(candidate.stem, comparison, properties)
+        _write_text(junit_path, junit_document([suite], "flightsim compare"))
+        click.echo(f"junit      {junit_path}")
+    if plot_path is not None:
+        for figure in _plot(plot_path, base, other, comparison, title=f"{candidate.name} against {baseline.name}"):
+            click.echo(f"figure     {figure}")
+    if not comparison.passed:
+        raise SystemExit(EXIT_FAILED)
+
+
+def _read_logs(baseline: Path, candidate: Path) -> tuple[LoggedFlight, LoggedFlight]:
+    """Both logs; every problem with either is printed (one line each) before exiting with 2."""
+    flights, problems = [], []
+    for path in (baseline, candidate):
+        try:
+            flights.append(read_log(path))
+        except LogError as error:
+            problems.append(f"error: {error}")
+    if problems:
+        click.echo("\n".join(problems), err=True)
+        raise SystemExit(EXIT_BAD_INPUT)
+    return flights[0], flights[1]
+
+
+def _describe_log(path: Path, flight: LoggedFlight) -> str:
+    """``PATH (scenario climb, 1201 samples, 0 to 60 s)``."""
+    scenario = flight.metadata.get("flightsim", {}).get("scenario")
+    time = flight.trajectory.time_s
+    named = f"scenario {scenario}, " if scenario else ""
+    return f"{path} ({named}{len(time)} samples, {time[0]:.6g} to {time[-1]:.6g} s)"
+
+
+def plotted_fields(comparison: Comparison, count: int = PLOTTED_FIELDS) -> list[str]:
+    """The log names of the fields whose differences are drawn: the first ``count`` in table order.
+
+    The field with the largest ratio to its tolerance takes the last place if it is not among them.
+    """
+    names = [f.field for f in comparison.fields[:count]]
+    largest = comparison.largest.field
+    if largest not in names:
+        names[-1] = largest
+    return names
+
+
+def difference_path(plot_path: Path) -> Path:
+    """Where the difference figure goes: ``cmp.png`` -> ``cmp-difference.png``."""
+    return plot_path.with_name(f"{plot_path.stem}-difference{plot_path.suffix}")
+
+
+def _plot(
+    plot_path: Path, base: LoggedFlight, other: LoggedFlight, comparison: Comparison, *, title: str
+) -> list[Path]:
+    """The overlay figure into ``plot_path`` and the difference figure beside it; returns both paths."""
+    from flightsim_cli.plotting import difference_figure, overlay_figure  # noqa: PLC0415 - slow import
+
+    flights = [("baseline", base.trajectory), ("candidate", other.trajectory)]
+    columns = [field_named(name).column for name in plotted_fields(comparison)]
+    differences = difference_path(plot_path)
+    try:
+        overlay_figure(flights, plot_path, title=title)
+        difference_figure(flights[0], flights[1:], differences, title=f"{title}: differences", fields=columns)
+    except OSError as error:
+        fail(f"{plot_path}: cannot be written: {error.strerror or error}", EXIT_FAILED)
+    return [plot_path, differences]
+
+
+# --- regress ---
+
+
+@click.command(context_settings={"help_option_names": ["-h", "--help"]})
+@click.argument("scenario_dir", type=Folder)
+@click.option(
+    "--baselines",
+    type=Folder,
+    required=True,
+    help="Folder of the baseline logs, NAME.mcap for the scenario named NAME.",
+)
+@click.option(
+    "--update",
+    is_flag=True,
+    help=(
+        "Write the new log over every baseline that is missing, unreadable or beyond tolerance (those a "
+        "plain run fails on); a baseline within tolerance is kept, even if its bytes differ."
+    ),
+)
+@click.option(
+    "-j",
+    "--jobs",
+    type=click.IntRange(min=1),
+    default=None,
+    show_default="all cores",
+    help="Scenarios run at once, each in its own process; the output is the same for any number.",
+)
+@click.option(
+    "-o",
+    "--output-dir",
+    type=Folder,
+    default=Path("out/regress"),
+    show_default=True,
+    help="Folder for the new logs (kept for a look at what differs: flightsim compare BASELINE NEW --plot).",
+)
+@tolerance_options
+@click.option("--json", "json_path", type=OutputFile, default=None, help="Also write the results as JSON.")
+@click.option(
+    "--junit",
+    "junit_path",
+    type=OutputFile,
+    default=None,
+    help="Also write a JUnit XML report, a testcase per scenario.",
+)
+def regress(
+    scenario_dir: Path,
+    baselines: Path,
+    update: bool,
+    jobs: int | None,
+    output_dir: Path,
+    tolerance_file: Path | None,
+    tolerance_options: tuple[str, ...],
+    json_path: Path | None,
+    junit_path: Path | None,
+) -> None:
+    """Run every scenario in SCENARIO_DIR (its *.yaml files) and compare each log with its baseline.
+
+    Prints one line per scenario, in file-name order, and a summary. Comparisons are those of `flightsim
+    compare` (same tolerances and options): a field passes where |candidate - baseline| <= abs + rel *
+    |baseline|. The new logs are written to the output folder.
+
+    Exit 0 if every scenario is within tolerance, 1 if one is beyond it or diverged, 2 bad input (a bad
+    scenario, a missing or unreadable baseline), 130 interrupted. With --update, exit 0 once the
+    baselines are written.
+    """
+    tolerances = build_tolerances(tolerance_file, tolerance_options)
+    scenarios = _load_scenarios(scenario_dir)
+    if not update and not baselines.is_dir():
+        fail(f"{baselines}: no such folder of baselines (create them with --update)")
+    if output_dir.resolve() == baselines.resolve():
+        fail(f"--output-dir {output_dir} is the baselines folder: the new logs would overwrite the baselines")
+    tasks = [Task(s, baseline_path(baselines, s), output_dir, tolerances, update) for s in scenarios]
+    width = max(len(s.name) for s in scenarios)
+    outcomes = []
+    try:
+        for outcome in run_tasks(tasks, jobs or default_jobs()):
+            outcomes.append(outcome)
+            click.echo(outcome_line(outcome, width, update=update))
+    except KeyboardInterrupt:
+        fail(f"interrupted after {len(outcomes)} of {len(tasks)} scenarios; every baseline is whole", EXIT_INTERRUPTED)
+    except BrokenProcessPool:
+        fail("a worker process ended abruptly (killed? out of memory?)", EXIT_FAILED)
+    _report_orphans(baselines, scenarios)
+    click.echo(summary_line(outcomes, update=update))
+    _write_regress_reports(outcomes, json_path, junit_path, update=update)
+    code = exit_code(outcomes, update=update)
+    if code:
+        raise SystemExit(code)
+
+
+def _load_scenarios(folder: Path) -> list[Scenario]:
+    """Every scenario of ``folder``, loaded and checked before any runs; exit 2 listing all problems."""
+    if not folder.is_dir():
+        fail(f"{folder}: no such folder of scenarios")
+    paths = scenario_files(folder)
+    if not paths:
+        fail(f"{folder}: no scenario files (*.yaml) in it")
+    scenarios, problems = [], []
+    for path in paths:
+        try:
+            scenarios.append(load_scenario(path))
+        except InputFileError as error:
+            problems.append(str(error))
+    if problems:
+        click.echo("\n".join(problems), err=True)
+        raise SystemExit(EXIT_BAD_INPUT)
+    names: dict[str, Path] = {}
+    for scenario in scenarios:
+        if scenario.name in names:
+            fail(
+                f"{scenario.path}: name {scenario.name!r} is also the name of {names[scenario.name]}: "
+                "they would share a baseline (give one a different 'name')"
+            )
+        names[scenario.name] = scenario.path
+    return scenarios
+
+
+def _report_orphans(baselines: Path, scenarios: Sequence[Scenario]) -> None:
+    orphans = orphan_baselines(baselines, scenarios)
+    if orphans:
+        names = ", ".join(p.name for p in orphans)
+        click.echo(f"note: baselines of no scenario (removed or renamed?): {names}", err=True)
+
+
+def _write_regress_reports(
+    outcomes: Sequence[Outcome], json_path: Path | None, junit_path: Path | None, *, update: bool
+) -> None:
+    if json_path is not None:
+        _write_text(json_path, _json_text(results_dict(outcomes, update=update)))
+    if junit_path is not None:
+        _write_text(junit_path, junit_document([regress_testsuite(outcomes)], "flightsim regress"))

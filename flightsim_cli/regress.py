@@ -1,0 +1,374 @@
+"""The regression workflow: run every scenario of a folder and compare each log with its baseline log.
+
+``flightsim regress SCENARIO_DIR --baselines DIR`` runs each ``SCENARIO_DIR/*.yaml`` (its log goes to the
+output folder as ``NAME.mcap``) and compares it with ``DIR/NAME.mcap`` (:mod:`flightsim_cli.compare`), NAME
+being the scenario's name. Scenarios run in worker processes (``jobs`` of them); the outcomes are gathered
+in scenario order, so what is printed does not depend on the number of workers or on which finishes first,
+and each log is the same bytes whichever process wrote it (runs are deterministic).
+
+``--update`` writes the new log over a baseline that is *changed*, meaning:
+
+* missing or unreadable (not a log) -> the baseline is created or replaced;
+* beyond tolerance of the new log (a field, the span, the events or the final state) -> replaced;
+* within tolerance but not the same bytes -> kept as it is: the difference is one of versions (the log's
+  metadata records them) or of round-off, and rewriting it would only churn the repository;
+* the same bytes -> nothing to do.
+
+So ``--update`` rewrites exactly the baselines a plain run would fail on. Baselines are written atomically
+(a temporary file renamed over the old one), so an interrupted update leaves every baseline whole.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+from collections.abc import Iterator, Sequence
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass, replace
+from multiprocessing import get_context
+from pathlib import Path
+from typing import Any, Literal
+from xml.etree import ElementTree as ET
+
+from flightsim_cli.atomic_files import atomic_output
+from flightsim_cli.compare import Comparison, ComparisonError, compare_trajectories, comparison_dict
+from flightsim_cli.core.simulation import SimulationDivergedError
+from flightsim_cli.mcap_log import LogError, LoggedFlight, read_log
+from flightsim_cli.runner import run_scenario
+from flightsim_cli.scenario import Scenario
+from flightsim_cli.tolerances import Tolerances
+
+BASELINE_SUFFIX = ".mcap"
+EXIT_INTERRUPTED = 130  # as cli.py: the shell's code for SIGINT
+
+Status = Literal["identical", "within", "beyond", "no_baseline", "bad_baseline", "diverged", "not_written"]
+Action = Literal["created", "replaced", "updated", "kept", "unchanged", "none"]
+PASSED: frozenset[Status] = frozenset({"identical", "within"})
+BAD_INPUT: frozenset[Status] = frozenset({"no_baseline", "bad_baseline"})
+
+
+@dataclass(frozen=True)
+class Task:
+    """One scenario to run and compare: where its baseline is and where its new log goes."""
+
+    scenario: Scenario
+    baseline: Path
+    output_dir: Path
+    tolerances: Tolerances
+    update: bool
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """What happened to one scenario: ``status`` of the comparison, ``action`` on its baseline (``--update``).
+
+    ``detail`` is the one line printed after the status; ``comparison`` is None when there was nothing to
+    compare (no baseline, a diverged run) or the logs were the same bytes.
+    """
+
+    name: str
+    scenario_path: Path
+    baseline: Path
+    candidate: Path | None
+    status: Status
+    action: Action
+    detail: str
+    comparison: Comparison | None = None
+
+    @property
+    def passed(self) -> bool:
+        """Within tolerance of the baseline (or made so by ``--update``)."""
+        return self.status in PASSED or self.action in ("created", "replaced", "updated")
+
+
+# --- finding the scenarios ---
+
+
+def scenario_files(folder: Path) -> list[Path]:
+    """The scenario files of ``folder``: every ``*.yaml`` and ``*.yml`` directly in it, sorted by name."""
+    return sorted(p for p in folder.iterdir() if p.suffix in (".yaml", ".yml") and p.is_file())
+
+
+def baseline_path(baselines: Path, scenario: Scenario) -> Path:
+    """Where the baseline of ``scenario`` is: ``BASELINES/NAME.mcap``."""
+    return baselines / f"{scenario.name}{BASELINE_SUFFIX}"
+
+
+def orphan_baselines(baselines: Path, scenarios: Sequence[Scenario]) -> list[Path]:
+    """Baseline logs in ``baselines`` that belong to none of ``scenarios`` (left from a removed one?)."""
+    if not baselines.is_dir():
+        return []
+    names = {f"{s.name}{BASELINE_SUFFIX}" for s in scenarios}
+    return sorted(p for p in baselines.glob(f"*{BASELINE_SUFFIX}") if p.name not in names)
+
+
+# --- one scenario ---
+
+
+def run_task(task: Task) -> Outcome:
+    """Run one scenario, compare its log with the baseline and, with ``update``, rewrite a changed baseline."""
+    scenario = replace(task.scenario, outputs=replace(task.scenario.outputs, log=True, plot=False))
+    base = Outcome(scenario.name, scenario.path, task.baseline, None, "not_written", "none", "")
+    try:
+        outcome = run_scenario(scenario, task.output_dir, log=True, plot=False)
+    except SimulationDivergedError as error:
+        return replace(base, status="diverged", detail=f"{error}; no log written")
+    except OSError as error:
+        return replace(base, detail=f"cannot write the log: {error}")
+    if outcome.result.termination == "interrupted" or outcome.log_path is None:
+        raise KeyboardInterrupt  # the run was stopped by Ctrl-C: nothing to compare
+    judged = _judge(replace(base, candidate=outcome.log_path), task.tolerances)
+    return _update(judged) if task.update else judged
+
+
+def _judge(outcome: Outcome, tolerances: Tolerances) -> Outcome:
+    """``outcome`` with the status and detail of comparing its candidate log with its baseline."""
+    assert outcome.candidate is not None
+    try:
+        baseline_bytes = outcome.baseline.read_bytes()
+    except FileNotFoundError:
+        return replace(outcome, status="no_baseline", detail=f"no baseline {outcome.baseline}")
+    except OSError as error:
+        return replace(outcome, status="bad_baseline", detail=f"{outcome.baseline}: cannot be read: {error}")
+    if baseline_bytes == outcome.candidate.read_bytes():
+        return replace(outcome, status="identical", detail="identical to the baseline (the same bytes)")
+    return _compare_logs(outcome, outcome.candidate, tolerances)
+
+
+def _compare_logs(outcome: Outcome, candidate_path: Path, tolerances: Tolerances) -> Outcome:
+    """``outcome`` judged by comparing the two logs (which are not the same bytes)."""
+    try:
+        baseline = read_log(outcome.baseline)
+    except LogError as error:
+        return replace(outcome, status="bad_baseline", detail=str(error))
+    try:
+        candidate = read_log(candidate_path)
+    except LogError as error:  # not expected: the log was just written
+        return replace(outcome, status="not_written", detail=f"the new log cannot be read back: {error}")
+    try:
+        comparison = compare_trajectories(baseline.trajectory, candidate.trajectory, tolerances)
+    except ComparisonError as error:
+        return replace(outcome, status="beyond", detail=str(error))
+    if comparison.passed:
+        closest = comparison.fields[0]
+        detail = (
+            f"within tolerance, closest {closest.field} at {closest.worst_ratio:.3g} of its tolerance "
+            f"(the bytes differ: {bytes_differ_because(baseline, candidate)})"
+        )
+        return replace(outcome, status="within", detail=detail, comparison=comparison)
+    return replace(outcome, status="beyond", detail=failure_line(comparison), comparison=comparison)
+
+
+def failure_line(comparison: Comparison) -> str:
+    """One line on a failed comparison: the first field beyond tolerance, the largest, span and events."""
+    parts = []
+    failed = comparison.failed_fields
+    if failed:
+        first, largest = failed[0], comparison.largest
+        parts.append(
+            f"{len(failed)} of {len(comparison.fields)} fields beyond tolerance, first {first.field} at "
+            f"t = {first.first_beyond_s:.6g} s ({first.worst_ratio:.3g}x its tolerance)"
+        )
+        if largest is not first:
+            parts.append(
+                f"largest {largest.field} (max |Δ| {largest.max_abs:.4g} {largest.unit}, {largest.worst_ratio:.3g}x)"
+            )
+    if not comparison.span.passed:
+        span = comparison.span
+        parts.append(f"the run ends at {span.candidate_end_s:.6g} s, the baseline at {span.baseline_end_s:.6g} s")
+    if comparison.event_differences:
+        parts.append(f"events differ: {comparison.event_differences[0].describe()}")
+    if comparison.failed_final and not failed:
+        parts.append(f"the final state differs in {', '.join(f.field for f in comparison.failed_final)}")
+    return "; ".join(parts)
+
+
+def bytes_differ_because(baseline: LoggedFlight, candidate: LoggedFlight) -> str:
+    """Why two logs within tolerance are not the same bytes: metadata entries, the scenario file, the values."""
+    reasons = []
+    old, new = baseline.metadata.get("flightsim", {}), candidate.metadata.get("flightsim", {})
+    changed = sorted(key for key in old.keys() | new.keys() if old.get(key) != new.get(key))
+    if changed:
+        reasons.append(f"metadata {', '.join(changed)}")
+    if baseline.attachments != candidate.attachments:
+        reasons.append("the scenario file")
+    same_values = len(baseline.trajectory) == len(candidate.trajectory) and all(
+        (baseline.trajectory[name] == candidate.trajectory[name]).all() for name in baseline.trajectory.columns
+    )
+    if not same_values:
+        reasons.append("values within tolerance")
+    return ", ".join(reasons) if reasons else "the layout of the file"
+
+
+def _update(outcome: Outcome) -> Outcome:
+    """With ``--update``: write the candidate over a missing, unreadable or beyond-tolerance baseline."""
+    action: Action = {
+        "identical": "unchanged",
+        "within": "kept",
+        "no_baseline": "created",
+        "bad_baseline": "replaced",
+        "beyond": "updated",
+    }.get(outcome.status, "none")  # type: ignore[assignment]
+    if action in ("created", "replaced", "updated"):
+        assert outcome.candidate is not None
+        data = outcome.candidate.read_bytes()
+        try:
+            with atomic_output(outcome.baseline) as stream:
+                stream.write(data)
+        except OSError as error:
+            return replace(outcome, action="none", status="not_written", detail=f"cannot write the baseline: {error}")
+    return replace(outcome, action=action)
+
+
+# --- many scenarios ---
+
+
+def default_jobs() -> int:
+    """The number of cores this process may use (its CPU affinity where the OS tells it)."""
+    if hasattr(os, "sched_getaffinity"):
+        return max(1, len(os.sched_getaffinity(0)))
+    return os.cpu_count() or 1
+
+
+def _quiet_interrupt(_signum: int, _frame: Any) -> None:
+    """A worker's SIGINT handler: end quietly; the main process reports the interruption."""
+    raise SystemExit(EXIT_INTERRUPTED)
+
+
+def _init_worker() -> None:
+    signal.signal(signal.SIGINT, _quiet_interrupt)
+
+
+def run_tasks(tasks: Sequence[Task], jobs: int) -> Iterator[Outcome]:
+    """The outcomes of ``tasks``, in their order, computed by up to ``jobs`` worker processes.
+
+    With one job (or one task) everything runs in this process. Workers are started with ``spawn`` on every
+    platform (no fork of a process that may hold threads), so a run behaves the same everywhere.
+    """
+    workers = min(jobs, len(tasks))
+    if workers <= 1:
+        yield from map(run_task, tasks)
+        return
+    with ProcessPoolExecutor(workers, mp_context=get_context("spawn"), initializer=_init_worker) as pool:
+        try:
+            yield from pool.map(run_task, tasks)
+        except BaseException:
+            pool.shutdown(wait=False, cancel_futures=True)
+            raise
+
+
+# --- what is printed and written ---
+
+_LABELS: dict[str, str] = {
+    "identical": "ok",
+    "within": "ok",
+    "beyond": "FAIL",
+    "no_baseline": "ERROR",
+    "bad_baseline": "ERROR",
+    "diverged": "ERROR",
+    "not_written": "ERROR",
+}
+_UPDATE_REASONS = {"created": "there was none", "replaced": "it was unreadable: {}", "updated": "it was beyond: {}"}
+_UPDATE_HINT = {
+    "no_baseline": "run with --update to create it",
+    "bad_baseline": "run with --update to replace it",
+}
+
+
+def outcome_line(outcome: Outcome, name_width: int, *, update: bool) -> str:
+    """``NAME  LABEL  detail``: the label is ok/FAIL/ERROR, or with ``--update`` what happened to the baseline."""
+    label = outcome.action if update and outcome.action != "none" else _LABELS[outcome.status]
+    detail = outcome.detail
+    if not update and outcome.status in _UPDATE_HINT:
+        detail += f" ({_UPDATE_HINT[outcome.status]})"
+    elif update and outcome.action in _UPDATE_REASONS:
+        detail = f"{outcome.baseline} ({_UPDATE_REASONS[outcome.action].format(detail)})"
+    elif update and outcome.action == "kept":
+        detail += ": not rewritten"
+    return f"{outcome.name:<{name_width}}  {label:<9}  {detail}"
+
+
+def summary_line(outcomes: Sequence[Outcome], *, update: bool) -> str:
+    """``4 scenarios: 3 passed (2 identical, 1 within tolerance), 1 beyond tolerance`` or the update counts."""
+
+    def count(values: Sequence[str], order: Sequence[str], names: dict[str, str]) -> str:
+        return ", ".join(f"{values.count(key)} {names.get(key, key)}" for key in order if values.count(key))
+
+    total = f"{len(outcomes)} scenario{'s' if len(outcomes) != 1 else ''}"
+    if update:
+        actions = [o.action for o in outcomes]
+        errors = sum(1 for o in outcomes if o.action == "none")
+        done = count(actions, ("created", "replaced", "updated", "kept", "unchanged"), {})
+        return f"{total}: {done}" + (f", {errors} errors" if errors else "")
+    statuses = [o.status for o in outcomes]
+    passed = sum(1 for s in statuses if s in PASSED)
+    detail = count(statuses, ("identical", "within"), {"within": "within tolerance"})
+    failed = count(
+        statuses,
+        ("beyond", "no_baseline", "bad_baseline", "diverged", "not_written"),
+        {
+            "beyond": "beyond tolerance",
+            "no_baseline": "without a baseline",
+            "bad_baseline": "with an unreadable baseline",
+            "diverged": "diverged",
+            "not_written": "not written",
+        },
+    )
+    return f"{total}: {passed} passed" + (f" ({detail})" if detail else "") + (f", {failed}" if failed else "")
+
+
+def exit_code(outcomes: Sequence[Outcome], *, update: bool) -> int:
+    """The exit code: 2 bad input, 1 failed, 0 passed.
+
+    2 if a baseline is missing or unreadable (bad input, as for ``compare``; not with ``--update``, which
+    writes them), 1 if a comparison failed or a run diverged or a log could not be written, else 0.
+    """
+    if not update and any(o.status in BAD_INPUT for o in outcomes):
+        return 2
+    if any(not o.passed for o in outcomes):
+        return 1
+    return 0
+
+
+def results_dict(outcomes: Sequence[Outcome], *, update: bool) -> dict[str, Any]:
+    """The regression as JSON-ready data: a summary and, per scenario, status, action and comparison."""
+    return {
+        "passed": exit_code(outcomes, update=update) == 0,
+        "summary": summary_line(outcomes, update=update),
+        "scenarios": [
+            {
+                "name": o.name,
+                "scenario": str(o.scenario_path),
+                "baseline": str(o.baseline),
+                "candidate": None if o.candidate is None else str(o.candidate),
+                "status": o.status,
+                "action": o.action if update else None,
+                "detail": o.detail,
+                "comparison": None if o.comparison is None else comparison_dict(o.comparison),
+            }
+            for o in outcomes
+        ],
+    }
+
+
+def junit_testsuite(outcomes: Sequence[Outcome]) -> ET.Element:
+    """A JUnit ``testsuite`` ``regress``: one testcase per scenario, in scenario order.
+
+    A testcase has a ``failure`` if the scenario is beyond tolerance, an ``error`` if it could not be compared
+    (no baseline or an unreadable one, a diverged run, a log not written).
+    """
+    suite = ET.Element("testsuite", name="regress")
+    failures = errors = 0
+    for o in outcomes:
+        case = ET.SubElement(suite, "testcase", classname="regress", name=o.name, file=str(o.scenario_path))
+        if o.status == "beyond":
+            failures += 1
+            ET.SubElement(case, "failure", message=o.detail, type="beyond_tolerance").text = o.detail
+        elif o.status not in PASSED:
+            errors += 1
+            ET.SubElement(case, "error", message=o.detail, type=o.status).text = o.detail
+        else:
+            ET.SubElement(case, "system-out").text = o.detail
+    for key, value in (("tests", len(outcomes)), ("failures", failures), ("errors", errors), ("skipped", 0)):
+        suite.set(key, str(value))
+    return suite
