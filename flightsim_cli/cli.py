@@ -6,11 +6,13 @@ Exit codes: 0 success; 1 a run failed (the simulation diverged) or a check found
 
 from __future__ import annotations
 
+import importlib
 import json
 import sys
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
+from typing import ClassVar
 
 import click
 
@@ -72,7 +74,28 @@ def progress_reporter(scenario: Scenario) -> Iterator[Callable[[float], None] | 
         yield update
 
 
-@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+class LazyGroup(click.Group):
+    """A group whose heavier commands are imported only when used (``flightsim run`` needs no jsbsim)."""
+
+    lazy_commands: ClassVar[dict[str, str]] = {
+        "validate": "validation.cli:validate",
+        "compare": "flightsim_cli.compare_cli:compare",
+        "regress": "flightsim_cli.compare_cli:regress",
+    }
+
+    def list_commands(self, ctx: click.Context) -> list[str]:
+        """Every command name, the lazy ones included."""
+        return sorted({*super().list_commands(ctx), *self.lazy_commands})
+
+    def get_command(self, ctx: click.Context, cmd_name: str) -> click.Command | None:
+        """The command ``cmd_name``, importing its module if it is a lazy one."""
+        if cmd_name in self.lazy_commands and cmd_name not in self.commands:
+            module, name = self.lazy_commands[cmd_name].split(":")
+            self.add_command(getattr(importlib.import_module(module), name), cmd_name)
+        return super().get_command(ctx, cmd_name)
+
+
+@click.group(cls=LazyGroup, context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(__version__, prog_name="flightsim")
 def main() -> None:
     """flightsim: batch flight simulation of the simplified model of Folfas, Kwok & Toh.
@@ -208,22 +231,3 @@ def plot(log: Path, output: Path | None) -> None:
     except ValueError as error:
         fail(f"{target}: {error}")
     click.echo(f"figure: {target}")
-
-
-def _register_optional_commands() -> None:
-    """Commands that live in their own modules (validation needs jsbsim) join the group here."""
-    from validation.cli import validate  # noqa: PLC0415
-
-    main.add_command(validate)
-
-
-try:
-    _register_optional_commands()
-except ImportError:  # pragma: no cover - validation not yet present in this tree
-    pass
-
-
-from flightsim_cli.compare_cli import compare, regress  # noqa: E402 - registered after main is defined
-
-main.add_command(compare)
-main.add_command(regress)

@@ -54,7 +54,8 @@ class UnitError(ValueError):
 def _registry() -> Any:
     import pint  # noqa: PLC0415 - lazily: only files with unit strings pay for importing pint
 
-    return pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
+    # pint caches its parsed unit definitions in the user's cache folder: 0.02 s instead of 0.15 s a start.
+    return pint.UnitRegistry(autoconvert_offset_to_baseunit=True, cache_folder=":auto:")
 
 
 def si_unit(kind: Kind) -> str:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import click
+
 from flightsim_cli.cli import main
 from flightsim_cli.scenario_schema import scenario_reference_markdown
 from tests.conftest import REPO
@@ -14,7 +16,7 @@ def test_scenario_reference_is_current() -> None:
 
 
 def test_every_command_is_in_the_command_reference() -> None:
-    for name in main.commands:
+    for name in main.list_commands(click.Context(main)):
         assert f"`flightsim {name}" in README, name
 
 
