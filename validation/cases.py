@@ -230,7 +230,9 @@ def _start(section: Section) -> Start:
     airspeed = math.nan
     if len(given) != 1:
         which = "both are given" if given else "neither is given"
-        section.error(None, f"give exactly one of calibrated_airspeed and true_airspeed ({which})")
+        section.error(
+            given[-1] if given else None, f"give exactly one of calibrated_airspeed and true_airspeed ({which})"
+        )
     else:
         kind = "calibrated" if given[0] == "calibrated_airspeed" else "true"
         airspeed = section.quantity(given[0], "speed", exclusive_minimum=0.0)
@@ -283,7 +285,11 @@ def _degrees(section: Section, key: str, *, limit: float) -> float:
 
 
 def _fraction(section: Section, key: str, default: float | None = None) -> float:
-    return section.quantity(key, "dimensionless", MISSING if default is None else default, minimum=0.0, maximum=1.0)
+    """A number from 0 to 1 (a JSBSim normalised command)."""
+    value = section.quantity(key, "dimensionless", MISSING if default is None else default)
+    if math.isfinite(value) and not 0.0 <= value <= 1.0:
+        section.error(key, f"must be from 0 to 1 (JSBSim's normalised command), got {value:g}")
+    return value
 
 
 def _manoeuvre(section: Section) -> Manoeuvre:
@@ -337,9 +343,11 @@ def _autopilot(section: Section) -> tuple[Gains, SettleLimits]:
     section.check_keys([*GAIN_UNITS, "settle"])
     defaults = Gains()
     gains = {}
-    for name in GAIN_UNITS:
+    for name, (unit, _) in GAIN_UNITS.items():
         if section.has(name):
-            gains[name] = section.quantity(name, "dimensionless", minimum=0.0)
+            gains[name] = section.quantity(name, "dimensionless")
+            if gains[name] < 0.0:
+                section.error(name, f"a gain must not be negative (it is in {unit}), got {gains[name]:g}")
     settle_section = section.section("settle")
     settle_section.check_keys([key for _, key, _, _ in SETTLE_FIELDS])
     settle_defaults = SettleLimits()

@@ -111,12 +111,48 @@ def aircraft_names() -> list[str]:
 # --- quiet JSBSim ------------------------------------------------------------------------------------------
 
 
+class MessageLog(jsbsim.FGLogger):
+    """A JSBSim logger that keeps every message (JSBSim 1.3 routes its console messages through one).
+
+    JSBSim's default logger prints to Python's ``sys.stdout`` (measured: the steady-turn trim prints
+    "1.1547, 0.11143", a failed trim "Sorry, udot doesn't appear to be trimmable"). This one collects
+    them instead, so that none reaches the user and a failed trim can say what JSBSim said.
+    """
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.messages: list[str] = []
+        self._parts: list[str] = []
+
+    def set_level(self, level: jsbsim.LogLevel) -> None:  # noqa: ARG002 - JSBSim's interface
+        """A new message starts."""
+        self._parts = []
+
+    def file_location(self, filename: str, line: int) -> None:
+        """Where in an XML file the message is about (not kept)."""
+
+    def message(self, message: str) -> None:
+        """Part of the current message's text."""
+        self._parts.append(message)
+
+    def format(self, format: jsbsim.LogFormat) -> None:
+        """A formatting hint (colours; ignored)."""
+
+    def flush(self) -> None:
+        """The current message is complete."""
+        text = "".join(self._parts).strip()
+        if text:
+            self.messages.append(text)
+        self._parts = []
+
+
 @contextlib.contextmanager
 def captured_stdout() -> Iterator[list[str]]:
-    """Send file descriptor 1 (C and C++ stdout, where JSBSim prints) to a temporary file for the block.
+    """Send file descriptor 1 (C and C++ stdout) to a temporary file for the block.
 
-    Yields a list that receives the captured text when the block ends. Python's own ``sys.stdout`` is
-    flushed first and C's stdio buffers after, so nothing printed before or inside the block is misplaced.
+    For anything JSBSim writes past its logger. Yields a list that receives the captured text when the
+    block ends. Python's ``sys.stdout`` is flushed first and C's stdio buffers after, so nothing printed
+    before or inside the block is misplaced.
     """
     captured: list[str] = []
     sys.stdout.flush()
@@ -134,15 +170,31 @@ def captured_stdout() -> Iterator[list[str]]:
             captured.append(sink.read().decode("utf-8", errors="replace"))
 
 
+@contextlib.contextmanager
+def quiet_jsbsim() -> Iterator[MessageLog]:
+    """JSBSim's messages into a :class:`MessageLog` and its stray output off stdout, for the block."""
+    log = MessageLog()
+    previous = jsbsim.get_logger()
+    jsbsim.set_logger(log)
+    try:
+        with captured_stdout() as stray:
+            yield log
+    finally:
+        jsbsim.set_logger(previous)
+    log.messages += [text.strip() for text in stray if text.strip()]
+
+
 def new_fdm(aircraft: str, output_dir: Path) -> jsbsim.FGFDMExec:
-    """A quiet JSBSim instance with ``aircraft`` loaded from the package, writing only into ``output_dir``."""
-    with captured_stdout():
-        fdm = jsbsim.FGFDMExec(None)
-        fdm.set_debug_level(0)
-        fdm.set_output_path(str(output_dir))
-        if not fdm.load_model(aircraft):
-            raise SetupError(f"JSBSim could not load the aircraft {aircraft!r}")
-        fdm.disable_input()
+    """A JSBSim instance with ``aircraft`` loaded from the package, writing only into ``output_dir``.
+
+    Call it inside :func:`quiet_jsbsim`.
+    """
+    fdm = jsbsim.FGFDMExec(None)
+    fdm.set_debug_level(0)
+    fdm.set_output_path(str(output_dir))
+    if not fdm.load_model(aircraft):
+        raise SetupError(f"JSBSim could not load the aircraft {aircraft!r}")
+    fdm.disable_input()
     return fdm
 
 
@@ -177,9 +229,7 @@ def set_start(fdm: jsbsim.FGFDMExec, start: Start, bank_rad: float) -> None:
 
 
 def _run_ic(fdm: jsbsim.FGFDMExec) -> None:
-    with captured_stdout():
-        ok = fdm.run_ic()
-    if not ok:
+    if not fdm.run_ic():
         raise SetupError("JSBSim rejected the initial conditions (run_ic failed)")
 
 
@@ -259,19 +309,15 @@ def start_engines(fdm: jsbsim.FGFDMExec) -> None:
     fdm["propulsion/fuel_freeze"] = 1
 
 
-def trim(fdm: jsbsim.FGFDMExec, mode: int) -> None:
-    """``fdm.do_trim(mode)`` with JSBSim's printing kept off stdout; :class:`TrimFailedError` if it fails."""
+def trim(fdm: jsbsim.FGFDMExec, mode: int, log: MessageLog) -> None:
+    """``fdm.do_trim(mode)``; :class:`TrimFailedError` with JSBSim's own words if it fails."""
     name = {TRIM_STRAIGHT: "straight and level", TRIM_TURN: "steady turn"}.get(mode, str(mode))
-    failure = None
-    with captured_stdout() as text:
-        try:
-            fdm.do_trim(mode)
-        except jsbsim.TrimFailureError as error:
-            failure = str(error)
-    said = " ".join(line.strip().removeprefix("Sorry, ") for line in "".join(text).splitlines() if line.strip())
-    if failure is not None or fdm["simulation/trim-completed"] != 1.0:
-        detail = f" (JSBSim: {said})" if "trimmable" in said else ""
-        raise TrimFailedError(f"JSBSim's {name} trim failed{detail}")
+    first = len(log.messages)
+    with contextlib.suppress(jsbsim.TrimFailureError):  # judged by trim-completed below, which covers both
+        fdm.do_trim(mode)
+    if fdm["simulation/trim-completed"] != 1.0:
+        said = "; ".join(m.removeprefix("Sorry, ") for m in log.messages[first:] if "trimmable" in m)
+        raise TrimFailedError(f"JSBSim's {name} trim failed" + (f" (JSBSim: {said})" if said else ""))
 
 
 def effective_gravity_mps2(gravitation_mps2: float, radius_m: float, latitude_rad: float) -> float:
@@ -356,7 +402,7 @@ def trim_point(fdm: jsbsim.FGFDMExec) -> TrimPoint:
     )
 
 
-def prepare(fdm: jsbsim.FGFDMExec, start: Start, bank_rad: float) -> TrimPoint:
+def prepare(fdm: jsbsim.FGFDMExec, start: Start, bank_rad: float, log: MessageLog) -> TrimPoint:
     """Start condition, weight, engines and trim (straight if ``bank_rad`` is 0, else a steady turn)."""
     set_start(fdm, start, bank_rad)
     _run_ic(fdm)
@@ -365,7 +411,7 @@ def prepare(fdm: jsbsim.FGFDMExec, start: Start, bank_rad: float) -> TrimPoint:
     _run_ic(fdm)
     check_start(fdm, start)
     start_engines(fdm)
-    trim(fdm, TRIM_TURN if bank_rad else TRIM_STRAIGHT)
+    trim(fdm, TRIM_TURN if bank_rad else TRIM_STRAIGHT, log)
     return trim_point(fdm)
 
 
@@ -375,9 +421,9 @@ def trim_at(aircraft: str, start: Start, bank_rad: float = 0.0) -> TrimPoint:
     Models that are calibrated from several JSBSim trims (a drag polar over speeds) call this through
     :class:`validation.models.ModelContext`. Raises :class:`JsbsimError` subclasses like :func:`fly`.
     """
-    with tempfile.TemporaryDirectory(prefix="flightsim-jsbsim-") as folder:
+    with tempfile.TemporaryDirectory(prefix="flightsim-jsbsim-") as folder, quiet_jsbsim() as log:
         fdm = new_fdm(aircraft, Path(folder))
-        return prepare(fdm, start, bank_rad)
+        return prepare(fdm, start, bank_rad, log)
 
 
 # --- flying ------------------------------------------------------------------------------------------------
@@ -412,6 +458,11 @@ RECORDED: tuple[str, ...] = (
     "forces/fbz-total-lbs",
     "inertia/mass-slugs",
     "atmosphere/rho-slugs_ft3",
+    "aero/qbar-psf",
+    "metrics/Sw-sqft",
+    "atmosphere/total-wind-east-fps",
+    "atmosphere/total-wind-north-fps",
+    "atmosphere/total-wind-down-fps",
 )
 _COLUMN = {name: i for i, name in enumerate(RECORDED)}
 
@@ -491,9 +542,10 @@ def fly(case: Case) -> JsbsimFlight:
     Raises :class:`SetupError`, :class:`TrimFailedError` or :class:`FlightLostError`; a flight that does
     not settle is returned, with ``unsettled`` saying how.
     """
-    with tempfile.TemporaryDirectory(prefix="flightsim-jsbsim-") as folder:
+    bank = case.manoeuvre.bank_rad if case.manoeuvre.kind == "level_turn" else 0.0
+    with tempfile.TemporaryDirectory(prefix="flightsim-jsbsim-") as folder, quiet_jsbsim() as log:
         fdm = new_fdm(case.aircraft, Path(folder))
-        point = prepare(fdm, case.start, case.manoeuvre.bank_rad if case.manoeuvre.kind == "level_turn" else 0.0)
+        point = prepare(fdm, case.start, bank, log)
         records = _fly_loop(fdm, case, point)
     dt = float(np.median(np.diff(records[:, _COLUMN["simulation/sim-time-sec"]])))
     trajectory = build_trajectory(records, case.start.latitude_deg, case.start.longitude_deg)
@@ -583,6 +635,8 @@ def build_trajectory(records: np.ndarray, origin_latitude_deg: float, origin_lon
     )
     weight = mass * gravity
     lift = col("forces/fwz-aero-lbs") * LBF_TO_N
+    drag = col("forces/fwx-aero-lbs") * LBF_TO_N
+    q_times_s = col("aero/qbar-psf") * col("metrics/Sw-sqft") * LBF_TO_N  # psf x ft^2 = lbf
     f_east, f_north, f_up = body_to_local(
         phi,
         theta,
@@ -613,7 +667,7 @@ def build_trajectory(records: np.ndarray, origin_latitude_deg: float, origin_lon
         "roll_rate_radps": col("velocities/phidot-rad_sec"),
         "thrust_n": records[:, -1] * LBF_TO_N,
         "lift_n": lift,
-        "drag_n": col("forces/fwx-aero-lbs") * LBF_TO_N,
+        "drag_n": drag,
         "weight_n": weight,
         "f_vertical_n": f_up,
         "f_forward_n": f_east * np.sin(psi) + f_north * np.cos(psi),
@@ -621,6 +675,11 @@ def build_trajectory(records: np.ndarray, origin_latitude_deg: float, origin_lon
         "accel_east_mps2": np.gradient(v_east, time),
         "accel_north_mps2": np.gradient(v_north, time),
         "accel_up_mps2": np.gradient(v_up, time),
+        "wind_east_mps": col("atmosphere/total-wind-east-fps") * FPS_TO_MPS,
+        "wind_north_mps": col("atmosphere/total-wind-north-fps") * FPS_TO_MPS,
+        "wind_up_mps": -col("atmosphere/total-wind-down-fps") * FPS_TO_MPS,
+        "lift_coefficient": lift / q_times_s,
+        "drag_coefficient": drag / q_times_s,
         "load_factor": lift / weight,
         "density_kgpm3": col("atmosphere/rho-slugs_ft3") * SLUG_PER_FT3_TO_KG_PER_M3,
     }

@@ -16,8 +16,11 @@ from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from flightsim_cli import __version__
 from flightsim_cli.atomic_files import atomic_output
+from flightsim_cli.core.trajectory import Trajectory
 from flightsim_cli.mcap_log import write_log
 from flightsim_cli.plotting import difference_figure, overlay_figure
 from flightsim_cli.units import si_unit
@@ -32,6 +35,7 @@ RESULTS_FORMAT = "flightsim validation results 1"
 REPORT_NAME = "report.md"
 STATUS_WORDS = {"pass": "PASS", "fail": "FAIL", "error": "ERROR"}
 DIFFERENCE_FIELDS = ["altitude_m", "speed_mps", "east_m", "north_m", "track_rad"]
+OUTPUT_RATE_HZ = 20.0  # samples per second in the logs and figures (flightsim's default log rate); checks use all
 MISSING = "-"  # how a figure that could not be measured is shown
 
 
@@ -315,12 +319,14 @@ def write_junit(path: Path, suite: SuiteResult) -> None:
 # --- the Markdown report, its figures and logs -------------------------------------------------------------
 
 
-def _markdown_table(header: list[str], rows: Iterable[list[str]]) -> list[str]:
+def _markdown_table(header: list[str], rows: Iterable[list[str]], align: str) -> list[str]:
+    """A Markdown table; ``align`` has an ``l`` or ``r`` per column (left or right)."""
+
     def escape(cell: str) -> str:
         return cell.replace("|", "\\|")
 
     lines = ["| " + " | ".join(escape(c) for c in header) + " |"]
-    lines.append("|" + "|".join("---" if i == 0 else "---:" for i in range(len(header))) + "|")
+    lines.append("|" + "|".join("---:" if a == "r" else "---" for a in align) + "|")
     lines += ["| " + " | ".join(escape(c) for c in row) + " |" for row in rows]
     return lines
 
@@ -355,6 +361,18 @@ def flight_metadata(result: CaseResult, flight: FlightResult) -> dict[str, str]:
     return metadata
 
 
+def decimated(trajectory: Trajectory, rate_hz: float = OUTPUT_RATE_HZ) -> Trajectory:
+    """Every n-th sample for about ``rate_hz`` samples per second, always keeping the last one."""
+    time = trajectory.time_s
+    if len(time) < 3:
+        return trajectory
+    step = max(1, round(1.0 / (rate_hz * float(np.median(np.diff(time))))))
+    keep = np.zeros(len(time), dtype=bool)
+    keep[::step] = True
+    keep[-1] = True
+    return Trajectory({name: values[keep] for name, values in trajectory.columns.items()}, trajectory.events)
+
+
 def write_logs(directory: Path, result: CaseResult) -> list[Path]:
     """One MCAP log per flight of the case (JSBSim's and each model's), same channels, for Foxglove overlays."""
     case = result.case
@@ -363,7 +381,7 @@ def write_logs(directory: Path, result: CaseResult) -> list[Path]:
         path = directory / log_name(case, flight.name)
         write_log(
             path,
-            flight.trajectory,
+            decimated(flight.trajectory),
             origin_latitude_deg=case.start.latitude_deg,
             origin_longitude_deg=case.start.longitude_deg,
             origin_altitude_m=0.0,  # the ground is at sea level; WGS 84 height of sea level taken as 0
@@ -380,7 +398,7 @@ def write_figures(directory: Path, result: CaseResult) -> list[Path]:
     if not result.flights:
         return []
     names = case_files(result.case)
-    flights = [(display_name(flight.name), flight.trajectory) for flight in result.flights]
+    flights = [(display_name(flight.name), decimated(flight.trajectory)) for flight in result.flights]
     overlay = directory / names["overlay"]
     overlay_figure(flights, overlay, title=f"{result.case.name}: {result.case.description}")
     paths = [overlay]
@@ -408,7 +426,7 @@ def case_markdown(result: CaseResult) -> list[str]:
         lines += [f"- {trim_line(result)}", f"- {parameter_line(result)}", ""]
     if result.flights:
         header, rows = table_rows(result)
-        lines += [*_markdown_table(header, rows), ""]
+        lines += [*_markdown_table(header, rows, "ll" + "r" * (len(header) - 2)), ""]
         notes = coordinated_turn_lines(result) + [f"{f.name}: {f.note}" for f in result.flights if f.note]
         lines += [f"- {note}" for note in notes]
         if notes:
@@ -440,7 +458,7 @@ def report_markdown(suite: SuiteResult) -> str:
         "",
     ]
     rows = [[r.case.name, STATUS_WORDS[r.status], f"{r.wall_time_s:.2f} s", r.problem or ""] for r in suite.results]
-    lines += [*_markdown_table(["case", "status", "time", "problem"], rows), ""]
+    lines += [*_markdown_table(["case", "status", "time", "problem"], rows, "llrl"), ""]
     for result in suite.results:
         lines += case_markdown(result)
     return "\n".join(lines).rstrip() + "\n"

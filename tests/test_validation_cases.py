@@ -1,0 +1,231 @@
+"""Validation case files: the shipped ones load to SI, and bad ones are reported as FILE:LINE: field: message."""
+
+from __future__ import annotations
+
+import math
+import textwrap
+from pathlib import Path
+
+import pytest
+
+from flightsim_cli.yaml_source import InputFileError
+from validation.cases import Tolerance, load_case
+from validation.conversions import DEG_TO_RAD, FT_TO_M, KT_TO_MPS, LB_TO_KG
+from validation.figures import FIGURES
+from validation.runner import shipped_case_paths
+
+GOOD = """\
+aircraft: c172p
+start:
+  altitude: 500 ft
+  calibrated_airspeed: 76 kt
+  weight: 2400 lb
+manoeuvre:
+  kind: climb
+  throttle: 1.0
+duration: 60 s
+window: {start: 30 s, end: 60 s}
+models: [paper]
+"""
+
+TURN = """\
+aircraft: c172p
+start:
+  altitude: 3000 ft
+  true_airspeed: 100 kt
+  weight: 1880 lb
+manoeuvre:
+  kind: level_turn
+  bank: -30 deg
+duration: 60 s
+window: {start: 30 s, end: 60 s}
+models: [paper, paper_gamma]
+"""
+
+
+def write(tmp_path: Path, text: str, name: str = "case") -> Path:
+    path = tmp_path / f"{name}.yaml"
+    path.write_text(textwrap.dedent(text), encoding="utf-8")
+    return path
+
+
+def problems(tmp_path: Path, text: str) -> list[str]:
+    """The lines of the InputFileError that loading ``text`` raises, with the file name stripped."""
+    path = write(tmp_path, text)
+    with pytest.raises(InputFileError) as raised:
+        load_case(path)
+    return [line.removeprefix(f"{path}:") for line in str(raised.value).splitlines()]
+
+
+def test_every_shipped_case_loads() -> None:
+    paths = shipped_case_paths()
+    assert len(paths) >= 6
+    for path in paths:
+        case = load_case(path)
+        assert case.reference_path == path.parent.parent / "reference" / f"{path.stem}.json"
+        assert case.models == ("paper", "paper_gamma")
+        assert case.regression.default == Tolerance(relative=1e-4)
+
+
+def test_a_case_is_read_in_si(tmp_path: Path) -> None:
+    case = load_case(write(tmp_path, GOOD, "climb"))
+    assert case.name == "climb"
+    assert case.description == "climb"
+    assert case.start.altitude_m == pytest.approx(500 * FT_TO_M)
+    assert case.start.airspeed_mps == pytest.approx(76 * KT_TO_MPS)
+    assert case.start.airspeed_kind == "calibrated"
+    assert case.start.weight_kg == pytest.approx(2400 * LB_TO_KG)
+    assert case.start.loading == "payload"
+    assert case.start.payload_stations is None
+    assert case.manoeuvre.kind == "climb"
+    assert case.manoeuvre.throttle == 1.0
+    assert case.manoeuvre.mixture == 1.0
+    assert (case.window.start_s, case.window.end_s, case.duration_s) == (30.0, 60.0, 60.0)
+    assert case.reference_path == tmp_path / "climb.reference.json"
+    assert case.flights == ("jsbsim", "paper")
+
+
+def test_a_turn_case_and_its_tolerances(tmp_path: Path) -> None:
+    text = TURN + textwrap.dedent("""\
+        autopilot:
+          sideslip_p: 0.1
+          settle: {bank: 1 deg}
+        regression:
+          default: 0.1%
+          paper: {default: 1%, turn_rate: {absolute: 0.01 deg/s, relative: 2%}}
+        fidelity:
+          paper_gamma: {turn_radius: 3%, load_factor: 0.01}
+        """)
+    case = load_case(write(tmp_path, text))
+    assert case.start.airspeed_kind == "true"
+    assert case.manoeuvre.bank_rad == pytest.approx(-30 * DEG_TO_RAD)
+    assert case.gains.sideslip_p == 0.1
+    assert case.gains.bank_p == 0.05  # the others keep their defaults
+    assert case.settle.bank_rad == pytest.approx(DEG_TO_RAD)
+    bands = case.regression
+    assert bands.band_for("jsbsim", "turn_rate") == Tolerance(relative=1e-3)
+    assert bands.band_for("paper", "load_factor") == Tolerance(relative=1e-2)
+    assert bands.band_for("paper", "turn_rate") == Tolerance(absolute=pytest.approx(0.01 * DEG_TO_RAD), relative=0.02)
+    assert case.fidelity == {"paper_gamma": {"turn_radius": Tolerance(relative=0.03), "load_factor": Tolerance(0.01)}}
+
+
+def test_tolerance_bands_and_their_description() -> None:
+    spec = FIGURES["flight_path_angle"]
+    both = Tolerance(absolute=0.5 * DEG_TO_RAD, relative=0.05)
+    assert both.band(0.1) == pytest.approx(0.5 * DEG_TO_RAD + 0.005)
+    assert both.band(-0.1) == both.band(0.1)
+    assert Tolerance(absolute=1.0).band(math.nan) == 1.0
+    assert both.describe(spec) == "0.5 deg + 5%"
+    assert Tolerance(relative=0.05).describe(spec) == "5%"
+
+
+BAD_CASES = [
+    # (what is changed, the text, an expected "LINE: field: message" of the error)
+    ("unknown field", GOOD + "durration: 60 s\n", "12: durration: unknown field; did you mean 'duration'?"),
+    ("unknown aircraft", GOOD.replace("c172p", "c127p"), "1: aircraft: JSBSim has no aircraft 'c127p'; did you mean"),
+    (
+        "two airspeeds",
+        GOOD.replace("  weight:", "  true_airspeed: 80 kt\n  weight:"),
+        "5: start.true_airspeed: give exactly one of calibrated_airspeed and true_airspeed (both are given)",
+    ),
+    (
+        "no airspeed",
+        GOOD.replace("  calibrated_airspeed: 76 kt\n", ""),
+        "2: start: give exactly one of calibrated_airspeed and true_airspeed (neither is given)",
+    ),
+    ("wrong unit", GOOD.replace("500 ft", "500 kt"), "3: start.altitude: '500 kt' is not a length"),
+    (
+        "wrong type",
+        GOOD.replace("2400 lb", "true"),
+        "5: start.weight: expected a number or a string with a unit, got a boolean (true)",
+    ),
+    ("zero weight", GOOD.replace("2400 lb", "0 lb"), "5: start.weight: must be greater than 0 kg, got '0 lb'"),
+    ("missing field", GOOD.replace("duration: 60 s\n", ""), "duration: is required"),
+    ("missing section", GOOD.replace("  altitude", "  xaltitude").split("start:")[0] + "x: 1\n", "start: is required"),
+    (
+        "window beyond the flight",
+        GOOD.replace("end: 60 s", "end: 90 s"),
+        "10: window.end: the window ends at 90 s, after the flight (60 s)",
+    ),
+    (
+        "empty window",
+        GOOD.replace("start: 30 s, end: 60 s", "start: 30 s, end: 30.5 s"),
+        "10: window.end: the window must last at least 1 s",
+    ),
+    ("throttle above 1", GOOD.replace("throttle: 1.0", "throttle: 1.5"), "8: manoeuvre.throttle: must be from 0 to 1"),
+    ("unknown manoeuvre", GOOD.replace("kind: climb", "kind: loop"), "7: manoeuvre.kind: must be one of climb"),
+    (
+        "turn field in a climb",
+        GOOD.replace("throttle: 1.0", "throttle: 1.0\n  bank: 30 deg"),
+        "9: manoeuvre.bank: unknown field; expected one of: kind, throttle, mixture",
+    ),
+    ("bank too steep", TURN.replace("-30 deg", "85 deg"), "8: manoeuvre.bank: a level turn's bank must be 5 to 75 deg"),
+    ("unknown model", GOOD.replace("[paper]", "[papr]"), "11: models[0]: no model 'papr' is registered; did you mean"),
+    ("model twice", GOOD.replace("[paper]", "[paper, paper]"), "11: models[1]: model 'paper' is listed twice"),
+    ("no models", GOOD.replace("[paper]", "[]"), "11: models: must list at least one model"),
+    ("latitude", GOOD.replace("  weight", "  latitude: 95 deg\n  weight"), "start.latitude: must be within +-89 deg"),
+    (
+        "stations with fuel",
+        GOOD.replace("  weight: 2400 lb", "  weight: 2400 lb\n  loading: fuel\n  payload_stations: [1]"),
+        "start.payload_stations: applies only to loading: payload",
+    ),
+    (
+        "figure not in a climb",
+        GOOD + "regression:\n  jsbsim: {turn_rate: 1%}\n",
+        "13: regression.jsbsim.turn_rate: is not measured in a climb",
+    ),
+    (
+        "comparison figure for JSBSim",
+        GOOD + "regression:\n  jsbsim: {altitude_rms_difference: 1 ft}\n",
+        "regression.jsbsim.altitude_rms_difference: compares a model with JSBSim",
+    ),
+    (
+        "unknown figure",
+        GOOD + "regression:\n  paper: {climb_rat: 1%}\n",
+        "13: regression.paper.climb_rat: no figure 'climb_rat'; did you mean 'climb_rate'?",
+    ),
+    (
+        "absolute default",
+        GOOD + "regression:\n  default: 1 ft\n",
+        "13: regression.default: a default applies to figures of different units: give it as a percentage",
+    ),
+    ("negative tolerance", GOOD + "regression:\n  default: -1%\n", "13: regression.default: must not be negative"),
+    (
+        "tolerance of the wrong kind",
+        GOOD + "fidelity:\n  paper: {climb_rate: 5 deg}\n",
+        "13: fidelity.paper.climb_rate: '5 deg' is not a speed",
+    ),
+    (
+        "fidelity for a model not flown",
+        GOOD + "fidelity:\n  paper_gamma: {climb_rate: 5%}\n",
+        "13: fidelity.paper_gamma: model 'paper_gamma' is not flown in this case: add it to models",
+    ),
+    (
+        "flight not in the case",
+        GOOD + "regression:\n  point_mass: {climb_rate: 5%}\n",
+        "13: regression.point_mass: no flight 'point_mass' in this case",
+    ),
+    (
+        "unknown gain",
+        GOOD + "autopilot:\n  bank_pp: 0.1\n",
+        "13: autopilot.bank_pp: unknown field; did you mean 'bank_p'?",
+    ),
+    ("negative gain", GOOD + "autopilot:\n  bank_p: -0.1\n", "13: autopilot.bank_p: a gain must not be negative"),
+    ("bad YAML", GOOD + "window: [\n", "invalid YAML"),
+    ("duplicate key", GOOD + "duration: 30 s\n", "12: duration: duplicate key"),
+    ("not a mapping", "- a\n- b\n", "1: a validation case file must be a YAML mapping of fields, not a list"),
+]
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"), [(text, expected) for _, text, expected in BAD_CASES], ids=[name for name, *_ in BAD_CASES]
+)
+def test_bad_case_files_are_reported_by_line_and_field(tmp_path: Path, text: str, expected: str) -> None:
+    lines = problems(tmp_path, text)
+    assert any(expected in line for line in lines), lines
+
+
+def test_all_problems_of_a_file_are_reported_at_once(tmp_path: Path) -> None:
+    text = GOOD.replace("500 ft", "-5 ft").replace("throttle: 1.0", "throttle: 2").replace("[paper]", "[x]")
+    lines = problems(tmp_path, text)
+    assert [line.split(":")[0] for line in lines] == ["3", "8", "11"], lines
