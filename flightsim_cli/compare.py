@@ -20,7 +20,6 @@ and the final states (each log's last sample) agree within tolerance.
 
 from __future__ import annotations
 
-import difflib
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -292,7 +291,8 @@ def _ratio(numerator: np.ndarray, denominator: np.ndarray) -> np.ndarray:
 # twice positions. Fields that go beyond tolerance at the same sample are listed in this order, cause first.
 _STAGES: dict[str, int] = {
     **dict.fromkeys(("thrust_n", "pitch_rate_degps", "roll_rate_degps", "pitch_deg", "bank_deg"), 0),
-    **dict.fromkeys(("heading_deg", "angle_of_attack_deg", "density_kgpm3"), 0),
+    **dict.fromkeys(("heading_deg", "angle_of_attack_deg", "density_kgpm3", "lift_coefficient", "drag_coefficient"), 0),
+    **dict.fromkeys(("wind_east_mps", "wind_north_mps", "wind_up_mps"), 0),
     **dict.fromkeys(("lift_n", "drag_n", "weight_n"), 1),
     **dict.fromkeys(("f_vertical_n", "f_forward_n", "f_side_n", "load_factor"), 2),
     **dict.fromkeys(("accel_east_mps2", "accel_north_mps2", "accel_up_mps2"), 3),
@@ -301,6 +301,7 @@ _STAGES: dict[str, int] = {
     **dict.fromkeys(("east_m", "north_m", "altitude_m"), 5),
 }
 UNSTAGED = 6  # a field not in the table above (a column added later) comes after all the others
+_FIELD_ORDER = {f.name: i for i, f in enumerate(FIELDS)}  # the last tie-break: the log's order
 
 
 def field_stage(name: str) -> int:
@@ -321,9 +322,10 @@ def rank_fields(fields: Sequence[FieldComparison]) -> tuple[FieldComparison, ...
     control in that control's input. The largest ratio is kept as :attr:`Comparison.largest`.
     """
 
-    def key(f: FieldComparison) -> tuple[bool, float, int, float]:
+    def key(f: FieldComparison) -> tuple[bool, float, int, float, int]:
         onset = math.inf if f.first_beyond_s is None else f.first_beyond_s
-        return (f.passed, onset, field_stage(f.field) if not f.passed else 0, -f.worst_ratio)
+        stage = field_stage(f.field) if not f.passed else 0
+        return (f.passed, onset, stage, -f.worst_ratio, _FIELD_ORDER.get(f.field, len(_FIELD_ORDER)))
 
     return tuple(sorted(fields, key=key))
 
@@ -342,21 +344,54 @@ def compare_events(
 ) -> tuple[EventDifference, ...]:
     """The events that differ, in time order.
 
-    The two logs' events are aligned by kind in order (``difflib``), so one event more or less shows as that
-    event, not as a shift of all that follow; aligned events must agree in time within ``tolerance_s`` (s).
-    Texts are not compared: they quote rounded values (a contact speed) that may differ within tolerance.
+    The events of each kind are aligned in time order (:func:`align_events`), so an event more or less shows
+    as that one event, not as a shift of all that follow, and an event at another time as moved. Texts are
+    not compared: they quote rounded values (a contact speed) that may differ within tolerance.
     """
-    kinds = difflib.SequenceMatcher(None, [e.kind for e in baseline], [e.kind for e in candidate], autojunk=False)
     found: list[EventDifference] = []
-    for tag, b_start, b_end, c_start, c_end in kinds.get_opcodes():
-        if tag == "equal":
-            for b, c in zip(baseline[b_start:b_end], candidate[c_start:c_end], strict=True):
-                if not abs(c.time_s - b.time_s) <= tolerance_s:
-                    found.append(EventDifference(b.kind, b.time_s, c.time_s, c.text))
-            continue
-        found += [EventDifference(e.kind, e.time_s, None, e.text) for e in baseline[b_start:b_end]]
-        found += [EventDifference(e.kind, None, e.time_s, e.text) for e in candidate[c_start:c_end]]
+    for kind in dict.fromkeys(e.kind for e in (*baseline, *candidate)):
+        ours = [e for e in baseline if e.kind == kind]
+        theirs = [e for e in candidate if e.kind == kind]
+        for b, c in align_events(ours, theirs, tolerance_s):
+            if b is None and c is not None:
+                found.append(EventDifference(kind, None, c.time_s, c.text))
+            elif c is None and b is not None:
+                found.append(EventDifference(kind, b.time_s, None, b.text))
+            elif b is not None and c is not None and not abs(c.time_s - b.time_s) <= tolerance_s:
+                found.append(EventDifference(kind, b.time_s, c.time_s, c.text))
     return tuple(sorted(found, key=_event_time))
+
+
+def align_events(
+    baseline: Sequence[Event], candidate: Sequence[Event], tolerance_s: float
+) -> list[tuple[Event | None, Event | None]]:
+    """Pairs of events (of one kind) matched in order, None for an event without a match in the other log.
+
+    The alignment with the fewest differences (an edit distance: an event missing, extra or at a time more
+    than ``tolerance_s`` (s) off counts one), preferring to pair events over leaving them unmatched.
+    """
+    n, m = len(baseline), len(candidate)
+    cost = [[i + j if i == 0 or j == 0 else 0 for j in range(m + 1)] for i in range(n + 1)]
+    for i in range(1, n + 1):
+        for j in range(1, m + 1):
+            moved = 0 if abs(baseline[i - 1].time_s - candidate[j - 1].time_s) <= tolerance_s else 1
+            cost[i][j] = min(cost[i - 1][j - 1] + moved, cost[i - 1][j] + 1, cost[i][j - 1] + 1)
+    pairs: list[tuple[Event | None, Event | None]] = []
+    i, j = n, m
+    while i or j:
+        moved = 1
+        if i and j:
+            moved = 0 if abs(baseline[i - 1].time_s - candidate[j - 1].time_s) <= tolerance_s else 1
+        if i and j and cost[i][j] == cost[i - 1][j - 1] + moved:
+            pairs.append((baseline[i - 1], candidate[j - 1]))
+            i, j = i - 1, j - 1
+        elif i and cost[i][j] == cost[i - 1][j] + 1:
+            pairs.append((baseline[i - 1], None))
+            i -= 1
+        else:
+            pairs.append((None, candidate[j - 1]))
+            j -= 1
+    return pairs[::-1]
 
 
 def _event_time(item: EventDifference) -> float:

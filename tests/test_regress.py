@@ -1,0 +1,331 @@
+"""``flightsim regress``: the shipped scenarios against their committed baselines (what ``make test`` checks),
+``--update`` rewriting only what changed, a parallel run equal to a serial one, determinism, exit codes.
+
+Most tests use small variants of the 10 s minimal scenario so that a whole regression takes a fraction of a
+second; the first runs the real thing.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+from xml.etree import ElementTree as ET
+
+import pytest
+from click.testing import CliRunner, Result
+
+from flightsim_cli.cli import main
+from flightsim_cli.mcap_log import read_log
+from tests.conftest import MINIMAL_SCENARIO, SCENARIOS
+
+BASELINES = SCENARIOS / "baselines"
+
+
+def invoke(*args: str | Path) -> Result:
+    """Run ``flightsim ARGS`` in-process; never a traceback."""
+    result = CliRunner().invoke(main, [str(a) for a in args])
+    assert "Traceback" not in result.output + result.stderr, result.output + result.stderr
+    return result
+
+
+def describe(result: Result) -> str:
+    return (
+        f"exit {result.exit_code}\nstdout:\n{result.stdout}\nstderr:\n{result.stderr}\nexception: {result.exception!r}"
+    )
+
+
+def scenario_text(name: str, old: str = "", new: str = "") -> str:
+    """The minimal scenario named ``name``, with ``old`` replaced by ``new`` (exactly once) if given."""
+    text = MINIMAL_SCENARIO.replace("name: minimal", f"name: {name}")
+    if old:
+        assert text.count(old) == 1, old
+        text = text.replace(old, new)
+    return text
+
+
+def write_suite(folder: Path, scenarios: dict[str, str]) -> Path:
+    """A folder of scenario files NAME.yaml with the given texts."""
+    folder.mkdir(parents=True, exist_ok=True)
+    for name, text in scenarios.items():
+        (folder / f"{name}.yaml").write_text(text, encoding="utf-8")
+    return folder
+
+
+def lines_by_name(result: Result) -> dict[str, tuple[str, str]]:
+    """The per-scenario lines of a regress run: name -> (label, detail)."""
+    found = {}
+    for line in result.stdout.splitlines()[:-1]:
+        name, label, detail = line.split(maxsplit=2)
+        found[name] = (label, detail)
+    return found
+
+
+HEAVIER = ("mass: 1000 kg", "mass: 1010 kg")  # +1%: the weight is beyond tolerance from t = 0
+DESCRIBED = ("name: ", "description: the same flight, described\nname: ")  # other bytes, the same flight
+
+
+def test_the_shipped_scenarios_match_their_committed_baselines(tmp_path: Path) -> None:
+    # This is the regression make test runs: every shipped scenario against scenarios/baselines/NAME.mcap.
+    # A change of behaviour fails here; if it is intended, regenerate the baselines with
+    #   flightsim regress scenarios --baselines scenarios/baselines --update
+    # and commit them.
+    result = invoke("regress", SCENARIOS, "--baselines", BASELINES, "-o", tmp_path, "-j", "1")
+    assert result.exit_code == 0, describe(result)
+    names = sorted(path.stem for path in SCENARIOS.glob("*.yaml"))
+    assert sorted(lines_by_name(result)) == names
+    assert all(label == "ok" for label, _ in lines_by_name(result).values()), result.stdout
+    assert result.stdout.splitlines()[-1].startswith(f"{len(names)} scenarios: {len(names)} passed")
+    assert sorted(path.stem for path in BASELINES.glob("*.mcap")) == names  # no baseline without a scenario
+    assert result.stderr == ""
+
+
+def test_update_rewrites_only_what_changed(tmp_path: Path) -> None:
+    suite, baselines, out = tmp_path / "scenarios", tmp_path / "baselines", tmp_path / "out"
+    names = ("same", "heavier", "described", "deleted", "damaged")
+    write_suite(suite, {name: scenario_text(name) for name in names})
+    created = invoke("regress", suite, "--baselines", baselines, "-o", out, "--update", "-j", "1")
+    assert created.exit_code == 0, describe(created)
+    assert {name: label for name, (label, _) in lines_by_name(created).items()} == dict.fromkeys(names, "created")
+    assert created.stdout.splitlines()[-1] == "5 scenarios: 5 created"
+    before = {name: (baselines / f"{name}.mcap").stat() for name in names}
+    old_bytes = {name: (baselines / f"{name}.mcap").read_bytes() for name in names}
+
+    write_suite(
+        suite, {"heavier": scenario_text("heavier", *HEAVIER), "described": scenario_text("described", *DESCRIBED)}
+    )
+    (baselines / "deleted.mcap").unlink()
+    (baselines / "damaged.mcap").write_bytes(old_bytes["damaged"][:1000])
+    result = invoke("regress", suite, "--baselines", baselines, "-o", out, "--update", "-j", "1")
+    assert result.exit_code == 0, describe(result)
+    lines = lines_by_name(result)
+    assert {name: label for name, (label, _) in lines.items()} == {
+        "same": "unchanged",
+        "heavier": "updated",
+        "described": "kept",
+        "deleted": "created",
+        "damaged": "replaced",
+    }
+    assert lines["heavier"][1].startswith(f"{baselines / 'heavier.mcap'} (it was beyond: ")
+    assert "first weight_n at t = 0 s" in lines["heavier"][1]
+    assert "truncated MCAP file" in lines["damaged"][1]
+    assert lines["described"][1].endswith(": not rewritten")
+    assert result.stdout.splitlines()[-1] == "5 scenarios: 1 created, 1 replaced, 1 updated, 1 kept, 1 unchanged"
+    for name in ("same", "described"):  # not rewritten at all: the same file, untouched
+        after = (baselines / f"{name}.mcap").stat()
+        assert (after.st_ino, after.st_mtime_ns) == (before[name].st_ino, before[name].st_mtime_ns), name
+        assert (baselines / f"{name}.mcap").read_bytes() == old_bytes[name]
+    for name in ("heavier", "deleted", "damaged"):  # rewritten: now the new run's log
+        assert (baselines / f"{name}.mcap").read_bytes() == (out / f"{name}.mcap").read_bytes(), name
+    assert (baselines / "heavier.mcap").read_bytes() != old_bytes["heavier"]
+    assert sorted(p.name for p in baselines.iterdir()) == sorted(f"{n}.mcap" for n in names)  # no temporary files
+
+    check = invoke("regress", suite, "--baselines", baselines, "-o", out, "-j", "1")
+    assert check.exit_code == 0, describe(check)
+    described = lines_by_name(check)["described"]
+    assert described[0] == "ok"
+    assert described[1].startswith("within tolerance, closest ")
+    assert described[1].endswith("(the bytes differ: metadata description, the scenario file)")
+    assert check.stdout.splitlines()[-1] == "5 scenarios: 5 passed (4 identical, 1 within tolerance)"
+
+
+def test_exit_codes_failures_and_errors(tmp_path: Path) -> None:
+    suite, baselines, out = tmp_path / "scenarios", tmp_path / "baselines", tmp_path / "out"
+    write_suite(suite, {"good": scenario_text("good"), "heavier": scenario_text("heavier")})
+    assert invoke("regress", suite, "--baselines", baselines, "-o", out, "--update", "-j", "1").exit_code == 0
+
+    write_suite(suite, {"heavier": scenario_text("heavier", *HEAVIER)})
+    failed = invoke("regress", suite, "--baselines", baselines, "-o", out, "-j", "1")
+    assert failed.exit_code == 1, describe(failed)
+    label, detail = lines_by_name(failed)["heavier"]
+    assert label == "FAIL"
+    pattern = r"\d+ of \d+ fields beyond tolerance, first weight_n at t = 0 s \([\d.]+x its tolerance\); largest .+"
+    assert re.fullmatch(pattern, detail), detail
+    assert lines_by_name(failed)["good"] == ("ok", "identical to the baseline (the same bytes)")
+    assert failed.stdout.splitlines()[-1] == "2 scenarios: 1 passed (1 identical), 1 beyond tolerance"
+
+    write_suite(suite, {"new": scenario_text("new")})  # no baseline: bad input, as for compare
+    missing = invoke("regress", suite, "--baselines", baselines, "-o", out, "-j", "1")
+    assert missing.exit_code == 2, describe(missing)
+    assert lines_by_name(missing)["new"] == (
+        "ERROR",
+        f"no baseline {baselines / 'new.mcap'} (run with --update to create it)",
+    )
+
+    (suite / "new.yaml").unlink()
+    diverging = scenario_text("diverging", "speed: 50 m/s", "speed: 50 m/s\n  thrust: 1e300 N")
+    write_suite(suite, {"heavier": scenario_text("heavier"), "diverging": diverging})
+    (baselines / "diverging.mcap").write_bytes((baselines / "good.mcap").read_bytes())
+    diverged = invoke("regress", suite, "--baselines", baselines, "-o", out, "-j", "1")
+    assert diverged.exit_code == 1, describe(diverged)
+    label, detail = lines_by_name(diverged)["diverging"]
+    assert label == "ERROR"
+    assert detail.startswith("the simulation diverged at t = ")
+    assert detail.endswith("; no log written")
+
+
+def test_tolerances_reach_the_comparisons(tmp_path: Path) -> None:
+    # C_L 1e-7 larger: lift 1 mN larger, far inside every default tolerance; with an exact altitude
+    # tolerance the tiny climb it causes is caught.
+    suite, baselines, out = tmp_path / "scenarios", tmp_path / "baselines", tmp_path / "out"
+    write_suite(suite, {"lift": scenario_text("lift")})
+    assert invoke("regress", suite, "--baselines", baselines, "-o", out, "--update", "-j", "1").exit_code == 0
+    write_suite(suite, {"lift": scenario_text("lift", "lift_coefficient: 0.4", "lift_coefficient: 0.4000001")})
+    within = invoke("regress", suite, "--baselines", baselines, "-o", out, "-j", "1")
+    assert within.exit_code == 0, describe(within)
+    assert lines_by_name(within)["lift"][1].startswith("within tolerance")
+    exact = tmp_path / "exact.yaml"
+    exact.write_text("altitude_m: {abs: 0, rel: 0}\n", encoding="utf-8")
+    for options in (("--tolerances", exact), ("--tolerance", "altitude_m=0,0")):
+        beyond = invoke("regress", suite, "--baselines", baselines, "-o", out, "-j", "1", *options)
+        assert beyond.exit_code == 1, describe(beyond)
+        assert "1 of " in beyond.stdout
+        assert "fields beyond tolerance, first altitude_m at t = " in beyond.stdout
+
+
+def test_a_parallel_run_equals_a_serial_one(tmp_path: Path) -> None:
+    suite, baselines = tmp_path / "scenarios", tmp_path / "baselines"
+    names = ("alpha", "bravo", "charlie", "delta", "echo")
+    write_suite(suite, {name: scenario_text(name) for name in names})
+    assert (
+        invoke("regress", suite, "--baselines", baselines, "-o", tmp_path / "o", "--update", "-j", "1").exit_code == 0
+    )
+    write_suite(suite, {"bravo": scenario_text("bravo", *HEAVIER), "delta": scenario_text("delta", *DESCRIBED)})
+    (baselines / "echo.mcap").unlink()
+    serial = invoke("regress", suite, "--baselines", baselines, "-o", tmp_path / "serial", "-j", "1")
+    parallel = invoke("regress", suite, "--baselines", baselines, "-o", tmp_path / "parallel", "-j", "3")
+    assert serial.exit_code == parallel.exit_code == 2, describe(parallel)
+    assert parallel.stdout == serial.stdout
+    assert parallel.stderr == serial.stderr
+    assert [label for label, _ in lines_by_name(serial).values()] == ["ok", "FAIL", "ok", "ok", "ERROR"]
+    for name in names:  # a log written by a worker process is the same bytes as one written in this process
+        assert (tmp_path / "parallel" / f"{name}.mcap").read_bytes() == (
+            tmp_path / "serial" / f"{name}.mcap"
+        ).read_bytes()
+
+
+def test_logs_are_the_same_bytes_wherever_the_scenario_is_and_whoever_runs_it(tmp_path: Path) -> None:
+    # The determinism the regression relies on: the log depends on the scenario's text and file name, the
+    # platform and the versions (recorded in its metadata), not on the folder, the process or the clock.
+    text = scenario_text("where")
+    first = write_suite(tmp_path / "one" / "deep" / "folder", {"where": text})
+    second = write_suite(tmp_path / "two", {"where": text})
+    for folder, out in ((first, tmp_path / "out1"), (second, tmp_path / "out2")):
+        result = invoke("regress", folder, "--baselines", tmp_path / "b" / folder.name, "-o", out, "--update")
+        assert result.exit_code == 0, describe(result)
+    data = (tmp_path / "out1" / "where.mcap").read_bytes()
+    assert data == (tmp_path / "out2" / "where.mcap").read_bytes()
+    assert str(tmp_path).encode() not in data
+    metadata = read_log(tmp_path / "out1" / "where.mcap").metadata["flightsim"]
+    for key in ("flightsim_version", "python_version", "numpy_version", "mcap_version"):
+        assert metadata[key], key
+
+
+def test_junit_and_json_reports(tmp_path: Path) -> None:
+    suite, baselines, out = tmp_path / "scenarios", tmp_path / "baselines", tmp_path / "out"
+    write_suite(
+        suite, {"good": scenario_text("good"), "heavier": scenario_text("heavier"), "new": scenario_text("new")}
+    )
+    assert invoke("regress", suite, "--baselines", baselines, "-o", out, "--update", "-j", "1").exit_code == 0
+    write_suite(suite, {"heavier": scenario_text("heavier", *HEAVIER)})
+    (baselines / "new.mcap").unlink()
+    junit, report = tmp_path / "regress.xml", tmp_path / "regress.json"
+    result = invoke(
+        "regress", suite, "--baselines", baselines, "-o", out, "-j", "1", "--junit", junit, "--json", report
+    )
+    assert result.exit_code == 2, describe(result)
+
+    root = ET.parse(junit).getroot()
+    assert (root.tag, root.get("tests"), root.get("failures"), root.get("errors")) == ("testsuites", "3", "1", "1")
+    cases = {case.get("name"): case for case in root.iter("testcase")}
+    assert list(cases) == ["good", "heavier", "new"]
+    assert cases["good"].find("failure") is None
+    assert cases["good"].find("error") is None
+    failure = cases["heavier"].find("failure")
+    assert failure is not None
+    assert "first weight_n at t = 0 s" in (failure.get("message") or "")
+    error = cases["new"].find("error")
+    assert error is not None
+    assert error.get("type") == "no_baseline"
+
+    data = json.loads(report.read_text(encoding="utf-8"))
+    assert data["passed"] is False
+    assert [(s["name"], s["status"]) for s in data["scenarios"]] == [
+        ("good", "identical"),
+        ("heavier", "beyond"),
+        ("new", "no_baseline"),
+    ]
+    heavier = data["scenarios"][1]["comparison"]
+    assert heavier["passed"] is False
+    assert next(f for f in heavier["fields"] if not f["passed"])["field"] == "weight_n"
+
+
+def test_a_baseline_without_a_scenario_is_noted(tmp_path: Path) -> None:
+    suite, baselines, out = tmp_path / "scenarios", tmp_path / "baselines", tmp_path / "out"
+    write_suite(suite, {"kept": scenario_text("kept"), "removed": scenario_text("removed")})
+    assert invoke("regress", suite, "--baselines", baselines, "-o", out, "--update", "-j", "1").exit_code == 0
+    (suite / "removed.yaml").unlink()
+    result = invoke("regress", suite, "--baselines", baselines, "-o", out, "-j", "1")
+    assert result.exit_code == 0, describe(result)
+    assert result.stderr == "note: baselines of no scenario (removed or renamed?): removed.mcap\n"
+
+
+def test_bad_scenario_stops_everything_before_running(tmp_path: Path) -> None:
+    suite = write_suite(
+        tmp_path / "scenarios",
+        {"good": scenario_text("good"), "bad": scenario_text("bad", "mass: 1000 kg", "mass: -1 kg")},
+    )
+    out = tmp_path / "out"
+    result = invoke("regress", suite, "--baselines", tmp_path / "baselines", "-o", out, "--update")
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr.splitlines() == [
+        f"{suite / 'bad.yaml'}:5: aircraft.mass: must be greater than 0 kg, got '-1 kg'"
+    ]
+    assert result.stdout == ""
+    assert not out.exists()
+    assert not (tmp_path / "baselines").exists()
+
+
+@pytest.mark.parametrize(
+    ("setup", "message"),
+    [
+        ("no-folder", "error: {suite}: no such folder of scenarios"),
+        ("empty-folder", "error: {suite}: no scenario files (*.yaml) in it"),
+        ("no-baselines", "error: {baselines}: no such folder of baselines (create them with --update)"),
+        ("same-names", "error: {suite}/two.yaml: name 'one' is also the name of {suite}/one.yaml: they would share"),
+        ("output-is-baselines", "error: --output-dir {baselines} is the baselines folder: the new logs would"),
+        ("bad-tolerance", "error: --tolerance 'speed=1': unknown field 'speed'; did you mean 'speed_mps'?"),
+    ],
+)
+def test_bad_invocations_exit_2(tmp_path: Path, setup: str, message: str) -> None:
+    suite, baselines = tmp_path / "scenarios", tmp_path / "baselines"
+    options: list[str | Path] = ["-o", tmp_path / "out"]
+    if setup != "no-folder":
+        suite.mkdir()
+    if setup not in ("no-folder", "empty-folder"):
+        write_suite(suite, {"one": scenario_text("one")})
+    if setup != "no-baselines":
+        baselines.mkdir()
+    if setup == "same-names":
+        (suite / "two.yaml").write_text(scenario_text("one"), encoding="utf-8")
+    if setup == "output-is-baselines":
+        options = ["-o", baselines]
+    if setup == "bad-tolerance":
+        options += ["--tolerance", "speed=1"]
+    result = invoke("regress", suite, "--baselines", baselines, *options)
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr.startswith(message.format(suite=suite, baselines=baselines)), result.stderr
+    assert result.stdout == ""
+
+
+def test_jobs_must_be_positive(tmp_path: Path) -> None:
+    result = invoke("regress", tmp_path, "--baselines", tmp_path, "-j", "0")
+    assert result.exit_code == 2, describe(result)
+    assert "Invalid value for '-j' / '--jobs': 0 is not in the range x>=1." in result.stderr
+
+
+def test_help_names_the_rule_and_the_update_policy() -> None:
+    result = invoke("regress", "-h")
+    assert result.exit_code == 0, describe(result)
+    assert "|candidate - baseline| <= abs + rel *" in result.stdout
+    assert "a baseline within tolerance is kept" in " ".join(result.stdout.split())
