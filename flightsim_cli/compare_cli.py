@@ -1,11 +1,8 @@
-"""The ``compare`` and ``regress`` commands; :mod:`flightsim_cli.cli` adds them to ``flightsim``.
+"""The ``compare`` and ``regress`` commands; :mod:`flightsim_cli.cli` loads them when they are used.
 
-They follow cli.py's conventions: exit 0 within tolerance, 1 beyond it (or a run failed), 2 bad input (a
-missing or damaged log, a bad tolerance, a bad scenario), 130 interrupted; errors are one line each on
-stderr, never a traceback.
-
-cli.py imports this module to register the commands, so this module does not import cli.py (that would be
-an import cycle); :func:`fail` and the exit codes repeat cli.py's, and a test checks that they agree.
+They follow cli.py's conventions and use its :func:`~flightsim_cli.cli.fail`: exit 0 within tolerance, 1
+beyond it (or a run failed), 2 bad input (a missing or damaged log, a bad tolerance, a bad scenario), 130
+interrupted; errors are one line each on stderr, never a traceback.
 """
 
 from __future__ import annotations
@@ -19,6 +16,7 @@ from typing import Any, TypeVar
 import click
 
 from flightsim_cli.atomic_files import atomic_output
+from flightsim_cli.cli import EXIT_BAD_INPUT, EXIT_FAILED, EXIT_INTERRUPTED, InputFile, fail, load_all
 from flightsim_cli.compare import (
     TOLERANCE_RULE,
     Comparison,
@@ -44,7 +42,7 @@ from flightsim_cli.regress import (
     summary_line,
 )
 from flightsim_cli.regress import junit_testsuite as regress_testsuite
-from flightsim_cli.scenario import Scenario, load_scenario
+from flightsim_cli.scenario import Scenario
 from flightsim_cli.tolerances import (
     DEFAULT_TOLERANCES,
     Tolerances,
@@ -54,21 +52,11 @@ from flightsim_cli.tolerances import (
 )
 from flightsim_cli.yaml_source import InputFileError
 
-EXIT_FAILED = 1  # as cli.py
-EXIT_BAD_INPUT = 2  # as cli.py
-EXIT_INTERRUPTED = 130  # as cli.py
 PLOTTED_FIELDS = 4  # difference panels in the --plot figure
 
-InputFile = click.Path(exists=False, dir_okay=False, path_type=Path)  # read_log reports a missing file itself
 OutputFile = click.Path(dir_okay=False, path_type=Path)
 Folder = click.Path(file_okay=False, path_type=Path)
 F = TypeVar("F", bound=Callable[..., Any])
-
-
-def fail(message: str, code: int = EXIT_BAD_INPUT) -> None:
-    """Print ``message`` to stderr as an error and exit with ``code`` (as cli.py's ``fail``)."""
-    click.echo(f"error: {message}", err=True)
-    raise SystemExit(code)
 
 
 def tolerance_options(command: F) -> F:
@@ -365,30 +353,13 @@ def regress(
 
 
 def _load_scenarios(folder: Path) -> list[Scenario]:
-    """Every scenario of ``folder``, loaded and checked before any runs; exit 2 listing all problems."""
+    """Every scenario of ``folder``, loaded and checked before any runs (exit 2 listing all problems)."""
     if not folder.is_dir():
         fail(f"{folder}: no such folder of scenarios")
     paths = scenario_files(folder)
     if not paths:
         fail(f"{folder}: no scenario files (*.yaml) in it")
-    scenarios, problems = [], []
-    for path in paths:
-        try:
-            scenarios.append(load_scenario(path))
-        except InputFileError as error:
-            problems.append(str(error))
-    if problems:
-        click.echo("\n".join(problems), err=True)
-        raise SystemExit(EXIT_BAD_INPUT)
-    names: dict[str, Path] = {}
-    for scenario in scenarios:
-        if scenario.name in names:
-            fail(
-                f"{scenario.path}: name {scenario.name!r} is also the name of {names[scenario.name]}: "
-                "they would share a baseline (give one a different 'name')"
-            )
-        names[scenario.name] = scenario.path
-    return scenarios
+    return load_all(tuple(paths))  # as flightsim run: all problems at once; two scenarios of one name refused
 
 
 def _report_orphans(baselines: Path, scenarios: Sequence[Scenario]) -> None:

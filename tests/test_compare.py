@@ -20,7 +20,7 @@ import pytest
 from click.testing import CliRunner, Result
 from mcap.writer import Writer
 
-from flightsim_cli import cli, compare_cli
+from flightsim_cli import compare_cli
 from flightsim_cli.cli import main
 from flightsim_cli.compare import (
     Comparison,
@@ -546,19 +546,6 @@ def test_logs_that_share_no_time(shipped_logs: dict[str, Path]) -> None:
     later = replace(trajectory, columns={**trajectory.columns, "time_s": trajectory.time_s + 100.0})
     with pytest.raises(ValueError, match="the logs share no time: the baseline spans 0 to 60 s, the candidate 100"):
         compare_trajectories(trajectory, later, DEFAULT_TOLERANCES)
-
-
-def test_exit_codes_and_fail_are_those_of_cli_py(capsys: pytest.CaptureFixture[str]) -> None:
-    assert (compare_cli.EXIT_FAILED, compare_cli.EXIT_BAD_INPUT, compare_cli.EXIT_INTERRUPTED) == (
-        cli.EXIT_FAILED,
-        cli.EXIT_BAD_INPUT,
-        cli.EXIT_INTERRUPTED,
-    )
-    for fail in (cli.fail, compare_cli.fail):
-        with pytest.raises(SystemExit) as raised:
-            fail("message")
-        assert raised.value.code == 2
-    assert capsys.readouterr().err == "error: message\n" * 2
 
 
 def test_help() -> None:

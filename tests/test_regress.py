@@ -292,7 +292,7 @@ def test_bad_scenario_stops_everything_before_running(tmp_path: Path) -> None:
         ("no-folder", "error: {suite}: no such folder of scenarios"),
         ("empty-folder", "error: {suite}: no scenario files (*.yaml) in it"),
         ("no-baselines", "error: {baselines}: no such folder of baselines (create them with --update)"),
-        ("same-names", "error: {suite}/two.yaml: name 'one' is also the name of {suite}/one.yaml: they would share"),
+        ("same-names", "error: {suite}/two.yaml: name 'one' is also the name of {suite}/one.yaml: their outputs"),
         ("output-is-baselines", "error: --output-dir {baselines} is the baselines folder: the new logs would"),
         ("bad-tolerance", "error: --tolerance 'speed=1': unknown field 'speed'; did you mean 'speed_mps'?"),
     ],
