@@ -169,7 +169,8 @@ def test_the_jsbsim_log_passes_foxglove_reader(suite: SuiteRun) -> None:
     check = subprocess.run([str(MCAP_CHECK), str(path)], capture_output=True, text=True, timeout=300, check=False)
     assert check.returncode == 0, check.stdout + check.stderr
     report = json.loads(check.stdout.strip().splitlines()[-1])
-    assert report["stream"]["counts"]["/aircraft/state"] == report["indexed"]["messages"] // 3
+    assert report["stream"]["counts"]["/aircraft/state"] == len(read_log(path).trajectory)
+    assert {"/aircraft/state", "/tf", "/gps"} <= set(report["stream"]["counts"])
 
 
 def test_two_runs_give_identical_figures(suite: SuiteRun, tmp_path: Path) -> None:
@@ -206,6 +207,7 @@ def test_jsbsim_prints_nothing_on_stdout(capfd: pytest.CaptureFixture[str]) -> N
     turn = next(path for path in shipped_case_paths() if path.stem == "c172p-turn-60")
     result = invoke("-q", turn)
     assert result.exit_code == 0, explain(result)
+    assert [line.split()[0] for line in result.stdout.splitlines()] == ["PASS", "validation:"], explain(result)
     captured = capfd.readouterr()
     assert captured.out == ""
     assert captured.err == ""

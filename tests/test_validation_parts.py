@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 from pathlib import Path
 
 import numpy as np
@@ -31,7 +32,13 @@ from validation.figures import (
     linear_slope,
     turn_figures,
 )
-from validation.jsbsim_flight import TrimFailedError, body_to_local, effective_gravity_mps2, trim_at
+from validation.jsbsim_flight import (
+    TrimFailedError,
+    body_to_local,
+    captured_stdout,
+    effective_gravity_mps2,
+    trim_at,
+)
 from validation.models import derive_parameters
 from validation.reference import ReferenceError, read_reference, reference_document, write_json
 from validation.runner import Check
@@ -226,6 +233,13 @@ def test_body_to_local_rotations(
     angles: tuple[float, float, float], body: tuple[float, float, float], local: tuple[float, float, float]
 ) -> None:
     assert rotated(*angles, body) == pytest.approx(np.array(local), abs=1e-12)
+
+
+def test_captured_stdout_keeps_c_level_output_off_the_terminal(capfd: pytest.CaptureFixture[str]) -> None:
+    with captured_stdout() as text:
+        os.write(1, b"Destroyed:    FGModel\n")  # what JSBSim at debug level 2 prints past its logger
+    assert text == ["Destroyed:    FGModel\n"]
+    assert capfd.readouterr().out == ""
 
 
 def test_effective_gravity() -> None:

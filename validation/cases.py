@@ -21,8 +21,10 @@ from __future__ import annotations
 import difflib
 import math
 import os
+from collections.abc import Mapping
 from dataclasses import dataclass, field, fields
 from pathlib import Path
+from types import MappingProxyType
 from typing import Any, Literal
 
 from flightsim_cli.units import Kind, UnitError, describe_value, parse_quantity
@@ -134,7 +136,7 @@ class RegressionBands:
     """Regression bands: a default for every figure, per flight, per figure of a flight (most specific wins)."""
 
     default: Tolerance
-    per_flight: dict[str, dict[str, Tolerance]] = field(default_factory=dict)
+    per_flight: Mapping[str, Mapping[str, Tolerance]] = field(default_factory=dict)
 
     def band_for(self, flight: str, figure: str) -> Tolerance:
         """The tolerance of ``figure`` of ``flight`` (``jsbsim`` or a model's name)."""
@@ -159,7 +161,7 @@ class Case:
     gains: Gains
     settle: SettleLimits
     regression: RegressionBands
-    fidelity: dict[str, dict[str, Tolerance]]
+    fidelity: Mapping[str, Mapping[str, Tolerance]]
     reference_path: Path
 
     @property
@@ -205,9 +207,14 @@ def load_case(path: Path) -> Case:
         gains=gains,
         settle=settle,
         regression=regression,
-        fidelity=fidelity,
+        fidelity=_frozen(fidelity),
         reference_path=Path(os.path.normpath(path.parent / reference)),
     )
+
+
+def _frozen(tables: dict[str, dict[str, Tolerance]]) -> Mapping[str, Mapping[str, Tolerance]]:
+    """Read-only views of nested tolerance tables, so that a loaded case cannot be changed."""
+    return MappingProxyType({key: MappingProxyType(dict(table)) for key, table in tables.items()})
 
 
 def _suggest(value: str, options: list[str]) -> str:
@@ -453,7 +460,7 @@ def _regression(section: Section, manoeuvre: ManoeuvreKind, models: tuple[str, .
             section.error(key, f"must be a mapping of figure: tolerance, got {describe_value(value)}")
         else:
             per_flight[key] = _figure_tolerances(section.section(key), manoeuvre, flight=key)
-    return RegressionBands(default, per_flight)
+    return RegressionBands(default, _frozen(per_flight))
 
 
 def _fidelity(

@@ -8,6 +8,7 @@ path). Problems are printed one per line on stderr, never as a traceback.
 from __future__ import annotations
 
 import sys
+import time
 from pathlib import Path
 
 import click
@@ -113,10 +114,24 @@ def write_outputs(suite: SuiteResult, report: Path | None, junit: Path | None, j
     "report",
     type=click.Path(path_type=Path),
     default=None,
+    metavar="DIR",
     help="Write a Markdown report, overlay and difference figures and every flight's MCAP log into this folder.",
 )
-@click.option("--junit", type=click.Path(path_type=Path), default=None, help="Write JUnit XML (one testcase per case).")
-@click.option("--json", "json_file", type=click.Path(path_type=Path), default=None, help="Write every figure as JSON.")
+@click.option(
+    "--junit",
+    type=click.Path(path_type=Path),
+    default=None,
+    metavar="FILE",
+    help="Write JUnit XML, a testcase per case.",
+)
+@click.option(
+    "--json",
+    "json_file",
+    type=click.Path(path_type=Path),
+    default=None,
+    metavar="FILE",
+    help="Write every figure as JSON.",
+)
 @click.option(
     "--update-reference",
     is_flag=True,
@@ -148,8 +163,10 @@ def validate(
         sys.stdout.flush()
 
     suite = run_suite(loaded, references, update_reference=update_reference, on_result=show)
-    for path in write_outputs(suite, report, junit, json_file):
-        if not quiet:
-            click.echo(f"wrote {path}")
+    started = time.perf_counter()
+    written = write_outputs(suite, report, junit, json_file)
+    if written and not quiet:
+        click.echo("\n".join(f"wrote {path}" for path in written))
+        click.echo(f"outputs written in {time.perf_counter() - started:.2f} s")
     click.echo(summary_text(suite).splitlines()[-1] if quiet else summary_text(suite))
     raise SystemExit(0 if suite.passed else EXIT_FAILED)

@@ -56,7 +56,7 @@ import jsbsim
 import numpy as np
 import pymap3d
 
-from flightsim_cli.core.trajectory import Trajectory
+from flightsim_cli.core.trajectory import COLUMN_NAMES, Trajectory
 from validation.autopilot import Autopilot, Commands, Sensors, Targets, Trim
 from validation.cases import Case, Manoeuvre, Start
 from validation.conversions import (
@@ -150,9 +150,10 @@ class MessageLog(jsbsim.FGLogger):
 def captured_stdout() -> Iterator[list[str]]:
     """Send file descriptor 1 (C and C++ stdout) to a temporary file for the block.
 
-    For anything JSBSim writes past its logger. Yields a list that receives the captured text when the
-    block ends. Python's ``sys.stdout`` is flushed first and C's stdio buffers after, so nothing printed
-    before or inside the block is misplaced.
+    For anything JSBSim writes past its logger (measured: nothing at debug level 0, but at JSBSIM_DEBUG=2
+    its constructors and destructors print straight to std::cout). Yields a list that receives the
+    captured text when the block ends. Python's ``sys.stdout`` is flushed first and C's stdio buffers
+    after, so nothing printed before or inside the block is misplaced.
     """
     captured: list[str] = []
     sys.stdout.flush()
@@ -423,7 +424,9 @@ def trim_at(aircraft: str, start: Start, bank_rad: float = 0.0) -> TrimPoint:
     """
     with tempfile.TemporaryDirectory(prefix="flightsim-jsbsim-") as folder, quiet_jsbsim() as log:
         fdm = new_fdm(aircraft, Path(folder))
-        return prepare(fdm, start, bank_rad, log)
+        point = prepare(fdm, start, bank_rad, log)
+        del fdm  # JSBSim's destructors may print too: inside the quiet block
+    return point
 
 
 # --- flying ------------------------------------------------------------------------------------------------
@@ -547,6 +550,7 @@ def fly(case: Case) -> JsbsimFlight:
         fdm = new_fdm(case.aircraft, Path(folder))
         point = prepare(fdm, case.start, bank, log)
         records = _fly_loop(fdm, case, point)
+        del fdm  # JSBSim's destructors may print too: inside the quiet block
     dt = float(np.median(np.diff(records[:, _COLUMN["simulation/sim-time-sec"]])))
     trajectory = build_trajectory(records, case.start.latitude_deg, case.start.longitude_deg)
     held = records[:, _COLUMN["velocities/vc-kts"]] * KT_TO_MPS
@@ -683,7 +687,10 @@ def build_trajectory(records: np.ndarray, origin_latitude_deg: float, origin_lon
         "load_factor": lift / weight,
         "density_kgpm3": col("atmosphere/rho-slugs_ft3") * SLUG_PER_FT3_TO_KG_PER_M3,
     }
-    return Trajectory({name: np.asarray(values, dtype=float) for name, values in columns.items()})
+    missing = [name for name in COLUMN_NAMES if name not in columns]
+    if missing:
+        raise ValueError(f"JSBSim's record has no value for the trajectory column(s) {', '.join(missing)}")
+    return Trajectory({name: np.asarray(columns[name], dtype=float) for name in COLUMN_NAMES})
 
 
 def settle_check(
