@@ -16,13 +16,14 @@ import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
 import pytest
 from click.testing import CliRunner, Result
 
 from flightsim_cli.mcap_log import read_log
 from tests.conftest import MCAP_CHECK
 from validation.cli import validate
-from validation.conversions import DEG_TO_RAD, FPM_TO_MPS
+from validation.conversions import DEG_TO_RAD, FPM_TO_MPS, LB_TO_KG
 from validation.runner import shipped_case_paths
 
 SHIPPED = [path.stem for path in shipped_case_paths()]
@@ -161,6 +162,25 @@ def test_the_jsbsim_log_reads_back_with_the_same_channels(suite: SuiteRun) -> No
     bank = jsbsim.trajectory["bank_rad"]
     assert bank[-1] == pytest.approx(30.0 * DEG_TO_RAD, abs=0.01)
     assert jsbsim.trajectory.time_s[-1] == pytest.approx(60.0, abs=1e-6)
+
+
+def test_jsbsim_forces_over_mass_are_its_accelerations(suite: SuiteRun) -> None:
+    """The resultant (aero + propulsion rotated to local axes, plus the weight) against d(velocity)/dt.
+
+    They may differ by JSBSim's Coriolis acceleration 2 Omega x v: at the equator, flying level, it is vertical
+    and at most 2 Omega V = 0.0075 m/s^2 for the c172p (measured: 0.0079 vertical, 0.003 horizontal, against
+    the 5.6 m/s^2 of the turn).
+    """
+    flight = read_log(suite.report / "c172p-turn-30-jsbsim.mcap").trajectory
+    steady = flight.time_s > 5.0
+    mass = 1880.0 * LB_TO_KG  # the case's weight
+    psi = flight["heading_rad"]
+    a_side = flight["accel_east_mps2"] * np.cos(psi) - flight["accel_north_mps2"] * np.sin(psi)
+    a_forward = flight["accel_east_mps2"] * np.sin(psi) + flight["accel_north_mps2"] * np.cos(psi)
+    assert np.abs(flight["f_side_n"] / mass - a_side)[steady].max() < 0.005
+    assert np.abs(flight["f_forward_n"] / mass - a_forward)[steady].max() < 0.005
+    assert np.abs(flight["f_vertical_n"] / mass - flight["accel_up_mps2"])[steady].max() < 0.01
+    assert np.median(a_side[steady]) == pytest.approx(9.777 * math.tan(30 * DEG_TO_RAD), rel=0.02)  # g tan(phi)
 
 
 @pytest.mark.skipif(shutil.which("node") is None or not MCAP_CHECK.exists(), reason="needs node and mcap-check")

@@ -206,6 +206,11 @@ BAD_CASES = [
         "13: regression.point_mass: no flight 'point_mass' in this case",
     ),
     (
+        "relative limit on a difference",
+        GOOD + "fidelity:\n  paper: {altitude_rms_difference: 5%}\n",
+        "13: fidelity.paper.altitude_rms_difference: is a difference from JSBSim (0 when equal): give an absolute",
+    ),
+    (
         "unknown gain",
         GOOD + "autopilot:\n  bank_pp: 0.1\n",
         "13: autopilot.bank_pp: unknown field; did you mean 'bank_p'?",

@@ -481,4 +481,10 @@ def _fidelity(
                 inner.error(DEFAULT_KEY, "fidelity limits are per figure: name each figure the model must meet")
                 inner.data = {k: v for k, v in inner.data.items() if k != DEFAULT_KEY}
             limits[key] = _figure_tolerances(inner, manoeuvre, flight=key)
+            for figure, tolerance in limits[key].items():
+                if FIGURES[figure].comparison and tolerance.absolute == 0.0:
+                    unit = FIGURES[figure].display_unit
+                    inner.error(
+                        figure, f"is a difference from JSBSim (0 when equal): give an absolute limit, in {unit}"
+                    )
     return limits

@@ -64,7 +64,7 @@ FIGURES: dict[str, FigureSpec] = {
     for spec in (
         FigureSpec("climb_rate", "rate of climb (window)", "speed", "ft/min", FPM_TO_MPS, _CLIMB),
         FigureSpec("flight_path_angle", "flight-path angle (window mean)", "angle", "deg", DEG_TO_RAD, _CLIMB),
-        FigureSpec("mean_speed", "true airspeed (window mean)", "speed", "kt", KT_TO_MPS, _BOTH),
+        FigureSpec("mean_speed", "speed (window mean)", "speed", "kt", KT_TO_MPS, _BOTH),
         FigureSpec("altitude_gain", "altitude gained (whole flight)", "length", "ft", FT_TO_M, _CLIMB),
         FigureSpec("speed_change", "speed change (whole flight)", "speed", "kt", KT_TO_MPS, _CLIMB, relative=False),
         FigureSpec("turn_rate", "turn rate (window)", "angular_rate", "deg/s", DEG_TO_RAD, _TURN),
