@@ -91,7 +91,7 @@ class Span:
     candidate_samples: int
     compared_times: int
     grid: str  # "baseline" or "candidate": whose sample times were compared
-    tolerance_s: float
+    time_tolerance: Tolerance  # s
 
     @property
     def start_s(self) -> float:
@@ -106,10 +106,8 @@ class Span:
     @property
     def passed(self) -> bool:
         """Whether both ends of the spans agree within the time tolerance."""
-        return (
-            abs(self.candidate_start_s - self.baseline_start_s) <= self.tolerance_s
-            and abs(self.candidate_end_s - self.baseline_end_s) <= self.tolerance_s
-        )
+        start = times_agree(self.baseline_start_s, self.candidate_start_s, self.time_tolerance)
+        return start and times_agree(self.baseline_end_s, self.candidate_end_s, self.time_tolerance)
 
 
 @dataclass(frozen=True)
@@ -174,7 +172,7 @@ def compare_trajectories(baseline: Trajectory, candidate: Trajectory, tolerances
     Raises :class:`ComparisonError` if they share no time.
     """
     times, grid = comparison_times(baseline.time_s, candidate.time_s)
-    time_tolerance = tolerances[TIME_FIELD].abs_tol
+    time_tolerance = tolerances[TIME_FIELD]
     span = Span(
         float(baseline.time_s[0]),
         float(baseline.time_s[-1]),
@@ -340,48 +338,48 @@ def final_value(item: Field, baseline: Trajectory, candidate: Trajectory, tolera
 
 
 def compare_events(
-    baseline: Sequence[Event], candidate: Sequence[Event], tolerance_s: float
+    baseline: Sequence[Event], candidate: Sequence[Event], tolerance: Tolerance
 ) -> tuple[EventDifference, ...]:
     """The events that differ, in time order.
 
     The events of each kind are aligned in time order (:func:`align_events`), so an event more or less shows
-    as that one event, not as a shift of all that follow, and an event at another time as moved. Texts are
-    not compared: they quote rounded values (a contact speed) that may differ within tolerance.
+    as that one event, not as a shift of all that follow, and an event at another time (beyond ``tolerance``,
+    s) as moved. Texts are not compared: they quote rounded values (a contact speed) that may differ within tolerance.
     """
     found: list[EventDifference] = []
     for kind in dict.fromkeys(e.kind for e in (*baseline, *candidate)):
         ours = [e for e in baseline if e.kind == kind]
         theirs = [e for e in candidate if e.kind == kind]
-        for b, c in align_events(ours, theirs, tolerance_s):
+        for b, c in align_events(ours, theirs, tolerance):
             if b is None and c is not None:
                 found.append(EventDifference(kind, None, c.time_s, c.text))
             elif c is None and b is not None:
                 found.append(EventDifference(kind, b.time_s, None, b.text))
-            elif b is not None and c is not None and not abs(c.time_s - b.time_s) <= tolerance_s:
+            elif b is not None and c is not None and not times_agree(b.time_s, c.time_s, tolerance):
                 found.append(EventDifference(kind, b.time_s, c.time_s, c.text))
     return tuple(sorted(found, key=_event_time))
 
 
 def align_events(
-    baseline: Sequence[Event], candidate: Sequence[Event], tolerance_s: float
+    baseline: Sequence[Event], candidate: Sequence[Event], tolerance: Tolerance
 ) -> list[tuple[Event | None, Event | None]]:
     """Pairs of events (of one kind) matched in order, None for an event without a match in the other log.
 
     The alignment with the fewest differences (an edit distance: an event missing, extra or at a time more
-    than ``tolerance_s`` (s) off counts one), preferring to pair events over leaving them unmatched.
+    beyond ``tolerance`` (s) counts one), preferring to pair events over leaving them unmatched.
     """
     n, m = len(baseline), len(candidate)
     cost = [[i + j if i == 0 or j == 0 else 0 for j in range(m + 1)] for i in range(n + 1)]
     for i in range(1, n + 1):
         for j in range(1, m + 1):
-            moved = 0 if abs(baseline[i - 1].time_s - candidate[j - 1].time_s) <= tolerance_s else 1
+            moved = 0 if times_agree(baseline[i - 1].time_s, candidate[j - 1].time_s, tolerance) else 1
             cost[i][j] = min(cost[i - 1][j - 1] + moved, cost[i - 1][j] + 1, cost[i][j - 1] + 1)
     pairs: list[tuple[Event | None, Event | None]] = []
     i, j = n, m
     while i or j:
         moved = 1
         if i and j:
-            moved = 0 if abs(baseline[i - 1].time_s - candidate[j - 1].time_s) <= tolerance_s else 1
+            moved = 0 if times_agree(baseline[i - 1].time_s, candidate[j - 1].time_s, tolerance) else 1
         if i and j and cost[i][j] == cost[i - 1][j - 1] + moved:
             pairs.append((baseline[i - 1], candidate[j - 1]))
             i, j = i - 1, j - 1
@@ -392,6 +390,11 @@ def align_events(
             pairs.append((None, candidate[j - 1]))
             j -= 1
     return pairs[::-1]
+
+
+def times_agree(baseline_s: float, candidate_s: float, tolerance: Tolerance) -> bool:
+    """Whether two times (s) agree: ``|candidate - baseline| <= abs + rel * |baseline|``."""
+    return abs(candidate_s - baseline_s) <= tolerance.abs_tol + tolerance.rel_tol * abs(baseline_s)
 
 
 def _event_time(item: EventDifference) -> float:
@@ -453,16 +456,18 @@ def describe_span(span: Span) -> str:
     )
     if span.passed:
         return f"same: {span.baseline_start_s:.6g} to {span.baseline_end_s:.6g} s; {compared}"
+    tolerance = span.time_tolerance.describe("s")
     return (
         f"DIFFERS: the baseline spans {span.baseline_start_s:.6g} to {span.baseline_end_s:.6g} s, the candidate "
-        f"{span.candidate_start_s:.6g} to {span.candidate_end_s:.6g} s (tolerance {span.tolerance_s:g} s); {compared}"
+        f"{span.candidate_start_s:.6g} to {span.candidate_end_s:.6g} s (tolerance {tolerance}); {compared}"
     )
 
 
 def describe_events(comparison: Comparison) -> list[str]:
     """One line if the events match, else a line per difference."""
     if not comparison.event_differences:
-        return [f"same: {comparison.events_compared} events, times within {comparison.span.tolerance_s:g} s"]
+        within = comparison.span.time_tolerance.describe("s")
+        return [f"same: {comparison.events_compared} events, times within {within}"]
     return [f"DIFFER: {d.describe()}" for d in comparison.event_differences]
 
 
@@ -527,7 +532,8 @@ def comparison_dict(comparison: Comparison) -> dict[str, Any]:
             "candidate_samples": span.candidate_samples,
             "compared_times": span.compared_times,
             "compared_at": span.grid,
-            "tolerance_s": span.tolerance_s,
+            "abs_tolerance_s": span.time_tolerance.abs_tol,
+            "rel_tolerance": span.time_tolerance.rel_tol,
         },
         "events": {
             "passed": not comparison.event_differences,

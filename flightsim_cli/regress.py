@@ -20,12 +20,12 @@ So ``--update`` rewrites exactly the baselines a plain run would fail on. Baseli
 
 from __future__ import annotations
 
+import multiprocessing
 import os
 import signal
 from collections.abc import Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, replace
-from multiprocessing import get_context
 from pathlib import Path
 from typing import Any, Literal
 from xml.etree import ElementTree as ET
@@ -230,29 +230,66 @@ def default_jobs() -> int:
     return os.cpu_count() or 1
 
 
-def _quiet_interrupt(_signum: int, _frame: Any) -> None:
-    """A worker's SIGINT handler: end quietly; the main process reports the interruption."""
-    raise SystemExit(EXIT_INTERRUPTED)
+_busy = False  # in a worker process: whether it is running a task
+_interrupted = False  # in a worker process: whether it has been interrupted (it then starts no more tasks)
+
+
+def _worker_interrupt(_signum: int, _frame: Any) -> None:
+    """A worker's SIGINT handler: stop the task it runs (its temporary files are removed), or end if idle.
+
+    One interruption is enough: later ones are ignored while the task unwinds. The main process reports it.
+    """
+    global _interrupted  # noqa: PLW0603 - per worker process, shared with _run_in_worker
+    if _interrupted:
+        return
+    _interrupted = True
+    if _busy:
+        raise KeyboardInterrupt
+    os._exit(EXIT_INTERRUPTED)  # idle, between tasks: nothing to clean up, and no traceback from the pool
 
 
 def _init_worker() -> None:
-    signal.signal(signal.SIGINT, _quiet_interrupt)
+    signal.signal(signal.SIGINT, _worker_interrupt)
+
+
+def _run_in_worker(task: Task) -> Outcome:
+    """:func:`run_task` in a worker process; a task queued after an interruption is not started."""
+    global _busy  # noqa: PLW0603 - per worker process, read by its signal handler
+    if _interrupted:
+        raise KeyboardInterrupt
+    _busy = True
+    try:
+        return run_task(task)
+    finally:
+        _busy = False
+
+
+def _interrupt_workers() -> None:
+    """Pass an interruption of the main process on to the workers (Ctrl-C reaches them too; a kill may not)."""
+    for child in multiprocessing.active_children():
+        if os.name == "posix" and child.pid is not None:
+            os.kill(child.pid, signal.SIGINT)
+        else:  # pragma: no cover - Windows has no SIGINT to send
+            child.terminate()
 
 
 def run_tasks(tasks: Sequence[Task], jobs: int) -> Iterator[Outcome]:
     """The outcomes of ``tasks``, in their order, computed by up to ``jobs`` worker processes.
 
     With one job (or one task) everything runs in this process. Workers are started with ``spawn`` on every
-    platform (no fork of a process that may hold threads), so a run behaves the same everywhere.
+    platform (no fork of a process that may hold threads), so a run behaves the same everywhere. On Ctrl-C
+    the workers stop their runs and ``KeyboardInterrupt`` reaches the caller.
     """
     workers = min(jobs, len(tasks))
     if workers <= 1:
         yield from map(run_task, tasks)
         return
-    with ProcessPoolExecutor(workers, mp_context=get_context("spawn"), initializer=_init_worker) as pool:
+    context = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(workers, mp_context=context, initializer=_init_worker) as pool:
         try:
-            yield from pool.map(run_task, tasks)
-        except BaseException:
+            yield from pool.map(_run_in_worker, tasks)
+        except KeyboardInterrupt:
+            _interrupt_workers()
             pool.shutdown(wait=False, cancel_futures=True)
             raise
 

@@ -282,8 +282,13 @@ def test_an_extra_event_is_one_difference_not_a_shift_of_all() -> None:
         Event(20.0, "end", "e"),
     ]
     candidate = [*baseline[:2], Event(7.0, "control", "new"), *baseline[2:]]
-    assert compare_events(baseline, candidate, 1e-3) == (EventDifference("control", None, 7.0, "new"),)
-    assert compare_events(candidate, baseline, 1e-3) == (EventDifference("control", 7.0, None, "new"),)
+    assert compare_events(baseline, candidate, Tolerance(1e-3)) == (EventDifference("control", None, 7.0, "new"),)
+    assert compare_events(candidate, baseline, Tolerance(1e-3)) == (EventDifference("control", 7.0, None, "new"),)
+    moved = [Event(10.5, "control", "a")]
+    assert compare_events([Event(10.0, "control", "a")], moved, Tolerance(0.0, 0.1)) == ()  # 0.5 s < 10% of 10 s
+    assert compare_events([Event(10.0, "control", "a")], moved, Tolerance(0.0, 0.01)) == (
+        EventDifference("control", 10.0, 10.5, "a"),
+    )
 
 
 def test_ranking_earliest_first_then_cause_before_effect_then_ratio() -> None:

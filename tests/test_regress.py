@@ -8,7 +8,12 @@ second; the first runs the real thing.
 from __future__ import annotations
 
 import json
+import os
 import re
+import signal
+import subprocess
+import sys
+import time
 from pathlib import Path
 from xml.etree import ElementTree as ET
 
@@ -329,3 +334,57 @@ def test_help_names_the_rule_and_the_update_policy() -> None:
     assert result.exit_code == 0, describe(result)
     assert "|candidate - baseline| <= abs + rel *" in result.stdout
     assert "a baseline within tolerance is kept" in " ".join(result.stdout.split())
+
+
+def _cpu_seconds(pid: int) -> float:
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def _workers(pid: int) -> list[int]:
+    """The pool's worker processes among the children of ``pid`` (not multiprocessing's resource tracker)."""
+    children = [int(p) for p in Path(f"/proc/{pid}/task/{pid}/children").read_text().split()]
+    return [c for c in children if b"spawn_main" in Path(f"/proc/{c}/cmdline").read_bytes()]
+
+
+def _gone(pid: int) -> bool:
+    status = Path(f"/proc/{pid}/status")
+    return not status.exists() or "zombie" in status.read_text()
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not Path("/proc/self/task").exists(), reason="needs Linux /proc to find the worker processes")
+@pytest.mark.parametrize("whom", ["the main process", "the process group"])
+def test_ctrl_c_stops_the_workers_and_leaves_the_baselines_whole(tmp_path: Path, whom: str) -> None:
+    # Two 10-hour flights (3.6 million steps each) in two workers: interrupted while both are flying. Ctrl-C
+    # at a terminal reaches every process of the group; a kill of the main process alone must stop the
+    # workers too, not leave them flying for hours.
+    level = "speed: 50.0169614088 m/s\n  thrust: 980.665 N"  # L = W, T = D: level flight
+    long_text = MINIMAL_SCENARIO.replace("duration: 10 s", "duration: 10 h").replace("speed: 50 m/s", level)
+    suite = write_suite(tmp_path / "scenarios", {n: long_text.replace("name: minimal", f"name: {n}") for n in "ab"})
+    baselines = tmp_path / "baselines"
+    command = [sys.executable, "-m", "flightsim_cli", "regress", str(suite), "--baselines", str(baselines)]
+    process = subprocess.Popen(
+        [*command, "--update", "-j", "2", "-o", str(tmp_path / "out")],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,  # its own process group, as a shell gives a command
+    )
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline:  # both workers started and flying
+        workers = _workers(process.pid)
+        if len(workers) == 2 and all(_cpu_seconds(w) > 1.0 for w in workers):
+            break
+        time.sleep(0.05)
+    if whom == "the main process":
+        process.send_signal(signal.SIGINT)
+    else:
+        os.killpg(process.pid, signal.SIGINT)
+    stdout, stderr = process.communicate(timeout=60)
+    assert process.returncode == 130, stdout + stderr
+    assert stderr == "error: interrupted after 0 of 2 scenarios; every baseline is whole\n"
+    assert stdout == ""
+    assert not baselines.exists() or list(baselines.iterdir()) == []
+    assert len(workers) == 2
+    assert all(_gone(pid) for pid in workers)
