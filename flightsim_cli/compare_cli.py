@@ -200,7 +200,7 @@ def compare(
         _write_text(junit_path, junit_document([suite], "flightsim compare"))
         click.echo(f"junit      {junit_path}")
     if plot_path is not None:
-        for figure in _plot(plot_path, base, other, comparison, title=f"{candidate.name} against {baseline.name}"):
+        for figure in _plot(plot_path, base, other, comparison, title=f"{candidate} against {baseline}"):
             click.echo(f"figure     {figure}")
     if not comparison.passed:
         raise SystemExit(EXIT_FAILED)
