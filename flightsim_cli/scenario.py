@@ -8,11 +8,17 @@ The format is declared in :mod:`flightsim_cli.scenario_fields`. Every problem is
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
-from flightsim_cli.core.atmosphere import ConstantAtmosphere
+from flightsim_cli.core.atmosphere import (
+    BOTTOM_GEOMETRIC_M,
+    TOP_GEOMETRIC_M,
+    Atmosphere,
+    ConstantAtmosphere,
+    StandardAtmosphere,
+)
 from flightsim_cli.core.channels import InputChannels
 from flightsim_cli.core.controls import (
     Command,
@@ -29,8 +35,11 @@ from flightsim_cli.core.controls import (
 from flightsim_cli.core.dynamics import FlightModel
 from flightsim_cli.core.integrators import INTEGRATORS, StepFn
 from flightsim_cli.core.paper_model import PaperModel
-from flightsim_cli.core.vehicle import Aircraft, InitialState, World
+from flightsim_cli.core.point_mass_model import PointMassModel
+from flightsim_cli.core.vehicle import Aircraft, InitialState, LiftDragPolar, World
+from flightsim_cli.core.wind import DrydenParameters, GustSeries, Wind, dryden_gusts, mil_f_8785c_parameters
 from flightsim_cli.scenario_fields import (
+    AERODYNAMICS,
     AIRCRAFT,
     COMMAND,
     COMMAND_ACTIONS,
@@ -39,16 +48,24 @@ from flightsim_cli.scenario_fields import (
     KEYBOARD,
     LIMITS,
     MODEL,
+    MODEL_NAMES,
     ORIGIN,
     OUTPUTS,
+    PAPER_FIELDS,
+    POLAR_FIELDS,
     RAMP,
+    SHEAR,
     TOP,
+    TURBULENCE,
+    WIND,
     WORLD,
     FieldSpec,
 )
 from flightsim_cli.yaml_source import MISSING, Document, InputFileError, Section, load_document
 
 PRESET_FOLDER = "aircraft"
+MAX_GUST_SAMPLES = 10_000_000  # samples per component of a turbulence series: 80 MB, 55 h at the default step
+MODEL_OPTIONS = {"paper": ("forward_axis",), "point-mass": ("aerodynamics",)}  # which model.* each model takes
 SHIPPED_PRESETS = Path(__file__).resolve().parent.parent / "scenarios" / PRESET_FOLDER
 
 
@@ -97,6 +114,8 @@ class Scenario:
     def model(self) -> FlightModel:
         """The flight model the scenario names, with its options."""
         options = dict(self.model_options)
+        if self.model_name == "point-mass":
+            return PointMassModel(self.aircraft, self.world, aerodynamics=options["aerodynamics"])  # type: ignore[arg-type]
         return PaperModel(self.aircraft, self.world, forward_axis=options["forward_axis"])  # type: ignore[arg-type]
 
     def inputs(self) -> InputChannels:
@@ -149,9 +168,12 @@ def load_scenario(path: Path) -> Scenario:
         root.error("dt", f"must not exceed the duration ({duration:g} s), got {dt:g} s")
     name = read(root, TOP, "name") if root.has("name") else path.stem
     model_name, model_options = _read_model(root)
-    world, origin = _read_world(root.section("world"))
-    aircraft = _read_aircraft(root, document)
+    world_section = root.section("world")
+    world, origin = _read_world(world_section)
+    aircraft = _read_aircraft(root, document, model_name, dict(model_options).get("aerodynamics", ""))
     initial, thrust = _read_initial(root.section("initial", required=True))
+    _check_altitude_in_atmosphere(root, world, initial)
+    world = _with_turbulence(world, world_section.section("wind"), initial, duration)
     controls = root.section("controls")
     controls.check_keys(CONTROLS)
     limits = _read_limits(controls.section("limits"))
@@ -185,17 +207,29 @@ def load_scenario(path: Path) -> Scenario:
 
 
 def _read_model(root: Section) -> tuple[str, tuple[tuple[str, str], ...]]:
+    """The model's name and its options (each model has its own: ``MODEL_OPTIONS``)."""
     if isinstance(root.data.get("model"), str):  # the short form, model: NAME, reported as "model"
         section = Section(root.document, (), {"model": root.data["model"]})
-        return read(section, {"model": MODEL["name"]}, "model"), (("forward_axis", MODEL["forward_axis"].default),)
+        name = read(section, {"model": MODEL["name"]}, "model")
+        return name, tuple((key, MODEL[key].default) for key in MODEL_OPTIONS.get(name, ()))
     section = root.section("model")
     section.check_keys(MODEL)
     name = read(section, MODEL, "name")
-    return name, (("forward_axis", read(section, MODEL, "forward_axis")),)
+    for model, keys in MODEL_OPTIONS.items():
+        for key in keys:
+            if section.has(key) and name != model and name in MODEL_NAMES:
+                section.error(key, f"is an option of model {model}, not of model {name}")
+    return name, tuple((key, read(section, MODEL, key)) for key in MODEL_OPTIONS.get(name, ()))
 
 
 def _read_world(section: Section) -> tuple[World, Origin]:
+    """Gravity, the atmosphere, the origin and the mean wind (the turbulence is added once the flight is known)."""
     section.check_keys(WORLD)
+    atmosphere_name = read(section, WORLD, "atmosphere")
+    if atmosphere_name == "isa" and section.has("density"):
+        section.error(
+            "density", "is for atmosphere: constant (the standard atmosphere gives the density at each altitude)"
+        )
     density = read(section, WORLD, "density", exclusive_minimum=0.0)
     gravity = read(section, WORLD, "gravity", minimum=0.0)
     origin_section = section.section("origin")
@@ -205,14 +239,106 @@ def _read_world(section: Section) -> tuple[World, Origin]:
         longitude_deg=read(origin_section, ORIGIN, "longitude_deg", minimum=-180.0, maximum=180.0),
         altitude_m=read(origin_section, ORIGIN, "altitude"),
     )
-    world = World(gravity, ConstantAtmosphere(density), ground_altitude_m=origin.altitude_m)
+    atmosphere: Atmosphere = StandardAtmosphere() if atmosphere_name == "isa" else ConstantAtmosphere(density)
+    world = World(gravity, atmosphere, ground_altitude_m=origin.altitude_m, wind=_read_wind(section.section("wind")))
     return world, origin
 
 
-def _read_aircraft(root: Section, document: Document) -> Aircraft:
+def _read_wind(section: Section) -> Wind:
+    """The mean wind and its shear (m/s, 1/s); ``turbulence`` is read by :func:`_with_turbulence`."""
+    section.check_keys(WIND)
+    shear = section.section("shear")
+    shear.check_keys(SHEAR)
+    return Wind(
+        east_mps=read(section, WIND, "east"),
+        north_mps=read(section, WIND, "north"),
+        up_mps=read(section, WIND, "up"),
+        shear_east_per_s=read(shear, SHEAR, "east"),
+        shear_north_per_s=read(shear, SHEAR, "north"),
+        reference_height_m=read(shear, SHEAR, "reference_height"),
+    )
+
+
+def _check_altitude_in_atmosphere(root: Section, world: World, initial: InitialState) -> None:
+    """The standard atmosphere is defined from -5 km to 86 km above mean sea level: the flight must start there."""
+    if not isinstance(world.atmosphere, StandardAtmosphere):
+        return
+    ground = world.ground_altitude_m
+    if not BOTTOM_GEOMETRIC_M <= ground <= TOP_GEOMETRIC_M:
+        root.section("world").section("origin").error(
+            "altitude", f"must be within the standard atmosphere, -5 km to 86 km above mean sea level, got {ground:g} m"
+        )
+    elif ground + initial.height_m > TOP_GEOMETRIC_M:
+        root.section("initial").error(
+            "altitude", f"is above the standard atmosphere's top (86 km MSL): {ground + initial.height_m:g} m MSL"
+        )
+
+
+def _with_turbulence(world: World, wind: Section, initial: InitialState, duration_s: float) -> World:
+    """``world`` with the Dryden gusts of ``world.wind.turbulence`` (if given) generated for this flight."""
+    if not wind.has("turbulence"):
+        return world
+    if not isinstance(wind.data["turbulence"], dict):
+        wind.section("turbulence")  # reports it
+        return world
+    gusts = _read_turbulence(wind.section("turbulence"), initial, duration_s)
+    return world if gusts is None else replace(world, wind=replace(world.wind, gusts=gusts))
+
+
+def _read_turbulence(section: Section, initial: InitialState, duration_s: float) -> GustSeries | None:
+    """The Dryden parameters (MIL-F-8785C defaults, overridden field by field) and their series, or None on errors.
+
+    The defaults are evaluated at the initial height and speed (or ``height`` and ``airspeed``); the series
+    lies along the initial heading and covers the whole run.
+    """
+    section.check_keys(TURBULENCE)
+    severity = read(section, TURBULENCE, "severity") if section.has("severity") else None
+    seed = section.integer("seed", TURBULENCE["seed"].default, minimum=0)
+    given = {
+        key: read(section, TURBULENCE, key, minimum=0.0)
+        for key in ("sigma_u", "sigma_v", "sigma_w")
+        if section.has(key)
+    }
+    given |= {
+        key: read(section, TURBULENCE, key, exclusive_minimum=0.0)
+        for key in ("scale_u", "scale_v", "scale_w")
+        if section.has(key)
+    }
+    height = read(section, TURBULENCE, "height", exclusive_minimum=0.0) if section.has("height") else initial.height_m
+    airspeed = initial.speed_mps
+    if section.has("airspeed"):
+        airspeed = read(section, TURBULENCE, "airspeed", exclusive_minimum=0.0)
+    elif math.isfinite(airspeed) and airspeed <= 0.0:
+        section.error(
+            "airspeed", "is required: the frozen field moves past at the airspeed, and initial.speed is not positive"
+        )
+    step = read(section, TURBULENCE, "step", exclusive_minimum=0.0)
+    if severity is None and len({"sigma_u", "sigma_v", "sigma_w"} & set(given)) < 3:
+        section.error("severity", "is required unless sigma_u, sigma_v and sigma_w are all given")
+    elif step > 0.0 and math.isfinite(duration_s) and duration_s / step > MAX_GUST_SAMPLES:
+        section.error(
+            "step", f"is too fine for the duration: {duration_s / step:.3g} samples (at most {MAX_GUST_SAMPLES:g})"
+        )
+    values = [seed, height, airspeed, step, duration_s, *given.values()]
+    if section.document.errors or not all(math.isfinite(v) for v in values):
+        return None
+    defaults = mil_f_8785c_parameters(severity or "light", height, airspeed)  # scales do not depend on severity
+    parameters = DrydenParameters(
+        **{
+            name: given.get(name.rsplit("_", 1)[0], getattr(defaults, name))
+            for name in ("sigma_u_mps", "sigma_v_mps", "sigma_w_mps", "scale_u_m", "scale_v_m", "scale_w_m")
+        },
+        airspeed_mps=airspeed,
+    )
+    return dryden_gusts(parameters, initial.heading_rad, duration_s, step, seed)
+
+
+def _read_aircraft(root: Section, document: Document, model_name: str, aerodynamics: str) -> Aircraft:
     """The aircraft mapping, or a preset name, or a mapping that starts from a preset and overrides fields.
 
     A field given in the scenario is read (and reported) there; one taken from the preset, in the preset.
+    The paper's C_L, C_D and A are required by the paper model (and the point-mass model with ``aerodynamics:
+    fixed``), the polar by the point-mass model; fields that are given are checked whichever model flies.
     """
     value = root.data.get("aircraft")
     if isinstance(value, str):
@@ -226,8 +352,19 @@ def _read_aircraft(root: Section, document: Document) -> Aircraft:
 
     def get(key: str, **bounds: float) -> float:
         owner = preset if preset is not None and key not in section.data and key in preset.data else section
+        if key in needed and not owner.has(key):
+            owner.error(key, f"is required by {needed[key]}")
+            return math.nan
         return read(owner, AIRCRAFT, key, **bounds)
 
+    paper_aero = model_name == "paper" or aerodynamics == "fixed"
+    needed = dict.fromkeys(PAPER_FIELDS, "the paper model" if model_name == "paper" else "aerodynamics: fixed")
+    if model_name not in MODEL_NAMES or (model_name == "point-mass" and aerodynamics not in AERODYNAMICS):
+        needed = {}  # the model is wrong already: no requirement to report on top
+    elif not paper_aero:
+        needed = dict.fromkeys(
+            POLAR_FIELDS[:3] + POLAR_FIELDS[4:], "the point-mass model (or model.aerodynamics: fixed)"
+        )
     name = section.data.get("name") or (preset.data.get("name") or preset.document.path.stem if preset else "aircraft")
     return Aircraft(
         name=str(name),
@@ -236,6 +373,32 @@ def _read_aircraft(root: Section, document: Document) -> Aircraft:
         lift_coefficient=get("lift_coefficient"),
         drag_coefficient=get("drag_coefficient", minimum=0.0),
         frontal_area_m2=get("frontal_area", minimum=0.0),
+        polar=_read_polar(get, section),
+    )
+
+
+def _read_polar(get: Any, section: Section) -> LiftDragPolar | None:
+    """The lift curve and drag polar (None when a field is absent or wrong: reported already if it is needed)."""
+    values = {
+        "lift_slope": get("lift_slope", minimum=0.0),
+        "zero_lift_angle": get("zero_lift_angle", minimum=-math.pi / 2, maximum=math.pi / 2),
+        "max_lift_coefficient": get("max_lift_coefficient", exclusive_minimum=0.0),
+        "zero_lift_drag_coefficient": get("zero_lift_drag_coefficient", minimum=0.0),
+        "induced_drag_factor": get("induced_drag_factor", minimum=0.0),
+    }
+    low = get("min_lift_coefficient")
+    high = values["max_lift_coefficient"]
+    if math.isfinite(low) and math.isfinite(high) and not low < high:
+        section.error("min_lift_coefficient", f"must be below max_lift_coefficient ({high:g}), got {low:g}")
+    if not all(math.isfinite(v) for v in values.values()):
+        return None
+    return LiftDragPolar.from_zero_lift_angle(
+        values["lift_slope"],
+        values["zero_lift_angle"],
+        values["max_lift_coefficient"],
+        values["zero_lift_drag_coefficient"],
+        values["induced_drag_factor"],
+        low if math.isfinite(low) else None,
     )
 
 

@@ -25,6 +25,7 @@ class FieldSpec:
     default: Any = None  # None: required or optional without default (see ``required``)
     required: bool = False
     choices: tuple[str, ...] = ()
+    required_for: str = ""  # required only in some setting (e.g. "point-mass"), named in the reference
 
     @property
     def is_quantity(self) -> bool:
@@ -37,10 +38,16 @@ def _specs(*fields: FieldSpec) -> dict[str, FieldSpec]:
 
 
 INTEGRATOR_NAMES = ("rk4", "semi-implicit-euler")
-MODEL_NAMES = ("paper",)
+MODEL_NAMES = ("paper", "point-mass")
 FORWARD_AXES = ("body", "horizontal")
+AERODYNAMICS = ("polar", "fixed")
+ATMOSPHERES = ("constant", "isa")
+SEVERITIES = ("light", "moderate", "severe")
 PLOT_FORMATS = ("png", "svg", "pdf")
 KEYS = ("W", "S", "A", "D")
+
+PAPER_AERO = "paper; point-mass with aerodynamics: fixed"
+POLAR = "point-mass"
 
 TOP = _specs(
     FieldSpec("name", "string", "name of the run; names its output files (default: the file name without .yaml)"),
@@ -49,7 +56,7 @@ TOP = _specs(
     FieldSpec("dt", "time", "integration step", 0.01),
     FieldSpec("integrator", "choice", "fixed-step integrator", "rk4", choices=INTEGRATOR_NAMES),
     FieldSpec("model", "mapping", "the flight model and its options (or just its name)", "paper"),
-    FieldSpec("world", "mapping", "gravity, air and the map origin"),
+    FieldSpec("world", "mapping", "gravity, the atmosphere, the wind and the map origin"),
     FieldSpec("aircraft", "mapping", "the aircraft (or the name of a preset in aircraft/)", required=True),
     FieldSpec("initial", "mapping", "the initial state", required=True),
     FieldSpec("controls", "mapping", "the script of player inputs, their limits and the keyboard"),
@@ -64,11 +71,61 @@ MODEL = _specs(
         "body",
         choices=FORWARD_AXES,
     ),
+    FieldSpec(
+        "aerodynamics",
+        "choice",
+        "point-mass model: C_L(alpha) and the drag polar of the aircraft, or the paper's fixed C_L and C_D",
+        "polar",
+        choices=AERODYNAMICS,
+    ),
 )
 WORLD = _specs(
-    FieldSpec("density", "density", "air density rho, constant with altitude (paper section 4.1)", 1.225),
+    FieldSpec(
+        "atmosphere",
+        "choice",
+        "constant density (the paper) or the 1976 US Standard Atmosphere (ISA) at the MSL altitude",
+        "constant",
+        choices=ATMOSPHERES,
+    ),
+    FieldSpec(
+        "density", "density", "air density rho, constant with altitude (paper section 4.1; constant only)", 1.225
+    ),
     FieldSpec("gravity", "acceleration", "gravitational acceleration g", 9.80665),
     FieldSpec("origin", "mapping", "where the world origin is on the map (the log's LocationFix)"),
+    FieldSpec("wind", "mapping", "the air's velocity over the ground: mean, shear with height, turbulence"),
+)
+WIND = _specs(
+    FieldSpec("east", "speed", "mean wind, east component (the direction the air moves to)", 0.0),
+    FieldSpec("north", "speed", "mean wind, north component (a wind from the south is positive)", 0.0),
+    FieldSpec("up", "speed", "mean wind, vertical component (up positive)", 0.0),
+    FieldSpec("shear", "mapping", "linear change of the horizontal wind with height above the ground"),
+    FieldSpec("turbulence", "mapping", "Dryden turbulence (MIL-F-8785C), generated once per run from a seed"),
+)
+SHEAR = _specs(
+    FieldSpec("east", "shear", "change of the east component per metre of height", 0.0),
+    FieldSpec("north", "shear", "change of the north component per metre of height", 0.0),
+    FieldSpec("reference_height", "length", "height above the ground where the wind is world.wind's mean", 0.0),
+)
+TURBULENCE = _specs(
+    FieldSpec(
+        "severity",
+        "choice",
+        "MIL-F-8785C intensity: W20 = 15/30/45 kt below 1000 ft, exceedance 1e-2/1e-3/1e-5 above 2000 ft",
+        choices=SEVERITIES,
+        required_for="unless sigma_u, sigma_v, sigma_w",
+    ),
+    FieldSpec("seed", "integer", "seed of the random generator (numpy PCG64): the same seed, the same gusts", 0),
+    FieldSpec("sigma_u", "speed", "intensity of the longitudinal component (default: from severity)"),
+    FieldSpec("sigma_v", "speed", "intensity of the lateral component (default: from severity)"),
+    FieldSpec("sigma_w", "speed", "intensity of the vertical component (default: from severity)"),
+    FieldSpec("scale_u", "length", "scale length L_u (default: MIL-F-8785C at the height)"),
+    FieldSpec("scale_v", "length", "scale length L_v (default: MIL-F-8785C at the height)"),
+    FieldSpec("scale_w", "length", "scale length L_w (default: MIL-F-8785C at the height)"),
+    FieldSpec(
+        "height", "length", "height above the ground of the MIL-F-8785C intensities and scales (default: initial)"
+    ),
+    FieldSpec("airspeed", "speed", "airspeed V of the frozen field, omega = V Omega (default: initial speed)"),
+    FieldSpec("step", "time", "sample interval of the generated series (linear in between)", 0.02),
 )
 ORIGIN = _specs(
     FieldSpec("latitude_deg", "degrees", "geodetic latitude of the origin, degrees north", 0.0),
@@ -80,10 +137,27 @@ AIRCRAFT = _specs(
     FieldSpec("name", "string", "aircraft name (default: the preset's name, or 'aircraft')"),
     FieldSpec("mass", "mass", "mass m", required=True),
     FieldSpec("wing_area", "area", "wing area S (lift, eq. 1)", required=True),
-    FieldSpec("lift_coefficient", "dimensionless", "fixed lift coefficient C_L (eq. 1)", required=True),
-    FieldSpec("drag_coefficient", "dimensionless", "fixed drag coefficient C_D (eq. 2)", required=True),
-    FieldSpec("frontal_area", "area", "frontal area A (drag, eq. 2)", required=True),
+    FieldSpec("lift_coefficient", "dimensionless", "fixed lift coefficient C_L (eq. 1)", required_for=PAPER_AERO),
+    FieldSpec("drag_coefficient", "dimensionless", "fixed drag coefficient C_D (eq. 2)", required_for=PAPER_AERO),
+    FieldSpec("frontal_area", "area", "frontal area A (drag, eq. 2)", required_for=PAPER_AERO),
+    FieldSpec("lift_slope", "lift_slope", "lift-curve slope a = dC_L/dalpha", required_for=POLAR),
+    FieldSpec("zero_lift_angle", "angle", "angle of attack alpha_0 where C_L = 0", required_for=POLAR),
+    FieldSpec("max_lift_coefficient", "dimensionless", "C_L,max: C_L holds there beyond the stall", required_for=POLAR),
+    FieldSpec("min_lift_coefficient", "dimensionless", "C_L,min: the negative stall (default: -C_L,max)"),
+    FieldSpec(
+        "zero_lift_drag_coefficient", "dimensionless", "C_D0 of the polar C_D = C_D0 + k C_L^2", required_for=POLAR
+    ),
+    FieldSpec("induced_drag_factor", "dimensionless", "k of the polar C_D = C_D0 + k C_L^2", required_for=POLAR),
 )
+POLAR_FIELDS = (
+    "lift_slope",
+    "zero_lift_angle",
+    "max_lift_coefficient",
+    "min_lift_coefficient",
+    "zero_lift_drag_coefficient",
+    "induced_drag_factor",
+)
+PAPER_FIELDS = ("lift_coefficient", "drag_coefficient", "frontal_area")
 INITIAL = _specs(
     FieldSpec("east", "length", "position east of the origin", 0.0),
     FieldSpec("north", "length", "position north of the origin", 0.0),
@@ -134,6 +208,9 @@ SECTIONS: dict[str, dict[str, FieldSpec]] = {
     "model": MODEL,
     "world": WORLD,
     "world.origin": ORIGIN,
+    "world.wind": WIND,
+    "world.wind.shear": SHEAR,
+    "world.wind.turbulence": TURBULENCE,
     "aircraft": AIRCRAFT,
     "initial": INITIAL,
     "controls": CONTROLS,

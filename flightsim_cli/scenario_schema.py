@@ -87,6 +87,8 @@ def scenario_json_schema() -> dict[str, Any]:
 def _default_text(spec: FieldSpec) -> str:
     if spec.required:
         return "required"
+    if spec.required_for:
+        return f"required ({spec.required_for})"
     if spec.default is None or spec.kind in ("mapping", "list"):
         return ""
     if isinstance(spec.default, bool):

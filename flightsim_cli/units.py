@@ -26,6 +26,8 @@ Kind = Literal[
     "force_rate",
     "frequency",
     "dimensionless",
+    "lift_slope",
+    "shear",
 ]
 
 # kind: (SI unit as pint spells it, how the README and messages name it, an example string)
@@ -43,6 +45,8 @@ SI_UNITS: dict[str, tuple[str, str, str]] = {
     "force_rate": ("newton / second", "N/s", "100 lbf/s"),
     "frequency": ("hertz", "Hz", "20 Hz"),
     "dimensionless": ("dimensionless", "1", "0.4"),
+    "lift_slope": ("1 / radian", "1/rad", "0.1 /deg"),  # dC_L/dalpha
+    "shear": ("1 / second", "1/s", "2 kt / (1000 ft)"),  # wind change per metre of height, (m/s)/m
 }
 
 

@@ -6,6 +6,7 @@ import math
 from collections.abc import Callable
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from flightsim_cli.core.controls import KeyPress, KeyRelease, RampThrust, SetPitchRate, SetRollRate, SetThrust
@@ -14,12 +15,17 @@ from flightsim_cli.yaml_source import InputFileError
 from tests.conftest import MINIMAL_SCENARIO, SCENARIOS
 
 WriteScenario = Callable[..., Path]
+POINT_MASS_SCENARIO = MINIMAL_SCENARIO.replace(
+    "  frontal_area: 16 m^2\n",
+    "  frontal_area: 16 m^2\n  lift_slope: 5 /rad\n  zero_lift_angle: -3 deg\n  max_lift_coefficient: 1.5\n"
+    "  zero_lift_drag_coefficient: 0.03\n  induced_drag_factor: 0.05\n",
+).replace("aircraft:", "model: point-mass\naircraft:")
 FT = 0.3048  # m
 KT = 1852.0 / 3600.0  # m/s
 LB = 0.45359237  # kg
 
 
-@pytest.mark.parametrize("name", ["climb", "turn", "level", "keyboard"])
+@pytest.mark.parametrize("name", ["climb", "turn", "level", "keyboard", "turn-point-mass", "gusty-point-mass"])
 def test_shipped_scenarios_load(name: str) -> None:
     scenario = load_scenario(SCENARIOS / f"{name}.yaml")
     assert scenario.name == name
@@ -75,6 +81,54 @@ def test_numbers_are_si_and_defaults_apply(write_scenario: WriteScenario) -> Non
     assert s.world.atmosphere.density_kgpm3(0.0) == 1.225
     assert s.outputs.log_rate_hz == 20.0
     assert s.log_every_steps == 5
+
+
+def test_point_mass_model_atmosphere_and_wind(write_scenario: WriteScenario) -> None:
+    path = write_scenario(
+        POINT_MASS_SCENARIO
+        + """\
+world:
+  atmosphere: isa
+  origin: {altitude: 2000 ft}
+  wind:
+    east: 10 kt
+    north: -5 m/s
+    shear: {east: 2 kt / (1000 ft), reference_height: 100 m}
+    turbulence: {severity: moderate, seed: 9, sigma_w: 1.5 m/s, step: 0.05 s}
+"""
+    )
+    s = load_scenario(path)
+    assert (s.model_name, dict(s.model_options)) == ("point-mass", {"aerodynamics": "polar"})
+    polar = s.aircraft.polar
+    assert polar is not None
+    assert polar.lift_slope_per_rad == 5.0
+    assert polar.zero_lift_angle_rad == pytest.approx(math.radians(-3.0))
+    assert (polar.max_lift_coefficient, polar.min_lift_coefficient) == (1.5, -1.5)
+    assert (polar.zero_lift_drag_coefficient, polar.induced_drag_factor) == (0.03, 0.05)
+    assert s.world.atmosphere.name == "isa"
+    assert s.world.ground_altitude_m == pytest.approx(2000 * FT)
+    wind = s.world.wind
+    assert (wind.east_mps, wind.north_mps, wind.up_mps) == pytest.approx((10 * KT, -5.0, 0.0))
+    assert wind.shear_east_per_s == pytest.approx(2 * KT / (1000 * FT))
+    assert wind.reference_height_m == 100.0
+    assert wind.gusts is not None
+    assert wind.gusts.step_s == 0.05
+    assert wind.gusts.velocity_mps.shape == (3, 202)  # 10 s at 0.05 s, and a sample beyond the end
+    assert np.std(wind.gusts.velocity_mps[2]) == pytest.approx(1.5, rel=0.6)  # short: only roughly
+    assert type(s.model()).__name__ == "PointMassModel"
+
+
+def test_point_mass_fixed_aerodynamics_needs_no_polar(write_scenario: WriteScenario) -> None:
+    s = load_scenario(write_scenario(MINIMAL_SCENARIO + "model: {name: point-mass, aerodynamics: fixed}\n"))
+    assert s.aircraft.polar is None
+    assert dict(s.model_options) == {"aerodynamics": "fixed"}
+    s.model().prepare(0.0)
+
+
+def test_a_polar_is_optional_for_the_paper_model_and_checked_if_given(write_scenario: WriteScenario) -> None:
+    s = load_scenario(write_scenario(POINT_MASS_SCENARIO.replace("model: point-mass\n", "")))
+    assert s.model_name == "paper"
+    assert s.aircraft.polar is not None
 
 
 def test_script_commands_in_order(write_scenario: WriteScenario) -> None:
@@ -219,7 +273,7 @@ BAD_SCENARIOS: list[tuple[str, str, str]] = [
     (
         "unknown model",
         MINIMAL_SCENARIO + "model: papr\n",
-        "13: model: must be one of paper, got 'papr'; did you mean 'paper'?",
+        "13: model: must be one of paper, point-mass, got 'papr'; did you mean 'paper'?",
     ),
     (
         "controls out of time order",
@@ -297,6 +351,143 @@ BAD_SCENARIOS: list[tuple[str, str, str]] = [
         "latitude out of range",
         MINIMAL_SCENARIO + "world:\n  origin: {latitude_deg: 95}\n",
         "14: world.origin.latitude_deg: must be at most 90 deg, got 95 deg",
+    ),
+    # the point-mass model, the atmosphere and the wind
+    (
+        "paper option on the point-mass model",
+        MINIMAL_SCENARIO + "model: {name: point-mass, forward_axis: body, aerodynamics: fixed}\n",
+        "13: model.forward_axis: is an option of model paper, not of model point-mass",
+    ),
+    (
+        "point-mass option on the paper model",
+        MINIMAL_SCENARIO + "model: {name: paper, aerodynamics: polar}\n",
+        "13: model.aerodynamics: is an option of model point-mass, not of model paper",
+    ),
+    (
+        "unknown aerodynamics",
+        MINIMAL_SCENARIO + "model: {name: point-mass, aerodynamics: table}\n",
+        "13: model.aerodynamics: must be one of polar, fixed, got 'table'",
+    ),
+    (
+        "point-mass without a polar",
+        MINIMAL_SCENARIO + "model: point-mass\n",
+        "4: aircraft.lift_slope: is required by the point-mass model (or model.aerodynamics: fixed)",
+    ),
+    (
+        "paper model without C_L",
+        MINIMAL_SCENARIO.replace("  lift_coefficient: 0.4\n", ""),
+        "4: aircraft.lift_coefficient: is required by the paper model",
+    ),
+    (
+        "fixed aerodynamics without C_D",
+        MINIMAL_SCENARIO.replace("  drag_coefficient: 0.04\n", "") + "model: {name: point-mass, aerodynamics: fixed}\n",
+        "4: aircraft.drag_coefficient: is required by aerodynamics: fixed",
+    ),
+    (
+        "negative lift slope",
+        POINT_MASS_SCENARIO.replace("lift_slope: 5 /rad", "lift_slope: -5 /rad"),
+        "11: aircraft.lift_slope: must be at least 0 1/rad, got '-5 /rad'",
+    ),
+    (
+        "lift slope in the wrong unit",
+        POINT_MASS_SCENARIO.replace("lift_slope: 5 /rad", "lift_slope: 5 m"),
+        "11: aircraft.lift_slope: '5 m' is not a lift slope (expected a unit convertible to 1/rad, e.g. '0.1 /deg')",
+    ),
+    (
+        "zero-lift angle out of range",
+        POINT_MASS_SCENARIO.replace("zero_lift_angle: -3 deg", "zero_lift_angle: -3"),
+        "12: aircraft.zero_lift_angle: must be at least -1.5708 rad, got -3 rad",
+    ),
+    (
+        "min C_L above max C_L",
+        POINT_MASS_SCENARIO.replace(
+            "  induced_drag_factor: 0.05\n", "  induced_drag_factor: 0.05\n  min_lift_coefficient: 2\n"
+        ),
+        "16: aircraft.min_lift_coefficient: must be below max_lift_coefficient (1.5), got 2",
+    ),
+    (
+        "unknown atmosphere",
+        MINIMAL_SCENARIO + "world: {atmosphere: standard}\n",
+        "13: world.atmosphere: must be one of constant, isa, got 'standard'",
+    ),
+    (
+        "density with the standard atmosphere",
+        MINIMAL_SCENARIO + "world: {atmosphere: isa, density: 1.2 kg/m^3}\n",
+        "13: world.density: is for atmosphere: constant (the standard atmosphere gives the density at each altitude)",
+    ),
+    (
+        "ground below the standard atmosphere",
+        MINIMAL_SCENARIO + "world: {atmosphere: isa, origin: {altitude: -6 km}}\n",
+        "13: world.origin.altitude: must be within the standard atmosphere, -5 km to 86 km above mean sea level, "
+        "got -6000 m",
+    ),
+    (
+        "start above the standard atmosphere",
+        MINIMAL_SCENARIO.replace("altitude: 1000 m", "altitude: 90 km") + "world: {atmosphere: isa}\n",
+        "11: initial.altitude: is above the standard atmosphere's top (86 km MSL): 90000 m MSL",
+    ),
+    (
+        "wind in the wrong unit",
+        MINIMAL_SCENARIO + "world:\n  wind: {east: 10 kg}\n",
+        "14: world.wind.east: '10 kg' is not a speed (expected a unit convertible to m/s, e.g. '95 kt')",
+    ),
+    (
+        "wind as speed and direction",
+        MINIMAL_SCENARIO + "world:\n  wind: {speed: 10 kt}\n",
+        "14: world.wind.speed: unknown field; expected one of: east, north, up, shear, turbulence",
+    ),
+    (
+        "shear in the wrong unit",
+        MINIMAL_SCENARIO + "world:\n  wind:\n    shear: {east: 5 m/s}\n",
+        "15: world.wind.shear.east: '5 m/s' is not a shear (expected a unit convertible to 1/s, "
+        "e.g. '2 kt / (1000 ft)')",
+    ),
+    (
+        "turbulence without an intensity",
+        MINIMAL_SCENARIO + "world:\n  wind:\n    turbulence: {seed: 3, sigma_u: 1, sigma_v: 1}\n",
+        "15: world.wind.turbulence.severity: is required unless sigma_u, sigma_v and sigma_w are all given",
+    ),
+    (
+        "unknown severity",
+        MINIMAL_SCENARIO + "world:\n  wind:\n    turbulence: {severity: strong}\n",
+        "15: world.wind.turbulence.severity: must be one of light, moderate, severe, got 'strong'",
+    ),
+    (
+        "seed not an integer",
+        MINIMAL_SCENARIO + "world:\n  wind:\n    turbulence: {severity: light, seed: 1.5}\n",
+        "15: world.wind.turbulence.seed: must be an integer, got the number 1.5",
+    ),
+    (
+        "negative seed",
+        MINIMAL_SCENARIO + "world:\n  wind:\n    turbulence: {severity: light, seed: -1}\n",
+        "15: world.wind.turbulence.seed: must be at least 0, got -1",
+    ),
+    (
+        "negative gust intensity",
+        MINIMAL_SCENARIO + "world:\n  wind:\n    turbulence: {severity: light, sigma_w: -1 m/s}\n",
+        "15: world.wind.turbulence.sigma_w: must be at least 0 m/s, got '-1 m/s'",
+    ),
+    (
+        "zero scale length",
+        MINIMAL_SCENARIO + "world:\n  wind:\n    turbulence: {severity: light, scale_w: 0 m}\n",
+        "15: world.wind.turbulence.scale_w: must be greater than 0 m, got '0 m'",
+    ),
+    (
+        "turbulence series too fine",
+        MINIMAL_SCENARIO + "world:\n  wind:\n    turbulence: {severity: light, step: 1 ns}\n",
+        "15: world.wind.turbulence.step: is too fine for the duration: 1e+10 samples (at most 1e+07)",
+    ),
+    (
+        "turbulence not a mapping",
+        MINIMAL_SCENARIO + "world:\n  wind:\n    turbulence: light\n",
+        "15: world.wind.turbulence: must be a mapping of fields, got the string 'light'",
+    ),
+    (
+        "turbulence with no airspeed",
+        MINIMAL_SCENARIO.replace("speed: 50 m/s", "speed: 0 m/s")
+        + "world:\n  wind:\n    turbulence: {severity: light}\n",
+        "15: world.wind.turbulence.airspeed: is required: the frozen field moves past at the airspeed, and "
+        "initial.speed is not positive",
     ),
 ]
 

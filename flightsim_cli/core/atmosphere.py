@@ -1,12 +1,17 @@
-"""Atmospheres: air density (kg/m^3) as a function of geometric altitude above mean sea level (m).
+"""Atmospheres: the air's density (and for ISA its temperature, pressure, speed of sound) at an altitude.
 
-The paper's model (section 4.1) holds density constant with altitude. An atmosphere is any callable
-``density(altitude_msl_m) -> kg/m^3`` that works on floats and on numpy arrays, so a second one (the 1976
-US Standard Atmosphere) slots in without touching the models or the integrator.
+An atmosphere is any object with a ``density_kgpm3(altitude_msl_m)`` that works on floats and on numpy arrays
+(geometric altitude above mean sea level, m), so a model never needs to know which one it flies in.
+
+* :class:`ConstantAtmosphere`: the paper's assumption (section 4.1), density independent of altitude.
+* :class:`StandardAtmosphere`: the U.S. Standard Atmosphere, 1976 (NOAA/NASA/USAF, NOAA-S/T 76-1562,
+  Washington 1976), identical to the ICAO/ISO standard atmosphere below 32 km: seven layers of linear
+  temperature in geopotential altitude from the surface to 84.852 km geopotential (86 km geometric).
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Protocol, TypeVar
 
@@ -35,3 +40,120 @@ class ConstantAtmosphere:
     def density_kgpm3(self, altitude_msl_m: ArrayOrFloat) -> ArrayOrFloat:
         """``density`` (kg/m^3) at every altitude; keeps the shape of an array argument."""
         return altitude_msl_m * 0.0 + self.density
+
+
+# U.S. Standard Atmosphere 1976 constants (NOAA-S/T 76-1562, section 1.2 and table 4).
+G0_MPS2 = 9.80665  # m/s^2, sea-level gravity g0 of the standard (also its geopotential metre's unit)
+R_STAR_J_PER_KMOL_K = 8.31432e3  # J/(kmol K), the gas constant R* as the 1976 standard gives it
+M0_KG_PER_KMOL = 28.9644  # kg/kmol, mean molecular weight of sea-level air
+GAMMA_AIR = 1.4  # ratio of specific heats of air (the standard's speed-of-sound equation)
+EARTH_RADIUS_M = 6356766.0  # m, the effective Earth radius r0 for geopotential altitude
+SEA_LEVEL_TEMPERATURE_K = 288.15  # K
+SEA_LEVEL_PRESSURE_PA = 101325.0  # Pa
+R_AIR_J_PER_KG_K = R_STAR_J_PER_KMOL_K / M0_KG_PER_KMOL  # J/(kg K), 287.053
+
+# Layer bases: geopotential altitude H_b (m') and temperature lapse rate L_b (K/m'), table 4 of the standard.
+LAYER_BASE_M = (0.0, 11000.0, 20000.0, 32000.0, 47000.0, 51000.0, 71000.0)
+LAYER_LAPSE_K_PER_M = (-0.0065, 0.0, 0.0010, 0.0028, 0.0, -0.0028, -0.0020)
+TOP_GEOPOTENTIAL_M = 84852.0  # m', the top of the seven layers (86 km geometric)
+BOTTOM_GEOMETRIC_M = -5000.0  # m, the bottom of the standard's tables
+TOP_GEOMETRIC_M = 86000.0  # m
+
+
+def _layer_bases() -> tuple[tuple[float, ...], tuple[float, ...]]:
+    """Temperature (K) and pressure (Pa) at each layer base, by the standard's eqs. (23) and (33a, 33b)."""
+    temperatures, pressures = [SEA_LEVEL_TEMPERATURE_K], [SEA_LEVEL_PRESSURE_PA]
+    for i in range(len(LAYER_BASE_M) - 1):
+        t_b, p_b, lapse = temperatures[-1], pressures[-1], LAYER_LAPSE_K_PER_M[i]
+        dh = LAYER_BASE_M[i + 1] - LAYER_BASE_M[i]
+        temperatures.append(t_b + lapse * dh)
+        pressures.append(_layer_pressure(p_b, t_b, lapse, dh))
+    return tuple(temperatures), tuple(pressures)
+
+
+def _layer_pressure(p_b: float, t_b: float, lapse: float, dh: float) -> float:
+    """Pressure (Pa) ``dh`` (m') above a layer base at ``p_b`` (Pa), ``t_b`` (K) with lapse rate ``lapse`` (K/m')."""
+    if lapse == 0.0:
+        return p_b * math.exp(-G0_MPS2 * M0_KG_PER_KMOL * dh / (R_STAR_J_PER_KMOL_K * t_b))  # eq. (33b)
+    return p_b * (t_b / (t_b + lapse * dh)) ** (G0_MPS2 * M0_KG_PER_KMOL / (R_STAR_J_PER_KMOL_K * lapse))  # (33a)
+
+
+LAYER_TEMPERATURE_K, LAYER_PRESSURE_PA = _layer_bases()
+
+
+def geopotential_altitude_m(geometric_m: ArrayOrFloat) -> ArrayOrFloat:
+    """Geopotential altitude H = r0 Z / (r0 + Z) (m') of geometric altitude Z (m), the standard's eq. (18)."""
+    return EARTH_RADIUS_M * geometric_m / (EARTH_RADIUS_M + geometric_m)
+
+
+@dataclass(frozen=True)
+class AtmosphereState:
+    """Temperature T (K), pressure p (Pa), density rho (kg/m^3) and speed of sound a (m/s), arrays or floats."""
+
+    temperature_k: np.ndarray
+    pressure_pa: np.ndarray
+    density_kgpm3: np.ndarray
+    speed_of_sound_mps: np.ndarray
+
+
+@dataclass(frozen=True)
+class StandardAtmosphere:
+    """The U.S. Standard Atmosphere 1976 (= ISA below 32 km), from -5 km to 86 km geometric altitude.
+
+    Temperature is linear in geopotential altitude H within each layer, T = T_b + L_b (H - H_b) (eq. 23);
+    pressure follows hydrostatic equilibrium, eqs. (33a) (L_b != 0) and (33b) (L_b = 0); density from the
+    perfect gas law rho = p M0 / (R* T) (eq. 42); speed of sound a = sqrt(gamma R* T / M0) (eq. 50).
+    Below 86 km the molecular weight is M0, so the molecular-scale temperature is the kinetic one. Outside
+    -5 km..86 km every property is NaN: a flight there is not in this model's atmosphere, and the
+    simulation stops with a non-finite state instead of flying on extrapolated air.
+    """
+
+    name: str = "isa"
+
+    def density_kgpm3(self, altitude_msl_m: ArrayOrFloat) -> ArrayOrFloat:
+        """Density (kg/m^3) at geometric altitude ``altitude_msl_m`` (m): a fast float path, or arrays."""
+        if isinstance(altitude_msl_m, float | int):
+            return _density_scalar(float(altitude_msl_m))  # type: ignore[return-value]
+        return self.state(altitude_msl_m).density_kgpm3  # type: ignore[return-value]
+
+    def state(self, altitude_msl_m: ArrayOrFloat) -> AtmosphereState:
+        """Temperature, pressure, density and speed of sound at geometric altitude ``altitude_msl_m`` (m)."""
+        z = np.asarray(altitude_msl_m, dtype=float)
+        h = geopotential_altitude_m(z)
+        layer = np.clip(np.searchsorted(LAYER_BASE_M, h, side="right") - 1, 0, len(LAYER_BASE_M) - 1)
+        base = np.asarray(LAYER_BASE_M)[layer]
+        lapse = np.asarray(LAYER_LAPSE_K_PER_M)[layer]
+        t_b = np.asarray(LAYER_TEMPERATURE_K)[layer]
+        p_b = np.asarray(LAYER_PRESSURE_PA)[layer]
+        dh = h - base
+        temperature = t_b + lapse * dh
+        isothermal = lapse == 0.0
+        safe_lapse = np.where(isothermal, 1.0, lapse)
+        exponent = G0_MPS2 * M0_KG_PER_KMOL / (R_STAR_J_PER_KMOL_K * safe_lapse)
+        with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+            gradient = p_b * (t_b / temperature) ** exponent
+            flat = p_b * np.exp(-G0_MPS2 * M0_KG_PER_KMOL * dh / (R_STAR_J_PER_KMOL_K * t_b))
+        pressure = np.where(isothermal, flat, gradient)
+        outside = ~((z >= BOTTOM_GEOMETRIC_M) & (z <= TOP_GEOMETRIC_M))
+        temperature = np.where(outside, np.nan, temperature)
+        pressure = np.where(outside, np.nan, pressure)
+        density = pressure / (R_AIR_J_PER_KG_K * temperature)
+        speed_of_sound = np.sqrt(GAMMA_AIR * R_AIR_J_PER_KG_K * temperature)
+        return AtmosphereState(temperature, pressure, density, speed_of_sound)
+
+
+def _density_scalar(altitude_msl_m: float) -> float:
+    """Density (kg/m^3) at one geometric altitude (m): :meth:`StandardAtmosphere.state` in plain floats.
+
+    The integrators call this four times a step, where numpy's per-call overhead would dominate.
+    """
+    if not BOTTOM_GEOMETRIC_M <= altitude_msl_m <= TOP_GEOMETRIC_M:
+        return math.nan
+    h = EARTH_RADIUS_M * altitude_msl_m / (EARTH_RADIUS_M + altitude_msl_m)
+    i = 0
+    while i < 6 and h >= LAYER_BASE_M[i + 1]:
+        i += 1
+    t_b, p_b, lapse = LAYER_TEMPERATURE_K[i], LAYER_PRESSURE_PA[i], LAYER_LAPSE_K_PER_M[i]
+    dh = h - LAYER_BASE_M[i]
+    temperature = t_b + lapse * dh
+    return _layer_pressure(p_b, t_b, lapse, dh) / (R_AIR_J_PER_KG_K * temperature)

@@ -1,6 +1,6 @@
 """The interface every flight model offers to the integrators and the simulation loop.
 
-A model (``PaperModel``, later others) is configuration; ``model.prepare(heading_rad)`` gives its
+A model (``PaperModel``, ``PointMassModel``) is configuration; ``model.prepare(heading_rad)`` gives its
 :class:`Dynamics` for one flight. The integrators only ever call ``Dynamics.acceleration`` on plain floats
 (fast in a Python loop); logging calls ``Dynamics.diagnostics`` once, vectorised over the logged samples.
 
@@ -34,10 +34,17 @@ class Diagnostics:
     f_forward_n: np.ndarray
     f_side_n: np.ndarray
     acceleration_mps2: np.ndarray  # shape (3, N): east, north, up
+    wind_mps: np.ndarray  # shape (3, N): the air's velocity over the ground, east, north, up
+    lift_coefficient: np.ndarray  # L / (q S), referred to the wing area S
+    drag_coefficient: np.ndarray  # D / (q S), referred to the wing area S (the paper's A C_D / S)
 
 
 class Dynamics(Protocol):
-    """Equations of motion of one flight: x'' = acceleration(inputs, x, x')."""
+    """Equations of motion of one flight: x'' = acceleration(inputs, x, x').
+
+    The wind (``World.wind``) is part of the model: ``acceleration`` evaluates it from the time ``u[0]`` and
+    the position, so the integrators and this signature do not change with it.
+    """
 
     def acceleration(
         self, u: StageInputs, x: float, y: float, z: float, vx: float, vy: float, vz: float

@@ -15,6 +15,9 @@ model section and ``shared/docs/paper-model.md``) are:
 
 Its properties are kept: the heading never changes (a bank slides the body sideways), and vertical motion is
 undamped because drag and lift see only the horizontal speed.
+
+In a wind w (``World.wind``) the airflow is the air-relative velocity's: V = (v - w) . i. In calm air the
+acceleration function is the windless one, with no wind term evaluated.
 """
 
 from __future__ import annotations
@@ -25,6 +28,7 @@ from typing import Literal, TypeVar
 
 import numpy as np
 
+from flightsim_cli.core.atmosphere import ConstantAtmosphere
 from flightsim_cli.core.dynamics import Diagnostics, StageInputArrays, StageInputs
 from flightsim_cli.core.integrators import AccelerationFn
 from flightsim_cli.core.vehicle import Aircraft, World
@@ -85,8 +89,9 @@ class PaperDynamics:
     def diagnostics(self, u: StageInputArrays, position: np.ndarray, velocity: np.ndarray) -> Diagnostics:
         """The model's forces (N), airspeed (m/s) and accelerations (m/s^2) along a trajectory (arrays)."""
         aircraft, world = self.model.aircraft, self.model.world
-        _, thrust, sin_pitch, cos_pitch, sin_bank, cos_bank = u
-        speed = airspeed_mps(velocity[0], velocity[1], self.heading_rad)
+        t, thrust, sin_pitch, cos_pitch, sin_bank, cos_bank = u
+        wind = world.wind.velocity_mps(t, position[2])
+        speed = airspeed_mps(velocity[0] - wind[0], velocity[1] - wind[1], self.heading_rad)
         density = world.atmosphere.density_kgpm3(world.ground_altitude_m + position[2])
         lift = lift_n(density, speed, aircraft.wing_area_m2, aircraft.lift_coefficient)
         drag = drag_n(density, speed, aircraft.frontal_area_m2, aircraft.drag_coefficient)
@@ -105,6 +110,11 @@ class PaperDynamics:
             f_forward_n=forward,
             f_side_n=side,
             acceleration_mps2=np.array(acceleration),
+            wind_mps=wind,
+            lift_coefficient=np.full_like(speed, aircraft.lift_coefficient),
+            drag_coefficient=np.full_like(
+                speed, aircraft.drag_coefficient * aircraft.frontal_area_m2 / aircraft.wing_area_m2
+            ),
         )
 
 
@@ -125,7 +135,8 @@ def _acceleration_function(model: PaperModel, heading_rad: float) -> Acceleratio
     along the body forward vector f or the horizontal heading i (section 4.2, ``forward_axis``).
     Written flat, with the constants bound once, because the integrators call it four times a step (the
     resultants repeat :func:`resultants_n`; ``tests/test_paper_model.py`` checks the two agree). It is plain
-    arithmetic, so it also works on numpy arrays.
+    arithmetic, so it also works on numpy arrays. A constant density is bound as a number (the same value
+    the atmosphere returns); in a wind, the windless function is called with the air-relative velocity.
     """
     aircraft, world = model.aircraft, model.world
     si, ci = math.sin(heading_rad), math.cos(heading_rad)
@@ -133,7 +144,10 @@ def _acceleration_function(model: PaperModel, heading_rad: float) -> Acceleratio
     drag_per_q = aircraft.frontal_area_m2 * aircraft.drag_coefficient  # eq. (2) is q A C_D
     weight = weight_n(aircraft.mass_kg, world.gravity_mps2)
     inv_mass = 1.0 / aircraft.mass_kg
-    density = world.atmosphere.density_kgpm3
+    atmosphere = world.atmosphere
+    density = atmosphere.density_kgpm3
+    constant = isinstance(atmosphere, ConstantAtmosphere)
+    rho = atmosphere.density if isinstance(atmosphere, ConstantAtmosphere) else math.nan
     ground = world.ground_altitude_m
     along_body = model.forward_axis == "body"
 
@@ -142,7 +156,7 @@ def _acceleration_function(model: PaperModel, heading_rad: float) -> Acceleratio
     ) -> tuple[float, float, float]:
         _, thrust, sin_pitch, cos_pitch, sin_bank, cos_bank = u
         speed = vx * si + vy * ci  # V = v . i
-        q = 0.5 * density(ground + z) * speed * speed
+        q = 0.5 * (rho if constant else density(ground + z)) * speed * speed
         lift = q * lift_per_q  # eq. (1)
         thrust_less_drag = thrust - q * drag_per_q  # eq. (2)
         vertical = lift * cos_pitch * cos_bank + thrust_less_drag * sin_pitch - weight  # eq. (15)
@@ -155,4 +169,14 @@ def _acceleration_function(model: PaperModel, heading_rad: float) -> Acceleratio
             horizontal = forward
         return (horizontal * si + side * ci) * inv_mass, (horizontal * ci - side * si) * inv_mass, vertical * inv_mass
 
-    return acceleration
+    if world.wind.is_calm:
+        return acceleration
+    wind = world.wind.function()
+
+    def in_wind(  # V = (v - w) . i: the same forces, of the velocity relative to the air
+        u: StageInputs, x: float, y: float, z: float, vx: float, vy: float, vz: float
+    ) -> tuple[float, float, float]:
+        we, wn, _ = wind(u[0], x, y, z)
+        return acceleration(u, x, y, z, vx - we, vy - wn, vz)
+
+    return in_wind

@@ -19,6 +19,7 @@ from flightsim_cli.core.dynamics import Dynamics, FlightModel, StageInputArrays,
 from flightsim_cli.core.integrators import State, StepFn
 from flightsim_cli.core.trajectory import Trajectory
 from flightsim_cli.core.vehicle import InitialState
+from flightsim_cli.core.wind import CALM, Wind
 
 Termination = Literal["duration", "ground_contact", "interrupted"]
 STATE_NAMES = ("east_m", "north_m", "altitude_m", "velocity_east_mps", "velocity_north_mps", "velocity_up_mps")
@@ -83,10 +84,14 @@ def _chunk(
     return times.tolist(), list(zip(*columns, strict=True))
 
 
-def initial_state_vector(initial: InitialState) -> State:
-    """(x, y, z, vx, vy, vz) in the world frame (m, m/s) from the initial state."""
+def initial_state_vector(initial: InitialState, wind: Wind = CALM) -> State:
+    """(x, y, z, vx, vy, vz) in the world frame (m, m/s) from the initial state.
+
+    The initial speed and vertical speed are relative to the air: the ground velocity adds the ``wind`` at
+    the start, so a flight trimmed in calm air is trimmed in a steady wind too (and drifts with it).
+    """
     psi = initial.heading_rad
-    return (
+    state = (
         initial.east_m,
         initial.north_m,
         initial.height_m,
@@ -94,6 +99,16 @@ def initial_state_vector(initial: InitialState) -> State:
         initial.speed_mps * math.cos(psi),
         initial.vertical_speed_mps,
     )
+    if wind.is_calm:
+        return state
+    we, wn, wu = wind.function()(0.0, state[0], state[1], state[2])
+    return (state[0], state[1], state[2], state[3] + we, state[4] + wn, state[5] + wu)
+
+
+def model_wind(model: FlightModel) -> Wind:
+    """The wind of the model's world (``model.world.wind``); calm for a model without a world (a test double)."""
+    world = getattr(model, "world", None)
+    return getattr(world, "wind", CALM)
 
 
 def simulate(
@@ -113,7 +128,7 @@ def simulate(
     dynamics = model.prepare(initial.heading_rad)
     acc = dynamics.acceleration
     n_steps = step_count(duration_s, dt_s)
-    state = initial_state_vector(initial)
+    state = initial_state_vector(initial, model_wind(model))
     logged_t, logged = [0.0], [state]
     report_every = max(1, n_steps // 100)
     termination: Termination = "duration"
@@ -187,6 +202,11 @@ def build_trajectory(dynamics: Dynamics, inputs: InputChannels, time_s: np.ndarr
         "accel_up_mps2": d.acceleration_mps2[2],
         "load_factor": load_factor(d.lift_n, d.weight_n),
         "density_kgpm3": d.density_kgpm3,
+        "wind_east_mps": d.wind_mps[0],
+        "wind_north_mps": d.wind_mps[1],
+        "wind_up_mps": d.wind_mps[2],
+        "lift_coefficient": d.lift_coefficient,
+        "drag_coefficient": d.drag_coefficient,
     }
     return Trajectory({name: np.asarray(values, dtype=float) for name, values in columns.items()})
 

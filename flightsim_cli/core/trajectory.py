@@ -16,34 +16,56 @@ COLUMNS: tuple[tuple[str, str, str], ...] = (
     ("east_m", "m", "position east of the origin"),
     ("north_m", "m", "position north of the origin"),
     ("altitude_m", "m", "height above the ground (the origin's altitude)"),
-    ("velocity_east_mps", "m/s", "velocity, east component"),
+    ("velocity_east_mps", "m/s", "velocity over the ground, east component"),
     ("velocity_north_mps", "m/s", "velocity, north component"),
     ("velocity_up_mps", "m/s", "velocity, up component: the rate of climb"),
     ("speed_mps", "m/s", "magnitude of the velocity"),
     ("ground_speed_mps", "m/s", "magnitude of the horizontal velocity"),
-    ("airspeed_mps", "m/s", "the speed V the model's forces use (paper: horizontal speed along the heading)"),
+    (
+        "airspeed_mps",
+        "m/s",
+        "the speed V the model's forces use (paper: (v - w) . i along the heading; point-mass: |v - w|)",
+    ),
     ("pitch_rad", "rad", "pitch angle, nose up positive (the paper's alpha)"),
     ("bank_rad", "rad", "bank angle, right wing down positive (the paper's phi)"),
-    ("heading_rad", "rad", "heading of the nose, clockwise from north"),
+    ("heading_rad", "rad", "heading of the nose, clockwise from north (point-mass: of the air-relative velocity)"),
     ("track_rad", "rad", "direction of the horizontal velocity, clockwise from north"),
     ("flight_path_rad", "rad", "flight-path angle: climb of the velocity above the horizontal"),
-    ("angle_of_attack_rad", "rad", "angle of attack the model uses (paper: the pitch angle)"),
+    (
+        "angle_of_attack_rad",
+        "rad",
+        "angle of attack the model uses (paper: the pitch angle; point-mass: pitch - gamma)",
+    ),
     ("pitch_rate_radps", "rad/s", "pitch input: rate of change of pitch"),
     ("roll_rate_radps", "rad/s", "roll input: rate of change of bank"),
     ("thrust_n", "N", "thrust T"),
     ("lift_n", "N", "lift L"),
     ("drag_n", "N", "drag D"),
     ("weight_n", "N", "weight W"),
-    ("f_vertical_n", "N", "vertical resultant (paper eq. 15)"),
-    ("f_forward_n", "N", "forward resultant (paper eq. 16)"),
-    ("f_side_n", "N", "side resultant (paper eq. 17)"),
+    ("f_vertical_n", "N", "vertical resultant (paper eq. 15; point-mass: the resultant's up component)"),
+    ("f_forward_n", "N", "forward resultant (paper eq. 16; point-mass: horizontal, along the heading)"),
+    ("f_side_n", "N", "side resultant (paper eq. 17; point-mass: horizontal, to the right of the heading)"),
     ("accel_east_mps2", "m/s^2", "acceleration, east component"),
     ("accel_north_mps2", "m/s^2", "acceleration, north component"),
     ("accel_up_mps2", "m/s^2", "acceleration, up component"),
+    ("wind_east_mps", "m/s", "wind (the air's velocity over the ground), east component"),
+    ("wind_north_mps", "m/s", "wind, north component"),
+    ("wind_up_mps", "m/s", "wind, up component"),
+    ("lift_coefficient", "1", "lift coefficient L / (q S), referred to the wing area S"),
+    ("drag_coefficient", "1", "drag coefficient D / (q S), referred to the wing area S (paper: C_D A / S)"),
     ("load_factor", "1", "lift over weight"),
     ("density_kgpm3", "kg/m^3", "air density"),
 )
 COLUMN_NAMES: tuple[str, ...] = tuple(name for name, _, _ in COLUMNS)
+# Columns a recorder of another simulator may not have (yet): a Trajectory built without them gets them as
+# NaN ("not recorded"). Every flightsim model fills them.
+OPTIONAL_COLUMNS: tuple[str, ...] = (
+    "wind_east_mps",
+    "wind_north_mps",
+    "wind_up_mps",
+    "lift_coefficient",
+    "drag_coefficient",
+)
 
 
 @dataclass(frozen=True)
@@ -63,6 +85,10 @@ class Trajectory:
     events: tuple[Event, ...] = field(default=())
 
     def __post_init__(self) -> None:
+        absent = [name for name in OPTIONAL_COLUMNS if name not in self.columns]
+        if absent and "time_s" in self.columns:
+            filled = {name: np.full(len(self.columns["time_s"]), np.nan) for name in absent}
+            object.__setattr__(self, "columns", {**self.columns, **filled})
         missing = [name for name in COLUMN_NAMES if name not in self.columns]
         if missing:
             raise ValueError(f"trajectory lacks columns: {', '.join(missing)}")

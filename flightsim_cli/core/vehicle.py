@@ -2,17 +2,87 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 from flightsim_cli.core.atmosphere import Atmosphere, ConstantAtmosphere
+from flightsim_cli.core.wind import CALM, Wind
 
 STANDARD_GRAVITY_MPS2 = 9.80665  # m/s^2, CGPM 1901 standard acceleration of gravity
 SEA_LEVEL_DENSITY_KGPM3 = 1.225  # kg/m^3, ISA / US Standard Atmosphere 1976 at mean sea level
 
 
 @dataclass(frozen=True)
+class LiftDragPolar:
+    """Lift and drag coefficients against the angle of attack alpha (rad), referred to the wing area S.
+
+    C_L(alpha) = clip(C_L0 + a alpha, C_L,min, C_L,max), the linear lift curve, and C_D = C_D0 + k C_L^2, the
+    parabolic drag polar (Anderson, *Introduction to Flight*, ch. 5 "the lift curve" and ch. 6 "the drag
+    polar", with k = 1 / (pi e AR)). ``lift_slope_per_rad`` is a = dC_L/dalpha; C_L0 = -a alpha_0 for the
+    zero-lift angle alpha_0. Beyond the stall C_L holds at its limit (no post-stall break: see the README).
+    With a = 0 and k = 0 it is the paper's fixed C_L and C_D (:meth:`fixed`).
+    """
+
+    lift_slope_per_rad: float
+    lift_coefficient_at_zero_alpha: float
+    max_lift_coefficient: float
+    min_lift_coefficient: float
+    zero_lift_drag_coefficient: float
+    induced_drag_factor: float
+
+    @staticmethod
+    def from_zero_lift_angle(
+        lift_slope_per_rad: float,
+        zero_lift_angle_rad: float,
+        max_lift_coefficient: float,
+        zero_lift_drag_coefficient: float,
+        induced_drag_factor: float,
+        min_lift_coefficient: float | None = None,
+    ) -> LiftDragPolar:
+        """The polar of C_L = a (alpha - alpha_0); C_L,min defaults to -C_L,max."""
+        return LiftDragPolar(
+            lift_slope_per_rad=lift_slope_per_rad,
+            lift_coefficient_at_zero_alpha=-lift_slope_per_rad * zero_lift_angle_rad,
+            max_lift_coefficient=max_lift_coefficient,
+            min_lift_coefficient=-max_lift_coefficient if min_lift_coefficient is None else min_lift_coefficient,
+            zero_lift_drag_coefficient=zero_lift_drag_coefficient,
+            induced_drag_factor=induced_drag_factor,
+        )
+
+    @staticmethod
+    def fixed(lift_coefficient: float, drag_coefficient: float) -> LiftDragPolar:
+        """The degenerate polar of the paper: C_L and C_D (both referred to S) whatever the angle of attack."""
+        return LiftDragPolar(0.0, lift_coefficient, math.inf, -math.inf, drag_coefficient, 0.0)
+
+    @property
+    def zero_lift_angle_rad(self) -> float:
+        """alpha_0 (rad), where C_L = 0 (NaN for a fixed C_L)."""
+        return -self.lift_coefficient_at_zero_alpha / self.lift_slope_per_rad if self.lift_slope_per_rad else math.nan
+
+    @property
+    def stall_angle_rad(self) -> float:
+        """The angle of attack (rad) at which C_L reaches C_L,max (NaN for a fixed C_L)."""
+        if not self.lift_slope_per_rad:
+            return math.nan
+        return (self.max_lift_coefficient - self.lift_coefficient_at_zero_alpha) / self.lift_slope_per_rad
+
+    def lift_coefficient(self, alpha_rad: float) -> float:
+        """C_L at ``alpha_rad`` (rad), held at its limits beyond the stall."""
+        cl = self.lift_coefficient_at_zero_alpha + self.lift_slope_per_rad * alpha_rad
+        return min(max(cl, self.min_lift_coefficient), self.max_lift_coefficient)
+
+    def drag_coefficient(self, lift_coefficient: float) -> float:
+        """C_D = C_D0 + k C_L^2 at ``lift_coefficient``."""
+        return self.zero_lift_drag_coefficient + self.induced_drag_factor * lift_coefficient * lift_coefficient
+
+
+@dataclass(frozen=True)
 class Aircraft:
-    """The paper's "flyable object" (section 4.1): mass m, wing area S, fixed C_L and C_D, frontal area A."""
+    """The paper's "flyable object" (section 4.1): mass m, wing area S, fixed C_L and C_D, frontal area A.
+
+    ``polar`` is the lift and drag polar the point-mass model flies with (None: the aircraft has none, and
+    only the paper's model, or the point-mass model with ``aerodynamics: fixed``, can fly it).
+    """
 
     name: str
     mass_kg: float
@@ -20,27 +90,32 @@ class Aircraft:
     lift_coefficient: float
     drag_coefficient: float
     frontal_area_m2: float
+    polar: LiftDragPolar | None = None
 
 
 @dataclass(frozen=True)
 class World:
-    """The paper's world inputs (section 4.1): gravity g and the air (here an :class:`Atmosphere`).
+    """The paper's world inputs (section 4.1): gravity g and the air (an :class:`Atmosphere`), plus the wind.
 
     ``ground_altitude_m`` is the elevation above mean sea level of the flat ground and of the world origin;
     the world frame's z is height above that ground, so the air's altitude is ``ground_altitude_m + z``.
+    ``wind`` is the air's velocity over the ground (:class:`~flightsim_cli.core.wind.Wind`); calm by default.
     """
 
     gravity_mps2: float = STANDARD_GRAVITY_MPS2
     atmosphere: Atmosphere = field(default_factory=lambda: ConstantAtmosphere(SEA_LEVEL_DENSITY_KGPM3))
     ground_altitude_m: float = 0.0
+    wind: Wind = CALM
 
 
 @dataclass(frozen=True)
 class InitialState:
     """Where the flight starts, in the world frame (ENU: x east, y north, z up, metres from the origin).
 
-    The velocity is ``speed_mps`` along the horizontal heading plus ``vertical_speed_mps`` up; heading is
-    clockwise from north. Pitch (nose up) and bank (right wing down) start the pitch and bank channels.
+    The velocity *relative to the air* is ``speed_mps`` along the horizontal heading plus
+    ``vertical_speed_mps`` up; the ground velocity adds the wind at the start (in calm air they are the same).
+    Heading is clockwise from north. Pitch (nose up) and bank (right wing down) start the pitch and bank
+    channels.
     """
 
     east_m: float = 0.0

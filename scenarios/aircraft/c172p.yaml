@@ -8,3 +8,12 @@ wing_area: 174 ft^2
 lift_coefficient: 0.384
 drag_coefficient: 0.0414
 frontal_area: 174 ft^2
+# The point-mass model's lift curve and drag polar, from the same JSBSim trims at 3000 ft
+# (jsbsim-notes.md): C_L = 0.347, 0.384, 0.428 at alpha = 0.74, 1.19, 1.72 deg give the slope
+# 4.74 /rad and the zero-lift angle -3.46 deg; the fit over 70-120 KTAS gives C_D = 0.0295 + 0.0855 C_L^2.
+# C_L,max 1.47 is the peak of c172p.xml's CLwbh table (clean wing, alpha 16 deg).
+lift_slope: 4.736 /rad
+zero_lift_angle: -3.46 deg
+max_lift_coefficient: 1.47
+zero_lift_drag_coefficient: 0.0295
+induced_drag_factor: 0.0855

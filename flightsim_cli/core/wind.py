@@ -1,0 +1,283 @@
+"""Wind: a mean wind, a linear shear with height, and Dryden turbulence (MIL-F-8785C), in the world frame.
+
+The wind ``w`` is the velocity of the air mass over the ground (m/s, ENU: east, north, up), the vector the
+air moves *towards* (a wind "from 270 deg at 10 m/s" is ``east = +10``). A model's forces use the velocity
+relative to the air, ``v - w``. Here
+
+    w(t, z) = w_mean + s (z - z_ref) + w_gust(t)
+
+with ``s`` the horizontal shear (change of the east and north components per metre of height, 1/s) about
+the reference height ``z_ref`` (m above the ground), and ``w_gust`` a Dryden turbulence series.
+
+Turbulence (:func:`dryden_gusts`) follows the Dryden spectra of MIL-F-8785C, section 3.7.2 (with the
+transfer functions of MIL-HDBK-1797, appendix A): the longitudinal component u along a fixed direction
+(the flight's initial heading), the lateral component v to its right, the vertical component w up. It is a
+time series generated once per run, before the flight, from a seeded random generator, so a run is
+deterministic. *Frozen field (Taylor's hypothesis):* the turbulence is a field in space that does not
+change while the aircraft crosses it at the nominal airspeed V, so a spatial frequency Omega (rad/m) is the
+temporal frequency omega = Omega V. The series is therefore a function of time alone; it does not depend
+on where the aircraft is, nor rotate with it when it turns (valid while the flight stays near the nominal
+airspeed and height, and the intensity is small against the airspeed).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Literal
+
+import numpy as np
+
+FT_M = 0.3048  # m per ft (exact)
+KT_MPS = 1852.0 / 3600.0  # m/s per knot (exact)
+
+WindFn = Callable[[float, float, float, float], tuple[float, float, float]]
+Severity = Literal["light", "moderate", "severe"]
+SEVERITIES: tuple[Severity, ...] = ("light", "moderate", "severe")
+
+# MIL-F-8785C 3.7.2.3 (low altitude): the wind speed at 20 ft, W20 (kt), of each severity.
+WIND_AT_20_FT_KT: dict[str, float] = {"light": 15.0, "moderate": 30.0, "severe": 45.0}
+# MIL-F-8785C 3.7.2.1 (medium/high altitude): the curve of figure 7 (probability of exceedance of the
+# intensity) that each severity uses: light 1e-2, moderate 1e-3, severe 1e-5.
+EXCEEDANCE_CURVE: dict[str, int] = {"light": 2, "moderate": 3, "severe": 5}
+# MIL-F-8785C figure 7: turbulence intensity sigma (ft/s) against altitude (ft), one row per probability of
+# exceedance 2e-1, 1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6 (as transcribed in JSBSim's FGWinds.cpp).
+EXCEEDANCE_ALTITUDE_FT = (500.0, 1750.0, 3750.0, 7500.0, 15000.0, 25000.0, 35000.0, 45000.0, 55000.0, 65000.0,
+                          75000.0, 80000.0)  # fmt: skip
+EXCEEDANCE_SIGMA_FTPS = (
+    (3.2, 2.2, 1.5, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+    (4.2, 3.6, 3.3, 1.6, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+    (6.6, 6.9, 7.4, 6.7, 4.6, 2.7, 0.4, 0.0, 0.0, 0.0, 0.0, 0.0),
+    (8.6, 9.6, 10.6, 10.1, 8.0, 6.6, 5.0, 4.2, 2.7, 0.0, 0.0, 0.0),
+    (11.8, 13.0, 16.0, 15.1, 11.6, 9.7, 8.1, 8.2, 7.9, 4.9, 3.2, 2.1),
+    (15.6, 17.6, 23.0, 23.6, 22.1, 20.0, 16.0, 15.1, 12.1, 7.9, 6.2, 5.1),
+    (18.7, 21.5, 28.4, 30.2, 30.7, 31.0, 25.2, 23.1, 17.5, 10.7, 8.4, 7.2),
+)
+LOW_ALTITUDE_FT = 1000.0  # ft: the low-altitude model holds below (MIL-F-8785C 3.7.2.3)
+HIGH_ALTITUDE_FT = 2000.0  # ft: the medium/high-altitude model holds above (3.7.2.1); linear in between
+MIN_HEIGHT_FT = 10.0  # ft: the low-altitude formulas are used no lower (they vanish at the ground)
+HIGH_ALTITUDE_SCALE_FT = 1750.0  # ft: L_u = L_v = L_w above 2000 ft (3.7.2.1)
+
+
+@dataclass(frozen=True)
+class DrydenParameters:
+    """Intensities sigma (m/s) and scale lengths L (m) of the u, v, w components, and the frozen field's V (m/s)."""
+
+    sigma_u_mps: float
+    sigma_v_mps: float
+    sigma_w_mps: float
+    scale_u_m: float
+    scale_v_m: float
+    scale_w_m: float
+    airspeed_mps: float
+
+
+def mil_f_8785c_parameters(severity: Severity, height_m: float, airspeed_mps: float) -> DrydenParameters:
+    """Dryden intensities and scale lengths of MIL-F-8785C at ``height_m`` (m above the ground), SI.
+
+    Low altitude, h < 1000 ft (3.7.2.3): L_w = h, L_u = L_v = h / (0.177 + 0.000823 h)^1.2 (h in ft),
+    sigma_w = 0.1 W20, sigma_u = sigma_v = sigma_w / (0.177 + 0.000823 h)^0.4. Medium and high altitude,
+    h > 2000 ft (3.7.2.1): L_u = L_v = L_w = 1750 ft, sigma_u = sigma_v = sigma_w from figure 7 at the
+    severity's probability of exceedance. Between 1000 and 2000 ft both the scales and the intensities are
+    interpolated linearly, as JSBSim does. Heights below 10 ft are taken as 10 ft.
+    """
+    h = max(height_m / FT_M, MIN_HEIGHT_FT)
+    sigma_w_low = 0.1 * WIND_AT_20_FT_KT[severity] * KT_MPS / FT_M  # ft/s
+    curve = EXCEEDANCE_SIGMA_FTPS[EXCEEDANCE_CURVE[severity]]
+    sigma_high = float(np.interp(h, EXCEEDANCE_ALTITUDE_FT, curve))  # ft/s, held beyond the table's ends
+    if h <= LOW_ALTITUDE_FT:
+        factor = 0.177 + 0.000823 * h
+        scale_uv, scale_w = h / factor**1.2, h
+        sigma_uv, sigma_w = sigma_w_low / factor**0.4, sigma_w_low
+    elif h <= HIGH_ALTITUDE_FT:
+        f = (h - LOW_ALTITUDE_FT) / (HIGH_ALTITUDE_FT - LOW_ALTITUDE_FT)
+        scale_uv = scale_w = LOW_ALTITUDE_FT + f * (HIGH_ALTITUDE_SCALE_FT - LOW_ALTITUDE_FT)
+        sigma_uv = sigma_w = sigma_w_low + f * (sigma_high - sigma_w_low)
+    else:
+        scale_uv = scale_w = HIGH_ALTITUDE_SCALE_FT
+        sigma_uv = sigma_w = sigma_high
+    return DrydenParameters(
+        sigma_u_mps=sigma_uv * FT_M,
+        sigma_v_mps=sigma_uv * FT_M,
+        sigma_w_mps=sigma_w * FT_M,
+        scale_u_m=scale_uv * FT_M,
+        scale_v_m=scale_uv * FT_M,
+        scale_w_m=scale_w * FT_M,
+        airspeed_mps=airspeed_mps,
+    )
+
+
+def _first_order(tau_s: float, step_s: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Transition Phi, stationary covariance P and output row C of H_u(s) = 1 / (1 + tau s), unit-variance output.
+
+    The state x obeys dx/dt = -x / tau + eta with eta white noise; its exact discretisation over ``step_s``
+    is x_{k+1} = Phi x_k + w_k with Phi = exp(-step / tau) (the Ornstein-Uhlenbeck process).
+    """
+    phi = np.array([[math.exp(-step_s / tau_s)]])
+    covariance = np.array([[tau_s / 2.0]])  # the solution of -2 P / tau + 1 = 0
+    return phi, covariance, np.array([1.0 / math.sqrt(tau_s / 2.0)])
+
+
+def _second_order(tau_s: float, step_s: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Phi, P and C of H(s) = (1 + sqrt(3) tau s) / (1 + tau s)^2, the Dryden v and w form, unit-variance output.
+
+    Controllable canonical form: x1' = x2, x2' = -x1 / tau^2 - 2 x2 / tau + eta, y ~ x1 + sqrt(3) tau x2.
+    A has the double eigenvalue lambda = -1/tau, so exp(A dt) = exp(lambda dt) (I + dt (A - lambda I))
+    exactly (Cayley-Hamilton). P solves the Lyapunov equation A P + P A^T + B B^T = 0.
+    """
+    a = np.array([[0.0, 1.0], [-1.0 / tau_s**2, -2.0 / tau_s]])
+    lam = -1.0 / tau_s
+    phi = math.exp(lam * step_s) * (np.eye(2) + step_s * (a - lam * np.eye(2)))
+    b = np.array([[0.0], [1.0]])
+    kron = np.kron(np.eye(2), a) + np.kron(a, np.eye(2))  # vec(A P + P A^T) = (I (x) A + A (x) I) vec(P)
+    covariance = np.linalg.solve(kron, -(b @ b.T).reshape(-1)).reshape(2, 2)
+    covariance = 0.5 * (covariance + covariance.T)
+    c = np.array([1.0, math.sqrt(3.0) * tau_s])
+    return phi, covariance, c / math.sqrt(float(c @ covariance @ c))
+
+
+def shaping_filter_series(
+    kind: Literal["first", "second"], tau_s: float, step_s: float, n: int, rng: np.random.Generator
+) -> np.ndarray:
+    """``n`` samples, ``step_s`` (s) apart, of a Dryden shaping filter's output: unit variance, stationary.
+
+    Discretised exactly: x_{k+1} = Phi x_k + w_k with w_k ~ N(0, Q), Q = P - Phi P Phi^T (the covariance that
+    keeps the stationary covariance P: exact for a linear system driven by white noise, and equivalent to Van
+    Loan's integral). x_0 ~ N(0, P). So the series has exactly the filter's autocorrelation at the sample
+    times, whatever the step (no Tustin or Euler approximation).
+    """
+    phi, covariance, c = (_first_order if kind == "first" else _second_order)(tau_s, step_s)
+    noise_cov = covariance - phi @ covariance @ phi.T
+    noise_factor = np.linalg.cholesky(0.5 * (noise_cov + noise_cov.T))
+    state_factor = np.linalg.cholesky(covariance)
+    order = phi.shape[0]
+    normals = rng.standard_normal((n, order))
+    noise = normals[1:] @ noise_factor.T
+    x = state_factor @ normals[0]
+    if order == 1:
+        p, xs, w = float(phi[0, 0]), float(x[0]), noise[:, 0].tolist()
+        values = [xs]
+        for wk in w:
+            xs = p * xs + wk
+            values.append(xs)
+        return np.asarray(values) * c[0]
+    p11, p12, p21, p22 = (float(v) for v in phi.reshape(-1))
+    x1, x2 = float(x[0]), float(x[1])
+    out1, out2 = [x1], [x2]
+    for w1, w2 in noise.tolist():
+        x1, x2 = p11 * x1 + p12 * x2 + w1, p21 * x1 + p22 * x2 + w2
+        out1.append(x1)
+        out2.append(x2)
+    return c[0] * np.asarray(out1) + c[1] * np.asarray(out2)
+
+
+@dataclass(frozen=True, eq=False)
+class GustSeries:
+    """A wind series sampled every ``step_s`` (s) from t = 0: ``velocity_mps`` has shape (3, N), ENU (m/s)."""
+
+    step_s: float
+    velocity_mps: np.ndarray
+
+    def at(self, time_s: np.ndarray) -> np.ndarray:
+        """The series at ``time_s`` (s), linear between samples, held after the last: shape (3, len)."""
+        grid = np.arange(self.velocity_mps.shape[1]) * self.step_s
+        t = np.asarray(time_s, dtype=float)
+        return np.array([np.interp(t, grid, component) for component in self.velocity_mps])
+
+
+def dryden_gusts(
+    parameters: DrydenParameters, heading_rad: float, duration_s: float, step_s: float, seed: int
+) -> GustSeries:
+    """Dryden turbulence over ``duration_s`` (s), sampled every ``step_s`` (s), with the axes of ``heading_rad``.
+
+    Transfer functions (MIL-HDBK-1797 appendix A, for MIL-F-8785C's spectra), tau = L / V:
+
+        H_u(s) = sigma_u sqrt(2 L_u / (pi V)) / (1 + tau_u s)
+        H_v(s) = sigma_v sqrt(L_v / (pi V)) (1 + sqrt(3) tau_v s) / (1 + tau_v s)^2     (w alike)
+
+    Each component is scaled to have exactly the intensity sigma (the gains above give sigma^2 for the
+    spectra's normalisation; scaling by the stationary covariance gives it independent of that convention).
+    u lies along the horizontal heading i = (sin psi, cos psi, 0), v along r = (cos psi, -sin psi, 0) to its
+    right, w up. The generator is numpy's PCG64 seeded with ``seed``; components use it in the order u, v, w.
+    """
+    n = max(2, math.ceil(duration_s / step_s - 1e-9) + 2)  # covers the last stage of the last step
+    rng = np.random.Generator(np.random.PCG64(seed))
+    v = parameters.airspeed_mps
+    u_g = parameters.sigma_u_mps * shaping_filter_series("first", parameters.scale_u_m / v, step_s, n, rng)
+    v_g = parameters.sigma_v_mps * shaping_filter_series("second", parameters.scale_v_m / v, step_s, n, rng)
+    w_g = parameters.sigma_w_mps * shaping_filter_series("second", parameters.scale_w_m / v, step_s, n, rng)
+    s, c = math.sin(heading_rad), math.cos(heading_rad)
+    return GustSeries(step_s, np.array([u_g * s + v_g * c, u_g * c - v_g * s, w_g]))
+
+
+@dataclass(frozen=True)
+class Wind:
+    """The air's velocity over the ground (m/s, ENU): mean + linear shear with height + a gust series.
+
+    ``shear_east_per_s`` and ``shear_north_per_s`` are the change of the east and north components per metre
+    of height above the ground (1/s), about ``reference_height_m``; the vertical component is not sheared.
+    """
+
+    east_mps: float = 0.0
+    north_mps: float = 0.0
+    up_mps: float = 0.0
+    shear_east_per_s: float = 0.0
+    shear_north_per_s: float = 0.0
+    reference_height_m: float = 0.0
+    gusts: GustSeries | None = field(default=None, compare=False)
+
+    @property
+    def is_calm(self) -> bool:
+        """Whether the air is still everywhere and always (models then bind their windless equations)."""
+        mean = (self.east_mps, self.north_mps, self.up_mps, self.shear_east_per_s, self.shear_north_per_s)
+        return self.gusts is None and not any(mean)
+
+    def velocity_mps(self, time_s: np.ndarray, height_m: np.ndarray) -> np.ndarray:
+        """The wind (m/s) at times ``time_s`` (s) and heights ``height_m`` (m above the ground): shape (3, N)."""
+        t = np.asarray(time_s, dtype=float)
+        dz = np.asarray(height_m, dtype=float) - self.reference_height_m
+        zero = t * 0.0
+        wind = np.array(
+            [
+                zero + self.east_mps + self.shear_east_per_s * dz,
+                zero + self.north_mps + self.shear_north_per_s * dz,
+                zero + self.up_mps,
+            ]
+        )
+        if self.gusts is not None:
+            wind = wind + self.gusts.at(t)
+        return wind
+
+    def function(self) -> WindFn:
+        """The wind as a fast function of plain floats ``(t, x, y, z) -> (east, north, up)`` (m/s).
+
+        Built for the integrators' inner loop: a constant wind returns a constant, a sheared one adds the
+        shear, and gusts are interpolated linearly on their uniform grid.
+        """
+        east, north, up = self.east_mps, self.north_mps, self.up_mps
+        se, sn, z_ref = self.shear_east_per_s, self.shear_north_per_s, self.reference_height_m
+        if self.gusts is None:
+            if se == 0.0 and sn == 0.0:
+                constant = (east, north, up)
+                return lambda _t, _x, _y, _z: constant
+            return lambda _t, _x, _y, z: (east + se * (z - z_ref), north + sn * (z - z_ref), up)
+        inv_step = 1.0 / self.gusts.step_s
+        ge, gn, gu = (component.tolist() for component in self.gusts.velocity_mps)
+        last = len(ge) - 2
+
+        def wind(t: float, _x: float, _y: float, z: float) -> tuple[float, float, float]:
+            k = t * inv_step
+            i = min(max(int(k), 0), last)
+            f = min(k - i, 1.0)  # held after the last sample, as in GustSeries.at
+            dz = z - z_ref
+            return (
+                east + se * dz + ge[i] + f * (ge[i + 1] - ge[i]),
+                north + sn * dz + gn[i] + f * (gn[i + 1] - gn[i]),
+                up + gu[i] + f * (gu[i + 1] - gu[i]),
+            )
+
+        return wind
+
+
+CALM = Wind()

@@ -1,0 +1,104 @@
+"""The 1976 US Standard Atmosphere against its published tables and an independent implementation.
+
+Table values: *U.S. Standard Atmosphere, 1976* (NOAA, NASA, USAF; NOAA-S/T 76-1562), Table I, geometric
+altitude in SI units, as printed: temperature to 0.001 K, pressure and density to five significant figures,
+speed of sound to 0.01 m/s. Layer-base pressures: the same document, Table 4. Independent reference: the
+``ambiance`` package (ICAO Standard Atmosphere 1993, identical to the 1976 standard to 80 km).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from ambiance import Atmosphere as Ambiance
+
+from flightsim_cli.core.atmosphere import (
+    LAYER_PRESSURE_PA,
+    LAYER_TEMPERATURE_K,
+    ConstantAtmosphere,
+    StandardAtmosphere,
+    geopotential_altitude_m,
+)
+
+ISA = StandardAtmosphere()
+
+# geometric altitude m: temperature K, pressure Pa, density kg/m^3, speed of sound m/s (Table I)
+TABLE_I: dict[float, tuple[float, float, float, float]] = {
+    0.0: (288.150, 1.01325e5, 1.2250, 340.29),
+    1000.0: (281.651, 8.9876e4, 1.1117, 336.43),
+    5000.0: (255.676, 5.4048e4, 7.3643e-1, 320.55),
+    10000.0: (223.252, 2.6500e4, 4.1351e-1, 299.53),
+    15000.0: (216.650, 1.2112e4, 1.9476e-1, 295.07),
+    20000.0: (216.650, 5.5293e3, 8.8910e-2, 295.07),
+    25000.0: (221.552, 2.5492e3, 4.0084e-2, 298.39),
+    30000.0: (226.509, 1.1970e3, 1.8410e-2, 301.71),
+    32000.0: (228.490, 8.8906e2, 1.3555e-2, 303.02),
+}
+
+
+def half_unit_of_five_figures(value: float) -> float:
+    """Half a unit in the fifth significant figure: the rounding of a value printed as 1.2345E+n."""
+    return 0.5 * 10.0 ** (math.floor(math.log10(abs(value))) - 4)
+
+
+@pytest.mark.parametrize("altitude_m", list(TABLE_I))
+def test_the_published_table(altitude_m: float) -> None:
+    temperature, pressure, density, sound = TABLE_I[altitude_m]
+    state = ISA.state(altitude_m)
+    assert float(state.temperature_k) == pytest.approx(temperature, abs=0.0005 + 1e-9)
+    assert float(state.pressure_pa) == pytest.approx(pressure, abs=half_unit_of_five_figures(pressure) * 1.0001)
+    assert float(state.density_kgpm3) == pytest.approx(density, abs=half_unit_of_five_figures(density) * 1.0001)
+    assert float(state.speed_of_sound_mps) == pytest.approx(sound, abs=0.005 + 1e-9)
+
+
+def test_layer_base_pressures_of_table_4() -> None:
+    # Pa at geopotential 0, 11, 20, 32, 47, 51, 71 km' (Table 4), to the figures printed there
+    published = (101325.0, 22632.06, 5474.889, 868.0187, 110.9063, 66.93887, 3.956420)
+    assert pytest.approx(published, rel=2e-7) == LAYER_PRESSURE_PA
+    bases_k = (288.15, 216.65, 216.65, 228.65, 270.65, 270.65, 214.65)
+    assert pytest.approx(bases_k, abs=1e-9) == LAYER_TEMPERATURE_K
+
+
+def test_against_ambiance_from_minus_5_to_80_km() -> None:
+    altitude = np.linspace(-5000.0, 80000.0, 341)
+    ours, reference = ISA.state(altitude), Ambiance(altitude)
+    assert ours.temperature_k == pytest.approx(reference.temperature, abs=1e-6)
+    assert ours.speed_of_sound_mps == pytest.approx(reference.speed_of_sound, rel=1e-6)  # R again: 3.5e-7
+    # ambiance takes the gas constant of air as 287.05287 J/(kg K); the 1976 standard's R*/M0 is 287.05307:
+    # the pressures part by up to 1e-5 at 70-80 km
+    assert ours.pressure_pa == pytest.approx(reference.pressure, rel=2e-5)
+    assert ours.density_kgpm3 == pytest.approx(reference.density, rel=2e-5)
+
+
+def test_the_fast_float_path_is_the_array_path() -> None:
+    altitude = np.linspace(-5000.0, 86000.0, 911)
+    arrays = ISA.density_kgpm3(altitude)
+    floats = np.array([ISA.density_kgpm3(float(z)) for z in altitude])
+    assert floats == pytest.approx(arrays, rel=1e-14)
+    assert isinstance(ISA.density_kgpm3(1000.0), float)
+
+
+def test_continuous_across_the_layer_bases() -> None:
+    for base in (11000.0, 20000.0, 32000.0, 47000.0, 51000.0, 71000.0):
+        geometric = base * 6356766.0 / (6356766.0 - base)
+        below, above = ISA.state(np.array([geometric - 1e-6, geometric + 1e-6])).pressure_pa
+        assert above == pytest.approx(below, rel=1e-9)
+
+
+def test_geopotential_altitude() -> None:
+    assert geopotential_altitude_m(11019.068) == pytest.approx(11000.0, abs=1e-3)  # the tropopause, 11 km'
+    assert geopotential_altitude_m(0.0) == 0.0
+
+
+def test_outside_the_standard_is_nan() -> None:
+    assert math.isnan(ISA.density_kgpm3(86001.0))
+    assert math.isnan(ISA.density_kgpm3(-5001.0))
+    assert np.isnan(ISA.state(np.array([90000.0])).temperature_k).all()
+
+
+def test_constant_atmosphere_keeps_the_shape() -> None:
+    air = ConstantAtmosphere(1.1)
+    assert air.density_kgpm3(3000.0) == 1.1
+    assert air.density_kgpm3(np.zeros(3)) == pytest.approx(np.full(3, 1.1))
