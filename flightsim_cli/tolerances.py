@@ -16,14 +16,15 @@ time (s)       1e-3 s                     event times are interpolated within a 
                                           rate of 10 m/s is 1 cm of altitude, the position tolerance
 length (m)     0.01 m + 1e-6 |baseline|   1 cm is nothing to a flight; 1e-6 lets round-off grow with
                                           distance (0.1 m after 100 km)
-speed (m/s)    1e-3 m/s + 1e-6 |baseline| a speed that far off moves the aircraft 1 cm in 10 s
+speed (m/s)    1e-3 m/s + 1e-6 |baseline| a speed that far off moves the aircraft 1 cm in 10 s (winds too)
 angle (deg)    1e-3 deg                   0.001 deg of attitude is 1 cm across 600 m; no relative part,
                                           as the size of an angle (heading 359 or -1) means nothing
 rate (deg/s)   1e-3 deg/s + 1e-6 |b|      as the angles, per second
 force (N)      0.1 N + 1e-6 |baseline|    0.1 N on a light aircraft (~1000 kg) is 1e-4 m/s^2, the
                                           acceleration tolerance
 accel (m/s^2)  1e-4 m/s^2 + 1e-6 |b|      1e-4 m/s^2 for 10 s is the speed tolerance
-factor (1)     1e-5 + 1e-6 |baseline|     the load factor L/W: 0.1 N of lift out of ~10 kN of weight
+number (1)     1e-5 + 1e-6 |baseline|     the load factor L/W: 0.1 N of lift out of ~10 kN of weight;
+                                          C_L and C_D: 0.1 N out of the ~10 kN dynamic-pressure force qS
 density        1e-6 kg/m^3 + 1e-6 |b|     1 ppm of sea-level density
 =============  =========================  ===========================================================
 
