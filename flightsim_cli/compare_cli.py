@@ -170,7 +170,7 @@ def compare(
     A field passes where |candidate - baseline| <= abs + rel * |baseline| at every compared time (the rule
     of numpy.isclose). Defaults, in the log's units: positions 0.01 m + 1e-6 rel, speeds 1e-3 m/s + 1e-6,
     angles 1e-3 deg, rates 1e-3 deg/s + 1e-6, forces 0.1 N + 1e-6, accelerations 1e-4 m/s^2 + 1e-6, load
-    factor 1e-5 + 1e-6, density 1e-6 kg/m^3 + 1e-6, and time_s (span ends, event times) 1e-3 s.
+    factor and C_L, C_D 1e-5 + 1e-6, density 1e-6 kg/m^3 + 1e-6, and time_s (span ends, event times) 1e-3 s.
 
     The table lists the fields beyond tolerance first, in the order they went beyond it (the first is
     nearest the cause), then the others, closest to their tolerance first.
