@@ -224,6 +224,28 @@ def test_turbulence_moves_the_flight_and_is_deterministic() -> None:
     assert not calm.wind.is_calm  # the mean wind remains
 
 
+@pytest.mark.parametrize("which", [0, 1], ids=["paper", "point-mass"])
+def test_both_models_log_the_gusts_they_fly_in(which: int) -> None:
+    scenario = load_scenario(SCENARIOS / "gusty-point-mass.yaml")
+    world = scenario.world
+    flight_model = both_models(world)[which]
+    result = simulate(flight_model, scenario.inputs(), scenario.initial, 20.0, 0.01, INTEGRATORS["rk4"], 7)
+    traj = result.trajectory
+    expected = world.wind.velocity_mps(traj.time_s, traj["altitude_m"])
+    assert traj["wind_east_mps"] == pytest.approx(expected[0], rel=1e-12)
+    assert traj["wind_up_mps"] == pytest.approx(expected[2], rel=1e-12, abs=1e-12)
+    dynamics = flight_model.prepare(scenario.initial.heading_rad)
+    # the logged acceleration is the integrators' acceleration (the float closure) at the logged states
+    for k in (0, len(traj) // 2, len(traj) - 1):
+        state = [float(traj[c][k]) for c in ("east_m", "north_m", "altitude_m")]
+        state += [float(traj[c][k]) for c in ("velocity_east_mps", "velocity_north_mps", "velocity_up_mps")]
+        pitch, bank = float(traj["pitch_rad"][k]), float(traj["bank_rad"][k])
+        u = (float(traj.time_s[k]), float(traj["thrust_n"][k]), math.sin(pitch), math.cos(pitch), math.sin(bank),
+             math.cos(bank))  # fmt: skip
+        logged = [float(traj[c][k]) for c in ("accel_east_mps2", "accel_north_mps2", "accel_up_mps2")]
+        assert dynamics.acceleration(u, *state) == pytest.approx(logged, rel=1e-9, abs=1e-9)
+
+
 def test_the_standard_atmosphere_and_wind_fly_together() -> None:
     world = World(G, StandardAtmosphere(), ground_altitude_m=1500.0, wind=Wind(east_mps=10.0))
     steady = trim(PointMassModel(PLANE, world), 55.0, 500.0)

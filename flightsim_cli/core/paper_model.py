@@ -32,6 +32,7 @@ from flightsim_cli.core.atmosphere import ConstantAtmosphere
 from flightsim_cli.core.dynamics import Diagnostics, StageInputArrays, StageInputs
 from flightsim_cli.core.integrators import AccelerationFn
 from flightsim_cli.core.vehicle import Aircraft, World
+from flightsim_cli.core.wind import Wind
 
 ForwardAxis = Literal["body", "horizontal"]
 FORWARD_AXES: tuple[ForwardAxis, ...] = ("body", "horizontal")
@@ -84,7 +85,8 @@ class PaperDynamics:
     def __init__(self, model: PaperModel, heading_rad: float) -> None:
         self.model = model
         self.heading_rad = heading_rad
-        self.acceleration = _acceleration_function(model, heading_rad)
+        self._air_relative = _acceleration_function(model, heading_rad)  # the windless equations
+        self.acceleration = _in_wind(self._air_relative, model.world.wind)
 
     def diagnostics(self, u: StageInputArrays, position: np.ndarray, velocity: np.ndarray) -> Diagnostics:
         """The model's forces (N), airspeed (m/s) and accelerations (m/s^2) along a trajectory (arrays)."""
@@ -97,7 +99,7 @@ class PaperDynamics:
         drag = drag_n(density, speed, aircraft.frontal_area_m2, aircraft.drag_coefficient)
         weight = weight_n(aircraft.mass_kg, world.gravity_mps2)
         vertical, forward, side = resultants_n(lift, drag, weight, thrust, sin_pitch, cos_pitch, sin_bank, cos_bank)
-        acceleration = self.acceleration(u, *position, *velocity)  # type: ignore[arg-type]
+        acceleration = self._air_relative(u, *position, *(velocity - wind))  # type: ignore[arg-type]
         return Diagnostics(
             airspeed_mps=speed,
             density_kgpm3=density,
@@ -169,11 +171,16 @@ def _acceleration_function(model: PaperModel, heading_rad: float) -> Acceleratio
             horizontal = forward
         return (horizontal * si + side * ci) * inv_mass, (horizontal * ci - side * si) * inv_mass, vertical * inv_mass
 
-    if world.wind.is_calm:
-        return acceleration
-    wind = world.wind.function()
+    return acceleration
 
-    def in_wind(  # V = (v - w) . i: the same forces, of the velocity relative to the air
+
+def _in_wind(acceleration: AccelerationFn, wind_field: Wind) -> AccelerationFn:
+    """``acceleration`` of the air-relative velocity v - w: V = (v - w) . i (itself, in calm air)."""
+    if wind_field.is_calm:
+        return acceleration
+    wind = wind_field.function()
+
+    def in_wind(
         u: StageInputs, x: float, y: float, z: float, vx: float, vy: float, vz: float
     ) -> tuple[float, float, float]:
         we, wn, _ = wind(u[0], x, y, z)
