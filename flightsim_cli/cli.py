@@ -231,3 +231,8 @@ def plot(log: Path, output: Path | None) -> None:
     except ValueError as error:
         fail(f"{target}: {error}")
     click.echo(f"figure: {target}")
+
+
+from flightsim_cli.calibrate_cli import calibrate  # noqa: E402 - registered after main is defined; imports JSBSim lazily
+
+main.add_command(calibrate)

@@ -1,0 +1,142 @@
+"""Calibration of the point-mass parameters: known parameters recovered from a synthetic aircraft; the command.
+
+The synthetic aircraft is the point-mass model itself, trimmed by :func:`flightsim_cli.core.point_mass_model.trim`:
+its trims lie exactly on its lift curve and drag polar, so the fits must give them back to rounding, and its
+slowest trim is at C_L,max (the trim holds alpha at the stall a little below the lift-only stall speed).
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import pytest
+import yaml
+from click.testing import CliRunner
+
+from flightsim_cli.cli import main
+from flightsim_cli.core.atmosphere import ConstantAtmosphere
+from flightsim_cli.core.point_mass_model import PointMassModel, trim
+from flightsim_cli.core.vehicle import Aircraft, LiftDragPolar, World
+from flightsim_cli.scenario import load_scenario
+from validation.calibration import (
+    STALL_SPEED_RESOLUTION_MPS,
+    CalibrationError,
+    TrimSample,
+    calibrate,
+    fit_drag_polar,
+    fit_lift_curve,
+    preset_yaml,
+)
+
+POLAR = LiftDragPolar.from_zero_lift_angle(5.2, math.radians(-2.5), 1.45, 0.028, 0.06)
+PLANE = Aircraft("synthetic", 1100.0, 16.0, 0.4, 0.04, 16.0, POLAR)
+MODEL = PointMassModel(PLANE, World(9.80665, ConstantAtmosphere(1.0)))
+SPEEDS = tuple(float(v) for v in range(35, 80, 5))
+
+
+def synthetic_trim(airspeed_mps: float) -> TrimSample:
+    steady = trim(MODEL, airspeed_mps, 1000.0)
+    return TrimSample(
+        airspeed_mps,
+        steady.alpha_rad,
+        steady.lift_coefficient,
+        steady.drag_coefficient,
+        PLANE.mass_kg,
+        PLANE.wing_area_m2,
+        steady.thrust_n,
+    )
+
+
+def test_the_fits_are_exact_on_exact_data() -> None:
+    import numpy as np
+
+    alpha = np.radians([0.0, 2.0, 5.0, 8.0])
+    slope, zero, residual = fit_lift_curve(alpha, 4.0 * (alpha - math.radians(-1.0)))
+    assert (slope, math.degrees(zero)) == pytest.approx((4.0, -1.0), rel=1e-12)
+    assert residual < 1e-14
+    cl = np.array([0.2, 0.5, 0.9, 1.2])
+    cd0, k, residual = fit_drag_polar(cl, 0.03 + 0.07 * cl**2)
+    assert (cd0, k) == pytest.approx((0.03, 0.07), rel=1e-12)
+
+
+def test_calibration_recovers_a_synthetic_aircraft() -> None:
+    result = calibrate("synthetic", synthetic_trim, SPEEDS, 55.0)
+    assert result.lift_slope_per_rad == pytest.approx(POLAR.lift_slope_per_rad, rel=1e-9)
+    assert result.zero_lift_angle_rad == pytest.approx(POLAR.zero_lift_angle_rad, rel=1e-9)
+    assert result.zero_lift_drag_coefficient == pytest.approx(POLAR.zero_lift_drag_coefficient, rel=1e-9)
+    assert result.induced_drag_factor == pytest.approx(POLAR.induced_drag_factor, rel=1e-9)
+    # C_L ~ 1/V^2 at the slowest trim, found within the bisection's resolution dV: within 2 dV / V_stall below
+    assert result.max_lift_coefficient <= POLAR.max_lift_coefficient + 1e-12
+    bound = 2.0 * STALL_SPEED_RESOLUTION_MPS / result.stall_speed_mps
+    assert result.max_lift_coefficient == pytest.approx(POLAR.max_lift_coefficient, rel=bound)
+    assert result.lift_residual < 1e-12
+    assert result.drag_residual < 1e-12
+    assert result.reference.airspeed_mps == 55.0
+    assert result.failed_speeds_mps == ()
+
+    # the slowest trim: within the bisection's resolution of the true one
+    def trims(v: float) -> bool:
+        try:
+            synthetic_trim(v)
+        except ValueError:
+            return False
+        return True
+
+    assert trims(result.stall_speed_mps)
+    assert not trims(result.stall_speed_mps - STALL_SPEED_RESOLUTION_MPS)
+
+
+def test_speeds_that_do_not_trim_are_left_out_and_listed() -> None:
+    result = calibrate("synthetic", synthetic_trim, (20.0, *SPEEDS), 55.0)  # 20 m/s is below the stall
+    assert result.failed_speeds_mps == (20.0,)
+    assert len(result.samples) == len(SPEEDS)
+    with pytest.raises(CalibrationError, match="only 1 of the speeds trimmed"):
+        calibrate("synthetic", synthetic_trim, (10.0, 15.0), 55.0)
+
+
+def test_the_preset_flies_the_calibrated_polar(tmp_path: Path) -> None:
+    result = calibrate("synthetic", synthetic_trim, SPEEDS, 55.0)
+    (tmp_path / "aircraft").mkdir()
+    (tmp_path / "aircraft" / "synthetic.yaml").write_text(preset_yaml(result, None, "Synthetic"), encoding="utf-8")
+    scenario = tmp_path / "s.yaml"
+    scenario.write_text(
+        "duration: 1 s\nmodel: point-mass\naircraft: synthetic\ninitial: {altitude: 100 m, speed: 50 m/s}\n",
+        encoding="utf-8",
+    )
+    loaded = load_scenario(scenario)
+    polar = loaded.aircraft.polar
+    assert polar is not None
+    assert polar.lift_slope_per_rad == pytest.approx(POLAR.lift_slope_per_rad, rel=1e-9)
+    assert polar.lift_coefficient_at_zero_alpha == pytest.approx(POLAR.lift_coefficient_at_zero_alpha, rel=1e-9)
+    assert loaded.aircraft.lift_coefficient == pytest.approx(result.reference.lift_coefficient, rel=1e-15)
+    assert loaded.aircraft.name == "Synthetic"
+
+
+def test_flightsim_calibrate_c172p(tmp_path: Path) -> None:
+    """JSBSim's c172p: the fit is printed, the preset written, and the numbers are those of its trims."""
+    out = tmp_path / "c172p.yaml"
+    result = CliRunner().invoke(main, ["calibrate", "c172p", "-o", str(out)])
+    assert result.exit_code == 0, result.output
+    assert "lift curve" in result.output
+    assert "drag polar" in result.output
+    assert "stall limit" in result.output
+    preset = yaml.safe_load(out.read_text(encoding="utf-8"))
+    slope = float(preset["lift_slope"].split()[0])
+    assert 4.0 < slope < 6.5  # per rad: a straight wing of aspect ratio 7.5
+    assert 0.02 < preset["zero_lift_drag_coefficient"] < 0.04  # jsbsim-notes' fit: 0.0295
+    assert 0.05 < preset["induced_drag_factor"] < 0.12  # jsbsim-notes' fit: 0.0855
+    assert 1.0 < preset["max_lift_coefficient"] < 1.6
+
+
+def test_flightsim_calibrate_bad_input() -> None:
+    runner = CliRunner()
+    unknown = runner.invoke(main, ["calibrate", "c172x-nope"])
+    assert unknown.exit_code == 2
+    assert "no JSBSim aircraft 'c172x-nope'" in unknown.output
+    no_defaults = runner.invoke(main, ["calibrate", "f16"])
+    assert no_defaults.exit_code == 2
+    assert "give --altitude, --weight and --speed" in no_defaults.output
+    bad_unit = runner.invoke(main, ["calibrate", "c172p", "--speed", "80 kg", "--speed", "90 kt", "--speed", "1 kt"])
+    assert bad_unit.exit_code == 2
+    assert "--speed: '80 kg' is not a speed" in bad_unit.output

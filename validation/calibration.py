@@ -1,0 +1,261 @@
+"""Point-mass parameters of a JSBSim aircraft, from its straight-and-level trims at several speeds.
+
+At each speed JSBSim trims the aircraft (:func:`validation.jsbsim_flight.trim_at`); the trim gives the
+angle of attack alpha (``aero/alpha-rad``) and the wind-axis lift and drag coefficients C_L = L/(qS) and
+C_D = D/(qS). Then, by linear least squares:
+
+* the lift curve C_L = C_L0 + a alpha gives the slope a and the zero-lift angle alpha_0 = -C_L0 / a;
+* the drag polar C_D = C_D0 + k C_L^2 gives C_D0 and k;
+* the stall limit C_L,max is the lift coefficient of the slowest straight trim JSBSim finds, the speed found
+  by bisection (to ``STALL_SPEED_RESOLUTION_MPS``) below the slowest speed of the sweep.
+
+These are *trimmed* coefficients: they include the tail's and the elevator's share at each trim, which is
+what a point mass that flies trimmed needs (not the wing-body table of the aircraft file). C_L,max is the
+limit of what JSBSim can trim (elevator authority, the trim algorithm), which is at or below the aircraft
+file's aerodynamic maximum. Mass and wing area are the trims'; the paper model's fixed C_L and C_D (with
+A = S) are those of the reference trim, so a preset written here flies both models.
+
+The fitting is separate from JSBSim (:func:`calibrate` takes any trim function), so the tests recover known
+parameters from a synthetic aircraft trimmed by the point-mass model itself.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from validation.cases import Start
+from validation.conversions import DEG_TO_RAD, FT_TO_M, KT_TO_MPS, LB_TO_KG
+
+STALL_SPEED_RESOLUTION_MPS = 0.25 * KT_TO_MPS  # m/s: the bisection for the slowest trim stops within it
+STALL_SEARCH_FLOOR = 0.3  # the bisection starts from this fraction of the slowest speed of the sweep
+
+
+@dataclass(frozen=True)
+class TrimSample:
+    """One straight-and-level trim: its speed (m/s, as asked), alpha (rad), C_L, C_D and the aircraft (SI)."""
+
+    airspeed_mps: float
+    alpha_rad: float
+    lift_coefficient: float
+    drag_coefficient: float
+    mass_kg: float
+    wing_area_m2: float
+    thrust_n: float
+
+
+class CalibrationError(Exception):
+    """The calibration cannot be made: too few trims, or none at the reference speed."""
+
+
+TrimFn = Callable[[float], TrimSample]  # airspeed (m/s) -> trim; raises an Exception when it cannot trim
+
+
+@dataclass(frozen=True)
+class Calibration:
+    """The point-mass parameters (SI, rad) fitted to the trims, with the fits' largest residuals."""
+
+    aircraft: str
+    samples: tuple[TrimSample, ...]
+    reference: TrimSample
+    lift_slope_per_rad: float
+    zero_lift_angle_rad: float
+    max_lift_coefficient: float
+    stall_speed_mps: float
+    zero_lift_drag_coefficient: float
+    induced_drag_factor: float
+    lift_residual: float  # largest |C_L - fit|
+    drag_residual: float  # largest |C_D - fit|
+    failed_speeds_mps: tuple[float, ...]
+
+
+def fit_lift_curve(alpha_rad: np.ndarray, lift_coefficient: np.ndarray) -> tuple[float, float, float]:
+    """Least-squares C_L = a (alpha - alpha_0): (a per rad, alpha_0 rad, largest |residual|)."""
+    slope, intercept = np.polyfit(alpha_rad, lift_coefficient, 1)
+    residual = float(np.max(np.abs(lift_coefficient - (intercept + slope * alpha_rad))))
+    return float(slope), float(-intercept / slope), residual
+
+
+def fit_drag_polar(lift_coefficient: np.ndarray, drag_coefficient: np.ndarray) -> tuple[float, float, float]:
+    """Least-squares C_D = C_D0 + k C_L^2: (C_D0, k, largest |residual|)."""
+    k, cd0 = np.polyfit(lift_coefficient**2, drag_coefficient, 1)
+    residual = float(np.max(np.abs(drag_coefficient - (cd0 + k * lift_coefficient**2))))
+    return float(cd0), float(k), residual
+
+
+def slowest_trim(trim: TrimFn, slowest_good: TrimSample) -> TrimSample:
+    """The slowest speed that still trims, by bisection below ``slowest_good`` (to the resolution)."""
+    good, low = slowest_good, STALL_SEARCH_FLOOR * slowest_good.airspeed_mps
+    while good.airspeed_mps - low > STALL_SPEED_RESOLUTION_MPS:
+        middle = 0.5 * (low + good.airspeed_mps)
+        try:
+            good = trim(middle)
+        except Exception:  # any trim failure means "too slow" here (the trim function's own errors vary)
+            low = middle
+    return good
+
+
+def calibrate(aircraft: str, trim: TrimFn, speeds_mps: Sequence[float], reference_speed_mps: float) -> Calibration:
+    """Trim at each speed, fit the lift curve and the drag polar, find the stall limit (module docstring).
+
+    Speeds where the trim fails are left out (and listed); at least three must trim, the reference one among
+    them. Raises :class:`CalibrationError`.
+    """
+    samples, failed = [], []
+    for speed in sorted({*speeds_mps, reference_speed_mps}):
+        try:
+            samples.append(trim(speed))
+        except Exception:  # the trim's own error type is the caller's (JsbsimError for JSBSim): left out, listed
+            failed.append(speed)
+    if len(samples) < 3:
+        raise CalibrationError(f"{aircraft}: only {len(samples)} of the speeds trimmed; a fit needs three")
+    reference = next((s for s in samples if s.airspeed_mps == reference_speed_mps), None)
+    if reference is None:
+        raise CalibrationError(f"{aircraft}: no trim at the reference speed {reference_speed_mps:g} m/s")
+    alpha = np.array([s.alpha_rad for s in samples])
+    cl = np.array([s.lift_coefficient for s in samples])
+    cd = np.array([s.drag_coefficient for s in samples])
+    slope, zero_lift_angle, lift_residual = fit_lift_curve(alpha, cl)
+    cd0, k, drag_residual = fit_drag_polar(cl, cd)
+    stall = slowest_trim(trim, samples[0])
+    return Calibration(
+        aircraft=aircraft,
+        samples=tuple(samples),
+        reference=reference,
+        lift_slope_per_rad=slope,
+        zero_lift_angle_rad=zero_lift_angle,
+        max_lift_coefficient=max(stall.lift_coefficient, float(cl.max())),
+        stall_speed_mps=stall.airspeed_mps,
+        zero_lift_drag_coefficient=cd0,
+        induced_drag_factor=k,
+        lift_residual=lift_residual,
+        drag_residual=drag_residual,
+        failed_speeds_mps=tuple(failed),
+    )
+
+
+# --- JSBSim ------------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Condition:
+    """Where the trims are made: altitude (m MSL), weight (kg) and how it is loaded, calibrated speeds (m/s)."""
+
+    altitude_m: float
+    weight_kg: float
+    loading: str
+    speeds_mps: tuple[float, ...]  # calibrated airspeeds of the sweep
+    reference_speed_mps: float  # calibrated: the trim whose C_L, C_D go to the paper's fields
+
+
+# The validation aircraft's conditions: those of their cases (validation/cases/), speeds where they trim
+# (shared/docs/jsbsim-notes.md: c172p 50-125 KCAS at 3000 ft, 737 200-300 KCAS at 30000 ft).
+CONDITIONS: dict[str, Condition] = {
+    "c172p": Condition(
+        3000.0 * FT_TO_M, 1880.0 * LB_TO_KG, "payload", tuple(v * KT_TO_MPS for v in range(60, 126, 5)), 95 * KT_TO_MPS
+    ),
+    "737": Condition(
+        30000.0 * FT_TO_M,
+        107000.0 * LB_TO_KG,
+        "fuel",
+        tuple(v * KT_TO_MPS for v in range(200, 301, 10)),
+        250 * KT_TO_MPS,
+    ),
+}
+
+
+def jsbsim_trim_function(aircraft: str, condition: Condition) -> TrimFn:
+    """A trim function for :func:`calibrate`: a fresh JSBSim trim, straight and level, at a calibrated speed."""
+    from validation.jsbsim_flight import trim_at  # noqa: PLC0415 - JSBSim only when it is used
+
+    start = Start(
+        altitude_m=condition.altitude_m,
+        airspeed_mps=condition.reference_speed_mps,
+        airspeed_kind="calibrated",
+        weight_kg=condition.weight_kg,
+        loading=condition.loading,  # type: ignore[arg-type]
+        payload_stations=None,
+        heading_rad=0.0,
+        latitude_deg=0.0,
+        longitude_deg=0.0,
+    )
+
+    def trim(airspeed_mps: float) -> TrimSample:
+        point = trim_at(aircraft, replace(start, airspeed_mps=airspeed_mps), 0.0)
+        return TrimSample(
+            airspeed_mps=airspeed_mps,
+            alpha_rad=point.alpha_rad,
+            lift_coefficient=point.lift_coefficient,
+            drag_coefficient=point.drag_coefficient,
+            mass_kg=point.mass_kg,
+            wing_area_m2=point.wing_area_m2,
+            thrust_n=point.thrust_n,
+        )
+
+    return trim
+
+
+def preset_yaml(calibration: Calibration, condition: Condition | None, name: str) -> str:
+    """An aircraft preset (``scenarios/aircraft/NAME.yaml``) with the paper's and the point-mass fields."""
+    ref = calibration.reference
+    where = ""
+    if condition is not None:
+        speeds = ", ".join(f"{s / KT_TO_MPS:g}" for s in condition.speeds_mps)
+        where = (
+            f"# JSBSim straight-and-level trims at {condition.altitude_m / FT_TO_M:g} ft, "
+            f"{condition.weight_kg / LB_TO_KG:g} lb, {speeds} KCAS.\n"
+        )
+    rows = "\n".join(
+        f"#   {s.airspeed_mps / KT_TO_MPS:7.2f} {math.degrees(s.alpha_rad):8.3f} {s.lift_coefficient:7.4f} "
+        f"{s.drag_coefficient:8.5f}"
+        for s in calibration.samples
+    )
+    return (
+        f"# {name}: written by `flightsim calibrate {calibration.aircraft}` (validation/calibration.py).\n"
+        f"{where}"
+        "# The paper's fixed C_L and C_D are those of the reference trim (A = S, so D = q S C_D); the point-mass\n"
+        "# model's lift curve and drag polar are least-squares fits to all trims, C_L,max the slowest trim's C_L.\n"
+        f"# Largest residuals: C_L {calibration.lift_residual:.2g}, C_D {calibration.drag_residual:.2g}. "
+        f"Slowest trim: {calibration.stall_speed_mps / KT_TO_MPS:.2f} kt.\n"
+        "#   speed (kt)  alpha (deg)   C_L      C_D\n"
+        f"{rows}\n"
+        f"name: {name}\n"
+        f"mass: {ref.mass_kg!r} kg\n"
+        f"wing_area: {ref.wing_area_m2!r} m^2\n"
+        f"lift_coefficient: {ref.lift_coefficient!r}\n"
+        f"drag_coefficient: {ref.drag_coefficient!r}\n"
+        f"frontal_area: {ref.wing_area_m2!r} m^2\n"
+        f"lift_slope: {calibration.lift_slope_per_rad!r} /rad\n"
+        f"zero_lift_angle: {calibration.zero_lift_angle_rad / DEG_TO_RAD!r} deg\n"
+        f"max_lift_coefficient: {calibration.max_lift_coefficient!r}\n"
+        f"zero_lift_drag_coefficient: {calibration.zero_lift_drag_coefficient!r}\n"
+        f"induced_drag_factor: {calibration.induced_drag_factor!r}\n"
+    )
+
+
+def summary_text(calibration: Calibration) -> str:
+    """The trims and the fitted parameters as a text table for the terminal."""
+    lines = [f"{calibration.aircraft}: {len(calibration.samples)} trims", "  speed (kt)  alpha (deg)  C_L     C_D"]
+    lines += [
+        f"  {s.airspeed_mps / KT_TO_MPS:9.2f}  {math.degrees(s.alpha_rad):10.3f}  {s.lift_coefficient:6.4f}  "
+        f"{s.drag_coefficient:7.5f}"
+        for s in calibration.samples
+    ]
+    if calibration.failed_speeds_mps:
+        failed = ", ".join(f"{v / KT_TO_MPS:g}" for v in calibration.failed_speeds_mps)
+        lines.append(f"  no trim at {failed} kt (left out)")
+    lines += [
+        f"  lift curve      C_L = {calibration.lift_slope_per_rad:.4f} /rad (alpha - "
+        f"{math.degrees(calibration.zero_lift_angle_rad):.3f} deg)   largest residual {calibration.lift_residual:.2g}",
+        f"  drag polar      C_D = {calibration.zero_lift_drag_coefficient:.5f} + {calibration.induced_drag_factor:.5f}"
+        f" C_L^2   largest residual {calibration.drag_residual:.2g}",
+        f"  stall limit     C_L,max = {calibration.max_lift_coefficient:.4f} (slowest trim "
+        f"{calibration.stall_speed_mps / KT_TO_MPS:.2f} kt)",
+        f"  reference trim  {calibration.reference.airspeed_mps / KT_TO_MPS:g} kt: C_L = "
+        f"{calibration.reference.lift_coefficient:.4f}, C_D = {calibration.reference.drag_coefficient:.5f}, "
+        f"m = {calibration.reference.mass_kg:.2f} kg, S = {calibration.reference.wing_area_m2:.4f} m^2",
+    ]
+    return "\n".join(lines)
