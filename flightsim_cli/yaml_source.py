@@ -198,13 +198,14 @@ class Section:
             self.error(key, str(error))
             return math.nan
         unit = shown_unit or si_unit(kind)
-        shown = f"{value!r}" if isinstance(value, str) else f"{number:g} {unit}"
+        unit = "" if unit == "1" else f" {unit}"  # a dimensionless number is shown bare
+        shown = f"{value!r}" if isinstance(value, str) else f"{number:g}{unit}"
         if exclusive_minimum is not None and not number > exclusive_minimum:
-            self.error(key, f"must be greater than {exclusive_minimum:g} {unit}, got {shown}")
+            self.error(key, f"must be greater than {exclusive_minimum:g}{unit}, got {shown}")
         elif minimum is not None and number < minimum:
-            self.error(key, f"must be at least {minimum:g} {unit}, got {shown}")
+            self.error(key, f"must be at least {minimum:g}{unit}, got {shown}")
         elif maximum is not None and number > maximum:
-            self.error(key, f"must be at most {maximum:g} {unit}, got {shown}")
+            self.error(key, f"must be at most {maximum:g}{unit}, got {shown}")
         return number
 
     def string(self, key: str, default: str | None = MISSING, choices: Iterable[str] | None = None) -> str:
