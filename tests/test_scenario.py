@@ -327,6 +327,11 @@ BAD_SCENARIOS: list[tuple[str, str, str]] = [
         "13: initial.pitch: must be at most 1.5708 rad, got 10 rad",
     ),
     (
+        "negative drag coefficient (dimensionless: shown bare)",
+        MINIMAL_SCENARIO.replace("drag_coefficient: 0.04", "drag_coefficient: -0.1"),
+        "8: aircraft.drag_coefficient: must be at least 0, got -0.1",
+    ),
+    (
         "altitude at the ground",
         MINIMAL_SCENARIO.replace("altitude: 1000 m", "altitude: 0 m"),
         "11: initial.altitude: must be greater than 0 m, got '0 m'",
