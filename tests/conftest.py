@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
+import json
+import shutil
+import subprocess
 import textwrap
 from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -38,3 +42,18 @@ def write_scenario(tmp_path: Path) -> Callable[[str, str], Path]:
         return path
 
     return write
+
+
+def foxglove_check(path: Path) -> dict[str, Any]:
+    """Read ``path`` with Foxglove's own MCAP reader (``shared/tools/mcap-check``) and return its report.
+
+    Fails on any error it reports. Skips (with the reason) where the tool or node is not on this machine:
+    CI lays shared/ beside the clone and has node, so there it always runs.
+    """
+    if not MCAP_CHECK.exists():
+        pytest.skip(f"Foxglove's reader {MCAP_CHECK} is not beside this checkout")
+    if shutil.which("node") is None:
+        pytest.skip("mcap-check needs node and npm (Foxglove's TypeScript MCAP reader), which are not installed")
+    result = subprocess.run([str(MCAP_CHECK), str(path)], capture_output=True, text=True, timeout=600, check=False)
+    assert result.returncode == 0, f"mcap-check rejects {path}:\nstdout: {result.stdout}\nstderr: {result.stderr}"
+    return json.loads(result.stdout.strip().splitlines()[-1])

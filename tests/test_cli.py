@@ -16,7 +16,7 @@ from click.testing import CliRunner, Result
 
 from flightsim_cli.cli import main
 from flightsim_cli.mcap_log import read_log
-from tests.conftest import MINIMAL_SCENARIO, SCENARIOS
+from tests.conftest import MINIMAL_SCENARIO, SCENARIOS, foxglove_check
 
 WriteScenario = Callable[..., Path]
 
@@ -48,6 +48,16 @@ def test_run_writes_log_figure_and_summary(tmp_path: Path) -> None:
     assert "steps                 6000" in result.stdout
     assert str(log) in result.stdout
     assert sorted(p.name for p in tmp_path.iterdir()) == ["climb.mcap", "climb.png"]  # no temporary files left
+
+
+def test_every_shipped_scenario_log_passes_foxglove_reader(tmp_path: Path) -> None:
+    scenarios = sorted(SCENARIOS.glob("*.yaml"))
+    result = invoke("run", *scenarios, "-o", tmp_path, "--no-plot", "-q")
+    assert result.exit_code == 0, describe(result)
+    for scenario in scenarios:
+        log = tmp_path / f"{scenario.stem}.mcap"
+        report = foxglove_check(log)
+        assert report["stream"]["counts"]["/aircraft/state"] == len(read_log(log).trajectory), scenario
 
 
 def test_several_scenarios_each_to_its_own_outputs(tmp_path: Path) -> None:

@@ -11,8 +11,6 @@ import dataclasses
 import json
 import math
 import re
-import shutil
-import subprocess
 import time
 from collections.abc import Callable
 from importlib.metadata import version
@@ -33,8 +31,7 @@ from flightsim_cli.core.simulation import simulate
 from flightsim_cli.core.trajectory import COLUMN_NAMES, COLUMNS, Event, Trajectory
 from flightsim_cli.core.vehicle import Aircraft, InitialState, World
 from flightsim_cli.mcap_log import STATE_TOPIC, LogError, LoggedFlight, read_log, write_log
-
-MCAP_CHECK = Path(__file__).resolve().parents[2] / "shared/tools/mcap-check"
+from tests.conftest import foxglove_check
 
 ORIGIN = {"origin_latitude_deg": 64.0, "origin_longitude_deg": -21.9, "origin_altitude_m": 30.0}
 SCENARIO_NAME = "manoeuvres.yaml"
@@ -650,11 +647,7 @@ def test_a_damaged_log_never_escapes_as_another_error(tmp_path: Path, log_path: 
 
 
 def test_foxglove_reader_accepts_the_log(log_path: Path, trajectory: Trajectory) -> None:
-    if shutil.which("node") is None:
-        pytest.skip("mcap-check needs node and npm (Foxglove's TypeScript MCAP reader), which are not installed")
-    result = subprocess.run([str(MCAP_CHECK), str(log_path)], capture_output=True, text=True, timeout=600, check=False)
-    assert result.returncode == 0, f"stdout: {result.stdout}\nstderr: {result.stderr}"
-    report = json.loads(result.stdout)
+    report = foxglove_check(log_path)
     n, n_events = len(trajectory), len(trajectory.events)
     assert report["stream"]["counts"] == {STATE_TOPIC: n, "/tf": n, "/gps": n, "/events": n_events}
     assert report["stream"]["badJson"] == 0
