@@ -11,6 +11,9 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+from click.testing import CliRunner, Result
+
+from flightsim_cli.cli import main
 
 REPO = Path(__file__).resolve().parents[1]
 SCENARIOS = REPO / "scenarios"
@@ -57,3 +60,17 @@ def foxglove_check(path: Path) -> dict[str, Any]:
     result = subprocess.run([str(MCAP_CHECK), str(path)], capture_output=True, text=True, timeout=600, check=False)
     assert result.returncode == 0, f"mcap-check rejects {path}:\nstdout: {result.stdout}\nstderr: {result.stderr}"
     return json.loads(result.stdout.strip().splitlines()[-1])
+
+
+def invoke(*args: str | Path) -> Result:
+    """Run ``flightsim ARGS`` in-process with click's runner; asserts that no traceback came out."""
+    result = CliRunner().invoke(main, [str(a) for a in args])
+    assert "Traceback" not in result.output + result.stderr, result.output + result.stderr
+    return result
+
+
+def describe(result: Result) -> str:
+    """Everything a command printed, for a failed assertion's message."""
+    return (
+        f"exit {result.exit_code}\nstdout:\n{result.stdout}\nstderr:\n{result.stderr}\nexception: {result.exception!r}"
+    )

@@ -12,26 +12,11 @@ from collections.abc import Callable
 from pathlib import Path
 
 import pytest
-from click.testing import CliRunner, Result
 
-from flightsim_cli.cli import main
 from flightsim_cli.mcap_log import read_log
-from tests.conftest import MINIMAL_SCENARIO, SCENARIOS, foxglove_check
+from tests.conftest import MINIMAL_SCENARIO, SCENARIOS, describe, foxglove_check, invoke
 
 WriteScenario = Callable[..., Path]
-
-
-def invoke(*args: str | Path) -> Result:
-    """Run ``flightsim ARGS`` in-process; the failure message shows everything that came out."""
-    result = CliRunner().invoke(main, [str(a) for a in args])
-    assert "Traceback" not in result.output + result.stderr, result.output + result.stderr
-    return result
-
-
-def describe(result: Result) -> str:
-    return (
-        f"exit {result.exit_code}\nstdout:\n{result.stdout}\nstderr:\n{result.stderr}\nexception: {result.exception!r}"
-    )
 
 
 def test_run_writes_log_figure_and_summary(tmp_path: Path) -> None:

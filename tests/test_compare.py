@@ -17,11 +17,10 @@ from xml.etree import ElementTree as ET
 
 import numpy as np
 import pytest
-from click.testing import CliRunner, Result
+from click.testing import Result
 from mcap.writer import Writer
 
 from flightsim_cli import compare_cli
-from flightsim_cli.cli import main
 from flightsim_cli.compare import (
     Comparison,
     EventDifference,
@@ -40,23 +39,10 @@ from flightsim_cli.tolerances import (
     parse_absolute,
     parse_tolerance_option,
 )
-from tests.conftest import SCENARIOS
+from tests.conftest import SCENARIOS, describe, invoke
 
 G0 = 9.80665  # m/s^2, the shipped scenarios' gravity
 LEVEL_DURATION_S = 120.0  # scenarios/level.yaml
-
-
-def invoke(*args: str | Path) -> Result:
-    """Run ``flightsim ARGS`` in-process; never a traceback."""
-    result = CliRunner().invoke(main, [str(a) for a in args])
-    assert "Traceback" not in result.output + result.stderr, result.output + result.stderr
-    return result
-
-
-def describe(result: Result) -> str:
-    return (
-        f"exit {result.exit_code}\nstdout:\n{result.stdout}\nstderr:\n{result.stderr}\nexception: {result.exception!r}"
-    )
 
 
 def edited_scenario(folder: Path, name: str, old: str, new: str) -> Path:

@@ -18,26 +18,12 @@ from pathlib import Path
 from xml.etree import ElementTree as ET
 
 import pytest
-from click.testing import CliRunner, Result
+from click.testing import Result
 
-from flightsim_cli.cli import main
 from flightsim_cli.mcap_log import read_log
-from tests.conftest import MINIMAL_SCENARIO, SCENARIOS
+from tests.conftest import MINIMAL_SCENARIO, SCENARIOS, describe, invoke
 
 BASELINES = SCENARIOS / "baselines"
-
-
-def invoke(*args: str | Path) -> Result:
-    """Run ``flightsim ARGS`` in-process; never a traceback."""
-    result = CliRunner().invoke(main, [str(a) for a in args])
-    assert "Traceback" not in result.output + result.stderr, result.output + result.stderr
-    return result
-
-
-def describe(result: Result) -> str:
-    return (
-        f"exit {result.exit_code}\nstdout:\n{result.stdout}\nstderr:\n{result.stderr}\nexception: {result.exception!r}"
-    )
 
 
 def scenario_text(name: str, old: str = "", new: str = "") -> str:
