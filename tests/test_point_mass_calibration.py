@@ -20,14 +20,21 @@ from flightsim_cli.core.point_mass_model import PointMassModel, trim
 from flightsim_cli.core.vehicle import Aircraft, LiftDragPolar, World
 from flightsim_cli.scenario import load_scenario
 from validation.calibration import (
+    CASE_SPEED_FACTORS,
     STALL_SPEED_RESOLUTION_MPS,
     CalibrationError,
     TrimSample,
     calibrate,
+    calibrate_for_case,
+    describe_calibration,
     fit_drag_polar,
     fit_lift_curve,
     preset_yaml,
+    straight_equivalent_airspeed_mps,
 )
+from validation.cases import Start
+from validation.conversions import FT_TO_M, KT_TO_MPS, LB_TO_KG
+from validation.jsbsim_flight import TrimPoint
 
 POLAR = LiftDragPolar.from_zero_lift_angle(5.2, math.radians(-2.5), 1.45, 0.028, 0.06)
 PLANE = Aircraft("synthetic", 1100.0, 16.0, 0.4, 0.04, 16.0, POLAR)
@@ -46,6 +53,65 @@ def synthetic_trim(airspeed_mps: float) -> TrimSample:
         PLANE.wing_area_m2,
         steady.thrust_n,
     )
+
+
+def synthetic_trim_point(start: Start, bank_rad: float) -> TrimPoint:
+    """The synthetic aircraft's straight trim as JSBSim's trim_at reports one (true airspeed, SI)."""
+    assert bank_rad == 0.0
+    assert start.airspeed_kind == "true"
+    steady = trim(MODEL, start.airspeed_mps, start.altitude_m)
+    q = 0.5 * 1.0 * start.airspeed_mps**2  # Pa: the synthetic world's density is 1 kg/m^3
+    return TrimPoint(
+        mass_kg=PLANE.mass_kg,
+        weight_lb=PLANE.mass_kg / LB_TO_KG,
+        wing_area_m2=PLANE.wing_area_m2,
+        true_airspeed_mps=start.airspeed_mps,
+        calibrated_airspeed_mps=start.airspeed_mps,
+        dynamic_pressure_pa=q,
+        density_kgpm3=1.0,
+        gravity_mps2=9.80665,
+        lift_n=steady.lift_n,
+        drag_n=steady.drag_n,
+        thrust_n=steady.thrust_n,
+        alpha_rad=steady.alpha_rad,
+        pitch_rad=steady.pitch_rad,
+        bank_rad=0.0,
+        heading_rad=start.heading_rad,
+        throttle=0.5,
+        altitude_m=start.altitude_m,
+    )
+
+
+def test_a_case_is_calibrated_near_its_lift_coefficient() -> None:
+    """Straight trims at the case's altitude and weight, at +-2% of V sqrt(cos(phi)) (true airspeed)."""
+    start = Start(3000 * FT_TO_M, 95 * KT_TO_MPS, "calibrated", 1880 * LB_TO_KG, "payload", (1,), 0.5, 1.0, 2.0)
+    asked: list[Start] = []
+
+    def trim_at(at: Start, bank_rad: float) -> TrimPoint:
+        asked.append(at)
+        return synthetic_trim_point(at, bank_rad)
+
+    turn_speed, bank = 51.07, math.radians(60.0)
+    result = calibrate_for_case("synthetic", trim_at, start, turn_speed, bank)
+    centre = turn_speed * math.sqrt(0.5)  # the level turn's load factor is 2: straight flight at V / sqrt(2)
+    assert straight_equivalent_airspeed_mps(turn_speed, bank) == pytest.approx(centre, rel=1e-15)
+    swept = [at.airspeed_mps for at in asked[: len(CASE_SPEED_FACTORS)]]
+    assert swept == pytest.approx([factor * centre for factor in CASE_SPEED_FACTORS], rel=1e-15)
+    assert result.reference.airspeed_mps == pytest.approx(centre, rel=1e-15)
+    for at in asked:  # the case's own condition, only the speed changed (and given as a true airspeed)
+        assert (at.altitude_m, at.weight_kg, at.loading, at.payload_stations) == (
+            start.altitude_m,
+            start.weight_kg,
+            start.loading,
+            start.payload_stations,
+        )
+        assert (at.heading_rad, at.latitude_deg, at.longitude_deg, at.airspeed_kind) == (0.5, 1.0, 2.0, "true")
+    assert len(asked) <= len(CASE_SPEED_FACTORS) + 10  # the sweep and the stall bisection: about 14 trims
+    assert result.lift_slope_per_rad == pytest.approx(POLAR.lift_slope_per_rad, rel=1e-9)
+    assert result.induced_drag_factor == pytest.approx(POLAR.induced_drag_factor, rel=1e-9)
+    text = describe_calibration(result)
+    assert text.startswith("5 straight trims at 70.2 KTAS (68.79-71.6; C_L 0.981-1.061): ")
+    assert "a = 5.2 /rad, alpha_0 = -2.5 deg, C_D = 0.028 + 0.06 C_L^2, C_L,max = 1.44" in text
 
 
 def test_the_fits_are_exact_on_exact_data() -> None:

@@ -1,7 +1,8 @@
 """flightsim validate end to end: the shipped suite against live JSBSim and the committed reference results.
 
-The suite runs once per module (about 2 s of flying, 8 s with the report) and the tests read what it wrote.
-Everything goes through the click command with CliRunner, as a user or CI runs it.
+The suite runs once per module (about 3 s of flying, 11 s with the report) and the tests read what it wrote.
+Everything goes through the click command with CliRunner, as a user or CI runs it. Each fidelity limit of
+the shipped cases (issue 5's, for the point-mass model) is its own test, case x figure.
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ import textwrap
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -22,13 +24,59 @@ from click.testing import CliRunner, Result
 
 from flightsim_cli.mcap_log import read_log
 from tests.conftest import MCAP_CHECK
+from validation import report
+from validation.cases import Tolerance, load_case
 from validation.cli import validate
 from validation.conversions import DEG_TO_RAD, FPM_TO_MPS, LB_TO_KG
-from validation.runner import shipped_case_paths
+from validation.reference import read_reference
+from validation.runner import run_case, shipped_case_paths
 
 SHIPPED = [path.stem for path in shipped_case_paths()]
 REQUIRED_CASES = {"c172p-climb", "c172p-turn-30", "c172p-turn-45", "c172p-turn-60", "737-climb", "737-turn"}
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
+FLIGHTS = {"jsbsim", "paper", "paper_gamma", "point_mass"}
+
+# Issue 5's fidelity limits for the point-mass model, as the issue states them. The case files must hold
+# exactly these (a limit is never widened to pass: a limit not met stays failing, and is listed below).
+_CLIMB = {"climb_rate": Tolerance(relative=0.05), "flight_path_angle": Tolerance(absolute=0.5 * DEG_TO_RAD)}
+_TURN = {"turn_rate": Tolerance(relative=0.02), "turn_radius": Tolerance(relative=0.03)}
+ISSUE_LIMITS = {
+    "c172p-climb": _CLIMB,
+    "c172p-turn-30": _TURN,
+    "c172p-turn-45": _TURN,
+    "c172p-turn-60": _TURN,
+    "737-climb": {"climb_rate": Tolerance(relative=0.10), "flight_path_angle": Tolerance(relative=0.10)},
+    "737-turn": {"turn_rate": Tolerance(relative=0.10), "turn_radius": Tolerance(relative=0.10)},
+}
+# Limits measured not to be met: (case, model, figure) -> "measured: X vs Y, cause". Each becomes a strict
+# xfail, so the day the model meets the limit the test fails and says to take the entry out. None today
+# (measured, JSBSim 1.3.3; validation/README.md has the table).
+KNOWN_MISSES: dict[tuple[str, str, str], str] = {}
+MISSING_CASES = {case for case, _, _ in KNOWN_MISSES}  # they FAIL in flightsim validate, on those limits alone
+SUITE_EXIT = 1 if KNOWN_MISSES else 0
+
+
+def status(case: str) -> str:
+    """What flightsim validate says of a shipped case: FAIL for one with a known miss, else PASS."""
+    return "FAIL" if case in MISSING_CASES else "PASS"
+
+
+def fidelity_limits() -> list[tuple[str, str, str]]:
+    """Every (case, model, figure) fidelity limit of the shipped case files."""
+    limits = []
+    for path in shipped_case_paths():
+        case = load_case(path)
+        limits += [(case.name, model, figure) for model, table in case.fidelity.items() for figure in table]
+    return limits
+
+
+def fidelity_params() -> list[object]:
+    """The limits as pytest parameters, strict xfails for the :data:`KNOWN_MISSES`."""
+    params = []
+    for limit in fidelity_limits():
+        marks = [pytest.mark.xfail(strict=True, reason=KNOWN_MISSES[limit])] if limit in KNOWN_MISSES else []
+        params.append(pytest.param(*limit, marks=marks, id="-".join(limit)))
+    return params
 
 
 def invoke(*args: str | Path) -> Result:
@@ -58,6 +106,13 @@ class SuiteRun:
             for case in data["cases"]
         }
 
+    def check(self, case: str, kind: str, flight: str, figure: str) -> dict[str, Any]:
+        """The one check of that kind, flight and figure of ``case``, from the JSON output."""
+        data = json.loads(self.json_file.read_text(encoding="utf-8"))
+        checks = next(c["checks"] for c in data["cases"] if c["name"] == case)
+        (found,) = [c for c in checks if (c["kind"], c["flight"], c["figure"]) == (kind, flight, figure)]
+        return found
+
 
 @pytest.fixture(scope="module")
 def suite(tmp_path_factory: pytest.TempPathFactory) -> SuiteRun:
@@ -77,13 +132,17 @@ def test_the_required_cases_are_shipped_with_references() -> None:
 
 
 def test_the_shipped_suite_passes_against_the_committed_reference(suite: SuiteRun) -> None:
-    assert suite.result.exit_code == 0, explain(suite.result)
+    """Every check holds but the known misses' (none today): regression bands and fidelity limits."""
+    assert suite.result.exit_code == SUITE_EXIT, explain(suite.result)
     for name in SHIPPED:
-        assert re.search(rf"^PASS +{re.escape(name)} \(", suite.result.stdout, re.MULTILINE), name
+        assert re.search(rf"^{status(name)} +{re.escape(name)} \(", suite.result.stdout, re.MULTILINE), name
     summary = re.search(r"(\d+) case\(s\): (\d+) passed.*wall time ([\d.]+) s", suite.result.stdout)
     assert summary is not None, explain(suite.result)
-    assert int(summary[1]) == len(SHIPPED) == int(summary[2])
-    assert float(summary[3]) < 30.0  # "well under a minute"; about 2 s here
+    assert int(summary[1]) == len(SHIPPED) == int(summary[2]) + len(MISSING_CASES)
+    assert float(summary[3]) < 30.0  # "well under a minute"; about 3 s here
+    data = json.loads(suite.json_file.read_text(encoding="utf-8"))
+    failed = {(c["name"], k["flight"], k["figure"]) for c in data["cases"] for k in c["checks"] if not k["passed"]}
+    assert failed == set(KNOWN_MISSES)
 
 
 def test_the_table_prints_parameters_figures_and_notes(suite: SuiteRun) -> None:
@@ -93,6 +152,48 @@ def test_the_table_prints_parameters_figures_and_notes(suite: SuiteRun) -> None:
     assert re.search(r"rate of climb \(window\) +ft/min +88\d\.\d+", out)
     assert "paper: reached the ground at t = " in out  # the paper's model cannot hold the c172p's climb
     assert "JSBSim: turn rate -0.8" in out  # the coordinated-turn relation, c172p at 30 degrees
+    # the point-mass model's calibration, per case, and its columns beside the paper's
+    assert len(re.findall(r"^  point_mass: calibrated from 5 straight trims at [\d.]+ KTAS", out, re.MULTILINE)) == 6
+    calibration = (
+        r"^  point_mass: calibrated .* a = [\d.]+ /rad, alpha_0 = -[\d.]+ deg, C_D = .* C_L\^2, "
+        r"C_L,max = [\d.]+ \(slowest trim [\d.]+ KTAS\); largest residuals"
+    )
+    assert re.search(calibration, out, re.MULTILINE)
+    header = next(line for line in out.splitlines() if line.strip().startswith("figure "))
+    assert header.split()[2:] == [
+        "JSBSim", "paper", "paper-JSBSim", "rel.", "paper_gamma", "paper_gamma-JSBSim", "rel.",
+        "point_mass", "point_mass-JSBSim", "rel.",
+    ]  # fmt: skip
+
+
+def test_every_fidelity_verdict_is_printed(suite: SuiteRun) -> None:
+    out = suite.result.stdout
+    verdict = r"^  fidelity {} {}: .* against JSBSim .*, difference .*, allowed .* -> (within|OUTSIDE)$"
+    for case, model, figure in fidelity_limits():
+        assert re.search(verdict.format(model, figure), out, re.MULTILINE), (case, figure)
+    assert "fidelity point_mass climb_rate: 885.1" in out  # c172p: 885 ft/min against JSBSim's 885 ft/min
+
+
+def test_the_case_files_hold_the_issues_fidelity_limits() -> None:
+    """Issue 5's limits, unwidened, for the point-mass model in every shipped case; the paper's models claim none."""
+    for path in shipped_case_paths():
+        case = load_case(path)
+        assert "point_mass" in case.models, case.name
+        assert dict(case.fidelity) == {"point_mass": ISSUE_LIMITS[case.name]}, case.name
+    for key in KNOWN_MISSES:
+        assert key in fidelity_limits(), key  # an expected failure names a limit that exists
+
+
+@pytest.mark.parametrize(("case", "model", "figure"), fidelity_params())
+def test_fidelity_limit(suite: SuiteRun, case: str, model: str, figure: str) -> None:
+    """One fidelity limit of one case, as flightsim validate checked it against live JSBSim."""
+    check = suite.check(case, "fidelity", model, figure)
+    value, target = check["value"], check["target"]
+    assert check["passed"], (
+        f"{case}: {model} {figure} = {value} against JSBSim's {target} (SI), difference {value - target:+.6g}"
+        f" ({100 * (value - target) / abs(target):+.3f}%), allowed {check['absolute_tolerance']:g} +"
+        f" {100 * check['relative_tolerance']:g}%"
+    )
 
 
 def test_jsbsim_sanity_figures(suite: SuiteRun) -> None:
@@ -117,38 +218,77 @@ def test_turn_figures_follow_the_bank(suite: SuiteRun) -> None:
         assert abs(jsbsim["altitude_change"]) < 1.0  # m: the autopilot held the altitude
         for model in ("paper", "paper_gamma"):
             assert figures[f"c172p-turn-{bank}"][model]["heading_change"] == 0.0  # the paper's model cannot yaw
+        point_mass = figures[f"c172p-turn-{bank}"]["point_mass"]  # turns, coordinated: omega = g tan(mu)/V
+        assert point_mass["turn_rate"] == pytest.approx(point_mass["turn_rate_coordinated"], rel=0.002)
+        assert point_mass["heading_change"] == pytest.approx(jsbsim["heading_change"], rel=0.03)
 
 
 def test_the_report_mentions_every_case_and_its_figures_are_pngs(suite: SuiteRun) -> None:
     text = (suite.report / "report.md").read_text(encoding="utf-8")
+    assert "| figure | unit | JSBSim | paper | paper-JSBSim | rel. | paper_gamma | paper_gamma-JSBSim | rel. | " \
+           "point_mass | point_mass-JSBSim | rel. |" in text  # fmt: skip
     for name in SHIPPED:
-        assert f"## {name}: PASS" in text
-        for figure in (f"{name}-overlay.png", f"{name}-difference.png"):
+        assert f"## {name}: {status(name)}" in text
+        figures = ("overlay", "difference", "point_mass-overlay", "point_mass-difference")
+        for figure in (f"{name}-{kind}.png" for kind in figures):
             assert f"]({figure})" in text
             data = (suite.report / figure).read_bytes()
             assert data.startswith(PNG_MAGIC), figure
             assert len(data) > 10_000, figure
+        for flight in FLIGHTS:
+            assert (suite.report / f"{name}-{flight}.mcap").is_file(), (name, flight)
+        assert "- point_mass: calibrated from 5 straight trims" in text
+    assert text.count("- fidelity point_mass ") == len(fidelity_limits())
 
 
-def test_junit_has_one_passing_testcase_per_case(suite: SuiteRun) -> None:
+def test_the_overlay_figures_draw_every_flight(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
+    """The overlay has JSBSim, paper, paper_gamma and point_mass; the close-ups JSBSim and point_mass."""
+    case = load_case(next(path for path in shipped_case_paths() if path.stem == "c172p-turn-30"))
+    result = run_case(case, read_reference(case.reference_path))
+    drawn: dict[str, list[str]] = {}
+
+    def overlay(flights: list[tuple[str, Any]], path: Path, **_: Any) -> None:
+        drawn[path.name] = [name for name, _ in flights]
+
+    def difference(reference: tuple[str, Any], others: list[tuple[str, Any]], path: Path, **_: Any) -> None:
+        drawn[path.name] = [reference[0], *(name for name, _ in others)]
+
+    monkeypatch.setattr(report, "overlay_figure", overlay)
+    monkeypatch.setattr(report, "difference_figure", difference)
+    report.write_figures(tmp_path, result)
+    every = ["JSBSim", "paper", "paper_gamma", "point_mass"]
+    assert drawn == {
+        "c172p-turn-30-overlay.png": every,
+        "c172p-turn-30-difference.png": every,
+        "c172p-turn-30-point_mass-overlay.png": ["JSBSim", "point_mass"],
+        "c172p-turn-30-point_mass-difference.png": ["JSBSim", "point_mass"],
+    }
+
+
+def test_junit_has_one_testcase_per_case(suite: SuiteRun) -> None:
     root = ET.parse(suite.junit).getroot()
     testsuite = root.find("testsuite")
     assert testsuite is not None
     cases = testsuite.findall("testcase")
     assert sorted(case.get("name") for case in cases) == sorted(SHIPPED)
     assert testsuite.get("tests") == str(len(SHIPPED))
-    assert testsuite.get("failures") == "0"
+    assert testsuite.get("failures") == str(len(MISSING_CASES))
     assert testsuite.get("errors") == "0"
-    assert all(case.find("failure") is None and case.find("error") is None for case in cases)
+    assert all((case.find("failure") is None) == (case.get("name") not in MISSING_CASES) for case in cases)
+    assert all(case.find("error") is None for case in cases)
 
 
 def test_json_has_every_flight_and_figure(suite: SuiteRun) -> None:
     data = json.loads(suite.json_file.read_text(encoding="utf-8"))
-    assert data["passed"] is True
+    assert data["passed"] == (SUITE_EXIT == 0)
     assert {case["name"] for case in data["cases"]} == set(SHIPPED)
     for case in data["cases"]:
-        assert set(case["flights"]) == {"jsbsim", "paper", "paper_gamma"}
+        assert set(case["flights"]) == FLIGHTS
         assert case["parameters"]["frontal_area_m2"] == case["parameters"]["wing_area_m2"]
+        calibrated = case["flights"]["point_mass"]["parameters"]
+        assert 4.0 < calibrated["lift_slope_per_rad"] < 6.5, case["name"]
+        assert calibrated["lift_residual"] < 0.005, case["name"]  # a local fit (about 0.003 at the c172p's kink)
+        assert case["flights"]["paper"]["parameters"] == {}
     assert data["figures"]["climb_rate"]["unit"] == "m/s"
 
 
@@ -196,7 +336,7 @@ def test_the_jsbsim_log_passes_foxglove_reader(suite: SuiteRun) -> None:
 def test_two_runs_give_identical_figures(suite: SuiteRun, tmp_path: Path) -> None:
     again = tmp_path / "again.json"
     result = invoke("-q", "--json", again)
-    assert result.exit_code == 0, explain(result)
+    assert result.exit_code == SUITE_EXIT, explain(result)
     assert SuiteRun(result, tmp_path, tmp_path, again).figures() == suite.figures()
 
 
@@ -207,7 +347,7 @@ def test_update_reference_regenerates_the_committed_reference(tmp_path: Path) ->
     case = tmp_path / "cases" / shipped.name
     shutil.copy(shipped, case)
     update = invoke("-q", "--update-reference", case)
-    assert update.exit_code == 0, explain(update)
+    assert update.exit_code == (1 if "c172p-turn-30" in MISSING_CASES else 0), explain(update)
     written = json.loads((tmp_path / "reference" / "c172p-turn-30.json").read_text(encoding="utf-8"))
     committed = json.loads((shipped.parent.parent / "reference" / "c172p-turn-30.json").read_text(encoding="utf-8"))
     assert written.keys() == committed.keys()
@@ -219,15 +359,16 @@ def test_update_reference_regenerates_the_committed_reference(tmp_path: Path) ->
             else:
                 assert written["flights"][flight][name] == pytest.approx(value, rel=1e-4), (flight, name)
     rerun = invoke("-q", case)
-    assert rerun.exit_code == 0, explain(rerun)
+    assert rerun.exit_code == update.exit_code, explain(rerun)
 
 
 def test_jsbsim_prints_nothing_on_stdout(capfd: pytest.CaptureFixture[str]) -> None:
     """JSBSim's banner and trim messages go to file descriptor 1; none of it may reach the user."""
     turn = next(path for path in shipped_case_paths() if path.stem == "c172p-turn-60")
     result = invoke("-q", turn)
-    assert result.exit_code == 0, explain(result)
-    assert [line.split()[0] for line in result.stdout.splitlines()] == ["PASS", "validation:"], explain(result)
+    assert result.exit_code == (1 if "c172p-turn-60" in MISSING_CASES else 0), explain(result)
+    words = [line.split()[0] for line in result.stdout.splitlines()]
+    assert words == [status(turn.stem), "validation:"], explain(result)
     captured = capfd.readouterr()
     assert captured.out == ""
     assert captured.err == ""

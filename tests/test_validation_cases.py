@@ -63,7 +63,7 @@ def test_every_shipped_case_loads() -> None:
     for path in paths:
         case = load_case(path)
         assert case.reference_path == path.parent.parent / "reference" / f"{path.stem}.json"
-        assert case.models == ("paper", "paper_gamma")
+        assert case.models == ("paper", "paper_gamma", "point_mass")
         assert case.regression.default == Tolerance(relative=1e-4)
 
 

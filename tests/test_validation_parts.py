@@ -39,7 +39,7 @@ from validation.jsbsim_flight import (
     effective_gravity_mps2,
     trim_at,
 )
-from validation.models import derive_parameters
+from validation.models import derive_parameters, jsbsim_wind_axis_inputs, wind_axis_angles
 from validation.reference import ReferenceError, read_reference, reference_document, write_json
 from validation.runner import Check
 
@@ -150,6 +150,91 @@ def test_differences_between_two_flights() -> None:
     ends_early = Trajectory({name: values[t <= 20.0] for name, values in higher.columns.items()})
     d = difference_figures(reference, ends_early)
     assert d["altitude_final_difference"] == pytest.approx(10.0 * 20.0 / 60.0)
+
+
+# --- the point-mass model's inputs from JSBSim's attitude ----------------------------------------------------
+
+
+def _r1(x: float) -> np.ndarray:
+    c, s = math.cos(x), math.sin(x)
+    return np.array([[1.0, 0.0, 0.0], [0.0, c, s], [0.0, -s, c]])
+
+
+def _r2(x: float) -> np.ndarray:
+    c, s = math.cos(x), math.sin(x)
+    return np.array([[c, 0.0, -s], [0.0, 1.0, 0.0], [s, 0.0, c]])
+
+
+def _r3(x: float) -> np.ndarray:
+    c, s = math.cos(x), math.sin(x)
+    return np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def attitude_from_wind_axes(chi: float, gamma: float, mu: float, alpha: float) -> tuple[float, float, float]:
+    """Euler angles (phi, theta, psi) of a body at alpha in wind axes (chi, gamma, mu), no sideslip.
+
+    Stevens, Lewis & Johnson, sec. 1.3 and 2.3: C_b/n = R_y(alpha) R_x(mu) R_y(gamma) R_z(chi) (NED); the Euler
+    angles are read back from C_b/n: theta = -asin(C13), phi = atan2(C23, C33), psi = atan2(C12, C11).
+    """
+    c = _r2(alpha) @ _r1(mu) @ _r2(gamma) @ _r3(chi)
+    return math.atan2(c[1, 2], c[2, 2]), -math.asin(c[0, 2]), math.atan2(c[0, 1], c[0, 0])
+
+
+WIND_AXIS_STATES = [  # chi, gamma, mu, alpha (deg)
+    (0.0, 0.0, 60.0, 4.9),  # the c172p's 60-degree turn
+    (30.0, 5.0, 45.0, 3.0),  # a climbing turn
+    (200.0, -3.0, -30.0, 2.0),  # a descending left turn, heading south-west
+    (90.0, 6.5, 0.0, 4.7),  # a wings-level climb: pitch = theta
+]
+
+
+def test_wind_axis_bank_and_pitch_are_recovered_from_euler_angles() -> None:
+    chi, gamma, mu, alpha = (np.radians([state[i] for state in WIND_AXIS_STATES]) for i in range(4))
+    euler = np.array([attitude_from_wind_axes(*state) for state in zip(chi, gamma, mu, alpha, strict=True)])
+    speed = 50.0
+    flight = trajectory(
+        np.arange(len(chi), dtype=float),
+        velocity_east_mps=speed * np.cos(gamma) * np.sin(chi),
+        velocity_north_mps=speed * np.cos(gamma) * np.cos(chi),
+        velocity_up_mps=speed * np.sin(gamma),
+        bank_rad=euler[:, 0],
+        pitch_rad=euler[:, 1],
+        heading_rad=np.mod(euler[:, 2], 2 * np.pi),
+        angle_of_attack_rad=alpha,
+        thrust_n=np.full_like(chi, 500.0),
+    )
+    found_gamma, found_mu = wind_axis_angles(flight)
+    np.testing.assert_allclose(found_gamma, gamma, atol=1e-12)
+    np.testing.assert_allclose(found_mu, mu, atol=1e-12)
+    inputs = jsbsim_wind_axis_inputs(flight)
+    np.testing.assert_allclose(inputs.pitch_rad(flight.time_s), gamma + alpha, atol=1e-12)  # alpha = pitch - gamma
+    np.testing.assert_allclose(inputs.bank_rad(flight.time_s), mu, atol=1e-12)
+    # the textbook relations the Euler angles obey (beta = 0): sin(mu) cos(gamma) = sin(phi) cos(theta), and in
+    # a level turn theta = asin(sin(alpha) cos(mu)): 2.45 deg at 60 deg of bank where alpha is 4.9 deg
+    np.testing.assert_allclose(np.sin(mu) * np.cos(gamma), np.sin(euler[:, 0]) * np.cos(euler[:, 1]), atol=1e-12)
+    assert euler[0, 1] == pytest.approx(math.asin(math.sin(alpha[0]) * math.cos(mu[0])), abs=1e-12)
+    assert math.degrees(euler[0, 1]) == pytest.approx(2.448, abs=0.001)
+    assert euler[3, 1] == pytest.approx(gamma[3] + alpha[3], abs=1e-12)  # wings level, the Euler pitch is it
+
+
+def test_the_wind_axes_are_the_air_relative_velocitys() -> None:
+    """In a wind, gamma and chi are those of v - w (what the point-mass model's forces use)."""
+    chi, gamma, mu, alpha = (math.radians(x) for x in (0.0, 0.0, 30.0, 2.0))
+    phi, theta, psi = attitude_from_wind_axes(chi, gamma, mu, alpha)
+    one = np.ones(1)
+    flight = trajectory(
+        np.zeros(1),
+        velocity_east_mps=5.0 * one,  # a 5 m/s wind from the west: the ground velocity has it, the air's not
+        velocity_north_mps=50.0 * one,
+        wind_east_mps=5.0 * one,
+        bank_rad=phi * one,
+        pitch_rad=theta * one,
+        heading_rad=psi * one,
+        angle_of_attack_rad=alpha * one,
+    )
+    found_gamma, found_mu = wind_axis_angles(flight)
+    assert found_gamma[0] == pytest.approx(0.0, abs=1e-12)
+    assert found_mu[0] == pytest.approx(mu, abs=1e-12)
 
 
 # --- autopilot ------------------------------------------------------------------------------------------------
@@ -313,5 +398,5 @@ def test_a_check_describes_itself_in_display_units() -> None:
     check = Check("fidelity", "point_mass", "climb_rate", 4.0, 4.5, Tolerance(relative=0.05), False)
     text = check.describe()
     assert text.startswith("fidelity point_mass climb_rate: 787.402 ft/min against JSBSim 885.827 ft/min")
-    assert "allowed 5%" in text
+    assert "difference -98.4252 ft/min (-11.1%), allowed 5%" in text
     assert text.endswith("-> OUTSIDE")

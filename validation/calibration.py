@@ -17,6 +17,16 @@ A = S) are those of the reference trim, so a preset written here flies both mode
 
 The fitting is separate from JSBSim (:func:`calibrate` takes any trim function), so the tests recover known
 parameters from a synthetic aircraft trimmed by the point-mass model itself.
+
+A validation case calibrates its own point-mass model (:func:`calibrate_for_case`): straight trims at the
+case's altitude, weight and loading, at true airspeeds within +-2% of the speed at which straight flight has
+the case's lift coefficient (the case's own speed for a climb, V sqrt(cos(phi)) for a level turn at bank
+phi, whose load factor is 1/cos(phi)). The fit is then a local tangent of JSBSim's trimmed aerodynamics
+at the lift coefficient the case flies. A wide sweep is not: the c172p's lift table is piecewise linear in
+alpha (its slope is 5.3 /rad below alpha = 0.09 rad, 10 /rad from 0.09 to 0.10, 4.5 from 0.10 to 0.12) and
+its drag table has a row per degree, so a line through 60-125 KCAS misses the trims by up to 0.02 in C_L,
+and +-10% about the case by up to 0.014 (measured: 60-degree turn and climb cases), where +-2% stays
+within 0.003.
 """
 
 from __future__ import annotations
@@ -24,14 +34,20 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from validation.cases import Start
 from validation.conversions import DEG_TO_RAD, FT_TO_M, KT_TO_MPS, LB_TO_KG
 
+if TYPE_CHECKING:
+    from validation.jsbsim_flight import TrimPoint
+
 STALL_SPEED_RESOLUTION_MPS = 0.25 * KT_TO_MPS  # m/s: the bisection for the slowest trim stops within it
 STALL_SEARCH_FLOOR = 0.3  # the bisection starts from this fraction of the slowest speed of the sweep
+# A case's sweep: these fractions of the straight-flight speed with the case's lift coefficient (see above).
+CASE_SPEED_FACTORS: tuple[float, ...] = (0.98, 0.99, 1.0, 1.01, 1.02)
 
 
 @dataclass(frozen=True)
@@ -167,6 +183,29 @@ CONDITIONS: dict[str, Condition] = {
 }
 
 
+def start_trim_function(trim_at: Callable[[Start, float], TrimPoint], start: Start) -> TrimFn:
+    """A trim function for :func:`calibrate`: straight and level at ``start`` with its airspeed replaced.
+
+    ``trim_at(start, bank)`` is :func:`validation.jsbsim_flight.trim_at` bound to an aircraft (or a
+    :class:`validation.models.ModelContext`'s); the speed given to the trim function is of ``start``'s kind
+    (calibrated or true).
+    """
+
+    def trim(airspeed_mps: float) -> TrimSample:
+        point = trim_at(replace(start, airspeed_mps=airspeed_mps), 0.0)
+        return TrimSample(
+            airspeed_mps=airspeed_mps,
+            alpha_rad=point.alpha_rad,
+            lift_coefficient=point.lift_coefficient,
+            drag_coefficient=point.drag_coefficient,
+            mass_kg=point.mass_kg,
+            wing_area_m2=point.wing_area_m2,
+            thrust_n=point.thrust_n,
+        )
+
+    return trim
+
+
 def jsbsim_trim_function(aircraft: str, condition: Condition) -> TrimFn:
     """A trim function for :func:`calibrate`: a fresh JSBSim trim, straight and level, at a calibrated speed."""
     from validation.jsbsim_flight import trim_at  # noqa: PLC0415 - JSBSim only when it is used
@@ -182,20 +221,68 @@ def jsbsim_trim_function(aircraft: str, condition: Condition) -> TrimFn:
         latitude_deg=0.0,
         longitude_deg=0.0,
     )
+    return start_trim_function(lambda at, bank: trim_at(aircraft, at, bank), start)
 
-    def trim(airspeed_mps: float) -> TrimSample:
-        point = trim_at(aircraft, replace(start, airspeed_mps=airspeed_mps), 0.0)
-        return TrimSample(
-            airspeed_mps=airspeed_mps,
-            alpha_rad=point.alpha_rad,
-            lift_coefficient=point.lift_coefficient,
-            drag_coefficient=point.drag_coefficient,
-            mass_kg=point.mass_kg,
-            wing_area_m2=point.wing_area_m2,
-            thrust_n=point.thrust_n,
-        )
 
-    return trim
+def straight_equivalent_airspeed_mps(true_airspeed_mps: float, bank_rad: float) -> float:
+    """True airspeed (m/s) of straight, level flight with the lift coefficient of a level turn at ``bank_rad``.
+
+    Same altitude and weight: the turn's lift is W/cos(phi) (Anderson, *Introduction to Flight*, sec. 6.17),
+    so q S C_L is the same in straight flight at V sqrt(cos(phi)). For a climb (bank 0) it is V itself: the
+    climb's C_L is that of level flight at its speed within cos(gamma) and the thrust's share, about 2%
+    (c172p at 6.5 deg), which the +-2% sweep covers.
+    """
+    return true_airspeed_mps * math.sqrt(math.cos(bank_rad))
+
+
+def calibrate_for_case(
+    aircraft: str, trim_at: Callable[[Start, float], TrimPoint], start: Start, true_airspeed_mps: float, bank_rad: float
+) -> Calibration:
+    """The point-mass parameters for one validation case: straight trims near the case's lift coefficient.
+
+    ``start`` is the case's start (altitude, weight, loading, position); ``true_airspeed_mps`` the true
+    airspeed of JSBSim's trim at it and ``bank_rad`` the case's bank (0 for a climb). The sweep is
+    :data:`CASE_SPEED_FACTORS` times :func:`straight_equivalent_airspeed_mps`, in true airspeed, the middle
+    one the reference; then :func:`calibrate` (five trims and the stall bisection: about 14 trims, 0.1 s).
+    """
+    centre = straight_equivalent_airspeed_mps(true_airspeed_mps, bank_rad)
+    speeds = tuple(factor * centre for factor in CASE_SPEED_FACTORS)
+    at = replace(start, airspeed_kind="true")
+    return calibrate(aircraft, start_trim_function(trim_at, at), speeds, speeds[len(speeds) // 2])
+
+
+def describe_calibration(calibration: Calibration) -> str:
+    """One line: where the trims were, the fitted parameters and the fits' largest residuals (display units)."""
+    samples = calibration.samples
+    ref = calibration.reference
+    return (
+        f"{len(samples)} straight trims at {ref.airspeed_mps / KT_TO_MPS:.4g} KTAS "
+        f"({samples[0].airspeed_mps / KT_TO_MPS:.4g}-{samples[-1].airspeed_mps / KT_TO_MPS:.4g}; C_L "
+        f"{min(s.lift_coefficient for s in samples):.3f}-{max(s.lift_coefficient for s in samples):.3f}): "
+        f"a = {calibration.lift_slope_per_rad:.4g} /rad, "
+        f"alpha_0 = {math.degrees(calibration.zero_lift_angle_rad):.4g} deg, "
+        f"C_D = {calibration.zero_lift_drag_coefficient:.4g} + {calibration.induced_drag_factor:.4g} C_L^2, "
+        f"C_L,max = {calibration.max_lift_coefficient:.4g} (slowest trim "
+        f"{calibration.stall_speed_mps / KT_TO_MPS:.4g} KTAS); largest residuals C_L "
+        f"{calibration.lift_residual:.2g}, C_D {calibration.drag_residual:.2g}"
+    )
+
+
+def calibration_values(calibration: Calibration) -> dict[str, float]:
+    """The fitted parameters as named SI numbers (for the reference file and the JSON output)."""
+    return {
+        "lift_slope_per_rad": calibration.lift_slope_per_rad,
+        "zero_lift_angle_rad": calibration.zero_lift_angle_rad,
+        "max_lift_coefficient": calibration.max_lift_coefficient,
+        "stall_speed_mps": calibration.stall_speed_mps,
+        "zero_lift_drag_coefficient": calibration.zero_lift_drag_coefficient,
+        "induced_drag_factor": calibration.induced_drag_factor,
+        "lift_residual": calibration.lift_residual,
+        "drag_residual": calibration.drag_residual,
+        "reference_airspeed_mps": calibration.reference.airspeed_mps,
+        "slowest_sweep_airspeed_mps": calibration.samples[0].airspeed_mps,
+        "fastest_sweep_airspeed_mps": calibration.samples[-1].airspeed_mps,
+    }
 
 
 def preset_yaml(calibration: Calibration, condition: Condition | None, name: str) -> str:

@@ -2,10 +2,11 @@
 
 ``flightsim validate --update-reference`` writes them; every other run compares against them within the
 case's regression bands. A file holds, per flight (``jsbsim`` and each model), every figure in SI (units
-listed in the file), plus the derived parameters and versions for the reader. Numbers are written with
-``repr`` precision so a file read back gives the same floats; a figure that could not be measured (a model
-that did not reach the window) is ``null``. Keys are sorted and the file ends with a newline, so a
-regenerated reference that did not change is byte-identical and a changed one diffs readably.
+listed in the file), plus the derived parameters, the parameters a model was calibrated with
+(``model_parameters``, SI, units in their names) and versions, for the reader: only figures are checked.
+Numbers are written with ``repr`` precision so a file read back gives the same floats; a figure that could
+not be measured (a model that did not reach the window) is ``null``. Keys are sorted and the file ends with
+a newline, so a regenerated reference that did not change is byte-identical and a changed one diffs readably.
 """
 
 from __future__ import annotations
@@ -76,10 +77,11 @@ def reference_document(
     jsbsim_version: str,
     flights: dict[str, dict[str, float]],
     parameters: dict[str, float],
+    model_parameters: dict[str, dict[str, float]] | None = None,
 ) -> dict[str, Any]:
     """The JSON document of a reference file (see the module docstring)."""
     used = sorted({name for figures in flights.values() for name in figures})
-    return {
+    document: dict[str, Any] = {
         "format": REFERENCE_FORMAT,
         "case": case_name,
         "aircraft": aircraft,
@@ -91,6 +93,12 @@ def reference_document(
         },
         "parameters": {name: json_number(value) for name, value in parameters.items()},
     }
+    if model_parameters:
+        document["model_parameters"] = {
+            flight: {name: json_number(value) for name, value in values.items()}
+            for flight, values in model_parameters.items()
+        }
+    return document
 
 
 def write_json(path: Path, document: dict[str, Any]) -> None:

@@ -114,15 +114,26 @@ def coordinated_turn_lines(result: CaseResult) -> list[str]:
 
 
 def parameter_line(result: CaseResult) -> str:
-    """The derived parameters our models flew with, as one line."""
+    """The derived parameters our models flew with, as one line (the paper's C_L, C_D, A and rho among them)."""
     p = result.parameters
     if p is None:
         return ""
     return (
         f"our models' parameters from JSBSim's trim: m = {p.mass_kg:.6g} kg, S = {p.wing_area_m2:.5g} m^2, "
-        f"C_L = {p.lift_coefficient:.5g}, C_D = {p.drag_coefficient:.5g}, A = S = {p.frontal_area_m2:.5g} m^2, "
-        f"g = {p.gravity_mps2:.6g} m/s^2, rho = {p.density_kgpm3:.5g} kg/m^3 (constant)"
+        f"g = {p.gravity_mps2:.6g} m/s^2; the paper's C_L = {p.lift_coefficient:.5g}, C_D = {p.drag_coefficient:.5g}, "
+        f"A = S = {p.frontal_area_m2:.5g} m^2, rho = {p.density_kgpm3:.5g} kg/m^3 (constant)"
     )
+
+
+def model_parameter_lines(result: CaseResult) -> list[str]:
+    """``MODEL: what it was built with`` for each model that says (a calibration), one line each."""
+    return [f"{flight.name}: {flight.description}" for flight in result.flights if flight.description]
+
+
+def check_lines(result: CaseResult) -> list[str]:
+    """Every fidelity verdict (they are few and are the point), then every regression check that failed."""
+    fidelity = [check.describe() for check in result.checks if check.kind == "fidelity"]
+    return fidelity + [check.describe() for check in result.failed_checks if check.kind != "fidelity"]
 
 
 def trim_line(result: CaseResult) -> str:
@@ -177,6 +188,7 @@ def case_text(result: CaseResult) -> str:
     if result.jsbsim is not None:
         lines.append("  " + trim_line(result))
         lines.append("  " + parameter_line(result))
+        lines += ["  " + line for line in model_parameter_lines(result)]
     if result.flights:
         header, rows = table_rows(result)
         lines += ["  " + line for line in _format_table(header, rows)]
@@ -184,7 +196,7 @@ def case_text(result: CaseResult) -> str:
         lines += [f"  {flight.name}: {flight.note}" for flight in result.flights if flight.note]
     if result.checks:
         lines.append("  " + regression_summary(result))
-        lines += ["  " + check.describe() for check in result.failed_checks]
+        lines += ["  " + line for line in check_lines(result)]
     if result.reference_written is not None:
         lines.append(f"  reference written: {result.reference_written}")
     status = STATUS_WORDS[result.status]
@@ -234,6 +246,8 @@ def case_json(result: CaseResult) -> dict[str, Any]:
             flight.name: {
                 "figures": {k: json_number(v) for k, v in flight.figures.items()},
                 "note": flight.note,
+                "parameters": {k: json_number(v) for k, v in flight.parameters.items()},
+                "description": flight.description,
             }
             for flight in result.flights
         },
@@ -332,8 +346,17 @@ def _markdown_table(header: list[str], rows: Iterable[list[str]], align: str) ->
 
 
 def case_files(case: Case) -> dict[str, str]:
-    """The names of the figures the report writes for ``case``: the overlay and the differences."""
-    return {"overlay": f"{case.name}-overlay.png", "difference": f"{case.name}-difference.png"}
+    """The names of the figures the report writes for ``case``.
+
+    ``overlay`` and ``difference`` hold every flight; for each model that claims fidelity limits, a close-up
+    of it alone against JSBSim, ``MODEL-overlay`` and ``MODEL-difference`` (in the figures of every flight
+    the paper's models, kilometres off, set the scales).
+    """
+    names = {"overlay": f"{case.name}-overlay.png", "difference": f"{case.name}-difference.png"}
+    for model in case.fidelity:
+        names[f"{model}-overlay"] = f"{case.name}-{model}-overlay.png"
+        names[f"{model}-difference"] = f"{case.name}-{model}-difference.png"
+    return names
 
 
 def log_name(case: Case, flight: str) -> str:
@@ -358,6 +381,8 @@ def flight_metadata(result: CaseResult, flight: FlightResult) -> dict[str, str]:
     else:
         metadata["source"] = "flightsim model flown with JSBSim's thrust and attitude histories"
         metadata["parameters"] = parameter_line(result)
+        if flight.description:
+            metadata["model_parameters"] = flight.description
     return metadata
 
 
@@ -394,20 +419,32 @@ def write_logs(directory: Path, result: CaseResult) -> list[Path]:
 
 
 def write_figures(directory: Path, result: CaseResult) -> list[Path]:
-    """The overlay of every flight and the difference of each model from JSBSim, as PNG."""
+    """The overlay of every flight and the difference of each model from JSBSim, as PNG; close-ups (case_files)."""
     if not result.flights:
         return []
-    names = case_files(result.case)
+    case = result.case
+    names = case_files(case)
     flights = [(display_name(flight.name), decimated(flight.trajectory)) for flight in result.flights]
     overlay = directory / names["overlay"]
-    overlay_figure(flights, overlay, title=f"{result.case.name}: {result.case.description}")
+    overlay_figure(flights, overlay, title=f"{case.name}: {case.description}")
     paths = [overlay]
     if len(flights) > 1:
         difference = directory / names["difference"]
         difference_figure(
-            flights[0], flights[1:], difference, title=f"{result.case.name}: models - JSBSim", fields=DIFFERENCE_FIELDS
+            flights[0], flights[1:], difference, title=f"{case.name}: models - JSBSim", fields=DIFFERENCE_FIELDS
         )
         paths.append(difference)
+    by_name = dict(zip((flight.name for flight in result.flights), flights, strict=True))
+    for model in case.fidelity:
+        if model not in by_name:
+            continue
+        close_up = directory / names[f"{model}-overlay"]
+        overlay_figure([flights[0], by_name[model]], close_up, title=f"{case.name}: {model} and JSBSim")
+        difference = directory / names[f"{model}-difference"]
+        difference_figure(
+            flights[0], [by_name[model]], difference, title=f"{case.name}: {model} - JSBSim", fields=DIFFERENCE_FIELDS
+        )
+        paths += [close_up, difference]
     return paths
 
 
@@ -423,7 +460,9 @@ def case_markdown(result: CaseResult) -> list[str]:
     if result.problem:
         lines += [f"**{STATUS_WORDS[result.status]}:** {result.problem}", ""]
     if result.jsbsim is not None:
-        lines += [f"- {trim_line(result)}", f"- {parameter_line(result)}", ""]
+        lines += [f"- {trim_line(result)}", f"- {parameter_line(result)}"]
+        lines += [f"- {line}" for line in model_parameter_lines(result)]
+        lines.append("")
     if result.flights:
         header, rows = table_rows(result)
         lines += [*_markdown_table(header, rows, "ll" + "r" * (len(header) - 2)), ""]
@@ -435,12 +474,16 @@ def case_markdown(result: CaseResult) -> list[str]:
         lines += [f"![{case.name} overlay]({names['overlay']})", ""]
         if len(result.flights) > 1:
             lines += [f"![{case.name} differences]({names['difference']})", ""]
+        for model in case.fidelity:
+            lines += [f"![{case.name}: {model} and JSBSim]({names[f'{model}-overlay']})", ""]
+            lines += [f"![{case.name}: {model} - JSBSim]({names[f'{model}-difference']})", ""]
         logs = ", ".join(f"`{log_name(case, flight.name)}`" for flight in result.flights)
         lines += [f"Logs (open together in Foxglove to overlay): {logs}.", ""]
     if result.checks:
         lines += [f"Checks: {regression_summary(result)}.", ""]
-        lines += [f"- {check.describe()}" for check in result.failed_checks]
-        if result.failed_checks:
+        checks = check_lines(result)
+        lines += [f"- {line}" for line in checks]
+        if checks:
             lines.append("")
     return lines
 

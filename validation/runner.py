@@ -18,9 +18,10 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from types import MappingProxyType
 from typing import Literal
 
 from flightsim_cli.core.simulation import SimulationDivergedError
@@ -46,12 +47,16 @@ class FlightResult:
     """One flight of a case (``jsbsim`` or a model): its trajectory, figures (SI) and how it ended.
 
     ``note`` is empty for a flight that lasted the whole duration, else one line saying how it ended.
+    ``parameters`` and ``description`` are what a model was built with beyond the derived parameters (a
+    calibration, :class:`validation.models.BuiltModel`); empty for JSBSim and the paper's models.
     """
 
     name: str
     trajectory: Trajectory
     figures: dict[str, float]
     note: str = ""
+    parameters: Mapping[str, float] = field(default_factory=lambda: MappingProxyType({}))
+    description: str = ""
 
 
 @dataclass(frozen=True)
@@ -79,10 +84,13 @@ class Check:
         if self.note:
             return f"{self.kind} {self.flight} {self.figure}: {self.note}"
         unit = spec.display_unit
+        relative = ""
+        if spec.relative and not spec.comparison and math.isfinite(self.difference) and self.target != 0.0:
+            relative = f" ({100.0 * self.difference / abs(self.target):+.3g}%)"
         return (
             f"{self.kind} {self.flight} {self.figure}: {_shown(spec.to_display(self.value))} {unit} against "
             f"{target} {_shown(spec.to_display(self.target))} {unit}, difference "
-            f"{_shown(spec.to_display(self.difference))} {unit}, allowed {self.tolerance.describe(spec)}"
+            f"{_shown(spec.to_display(self.difference))} {unit}{relative}, allowed {self.tolerance.describe(spec)}"
             f" -> {'within' if self.passed else 'OUTSIDE'}"
         )
 
@@ -150,12 +158,12 @@ def fly_models(case: Case, flight: JsbsimFlight, parameters: DerivedParameters) 
     context = ModelContext(case, parameters, lambda start, bank: trim_at(case.aircraft, start, bank))
     results = []
     for name in case.models:
-        simulation = fly_model(MODELS[name], context, flight.trajectory, flight.dt_s)
+        built, simulation = fly_model(MODELS[name], context, flight.trajectory, flight.dt_s)
         trajectory = simulation.trajectory
         figures = flight_figures(case.manoeuvre.kind, trajectory, case.window, parameters.gravity_mps2)
         figures.update(difference_figures(flight.trajectory, trajectory))
         note = _model_note(simulation.termination, float(trajectory.time_s[-1]), case)
-        results.append(FlightResult(name, trajectory, figures, note))
+        results.append(FlightResult(name, trajectory, figures, note, built.parameters, built.description))
     return results
 
 
@@ -230,6 +238,7 @@ def write_reference(result: CaseResult) -> Path:
         jsbsim_version(),
         {flight.name: flight.figures for flight in result.flights},
         parameter_values(result.parameters),
+        {flight.name: dict(flight.parameters) for flight in result.flights if flight.parameters},
     )
     write_json(result.case.reference_path, document)
     return result.case.reference_path

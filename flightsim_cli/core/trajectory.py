@@ -57,15 +57,6 @@ COLUMNS: tuple[tuple[str, str, str], ...] = (
     ("density_kgpm3", "kg/m^3", "air density"),
 )
 COLUMN_NAMES: tuple[str, ...] = tuple(name for name, _, _ in COLUMNS)
-# Columns a recorder of another simulator may not have (yet): a Trajectory built without them gets them as
-# NaN ("not recorded"). Every flightsim model fills them.
-OPTIONAL_COLUMNS: tuple[str, ...] = (
-    "wind_east_mps",
-    "wind_north_mps",
-    "wind_up_mps",
-    "lift_coefficient",
-    "drag_coefficient",
-)
 
 
 @dataclass(frozen=True)
@@ -79,16 +70,15 @@ class Event:
 
 @dataclass(frozen=True)
 class Trajectory:
-    """Samples of a flight: ``columns[name]`` is an array over time for every name in :data:`COLUMN_NAMES`."""
+    """Samples of a flight: ``columns[name]`` is an array over time for every name in :data:`COLUMN_NAMES`.
+
+    Every column is required, whoever records the flight (our models, JSBSim's recorder, a log read back).
+    """
 
     columns: dict[str, np.ndarray]
     events: tuple[Event, ...] = field(default=())
 
     def __post_init__(self) -> None:
-        absent = [name for name in OPTIONAL_COLUMNS if name not in self.columns]
-        if absent and "time_s" in self.columns:
-            filled = {name: np.full(len(self.columns["time_s"]), np.nan) for name in absent}
-            object.__setattr__(self, "columns", {**self.columns, **filled})
         missing = [name for name in COLUMN_NAMES if name not in self.columns]
         if missing:
             raise ValueError(f"trajectory lacks columns: {', '.join(missing)}")

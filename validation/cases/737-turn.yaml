@@ -13,9 +13,10 @@ manoeuvre:
   bank: 30 deg
 duration: 90 s
 window: {start: 30 s, end: 90 s}
-models: [paper, paper_gamma]
+models: [paper, paper_gamma, point_mass]
 regression:
   default: 0.01%   # runs are bit-identical; this only allows for floating-point noise across platforms
-fidelity: {}
-# A model claiming fidelity adds e.g.  point_mass: {turn_rate: 10%, turn_radius: 10%}
+# Fidelity limits on |model - JSBSim| (issue 5). The 737 within 10% on the c172p's figures. The paper's models claim none.
+fidelity:
+  point_mass: {turn_rate: 10%, turn_radius: 10%}
 reference: ../reference/737-turn.json

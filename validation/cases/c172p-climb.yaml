@@ -16,10 +16,10 @@ manoeuvre:
   mixture: 1.0
 duration: 60 s
 window: {start: 30 s, end: 60 s}   # the power-up transient is over by 30 s
-models: [paper, paper_gamma]
+models: [paper, paper_gamma, point_mass]
 regression:
   default: 0.01%   # runs are bit-identical; this only allows for floating-point noise across platforms
-fidelity: {}
-# The paper's models claim no fidelity. A model that does (the later point-mass model) adds e.g.
-#   point_mass: {climb_rate: 5%, flight_path_angle: 0.5 deg}
+# Fidelity limits on |model - JSBSim| (issue 5). Rate of climb within 5%, flight-path angle within 0.5 deg. The paper's models claim none.
+fidelity:
+  point_mass: {climb_rate: 5%, flight_path_angle: 0.5 deg}
 reference: ../reference/c172p-climb.json

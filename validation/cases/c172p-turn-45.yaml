@@ -13,10 +13,10 @@ manoeuvre:
   bank: 45 deg
 duration: 60 s
 window: {start: 30 s, end: 60 s}
-models: [paper, paper_gamma]
+models: [paper, paper_gamma, point_mass]
 regression:
   default: 0.01%   # runs are bit-identical; this only allows for floating-point noise across platforms
-fidelity: {}
-# The paper's models claim no fidelity (they cannot turn). A model that does adds e.g.
-#   point_mass: {turn_rate: 2%, turn_radius: 3%}
+# Fidelity limits on |model - JSBSim| (issue 5). Turn rate within 2%, radius within 3%. The paper's models claim none.
+fidelity:
+  point_mass: {turn_rate: 2%, turn_radius: 3%}
 reference: ../reference/c172p-turn-45.json
