@@ -335,8 +335,8 @@ def summary_text(calibration: Calibration) -> str:
         failed = ", ".join(f"{v / KT_TO_MPS:g}" for v in calibration.failed_speeds_mps)
         lines.append(f"  no trim at {failed} kt (left out)")
     lines += [
-        f"  lift curve      C_L = {calibration.lift_slope_per_rad:.4f} /rad (alpha - "
-        f"{math.degrees(calibration.zero_lift_angle_rad):.3f} deg)   largest residual {calibration.lift_residual:.2g}",
+        f"  lift curve      C_L = a (alpha - alpha_0), a = {calibration.lift_slope_per_rad:.4f} /rad, alpha_0 = "
+        f"{math.degrees(calibration.zero_lift_angle_rad):.3f} deg   largest residual {calibration.lift_residual:.2g}",
         f"  drag polar      C_D = {calibration.zero_lift_drag_coefficient:.5f} + {calibration.induced_drag_factor:.5f}"
         f" C_L^2   largest residual {calibration.drag_residual:.2g}",
         f"  stall limit     C_L,max = {calibration.max_lift_coefficient:.4f} (slowest trim "

@@ -19,7 +19,9 @@ window: {start: 30 s, end: 60 s}   # the power-up transient is over by 30 s
 models: [paper, paper_gamma, point_mass]
 regression:
   default: 0.01%   # runs are bit-identical; this only allows for floating-point noise across platforms
-# Fidelity limits on |model - JSBSim| (issue 5). Rate of climb within 5%, flight-path angle within 0.5 deg. The paper's models claim none.
+# Fidelity limits on |model - JSBSim| (issue 5): rate of climb within 5%, flight-path angle within 0.5 deg.
+# Measured (JSBSim 1.3.3): point_mass 885.2 ft/min against 885.1 (+0.01%), 6.489 deg against 6.497 (-0.008 deg).
+# The paper's models claim none.
 fidelity:
   point_mass: {climb_rate: 5%, flight_path_angle: 0.5 deg}
 reference: ../reference/c172p-climb.json
