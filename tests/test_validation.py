@@ -24,7 +24,8 @@ from click.testing import CliRunner, Result
 
 from flightsim_cli.mcap_log import read_log
 from tests.conftest import MCAP_CHECK
-from validation import report
+from validation import models, report
+from validation.calibration import CalibrationError
 from validation.cases import Tolerance, load_case
 from validation.cli import validate
 from validation.conversions import DEG_TO_RAD, FPM_TO_MPS, LB_TO_KG
@@ -469,6 +470,23 @@ def test_a_loop_that_does_not_settle_is_reported_as_such(tmp_path: Path) -> None
     assert result.exit_code == 1, explain(result)
     assert re.search(
         r"^ERROR +strict .*did not settle in the window 30-40 s: airspeed off by up to", result.stdout, re.MULTILINE
+    ), explain(result)
+
+
+def test_a_calibration_failure_is_reported_as_such(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """A point-mass model whose JSBSim trims do not give a fit: the case is an error, in one line."""
+
+    def too_few(*_: object) -> None:
+        raise CalibrationError("c172p: only 2 of the speeds trimmed; a fit needs three")
+
+    monkeypatch.setattr(models, "calibrate_for_case", too_few)
+    case = write_case(tmp_path, "uncalibrated", CLIMB_CASE.replace("[paper_gamma]", "[paper_gamma, point_mass]"))
+    result = invoke(case)
+    assert result.exit_code == 1, explain(result)
+    assert re.search(
+        r"^ERROR +uncalibrated .*: a model could not be calibrated: c172p: only 2 of the speeds trimmed",
+        result.stdout,
+        re.MULTILINE,
     ), explain(result)
 
 

@@ -10,8 +10,8 @@ input histories (:mod:`validation.models`), measure the same figures of every fl
 
 A case *passes* when every check holds, *fails* when one does not (or there is no reference to check
 against), and is an *error* when it could not be compared: JSBSim's set-up or trim failed, its flight was
-lost, its autopilot did not settle in the window, or a model's simulation diverged. Errors are never turned
-into comparisons.
+lost, its autopilot did not settle in the window, a model could not be calibrated (too few trims), or a
+model's simulation diverged. Errors are never turned into comparisons.
 """
 
 from __future__ import annotations
@@ -26,6 +26,7 @@ from typing import Literal
 
 from flightsim_cli.core.simulation import SimulationDivergedError
 from flightsim_cli.core.trajectory import Trajectory
+from validation.calibration import CalibrationError
 from validation.cases import JSBSIM_FLIGHT, Case, Tolerance
 from validation.figures import FIGURES, difference_figures, figures_for, flight_figures
 from validation.jsbsim_flight import JsbsimError, JsbsimFlight, fly, jsbsim_version, trim_at
@@ -265,6 +266,8 @@ def run_case(case: Case, reference: Reference | None, *, update_reference: bool 
         flights = (jsbsim_result, *fly_models(case, flight, parameters))
     except SimulationDivergedError as error:
         return CaseResult(case, "error", f"a model's simulation diverged: {error}", elapsed(), parameters, flight)
+    except CalibrationError as error:
+        return CaseResult(case, "error", f"a model could not be calibrated: {error}", elapsed(), parameters, flight)
     if flight.unsettled:
         window = f"{case.window.start_s:g}-{case.window.end_s:g} s"
         problem = f"JSBSim's autopilot did not settle in the window {window}: " + "; ".join(flight.unsettled)
