@@ -34,6 +34,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
 from flightsim_cli.atomic_files import atomic_path
+from flightsim_cli.core.conversions import RAD_TO_DEG
 from flightsim_cli.core.trajectory import COLUMNS, Event, Trajectory
 
 Flight = tuple[str, Trajectory]  # a display name and its trajectory
@@ -68,12 +69,11 @@ _STYLE: dict[str, object] = {
 }
 _STYLE_LOCK = threading.Lock()
 
-DEG_PER_RAD = 180.0 / math.pi  # degrees in a radian
 _COLUMN_UNITS: dict[str, str] = {name: unit for name, unit, _ in COLUMNS}
 # SI unit -> (unit shown on the axes, factor from SI to it); units not listed are shown as they are.
 _DISPLAY_UNITS: dict[str, tuple[str, float]] = {
-    "rad": ("deg", DEG_PER_RAD),
-    "rad/s": ("deg/s", DEG_PER_RAD),
+    "rad": ("deg", RAD_TO_DEG),
+    "rad/s": ("deg/s", RAD_TO_DEG),
     "m/s^2": ("m/s²", 1.0),
     "kg/m^3": ("kg/m³", 1.0),
     "1": ("-", 1.0),

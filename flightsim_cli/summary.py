@@ -10,11 +10,8 @@ from pathlib import Path
 import numpy as np
 
 from flightsim_cli.atomic_files import atomic_output
+from flightsim_cli.core.conversions import FPM_TO_MPS, FT_TO_M, KT_TO_MPS
 from flightsim_cli.core.trajectory import Trajectory
-
-M_PER_FT = 0.3048  # m, international foot (exact)
-MPS_PER_KT = 1852.0 / 3600.0  # m/s per knot (exact: 1852 m per nautical mile)
-FPM_PER_MPS = 60.0 / M_PER_FT  # ft/min per m/s
 
 
 @dataclass(frozen=True)
@@ -77,11 +74,11 @@ def format_table(summary: RunSummary) -> str:
         ("simulated time", f"{summary.simulated_time_s:.2f} s"),
         ("steps", f"{summary.steps}"),
         ("wall time", f"{summary.wall_time_s:.3f} s"),
-        ("final altitude", f"{summary.final_altitude_m:.1f} m ({summary.final_altitude_m / M_PER_FT:.0f} ft)"),
-        ("final speed", f"{summary.final_speed_mps:.2f} m/s ({summary.final_speed_mps / MPS_PER_KT:.1f} kt)"),
+        ("final altitude", f"{summary.final_altitude_m:.1f} m ({summary.final_altitude_m / FT_TO_M:.0f} ft)"),
+        ("final speed", f"{summary.final_speed_mps:.2f} m/s ({summary.final_speed_mps / KT_TO_MPS:.1f} kt)"),
         (
             "final airspeed V",
-            f"{summary.final_airspeed_mps:.2f} m/s ({summary.final_airspeed_mps / MPS_PER_KT:.1f} kt)",
+            f"{summary.final_airspeed_mps:.2f} m/s ({summary.final_airspeed_mps / KT_TO_MPS:.1f} kt)",
         ),
         ("final pitch, bank", f"{summary.final_pitch_deg:.2f} deg, {summary.final_bank_deg:.2f} deg"),
         ("final heading, track", f"{summary.final_heading_deg:.2f} deg, {summary.final_track_deg:.2f} deg"),
@@ -93,7 +90,7 @@ def format_table(summary: RunSummary) -> str:
 
 
 def _climb_text(rate_mps: float) -> str:
-    return f"{rate_mps:.2f} m/s ({rate_mps * FPM_PER_MPS:.0f} ft/min)"
+    return f"{rate_mps:.2f} m/s ({rate_mps / FPM_TO_MPS:.0f} ft/min)"
 
 
 def _termination_text(summary: RunSummary) -> str:

@@ -56,11 +56,11 @@ from typing import Any
 
 import numpy as np
 
+from flightsim_cli.core.conversions import RAD_TO_DEG
 from flightsim_cli.mcap_log import LOGGED_COLUMNS
 from flightsim_cli.units import Kind, UnitError, describe_value, parse_quantity
 from flightsim_cli.yaml_source import Section, load_document
 
-DEG_PER_RAD = 180.0 / math.pi  # degrees in a radian
 TIME_FIELD = "time_s"  # the tolerance on times: span ends and event times
 
 # The unit of a field in the log -> its quantity (a units.py kind) and the factor from SI to the log's unit.
@@ -69,8 +69,8 @@ _QUANTITY_OF_UNIT: dict[str, tuple[Kind, float]] = {
     "m": ("length", 1.0),
     "m/s": ("speed", 1.0),
     "m/s^2": ("acceleration", 1.0),
-    "deg": ("angle", DEG_PER_RAD),
-    "deg/s": ("angular_rate", DEG_PER_RAD),
+    "deg": ("angle", RAD_TO_DEG),
+    "deg/s": ("angular_rate", RAD_TO_DEG),
     "N": ("force", 1.0),
     "kg/m^3": ("density", 1.0),
     "1": ("dimensionless", 1.0),

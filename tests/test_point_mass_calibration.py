@@ -16,6 +16,7 @@ from click.testing import CliRunner
 
 from flightsim_cli.cli import main
 from flightsim_cli.core.atmosphere import ConstantAtmosphere
+from flightsim_cli.core.conversions import FT_TO_M, KT_TO_MPS, LB_TO_KG
 from flightsim_cli.core.point_mass_model import PointMassModel, trim
 from flightsim_cli.core.vehicle import Aircraft, LiftDragPolar, World
 from flightsim_cli.scenario import load_scenario
@@ -33,7 +34,6 @@ from validation.calibration import (
     straight_equivalent_airspeed_mps,
 )
 from validation.cases import Start
-from validation.conversions import FT_TO_M, KT_TO_MPS, LB_TO_KG
 from validation.jsbsim_flight import TrimPoint
 
 POLAR = LiftDragPolar.from_zero_lift_angle(5.2, math.radians(-2.5), 1.45, 0.028, 0.06)

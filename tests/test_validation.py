@@ -22,13 +22,13 @@ import numpy as np
 import pytest
 from click.testing import CliRunner, Result
 
+from flightsim_cli.core.conversions import DEG_TO_RAD, FPM_TO_MPS, LB_TO_KG
 from flightsim_cli.mcap_log import read_log
 from tests.conftest import MCAP_CHECK
 from validation import models, report
 from validation.calibration import CalibrationError
 from validation.cases import Tolerance, load_case
 from validation.cli import validate
-from validation.conversions import DEG_TO_RAD, FPM_TO_MPS, LB_TO_KG
 from validation.reference import read_reference
 from validation.runner import run_case, shipped_case_paths
 

@@ -8,9 +8,9 @@ from pathlib import Path
 
 import pytest
 
+from flightsim_cli.core.conversions import DEG_TO_RAD, FT_TO_M, KT_TO_MPS, LB_TO_KG
 from flightsim_cli.yaml_source import InputFileError
 from validation.cases import Tolerance, load_case
-from validation.conversions import DEG_TO_RAD, FT_TO_M, KT_TO_MPS, LB_TO_KG
 from validation.figures import FIGURES
 from validation.runner import shipped_case_paths
 

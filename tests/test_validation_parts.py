@@ -10,10 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from flightsim_cli.core.trajectory import COLUMN_NAMES, Trajectory
-from validation.autopilot import Autopilot, Gains, Sensors, Targets, Trim
-from validation.cases import Start, Tolerance
-from validation.conversions import (
+from flightsim_cli.core.conversions import (
     DEG_TO_RAD,
     EARTH_ROTATION_RADPS,
     FT_TO_M,
@@ -23,6 +20,9 @@ from validation.conversions import (
     SLUG_PER_FT3_TO_KG_PER_M3,
     SLUG_TO_KG,
 )
+from flightsim_cli.core.trajectory import COLUMN_NAMES, Trajectory
+from validation.autopilot import Autopilot, Gains, Sensors, Targets, Trim
+from validation.cases import Start, Tolerance
 from validation.figures import (
     Window,
     circle_fit,

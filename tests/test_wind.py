@@ -16,6 +16,7 @@ import pytest
 
 from flightsim_cli.core.atmosphere import ConstantAtmosphere, StandardAtmosphere
 from flightsim_cli.core.channels import Channel, InputChannels
+from flightsim_cli.core.conversions import FT_TO_M, KT_TO_MPS
 from flightsim_cli.core.integrators import INTEGRATORS
 from flightsim_cli.core.paper_model import PaperModel
 from flightsim_cli.core.point_mass_model import PointMassModel, trim
@@ -23,8 +24,6 @@ from flightsim_cli.core.simulation import initial_state_vector, simulate
 from flightsim_cli.core.trajectory import Trajectory
 from flightsim_cli.core.vehicle import Aircraft, InitialState, LiftDragPolar, World
 from flightsim_cli.core.wind import (
-    FT_M,
-    KT_MPS,
     DrydenParameters,
     Wind,
     dryden_gusts,
@@ -190,22 +189,22 @@ def test_gusts_are_interpolated_linearly_and_held_after_the_end() -> None:
 
 
 def test_mil_f_8785c_scales_and_intensities() -> None:
-    light_w20 = 15.0 * KT_MPS
-    low = mil_f_8785c_parameters("light", 500.0 * FT_M, 50.0)
+    light_w20 = 15.0 * KT_TO_MPS
+    low = mil_f_8785c_parameters("light", 500.0 * FT_TO_M, 50.0)
     factor = 0.177 + 0.000823 * 500.0
-    assert low.scale_w_m == pytest.approx(500.0 * FT_M)  # L_w = h
-    assert low.scale_u_m == pytest.approx(500.0 * FT_M / factor**1.2)
+    assert low.scale_w_m == pytest.approx(500.0 * FT_TO_M)  # L_w = h
+    assert low.scale_u_m == pytest.approx(500.0 * FT_TO_M / factor**1.2)
     assert low.sigma_w_mps == pytest.approx(0.1 * light_w20)
     assert low.sigma_u_mps == pytest.approx(0.1 * light_w20 / factor**0.4)
     assert low.sigma_u_mps > low.sigma_w_mps  # near the ground the horizontal gusts are the stronger
-    at_1000 = mil_f_8785c_parameters("severe", 1000.0 * FT_M, 50.0)  # where the low-altitude model meets
-    assert at_1000.scale_u_m == pytest.approx(1000.0 * FT_M, rel=1e-3)  # 1000 / (0.177 + 0.823)^1.2 = 1000
+    at_1000 = mil_f_8785c_parameters("severe", 1000.0 * FT_TO_M, 50.0)  # where the low-altitude model meets
+    assert at_1000.scale_u_m == pytest.approx(1000.0 * FT_TO_M, rel=1e-3)  # 1000 / (0.177 + 0.823)^1.2 = 1000
     assert at_1000.sigma_u_mps == pytest.approx(at_1000.sigma_w_mps, rel=1e-3)
-    high = mil_f_8785c_parameters("moderate", 7500.0 * FT_M, 100.0)
-    assert high.scale_u_m == high.scale_w_m == pytest.approx(1750.0 * FT_M)
-    assert high.sigma_w_mps == pytest.approx(10.1 * FT_M)  # figure 7, exceedance 1e-3 at 7500 ft
-    mid = mil_f_8785c_parameters("moderate", 1500.0 * FT_M, 100.0)  # halfway between the two models
-    assert mid.scale_w_m == pytest.approx(1375.0 * FT_M)
+    high = mil_f_8785c_parameters("moderate", 7500.0 * FT_TO_M, 100.0)
+    assert high.scale_u_m == high.scale_w_m == pytest.approx(1750.0 * FT_TO_M)
+    assert high.sigma_w_mps == pytest.approx(10.1 * FT_TO_M)  # figure 7, exceedance 1e-3 at 7500 ft
+    mid = mil_f_8785c_parameters("moderate", 1500.0 * FT_TO_M, 100.0)  # halfway between the two models
+    assert mid.scale_w_m == pytest.approx(1375.0 * FT_TO_M)
 
 
 def test_turbulence_moves_the_flight_and_is_deterministic() -> None:
@@ -216,8 +215,9 @@ def test_turbulence_moves_the_flight_and_is_deterministic() -> None:
     assert np.array_equal(scenario.world.wind.gusts.velocity_mps, again.world.wind.gusts.velocity_mps)
     result = simulate(scenario.model(), scenario.inputs(), scenario.initial, 30.0, scenario.dt_s, scenario.step, 10)
     traj = result.trajectory
-    mean_east = 15.0 * KT_MPS  # at the reference height of the shear
-    gust_east = traj["wind_east_mps"] - mean_east - (2.0 * KT_MPS / (100 * FT_M)) * (traj["altitude_m"] - 800 * FT_M)
+    mean_east = 15.0 * KT_TO_MPS  # at the reference height of the shear
+    shear_per_s = 2.0 * KT_TO_MPS / (100 * FT_TO_M)  # 2 kt per 100 ft
+    gust_east = traj["wind_east_mps"] - mean_east - shear_per_s * (traj["altitude_m"] - 800 * FT_TO_M)
     assert 0.2 < gust_east.std() < 3.0
     assert np.ptp(traj["altitude_m"]) > 0.5  # the gusts move it
     calm = replace(scenario.world, wind=replace(scenario.world.wind, gusts=None))

@@ -23,7 +23,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from validation.conversions import DEG_TO_RAD, FT_TO_M, KT_TO_MPS
+from flightsim_cli.core.conversions import DEG_TO_RAD, FT_TO_M, KT_TO_MPS
 
 # The unit and meaning of each gain of :class:`Gains` (case files may override any of them by name).
 GAIN_UNITS: dict[str, tuple[str, str]] = {

@@ -38,8 +38,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from flightsim_cli.core.conversions import DEG_TO_RAD, FT_TO_M, KT_TO_MPS, LB_TO_KG
 from validation.cases import Start
-from validation.conversions import DEG_TO_RAD, FT_TO_M, KT_TO_MPS, LB_TO_KG
 
 if TYPE_CHECKING:
     from validation.jsbsim_flight import TrimPoint

@@ -27,10 +27,10 @@ from pathlib import Path
 from types import MappingProxyType
 from typing import Any, Literal
 
+from flightsim_cli.core.conversions import DEG_TO_RAD, FT_TO_M
 from flightsim_cli.units import Kind, UnitError, describe_value, parse_quantity
 from flightsim_cli.yaml_source import MISSING, Section, load_document
 from validation.autopilot import GAIN_UNITS, SETTLE_FIELDS, Gains, SettleLimits
-from validation.conversions import DEG_TO_RAD, FT_TO_M
 from validation.figures import FIGURES, MANOEUVRE_KINDS, FigureSpec, ManoeuvreKind, Window, figures_for
 
 AirspeedKind = Literal["calibrated", "true"]

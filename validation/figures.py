@@ -24,9 +24,9 @@ from typing import Literal
 
 import numpy as np
 
+from flightsim_cli.core.conversions import DEG_TO_RAD, FPM_TO_MPS, FT_TO_M, KT_TO_MPS
 from flightsim_cli.core.trajectory import Trajectory
 from flightsim_cli.units import Kind
-from validation.conversions import DEG_TO_RAD, FPM_TO_MPS, FT_TO_M, KT_TO_MPS
 
 ManoeuvreKind = Literal["climb", "level_turn"]
 MANOEUVRE_KINDS: tuple[ManoeuvreKind, ...] = ("climb", "level_turn")

@@ -56,10 +56,7 @@ import jsbsim
 import numpy as np
 import pymap3d
 
-from flightsim_cli.core.trajectory import COLUMN_NAMES, Trajectory
-from validation.autopilot import Autopilot, Commands, Sensors, Targets, Trim
-from validation.cases import Case, Manoeuvre, Start
-from validation.conversions import (
+from flightsim_cli.core.conversions import (
     DEG_TO_RAD,
     EARTH_ROTATION_RADPS,
     FPS_TO_MPS,
@@ -71,6 +68,9 @@ from validation.conversions import (
     SLUG_TO_KG,
     SQFT_TO_M2,
 )
+from flightsim_cli.core.trajectory import COLUMN_NAMES, Trajectory
+from validation.autopilot import Autopilot, Commands, Sensors, Targets, Trim
+from validation.cases import Case, Manoeuvre, Start
 from validation.figures import window_mask
 
 TRIM_STRAIGHT = 1  # do_trim mode: full longitudinal + lateral trim, straight flight (FGTrim tFull)

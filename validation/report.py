@@ -20,12 +20,12 @@ import numpy as np
 
 from flightsim_cli import __version__
 from flightsim_cli.atomic_files import atomic_output
+from flightsim_cli.core.conversions import DEG_TO_RAD, FT_TO_M, KT_TO_MPS
 from flightsim_cli.core.trajectory import Trajectory
 from flightsim_cli.mcap_log import write_log
 from flightsim_cli.plotting import difference_figure, overlay_figure
 from flightsim_cli.units import si_unit
 from validation.cases import JSBSIM_FLIGHT, Case
-from validation.conversions import DEG_TO_RAD, FT_TO_M, KT_TO_MPS
 from validation.figures import FIGURES, figures_for
 from validation.jsbsim_flight import jsbsim_version
 from validation.reference import json_number, write_json

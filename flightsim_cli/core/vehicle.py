@@ -6,9 +6,9 @@ import math
 from dataclasses import dataclass, field
 
 from flightsim_cli.core.atmosphere import Atmosphere, ConstantAtmosphere
+from flightsim_cli.core.conversions import STANDARD_GRAVITY_MPS2
 from flightsim_cli.core.wind import CALM, Wind
 
-STANDARD_GRAVITY_MPS2 = 9.80665  # m/s^2, CGPM 1901 standard acceleration of gravity
 SEA_LEVEL_DENSITY_KGPM3 = 1.225  # kg/m^3, ISA / US Standard Atmosphere 1976 at mean sea level
 
 

@@ -29,8 +29,7 @@ from typing import Literal
 
 import numpy as np
 
-FT_M = 0.3048  # m per ft (exact)
-KT_MPS = 1852.0 / 3600.0  # m/s per knot (exact)
+from flightsim_cli.core.conversions import FT_TO_M, KT_TO_MPS
 
 WindFn = Callable[[float, float, float, float], tuple[float, float, float]]
 Severity = Literal["light", "moderate", "severe"]
@@ -82,8 +81,8 @@ def mil_f_8785c_parameters(severity: Severity, height_m: float, airspeed_mps: fl
     severity's probability of exceedance. Between 1000 and 2000 ft both the scales and the intensities are
     interpolated linearly, as JSBSim does. Heights below 10 ft are taken as 10 ft.
     """
-    h = max(height_m / FT_M, MIN_HEIGHT_FT)
-    sigma_w_low = 0.1 * WIND_AT_20_FT_KT[severity] * KT_MPS / FT_M  # ft/s
+    h = max(height_m / FT_TO_M, MIN_HEIGHT_FT)
+    sigma_w_low = 0.1 * WIND_AT_20_FT_KT[severity] * KT_TO_MPS / FT_TO_M  # ft/s
     curve = EXCEEDANCE_SIGMA_FTPS[EXCEEDANCE_CURVE[severity]]
     sigma_high = float(np.interp(h, EXCEEDANCE_ALTITUDE_FT, curve))  # ft/s, held beyond the table's ends
     if h <= LOW_ALTITUDE_FT:
@@ -98,12 +97,12 @@ def mil_f_8785c_parameters(severity: Severity, height_m: float, airspeed_mps: fl
         scale_uv = scale_w = HIGH_ALTITUDE_SCALE_FT
         sigma_uv = sigma_w = sigma_high
     return DrydenParameters(
-        sigma_u_mps=sigma_uv * FT_M,
-        sigma_v_mps=sigma_uv * FT_M,
-        sigma_w_mps=sigma_w * FT_M,
-        scale_u_m=scale_uv * FT_M,
-        scale_v_m=scale_uv * FT_M,
-        scale_w_m=scale_w * FT_M,
+        sigma_u_mps=sigma_uv * FT_TO_M,
+        sigma_v_mps=sigma_uv * FT_TO_M,
+        sigma_w_mps=sigma_w * FT_TO_M,
+        scale_u_m=scale_uv * FT_TO_M,
+        scale_v_m=scale_uv * FT_TO_M,
+        scale_w_m=scale_w * FT_TO_M,
         airspeed_mps=airspeed_mps,
     )
 

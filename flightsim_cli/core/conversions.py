@@ -1,8 +1,10 @@
-"""Unit conversions between JSBSim's English units and the SI used inside flightsim, and display units.
+"""Unit conversion factors, in one place: English and aviation units to SI, and degrees.
 
-JSBSim works in feet, pounds (force and mass), slugs, knots and degrees; flightsim's core works in m, s, kg,
-N and rad. Every factor is exact by definition unless its comment says otherwise. Conversions happen only
-where JSBSim properties are read or written (:mod:`validation.jsbsim_flight`) and where figures are shown.
+flightsim works in m, s, kg, N and rad inside. Conversions happen only at the edges: where JSBSim's
+properties (feet, pounds, slugs, knots, degrees) are read or written (:mod:`validation.jsbsim_flight`), where
+figures and summaries are shown, and where a specification is written in English units (the MIL-F-8785C
+turbulence formulas in :mod:`flightsim_cli.core.wind`). Scenario files' unit strings go through pint
+(:mod:`flightsim_cli.units`). Every factor is exact by definition unless its comment says otherwise.
 """
 
 from __future__ import annotations
@@ -21,6 +23,7 @@ SLUG_PER_FT3_TO_KG_PER_M3 = SLUG_TO_KG / FT_TO_M**3  # kg/m^3 per slug/ft^3 (exa
 FPS_TO_MPS = FT_TO_M  # m/s per ft/s (exact)
 FPM_TO_MPS = FT_TO_M / 60.0  # m/s per ft/min (exact)
 DEG_TO_RAD = math.pi / 180.0  # rad per degree (exact)
+RAD_TO_DEG = 180.0 / math.pi  # degrees per rad (exact)
 
 # Earth's rotation rate, rad/s: WGS 84 (NIMA TR8350.2, 3rd ed., table 3.1), the value JSBSim's default planet
 # uses (FGInertial, ``RotationRate = 0.00007292115``).
