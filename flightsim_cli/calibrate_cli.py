@@ -11,7 +11,7 @@ from pathlib import Path
 import click
 
 from flightsim_cli.atomic_files import atomic_output
-from flightsim_cli.cli import EXIT_FAILED, fail
+from flightsim_cli.cli_common import EXIT_FAILED, fail
 from flightsim_cli.units import UnitError, parse_quantity
 
 

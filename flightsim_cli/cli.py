@@ -17,46 +17,18 @@ from typing import ClassVar
 import click
 
 from flightsim_cli import __version__
+from flightsim_cli.cli_common import EXIT_FAILED, EXIT_INTERRUPTED, InputFile, fail, load_inputs
 from flightsim_cli.core.simulation import SimulationDivergedError
 from flightsim_cli.runner import RunOutcome, output_paths, run_scenario
 from flightsim_cli.scenario import Scenario, load_scenario
 from flightsim_cli.summary import format_table, write_summary_json
-from flightsim_cli.yaml_source import InputFileError
 
-EXIT_FAILED = 1
-EXIT_BAD_INPUT = 2
-EXIT_INTERRUPTED = 130
 PROGRESS_MIN_STEPS = 200_000  # show a progress bar (on a terminal) for runs longer than this
-
-InputFile = click.Path(exists=False, dir_okay=False, path_type=Path)
-
-
-def fail(message: str, code: int = EXIT_BAD_INPUT) -> None:
-    """Print ``message`` to stderr as an error and exit with ``code``."""
-    click.echo(f"error: {message}", err=True)
-    raise SystemExit(code)
 
 
 def load_all(paths: tuple[Path, ...]) -> list[Scenario]:
-    """Load every scenario; if any is bad, print all their problems and exit 2 before running anything."""
-    scenarios, problems = [], []
-    for path in paths:
-        try:
-            scenarios.append(load_scenario(path))
-        except InputFileError as error:
-            problems.append(str(error))
-    if problems:
-        click.echo("\n".join(problems), err=True)
-        raise SystemExit(EXIT_BAD_INPUT)
-    names: dict[str, Path] = {}
-    for scenario in scenarios:
-        if scenario.name in names:
-            fail(
-                f"{scenario.path}: name {scenario.name!r} is also the name of {names[scenario.name]}: "
-                "their outputs would overwrite each other (give one a different 'name')"
-            )
-        names[scenario.name] = scenario.path
-    return scenarios
+    """Load every scenario (all problems of all files reported at once; exit 2 if any)."""
+    return load_inputs(paths, load_scenario)
 
 
 @contextmanager
@@ -173,7 +145,6 @@ def _run_one(scenario: Scenario, output_dir: Path, *, log: bool, plot: bool) -> 
         )
     except OSError as error:
         fail(f"{scenario.path}: cannot write outputs: {error}", EXIT_FAILED)
-    raise AssertionError("unreachable")
 
 
 def _print_outcome(outcome: RunOutcome) -> None:

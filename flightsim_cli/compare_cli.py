@@ -16,7 +16,8 @@ from typing import Any, TypeVar
 import click
 
 from flightsim_cli.atomic_files import atomic_output
-from flightsim_cli.cli import EXIT_BAD_INPUT, EXIT_FAILED, EXIT_INTERRUPTED, InputFile, fail, load_all
+from flightsim_cli.cli import load_all
+from flightsim_cli.cli_common import EXIT_BAD_INPUT, EXIT_FAILED, EXIT_INTERRUPTED, InputFile, fail
 from flightsim_cli.compare import (
     TOLERANCE_RULE,
     Comparison,

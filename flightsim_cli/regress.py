@@ -31,6 +31,7 @@ from typing import Any, Literal
 from xml.etree import ElementTree as ET
 
 from flightsim_cli.atomic_files import atomic_output
+from flightsim_cli.cli_common import EXIT_INTERRUPTED
 from flightsim_cli.compare import Comparison, ComparisonError, compare_trajectories, comparison_dict
 from flightsim_cli.core.simulation import SimulationDivergedError
 from flightsim_cli.mcap_log import LogError, LoggedFlight, read_log
@@ -39,7 +40,6 @@ from flightsim_cli.scenario import Scenario
 from flightsim_cli.tolerances import Tolerances
 
 BASELINE_SUFFIX = ".mcap"
-EXIT_INTERRUPTED = 130  # as cli.py: the shell's code for SIGINT
 
 Status = Literal["identical", "within", "beyond", "no_baseline", "bad_baseline", "diverged", "not_written"]
 Action = Literal["created", "replaced", "updated", "kept", "unchanged", "none"]

@@ -13,20 +13,11 @@ from pathlib import Path
 
 import click
 
-from flightsim_cli.yaml_source import InputFileError
+from flightsim_cli.cli_common import EXIT_BAD_INPUT, EXIT_FAILED, fail, load_inputs
 from validation.cases import Case, load_case
 from validation.reference import Reference, ReferenceError, read_reference
 from validation.report import case_text, summary_line, summary_text, write_junit, write_report, write_results_json
 from validation.runner import CaseResult, SuiteResult, run_suite, shipped_case_paths
-
-EXIT_FAILED = 1
-EXIT_BAD_INPUT = 2
-
-
-def fail(message: str, code: int = EXIT_BAD_INPUT) -> None:
-    """Print ``message`` as one error line on stderr and exit with ``code``."""
-    click.echo(f"error: {message}", err=True)
-    raise SystemExit(code)
 
 
 def expand_case_paths(paths: list[Path]) -> list[Path]:
@@ -39,21 +30,7 @@ def expand_case_paths(paths: list[Path]) -> list[Path]:
 
 def load_cases(paths: list[Path]) -> list[Case]:
     """Load every case; print every problem of every bad file and exit 2 if there is any."""
-    cases, problems = [], []
-    for path in paths:
-        try:
-            cases.append(load_case(path))
-        except InputFileError as error:
-            problems.append(str(error))
-    if problems:
-        click.echo("\n".join(problems), err=True)
-        raise SystemExit(EXIT_BAD_INPUT)
-    seen: dict[str, Path] = {}
-    for case in cases:
-        if case.name in seen:
-            fail(f"{case.path}: its name {case.name!r} is also that of {seen[case.name]}: their outputs would collide")
-        seen[case.name] = case.path
-    return cases
+    return load_inputs(paths, load_case)
 
 
 def load_references(cases: list[Case], *, update: bool) -> list[Reference | None]:

@@ -1,0 +1,65 @@
+"""What every flightsim command shares: exit codes, the one-line error, and loading a batch of input files.
+
+Exit codes: 0 success; 1 a run or check failed; 2 bad input; 130 interrupted (Ctrl-C, the shell's code for
+SIGINT). Errors are one line each on stderr, never a traceback.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import NoReturn, Protocol, TypeVar
+
+import click
+
+from flightsim_cli.yaml_source import InputFileError
+
+EXIT_FAILED = 1
+EXIT_BAD_INPUT = 2
+EXIT_INTERRUPTED = 130
+
+InputFile = click.Path(exists=False, dir_okay=False, path_type=Path)
+
+
+class NamedInput(Protocol):
+    """A loaded input file (scenario, validation case): its outputs are named after ``name``."""
+
+    @property
+    def name(self) -> str: ...  # noqa: D102
+
+    @property
+    def path(self) -> Path: ...  # noqa: D102
+
+
+Loaded = TypeVar("Loaded", bound=NamedInput)
+
+
+def fail(message: str, code: int = EXIT_BAD_INPUT) -> NoReturn:
+    """Print ``message`` to stderr as an error and exit with ``code``."""
+    click.echo(f"error: {message}", err=True)
+    raise SystemExit(code)
+
+
+def load_inputs(paths: Sequence[Path], load: Callable[[Path], Loaded]) -> list[Loaded]:
+    """Load every file; if any is bad, print all their problems and exit 2 before anything runs.
+
+    Two files of the same name are refused too: their outputs would overwrite each other.
+    """
+    loaded, problems = [], []
+    for path in paths:
+        try:
+            loaded.append(load(path))
+        except InputFileError as error:
+            problems.append(str(error))
+    if problems:
+        click.echo("\n".join(problems), err=True)
+        raise SystemExit(EXIT_BAD_INPUT)
+    names: dict[str, Path] = {}
+    for item in loaded:
+        if item.name in names:
+            fail(
+                f"{item.path}: name {item.name!r} is also the name of {names[item.name]}: "
+                "their outputs would overwrite each other (give one a different 'name')"
+            )
+        names[item.name] = item.path
+    return loaded
