@@ -50,6 +50,7 @@ class LazyGroup(click.Group):
     """A group whose heavier commands are imported only when used (``flightsim run`` needs no jsbsim)."""
 
     lazy_commands: ClassVar[dict[str, str]] = {
+        "calibrate": "flightsim_cli.calibrate_cli:calibrate",
         "validate": "validation.cli:validate",
         "compare": "flightsim_cli.compare_cli:compare",
         "regress": "flightsim_cli.compare_cli:regress",
@@ -202,8 +203,3 @@ def plot(log: Path, output: Path | None) -> None:
     except ValueError as error:
         fail(f"{target}: {error}")
     click.echo(f"figure: {target}")
-
-
-from flightsim_cli.calibrate_cli import calibrate  # noqa: E402 - registered after main is defined; imports JSBSim lazily
-
-main.add_command(calibrate)
