@@ -10,6 +10,9 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
+from flightsim_cli.core.integrators import INTEGRATORS
+from flightsim_cli.core.paper_model import FORWARD_AXES
+from flightsim_cli.core.point_mass_model import AERODYNAMICS
 from flightsim_cli.units import SI_UNITS, Kind
 
 VALUE_KINDS = ("string", "choice", "integer", "boolean", "mapping", "list", "degrees")
@@ -37,10 +40,8 @@ def _specs(*fields: FieldSpec) -> dict[str, FieldSpec]:
     return {spec.key: spec for spec in fields}
 
 
-INTEGRATOR_NAMES = ("rk4", "semi-implicit-euler")
+INTEGRATOR_NAMES = tuple(INTEGRATORS)
 MODEL_NAMES = ("paper", "point-mass")
-FORWARD_AXES = ("body", "horizontal")
-AERODYNAMICS = ("polar", "fixed")
 ATMOSPHERES = ("constant", "isa")
 SEVERITIES = ("light", "moderate", "severe")
 PLOT_FORMATS = ("png", "svg", "pdf")

@@ -13,14 +13,12 @@ step, the step dt (s) and the state (x, y, z, vx, vy, vz); it returns the state 
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Literal
 
 from flightsim_cli.core.dynamics import StageInputs
 
 State = tuple[float, float, float, float, float, float]
 AccelerationFn = Callable[[StageInputs, float, float, float, float, float, float], tuple[float, float, float]]
 StepFn = Callable[[AccelerationFn, StageInputs, StageInputs, StageInputs, float, State], State]
-IntegratorName = Literal["rk4", "semi-implicit-euler"]
 
 
 def rk4_step(
