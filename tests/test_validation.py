@@ -160,11 +160,15 @@ def test_the_table_prints_parameters_figures_and_notes(suite: SuiteRun) -> None:
         r"C_L,max = [\d.]+ \(slowest trim [\d.]+ KTAS\); largest residuals"
     )
     assert re.search(calibration, out, re.MULTILINE)
-    header = next(line for line in out.splitlines() if line.strip().startswith("figure "))
-    assert header.split()[2:] == [
-        "JSBSim", "paper", "paper-JSBSim", "rel.", "paper_gamma", "paper_gamma-JSBSim", "rel.",
-        "point_mass", "point_mass-JSBSim", "rel.",
-    ]  # fmt: skip
+    # one table per model in the terminal, each figure beside JSBSim's, lines about 90 characters wide
+    headers = [line.split()[2:] for line in out.splitlines() if line.strip().startswith("figure ")]
+    assert headers[:3] == [
+        ["JSBSim", "paper", "paper-JSBSim", "rel."],
+        ["JSBSim", "paper_gamma", "paper_gamma-JSBSim", "rel."],
+        ["JSBSim", "point_mass", "point_mass-JSBSim", "rel."],
+    ]
+    assert len(headers) == 3 * 6
+    assert max(len(line) for line in out.splitlines() if "-JSBSim" in line or "(window" in line) <= 100
 
 
 def test_every_fidelity_verdict_is_printed(suite: SuiteRun) -> None:

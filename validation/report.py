@@ -181,6 +181,20 @@ def _format_table(header: list[str], rows: list[list[str]]) -> list[str]:
     return [line(header), *(line(row) for row in rows)]
 
 
+def per_model_tables(header: list[str], rows: list[list[str]]) -> list[tuple[list[str], list[list[str]]]]:
+    """The side-by-side table cut into one table per model (figure, unit, JSBSim, then the model's 3 columns).
+
+    The terminal gets these, so that a line stays about 90 characters wide whatever the number of models;
+    the Markdown report keeps every model side by side.
+    """
+    shared, per_model = 3, 3
+    starts = range(shared, len(header), per_model)
+    return [
+        (header[:shared] + header[i : i + per_model], [row[:shared] + row[i : i + per_model] for row in rows])
+        for i in starts
+    ]
+
+
 def case_text(result: CaseResult) -> str:
     """The terminal report of one case: heading, trim, parameters, the table, notes, checks, status."""
     case = result.case
@@ -190,8 +204,8 @@ def case_text(result: CaseResult) -> str:
         lines.append("  " + parameter_line(result))
         lines += ["  " + line for line in model_parameter_lines(result)]
     if result.flights:
-        header, rows = table_rows(result)
-        lines += ["  " + line for line in _format_table(header, rows)]
+        for header, rows in per_model_tables(*table_rows(result)):
+            lines += ["  " + line for line in _format_table(header, rows)]
         lines += ["  " + line for line in coordinated_turn_lines(result)]
         lines += [f"  {flight.name}: {flight.note}" for flight in result.flights if flight.note]
     if result.checks:
