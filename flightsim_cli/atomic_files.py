@@ -21,37 +21,41 @@ def _umask() -> int:
     return mask
 
 
-def _publish(temporary: str, path: Path) -> None:
+def _publish(temporary: Path, path: Path) -> None:
     """Give the temporary file ordinary permissions (mkstemp makes it private) and rename it to ``path``."""
-    Path(temporary).chmod(0o666 & ~_umask())
-    Path(temporary).replace(path)
+    temporary.chmod(0o666 & ~_umask())
+    temporary.replace(path)
+
+
+def _temporary_beside(path: Path, suffix: str) -> Path:
+    """A new, empty temporary file in ``path``'s folder (created if missing); errors name ``path`` itself."""
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        handle, temporary = tempfile.mkstemp(prefix=f".{path.name}.", suffix=suffix, dir=path.parent)
+    except OSError as error:
+        raise OSError(error.errno, error.strerror, str(path)) from None
+    os.close(handle)
+    return Path(temporary)
+
+
+@contextlib.contextmanager
+def atomic_path(path: Path, suffix: str | None = None) -> Iterator[Path]:
+    """A temporary path beside ``path``, renamed to ``path`` on success and deleted on any failure.
+
+    For writers that want a file name (matplotlib's ``savefig``): by default it has ``path``'s suffix.
+    """
+    temporary = _temporary_beside(path, path.suffix if suffix is None else suffix)
+    try:
+        yield temporary
+        _publish(temporary, path)
+    except BaseException:
+        with contextlib.suppress(FileNotFoundError):
+            temporary.unlink()
+        raise
 
 
 @contextlib.contextmanager
 def atomic_output(path: Path, mode: str = "wb") -> Iterator[IO[Any]]:
     """Open a temporary file beside ``path``; on success rename it to ``path``, on any failure delete it."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    handle, temporary = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".partial", dir=path.parent)
-    try:
-        with os.fdopen(handle, mode) as stream:
-            yield stream
-        _publish(temporary, path)
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            Path(temporary).unlink()
-        raise
-
-
-@contextlib.contextmanager
-def atomic_path(path: Path) -> Iterator[Path]:
-    """Like :func:`atomic_output`, for writers that want a file name (matplotlib's ``savefig``)."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    handle, temporary = tempfile.mkstemp(prefix=f".{path.name}.", suffix=path.suffix, dir=path.parent)
-    os.close(handle)
-    try:
-        yield Path(temporary)
-        _publish(temporary, path)
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            Path(temporary).unlink()
-        raise
+    with atomic_path(path, ".partial") as temporary, temporary.open(mode) as stream:
+        yield stream

@@ -134,6 +134,16 @@ def test_diverging_run_exit_1_keeps_earlier_outputs(write_scenario: WriteScenari
     assert {p.name: p.read_bytes() for p in out.iterdir()} == before
 
 
+def test_unwritable_output_folder_is_one_line_naming_the_destination(tmp_path: Path) -> None:
+    (tmp_path / "a-file").write_text("not a folder")
+    out = tmp_path / "a-file" / "out"
+    result = invoke("run", SCENARIOS / "level.yaml", "-o", out)
+    assert result.exit_code == 1, describe(result)
+    assert result.stderr.strip().splitlines() == [
+        f"error: {SCENARIOS / 'level.yaml'}: cannot write outputs: [Errno 20] Not a directory: '{out / 'level.mcap'}'"
+    ]
+
+
 def test_check_command(write_scenario: WriteScenario) -> None:
     ok = invoke("check", SCENARIOS / "keyboard.yaml")
     assert ok.exit_code == 0, describe(ok)
