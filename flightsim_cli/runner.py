@@ -65,7 +65,7 @@ def run_events(scenario: Scenario, result: SimulationResult) -> tuple[Event, ...
     return tuple(events)
 
 
-def log_metadata(scenario: Scenario, result: SimulationResult) -> dict[str, str]:
+def run_metadata(scenario: Scenario, result: SimulationResult) -> dict[str, str]:
     """The run's description for the log's metadata (the writer adds the versions and the origin)."""
     return {
         "scenario": scenario.name,
@@ -121,7 +121,7 @@ def write_outputs(
             origin_latitude_deg=scenario.origin.latitude_deg,
             origin_longitude_deg=scenario.origin.longitude_deg,
             origin_altitude_m=scenario.origin.altitude_m,
-            metadata=log_metadata(scenario, result),
+            metadata=run_metadata(scenario, result),
             attachment_name=scenario.path.name,
             attachment_text=scenario.text,
         )

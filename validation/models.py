@@ -281,14 +281,12 @@ def build_paper(context: ModelContext) -> FlightModel:
     return PaperModel(paper_aircraft(context.parameters), constant_world(context.parameters))
 
 
-@register_model(
+# The same model as "paper"; only the pitch it is fed differs.
+register_model(
     "paper_gamma",
     "the paper's model fed JSBSim's flight-path angle as its pitch: lift and drag where JSBSim's act",
     inputs=jsbsim_flight_path_inputs,
-)
-def build_paper_gamma(context: ModelContext) -> FlightModel:
-    """The same :class:`~flightsim_cli.core.paper_model.PaperModel` as ``paper``; only its inputs differ."""
-    return PaperModel(paper_aircraft(context.parameters), constant_world(context.parameters))
+)(build_paper)
 
 
 @register_model(
