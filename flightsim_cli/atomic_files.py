@@ -8,6 +8,7 @@ failure, including Ctrl-C.
 from __future__ import annotations
 
 import contextlib
+import errno
 import os
 import tempfile
 from collections.abc import Iterator
@@ -29,6 +30,8 @@ def _publish(temporary: Path, path: Path) -> None:
 
 def _temporary_beside(path: Path, suffix: str) -> Path:
     """A new, empty temporary file in ``path``'s folder (created if missing); errors name ``path`` itself."""
+    if path.parent.exists() and not path.parent.is_dir():
+        raise NotADirectoryError(errno.ENOTDIR, os.strerror(errno.ENOTDIR), str(path.parent))
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
         handle, temporary = tempfile.mkstemp(prefix=f".{path.name}.", suffix=suffix, dir=path.parent)

@@ -127,7 +127,10 @@ def run(
         if outcome.result.termination == "interrupted":
             break
     if summary_json is not None:
-        write_summary_json(summary_json, [o.summary for o in outcomes])
+        try:
+            write_summary_json(summary_json, [o.summary for o in outcomes])
+        except OSError as error:
+            fail(f"cannot write the summary: {error}", EXIT_FAILED)
     if outcomes and outcomes[-1].result.termination == "interrupted":
         raise SystemExit(EXIT_INTERRUPTED)
 
@@ -202,4 +205,6 @@ def plot(log: Path, output: Path | None) -> None:
         report_figure(flight.trajectory, target, title=title, subtitle=meta.get("description", ""))
     except ValueError as error:
         fail(f"{target}: {error}")
+    except OSError as error:
+        fail(f"cannot write the figure: {error}", EXIT_FAILED)
     click.echo(f"figure: {target}")

@@ -144,6 +144,18 @@ def test_unwritable_output_folder_is_one_line_naming_the_destination(tmp_path: P
     ]
 
 
+def test_unwritable_summary_and_figure_are_one_line_errors(tmp_path: Path) -> None:
+    blocker = tmp_path / "a-file"
+    blocker.write_text("not a folder")
+    result = invoke("run", SCENARIOS / "level.yaml", "-o", tmp_path / "out", "-q", "--summary-json", blocker / "s.json")
+    assert result.exit_code == 1, describe(result)
+    assert result.stderr == f"error: cannot write the summary: [Errno 20] Not a directory: '{blocker}'\n"
+    result = invoke("plot", tmp_path / "out" / "level.mcap", "-o", blocker / "level.png")
+    assert result.exit_code == 1, describe(result)
+    assert result.stderr == f"error: cannot write the figure: [Errno 20] Not a directory: '{blocker}'\n"
+    assert blocker.read_text() == "not a folder"
+
+
 def test_check_command(write_scenario: WriteScenario) -> None:
     ok = invoke("check", SCENARIOS / "keyboard.yaml")
     assert ok.exit_code == 0, describe(ok)
