@@ -37,6 +37,8 @@ from __future__ import annotations
 import argparse
 import contextlib
 import datetime
+import itertools
+import math
 import os
 import platform
 import shlex
@@ -359,6 +361,78 @@ def stages(path: Path, folder: Path) -> dict[str, float]:
     return {name: marks[n + 1] - marks[n] for n, name in enumerate(names)}
 
 
+START_PARTS = ("flightsim's modules", "numba's import", "the first flight (the cached loops loaded)")
+
+
+def start_costs(path: Path) -> None:
+    """A child's work: print the CPU (s) of each of :data:`START_PARTS` for the scenario ``path``, one line.
+
+    What every flight's process pays before its first step, with the compile cache already written.
+    """
+    marks = [time.process_time()]
+    from flightsim_cli.runner import simulate_scenario  # noqa: PLC0415
+    from flightsim_cli.scenario import load_scenario  # noqa: PLC0415
+
+    scenario = load_scenario(path)
+    marks.append(time.process_time())
+    import numba  # noqa: F401, PLC0415 - the import is what is measured
+
+    marks.append(time.process_time())
+    simulate_scenario(scenario)
+    marks.append(time.process_time())
+    print(" ".join(f"{later - earlier:.6f}" for earlier, later in itertools.pairwise(marks)))
+
+
+def start_rows(bench: Bench) -> list[str]:
+    """The note on what a flight's process pays before it flies (:func:`start_costs`, best of ``--runs``)."""
+    path = flight_scenario(bench.folder, "paper", 1.0, 1.0)
+    command = [sys.executable, "-m", "flightsim_cli.benchmark", "--start-costs", str(path)]
+    bench.costs(command, 1)  # the compile cache written, if an earlier step has not
+    runs = [
+        [float(part) for part in subprocess.run(command, cwd=bench.folder, env=bench.env, check=True,
+                                                capture_output=True, text=True).stdout.split()]
+        for _ in range(bench.runs)
+    ]  # fmt: skip
+    best = [min(run[k] for run in runs) for k in range(len(START_PARTS))]
+    parts = ", ".join(f"{name} {seconds:.2f} s" for name, seconds in zip(START_PARTS, best, strict=True))
+    return [f"What a flight's process pays before its first step, its cache written (best of {bench.runs}): {parts}."]
+
+
+def math_floor_note(repeats: int) -> str:
+    """The CPU per RK4 step (ns) of the point-mass model's library calls alone: the 1976 atmosphere and atan2.
+
+    Each of the step's four evaluations calls both once; a compiled loop of just those calls (at the
+    benchmark flight's height, 914.4 m, and a small angle) bounds the model's speed, whatever the rest costs.
+    """
+    import numba  # noqa: PLC0415
+
+    from flightsim_cli.core.atmosphere import state_scalar  # noqa: PLC0415
+    from flightsim_cli.core.jit import compiled  # noqa: PLC0415
+
+    atmosphere = compiled(state_scalar)
+
+    @numba.njit
+    def library_calls(n: int) -> float:
+        total = 0.0
+        for i in range(n):
+            total += atmosphere(914.4 + i * 1e-9)[2] + math.atan2(0.01 + i * 1e-12, 0.9999)
+        return total
+
+    library_calls(10)
+    n = 1_000_000
+
+    def run() -> float:
+        start = time.process_time()
+        library_calls(n)
+        return time.process_time() - start
+
+    per_step_ns = 4 * best_cpu(repeats, run) / n * 1e9
+    return (
+        f"The point-mass model's floor: its step's four calls of the 1976 atmosphere and of atan2 alone cost "
+        f"{per_step_ns:.0f} ns of CPU per RK4 step in a compiled loop, {1e9 / per_step_ns:,.0f} steps/s at most."
+    )
+
+
 def cache_contents(cache: Path) -> str:
     """What each folder of ``cache`` holds: ``pint 1 file (0.2 MB), matplotlib 1 file (0.1 MB)``, or ``nothing``."""
     held = []
@@ -492,11 +566,14 @@ def measure(repeats: int, runs: int) -> Report:
         integration, note = integration_rows(repeats, bench.folder)
         logged = flight_scenario(bench.folder, "paper", SHORT_S, 1 / DT_S)
         parts = [logged_rows(bench, logged), command_rows(bench, logged), long_rows(bench)]
+        start = start_rows(bench)
         stage_times = stages(logged, bench.folder / "stages")
+        floor = math_floor_note(repeats)
     rows = {row.target: row for row in [*integration, *(row for part_rows, _ in parts for row in part_rows)]}
     where = ", ".join(f"{name} {seconds:.2f} s" for name, seconds in stage_times.items())
     notes = [note, *(n for _, part_notes in parts for n in part_notes)]
     notes.append(f"Where the logged 10-minute run goes, in one process: {where}.")
+    notes.extend([*start, floor])
     return Report(tuple(rows[target] for target in TARGETS), tuple(notes))
 
 
@@ -587,7 +664,13 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--jsbsim-flight", type=float, metavar="SECONDS", help="only fly JSBSim's c172p this long (a child's work)"
     )
+    parser.add_argument(
+        "--start-costs", type=Path, metavar="SCENARIO", help="only print what a flight's process pays to start"
+    )
     args = parser.parse_args(argv)
+    if args.start_costs is not None:
+        start_costs(args.start_costs)
+        return 0
     if args.jsbsim_flight is not None:
         jsbsim_flight(args.jsbsim_flight)
         return 0

@@ -24,14 +24,14 @@ from flightsim_cli.core.dynamics import (
     StageInputArrays,
     StageInputs,
 )
-from flightsim_cli.core.jit import compiled, kernel
+from flightsim_cli.core.jit import compiled, inlined_kernel, kernel
 from flightsim_cli.core.paper_model import along_heading, paper_forces, weight_n
 from flightsim_cli.core.point_mass_model import point_mass_air_data, point_mass_forces
 from flightsim_cli.core.vehicle import LiftDragPolar, air_constants, gravity_at
 from flightsim_cli.core.wind import wind_mps
 
 
-@kernel
+@inlined_kernel
 def acceleration(
     c: FlightConstants,
     gusts: np.ndarray,

@@ -65,7 +65,7 @@ from flightsim_cli.core.channels import (
 )
 from flightsim_cli.core.conversions import DEG_TO_RAD, KT_TO_MPS
 from flightsim_cli.core.engine import ThrustTable, table_thrust
-from flightsim_cli.core.jit import kernel
+from flightsim_cli.core.jit import inlined_kernel, kernel
 from flightsim_cli.core.vehicle import ATMOSPHERE_ISA, AirConstants, Aircraft, World, air_constants, density_at
 
 SpeedKind = Literal["true_airspeed", "calibrated_airspeed", "mach"]
@@ -318,7 +318,7 @@ NOT_HELD = -1.0
 STATE_SIZE = 14
 
 
-@kernel
+@inlined_kernel
 def channel_at(e: ControlArrays, which: int, t_s: float) -> float:
     """The script's channel ``which`` (:data:`~flightsim_cli.core.channels.CHANNEL_THRUST`, ...) at ``t_s`` (s)."""
     lo, hi = e.channel_offsets[which], e.channel_offsets[which + 1]
@@ -413,7 +413,7 @@ def thrust_command(k: ControlConstants, e: ControlArrays, h: np.ndarray, air: Ai
 Inputs = tuple[float, float, float]  # thrust N, pitch rad, bank rad
 
 
-@kernel
+@inlined_kernel
 def script_inputs(e: ControlArrays, t_mid_s: float, t1_s: float) -> tuple[Inputs, Inputs]:
     """The script's thrust, pitch and bank at the middle and the end of a step (s): its channels exactly."""
     middle = (

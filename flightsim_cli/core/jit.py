@@ -34,6 +34,7 @@ from typing import Any, TypeVar
 F = TypeVar("F", bound=Callable[..., Any])
 
 _KERNELS: list[Callable[..., Any]] = []
+_INLINED: set[Callable[..., Any]] = set()  # the kernels numba inlines in its IR (see :func:`inlined_kernel`)
 _COMPILED: dict[Callable[..., Any], Callable[..., Any]] = {}
 _READY: list[bool] = []  # numba imported and the kernels registered (one element once done)
 CORE = Path(__file__).resolve().parent
@@ -43,6 +44,19 @@ def kernel(function: F) -> F:
     """Mark ``function`` as a kernel: it stays the plain Python function, and compiled loops inline it."""
     _KERNELS.append(function)
     return function
+
+
+def inlined_kernel(function: F) -> F:
+    """A :func:`kernel` that numba inlines into its callers' IR (``inline="always"``), not calls.
+
+    For the few small kernels of the step's hot path whose arguments (the tuples of a flight's constants)
+    cost more to pass than their arithmetic: the acceleration, the script's channels, the step's times and
+    sines. Each inlined copy is compiled again, so the kernels that call many others (the integrators, the
+    holds) stay called: inlining those too made the loop about twice as fast but the first compile about
+    30 s of CPU longer (measured; the README's compiled-loop section).
+    """
+    _INLINED.add(function)
+    return kernel(function)
 
 
 def cache_folder() -> Path | None:
@@ -99,7 +113,7 @@ def _prepare() -> Any:
         folder = cache_folder()
         numba.config.CACHE_DIR = str(folder) if folder is not None else ""
         for function in _KERNELS:
-            register_jitable(function)
+            register_jitable(inline="always" if function in _INLINED else "never")(function)
         _READY.append(folder is not None)
     return numba
 

@@ -40,7 +40,7 @@ from flightsim_cli.core.holds import (
     start_state,
 )
 from flightsim_cli.core.integrators import State, StepFn, integrator_code, step
-from flightsim_cli.core.jit import compiled, kernel
+from flightsim_cli.core.jit import compiled, inlined_kernel, kernel
 from flightsim_cli.core.trajectory import Trajectory
 from flightsim_cli.core.vehicle import InitialState
 from flightsim_cli.core.wind import CALM, Wind
@@ -281,7 +281,7 @@ def step_time(i: int, n_steps: int, duration_s: float, dt_s: float) -> float:
     return duration_s if i == n_steps else float(i) * dt_s
 
 
-@kernel
+@inlined_kernel
 def sin_cos(angle: float, known: float, known_sin: float, known_cos: float) -> tuple[float, float]:
     """The sine and cosine of ``angle`` (rad): ``known``'s when it is the same float (a held attitude)."""
     if angle == known and math.copysign(1.0, angle) == math.copysign(1.0, known):
