@@ -15,8 +15,9 @@ at dt 0.01 s with RK4. Measured, in this order:
    72 000 steps, from a fresh trim each repeat; best of ``--repeats`` after a warm-up;
 2. the paper's 10-minute flight logged every step (60 001 samples), a whole ``flightsim run`` without and
    with its PNG figure; best of ``--runs``. Every command of the benchmark runs with caches of its own
-   (``XDG_CACHE_HOME`` and ``NUMBA_CACHE_DIR`` in a temporary folder): the first run of each of these two
-   is the cold run of a new user, with empty caches (pint's units, any compiled code, matplotlib's fonts),
+   (``XDG_CACHE_HOME``, ``NUMBA_CACHE_DIR`` and ``PYTHONPYCACHEPREFIX`` in a temporary folder): the first run
+   of each of these two is the cold run of a new user, with empty caches (pint's units, Python's compiled
+   modules, numba's compiled loops, matplotlib's fonts),
    reported apart with what the caches then hold;
 3. ``flightsim --help`` and ``flightsim check scenarios/climb.yaml``: best of ``--runs``;
 4. ``flightsim compare`` of that 10-minute log and the log of the same flight with 1 N more thrust: best of
@@ -473,8 +474,14 @@ class Bench:
 
     @property
     def env(self) -> dict[str, str]:
-        """The environment of every command run: this one's, with the caches in :attr:`cache`."""
-        return {**os.environ, "XDG_CACHE_HOME": str(self.cache), "NUMBA_CACHE_DIR": str(self.cache / "numba")}
+        """The environment of every command run: this one's, with the caches in :attr:`cache`.
+
+        Python's own cache of compiled modules too (``PYTHONPYCACHEPREFIX``; ``PYTHONDONTWRITEBYTECODE`` is
+        dropped if this environment sets it): a first run compiles every module it imports, later runs load them.
+        """
+        env = {**os.environ, "XDG_CACHE_HOME": str(self.cache), "NUMBA_CACHE_DIR": str(self.cache / "numba")}
+        env.pop("PYTHONDONTWRITEBYTECODE", None)  # Python's default: compiled modules kept, as a user has them
+        return {**env, "PYTHONPYCACHEPREFIX": str(self.cache / "python")}
 
     def costs(self, command: Sequence[str], runs: int | None = None, ok: Sequence[int] = (0,)) -> Costs:
         """``runs`` (default: ``--runs``) runs of ``command`` in the folder."""

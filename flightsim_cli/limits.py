@@ -29,8 +29,9 @@ GB = 1_000_000_000
 MAX_STEPS = 100_000_000  # integration steps of one flight: 11.6 days of flight at dt = 0.01 s; with the compiled
 #   loop (make bench prints its steps/s) well under a minute of CPU. A validation call counts every flight of every
 #   case.
-MAX_MEMORY_BYTES = 400 * MB  # estimated peak memory of one command (one flight, one regress worker, one
-#   comparison, one validation call): under the 500 MB a run must stay within, the estimates erring high.
+MAX_MEMORY_BYTES = 500 * MB  # estimated peak memory of one command (one flight, one regress worker, one
+#   comparison, one validation call): the 500 MB a run must stay within, the estimates erring high (a 10-minute
+#   flight logged at 100 Hz with its figure: 467 MB estimated, 273 MB measured).
 MAX_COMMANDS = 10_000  # commands of one scenario's script: 4.3 s to read (0.2 ms of YAML, 0.2 ms of units each)
 MAX_CASES = 1_000  # validation cases of one call (a grid's every point): about 25 minutes at 1.5 s a case
 MAX_RUNS = 100_000  # runs of one sweep: every run's scenario is built and checked before the first flies

@@ -28,7 +28,7 @@ from tests.conftest import MINIMAL_SCENARIO, REPO, SCENARIOS, describe, invoke
 
 WriteScenario = Callable[..., Path]
 STEPS = "more than the limit 1e+08 (--max-steps)"
-MEMORY = "more than the limit 400 MB (--max-memory)"
+MEMORY = "more than the limit 500 MB (--max-memory)"
 COMMANDS = "more than the limit 1e+04 (--max-commands)"
 CASES = "more than the limit 1e+03 (--max-cases)"
 LEVEL = MINIMAL_SCENARIO.replace("speed: 50 m/s", "speed: 50.0169614088 m/s\n  thrust: 980.665 N")  # L = W, T = D
@@ -331,7 +331,7 @@ def test_the_limits_options_are_shown_with_their_defaults() -> None:
         text = " ".join(invoke(command, "--help").stdout.split())
         for option in options:
             assert re.search(rf"{option} (N|SIZE)\s", text), (command, option)
-        assert "[default: 400 MB]" in text or "--max-memory" not in options
+        assert "[default: 500 MB]" in text or "--max-memory" not in options
 
 
 # --- the estimate ----------------------------------------------------------------------------------------------
@@ -359,7 +359,7 @@ def test_the_estimate_adds_its_parts() -> None:
     )
     assert format_bytes(412_345_678) == "412 MB"
     assert format_bytes(850) == "850 B"
-    assert Limits(1e8, 400e6, 1e4, 1e3) == DEFAULT_LIMITS
+    assert Limits(1e8, 500e6, 1e4, 1e3) == DEFAULT_LIMITS
 
 
 # The run's own peak (VmHWM, kB): ru_maxrss of a child also counts the parent it was forked from (Linux keeps

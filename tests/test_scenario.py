@@ -505,7 +505,7 @@ BAD_SCENARIOS: list[tuple[str, str, str]] = [
     (
         "turbulence series too fine",
         MINIMAL_SCENARIO + "world:\n  wind:\n    turbulence: {severity: light, step: 1 ns}\n",
-        "15: world.wind.turbulence.step: the run would need about 3 TB of memory, more than the limit 400 MB "
+        "15: world.wind.turbulence.step: the run would need about 3 TB of memory, more than the limit 500 MB "
         "(--max-memory): 1e+10 turbulence samples at 300 B",
     ),
     (
