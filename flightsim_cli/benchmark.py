@@ -68,6 +68,9 @@ LONG_LOG_RATE_HZ = 1.0  # Hz: the states a 6-hour flight keeps for its summary (
 CANDIDATE_EXTRA_THRUST_N = 1.0  # N: compare's candidate log is the same flight with this much more thrust
 COMPARE_MEMORY_LIMIT = "4GB"  # compare's --max-memory: the memory is measured, not estimated and refused
 MIB = 2**20
+SWEEP_RUNS = 10_000  # flights of each model's sweep (issue 11's targets)
+SWEEP_S = 60.0  # s: each of them
+SWEEP_THRUST_SPREAD = 0.01  # the sweep draws the initial thrust uniformly within 1% of the trim's
 
 JSBSIM_AIRCRAFT = "c172p"
 JSBSIM_ALTITUDE_FT = 3000.0  # ft; c172p trims at 3000 ft from 50 to 125 KCAS (jsbsim-notes)
@@ -128,7 +131,28 @@ HELP = Target("`flightsim --help`", 0.3, "s")
 CHECK = Target("`flightsim check` of one scenario", 0.3, "s")
 COMPARE_CPU = Target("`compare` of two 100 Hz 10-minute logs: CPU", 1.0, "s")
 COMPARE_MEMORY = Target("`compare` of two 100 Hz 10-minute logs: peak memory", 150, "MiB")
-TARGETS = (*INTEGRATION.values(), *LONG_FLIGHT.values(), LOGGED, FIGURE, HELP, CHECK, COMPARE_CPU, COMPARE_MEMORY)
+SWEEP = {
+    model: Target(
+        f"sweep of {SWEEP_RUNS:,} {model}-model flights of {SWEEP_S:g} s at dt {DT_S:g} s, whole process: "
+        "aircraft-steps per CPU second against JSBSim's c172p `run()` steps/s",
+        bound,
+        "x",
+    )
+    for model, bound in (("paper", 100), ("point-mass", 50))
+}
+DASK = Target("the paper model's sweep with `-j 2` (a local Dask cluster) against serial: wall time", 1.7, "x faster")
+TARGETS = (
+    *INTEGRATION.values(),
+    *LONG_FLIGHT.values(),
+    LOGGED,
+    FIGURE,
+    HELP,
+    CHECK,
+    COMPARE_CPU,
+    COMPARE_MEMORY,
+    *SWEEP.values(),
+    DASK,
+)
 COLUMNS = ("figure", "measured", "target", "result", "JSBSim, same run")
 
 
@@ -157,20 +181,23 @@ class ChildCost:
 
     cpu_s: float
     peak_rss_bytes: int
+    wall_s: float = math.nan
 
 
 def child_cost(command: Sequence[str], *, cwd: Path, env: dict[str, str], ok: Sequence[int] = (0,)) -> ChildCost:
-    """Run ``command`` and return its own CPU time and peak memory (``os.wait4``); raise if its exit is not ``ok``."""
+    """Run ``command``: its own CPU time and peak memory (``os.wait4``), and its wall time; raise if not ``ok``."""
     with tempfile.TemporaryFile() as errors:
+        start = time.perf_counter()
         process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=errors, cwd=cwd, env=env)
         _, status, usage = os.wait4(process.pid, 0)
+        wall_s = time.perf_counter() - start
         process.returncode = code = os.waitstatus_to_exitcode(status)
         if code not in ok:
             errors.seek(0)
             lines = errors.read().decode("utf-8", "replace").strip().splitlines() or ["(nothing on stderr)"]
             raise RuntimeError(f"{shlex.join(command)} exited with {code}: {lines[-1]}")
     kib = 1 if sys.platform == "darwin" else 1024  # ru_maxrss: bytes on macOS, KiB on Linux
-    return ChildCost(usage.ru_utime + usage.ru_stime, usage.ru_maxrss * kib)
+    return ChildCost(usage.ru_utime + usage.ru_stime, usage.ru_maxrss * kib, wall_s)
 
 
 @dataclass(frozen=True)
@@ -496,8 +523,8 @@ class Bench:
         return [sys.executable, "-m", "flightsim_cli.benchmark", "--jsbsim-flight", f"{seconds:g}"]
 
 
-def integration_rows(repeats: int, folder: Path) -> tuple[list[Row], str]:
-    """The integration speed of each model and of JSBSim, in this process."""
+def integration_rows(repeats: int, folder: Path) -> tuple[list[Row], str, float]:
+    """The integration speed of each model and of JSBSim (steps/s, also returned), in this process."""
     jsbsim = jsbsim_speed(repeats)
     rows = [
         Row(INTEGRATION[model], ours / jsbsim, f"{ours:,.0f} steps/s", f"{jsbsim:,.0f} steps/s")
@@ -507,7 +534,7 @@ def integration_rows(repeats: int, folder: Path) -> tuple[list[Row], str]:
         f"Integration: {SHORT_S / DT_S:,.0f} RK4 steps per call (10 minutes at dt {DT_S:g} s), best of {repeats} "
         f"after a warm-up; JSBSim {SHORT_S * 120:,.0f} steps per repeat (10 minutes at 1/120 s), the same."
     )
-    return rows, note
+    return rows, note, jsbsim
 
 
 def logged_rows(bench: Bench, logged: Path) -> tuple[list[Row], list[str]]:
@@ -551,6 +578,66 @@ def command_rows(bench: Bench, logged: Path) -> tuple[list[Row], list[str]]:
     return rows, notes
 
 
+def sweep_file(folder: Path, model: str) -> Path:
+    """A sweep of :data:`SWEEP_RUNS` flights of the model's benchmark flight (:func:`flight_scenario`), 60 s.
+
+    Each flight's initial thrust is drawn within :data:`SWEEP_THRUST_SPREAD` of the trim's; the flights log
+    at the default 20 Hz, as a user's would, for the rows' figures (the sweep writes no log and no figure).
+    """
+    import yaml  # noqa: PLC0415
+
+    from flightsim_cli.units import parse_quantity  # noqa: PLC0415
+
+    base = flight_scenario(folder, model, SWEEP_S, 20.0)
+    thrust_n = parse_quantity(yaml.safe_load(base.read_text(encoding="utf-8"))["initial"]["thrust"], "force")
+    low, high = (thrust_n * (1.0 + sign * SWEEP_THRUST_SPREAD) for sign in (-1, 1))
+    sweep = {
+        "name": f"bench-sweep-{model}",
+        "scenario": base.name,
+        "samples": SWEEP_RUNS,
+        "seed": 1,
+        "vary": {"initial.thrust": {"uniform": [f"{low!r} N", f"{high!r} N"]}},
+    }
+    path = folder / f"bench-sweep-{model}.yaml"
+    path.write_text(yaml.safe_dump(sweep, sort_keys=False), encoding="utf-8")
+    return path
+
+
+def sweep_rows(bench: Bench, jsbsim_steps_per_s: float) -> tuple[list[Row], list[str]]:
+    """Each model's sweep of :data:`SWEEP_RUNS` flights, whole process, once; the paper's again with ``-j 2``."""
+    rows, notes, serial = [], [], {}
+    steps = SWEEP_RUNS * round(SWEEP_S / DT_S)
+    for model in SOURCES:
+        command = bench.flightsim("sweep", sweep_file(bench.folder, model), "-q", "--no-plot", "-o", "sweeps")
+        serial[model] = cost = bench.costs(command, 1).runs[0]
+        rate = steps / cost.cpu_s
+        rows.append(
+            Row(
+                SWEEP[model],
+                rate / jsbsim_steps_per_s,
+                f"{rate:,.0f} aircraft-steps/s",
+                f"{jsbsim_steps_per_s:,.0f} steps/s",
+            )
+        )
+    command = bench.flightsim("sweep", sweep_file(bench.folder, "paper"), "-q", "--no-plot", "-o", "sweeps", "-j", "2")
+    parallel = bench.costs(command, 1).runs[0]
+    rows.append(
+        Row(
+            DASK,
+            serial["paper"].wall_s / parallel.wall_s,
+            f"{parallel.wall_s:.1f} s against {serial['paper'].wall_s:.1f} s",
+        )
+    )
+    usable = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+    cpu = ", ".join(f"{model} {cost.cpu_s:.1f} s" for model, cost in serial.items())
+    notes.append(
+        f"Sweeps: {SWEEP_RUNS:,} flights each ({steps:,} aircraft-steps), the initial thrust drawn within "
+        f"{SWEEP_THRUST_SPREAD:.0%} of the trim's, once each; CPU {cpu}. -j 2: wall time on this machine's "
+        f"{usable} usable CPUs, whatever else runs on them (the target is for 2 idle cores)."
+    )
+    return rows, notes
+
+
 def long_rows(bench: Bench) -> tuple[list[Row], list[str]]:
     """The 6-hour flight of each model against JSBSim's, each in a fresh process, once."""
     jsbsim = bench.costs(bench.jsbsim(LONG_S), 1).best_s
@@ -570,9 +657,9 @@ def measure(repeats: int, runs: int) -> Report:
     """Measure everything (the module's docstring says what and how) and return the rows and notes."""
     with tempfile.TemporaryDirectory(prefix="flightsim-bench-") as tmp:
         bench = Bench(Path(tmp), runs)
-        integration, note = integration_rows(repeats, bench.folder)
+        integration, note, jsbsim = integration_rows(repeats, bench.folder)
         logged = flight_scenario(bench.folder, "paper", SHORT_S, 1 / DT_S)
-        parts = [logged_rows(bench, logged), command_rows(bench, logged), long_rows(bench)]
+        parts = [logged_rows(bench, logged), command_rows(bench, logged), long_rows(bench), sweep_rows(bench, jsbsim)]
         start = start_rows(bench)
         stage_times = stages(logged, bench.folder / "stages")
         floor = math_floor_note(repeats)

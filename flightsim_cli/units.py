@@ -108,8 +108,13 @@ def _parse(value: object, kind: Kind, unit: str) -> float:
     return result
 
 
+@functools.lru_cache(maxsize=65536)
 def _parse_string(text: str, kind: Kind, unit: str) -> float:
-    """``text`` by the grammar of :mod:`flightsim_cli.quantity_syntax`, its unit converted by pint to ``unit``."""
+    """``text`` by the grammar of :mod:`flightsim_cli.quantity_syntax`, its unit converted by pint to ``unit``.
+
+    Kept for the next time the same text is read (a sweep reads its base scenario's every field again for
+    each run); a text that is refused raises again each time.
+    """
     example = SI_UNITS[kind][2]
     try:
         parsed = parse_quantity_text(text)
