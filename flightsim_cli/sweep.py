@@ -17,7 +17,7 @@ import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import yaml
 
@@ -49,28 +49,72 @@ class SweepTable:
         return [row[index] for row in self.rows]
 
 
-def build_scenarios(runs: SweepRuns, limits: Limits) -> list[Scenario]:
-    """Every run's scenario, validated; raises :class:`InputFileError` with the failing runs' problems.
+class ChunkReport(NamedTuple):
+    """What building a chunk's scenarios found.
 
-    The problems of the first :data:`MAX_REPORTED_RUNS` failing runs are given, each at its ``vary`` line;
-    a last line counts the others.
+    Each failing run with its problems (as the sweep file's), and the integration steps of the runs that built.
     """
-    scenarios: list[Scenario] = []
-    problems: list[ConfigError] = []
-    failing = 0
-    for run in range(len(runs.inserted)):
+
+    failures: tuple[tuple[int, tuple[ConfigError, ...]], ...]
+    steps: int
+
+
+@dataclass(frozen=True)
+class BuiltChunk:
+    """The scenarios of the runs of ``chunk``, built and checked (None for a run that failed), and the report."""
+
+    chunk: range
+    scenarios: tuple[Scenario | None, ...]
+    report: ChunkReport
+
+
+def build_chunk(runs: SweepRuns, chunk: range, limits: Limits) -> BuiltChunk:
+    """Build and check the scenario of every run of ``chunk``, as ``flightsim check`` checks a file.
+
+    A failing run's problems are put at its ``vary`` line (:func:`~flightsim_cli.sweep_file.run_errors`). On
+    Dask a worker does this, and the chunk stays in that worker's memory for its flights.
+    """
+    scenarios: list[Scenario | None] = []
+    failures: list[tuple[int, tuple[ConfigError, ...]]] = []
+    steps = 0
+    for run in chunk:
         try:
-            scenarios.append(scenario_from_document(runs.document(run), limits, plot=False))
+            scenario = scenario_from_document(runs.document(run), limits, plot=False)
         except InputFileError as error:
-            failing += 1
-            if failing <= MAX_REPORTED_RUNS:
-                problems.extend(run_errors(runs, run, error))
-    if failing:
-        if failing > MAX_REPORTED_RUNS:
-            more = f"{failing - MAX_REPORTED_RUNS} more of the {len(runs.inserted)} runs fail too"
-            problems.append(ConfigError(str(runs.plan.path), 1, "vary", more))
-        raise InputFileError(problems)
-    return scenarios
+            failures.append((run, tuple(run_errors(runs, run, error))))
+            scenarios.append(None)
+        else:
+            scenarios.append(scenario)
+            steps += scenario.estimate(figure=False).steps
+    return BuiltChunk(chunk, tuple(scenarios), ChunkReport(tuple(failures), steps))
+
+
+def chunk_report(built: BuiltChunk) -> ChunkReport:
+    """The report of a built chunk (on Dask, what comes back of it: the scenarios stay where they were built)."""
+    return built.report
+
+
+def raise_failures(runs: SweepRuns, reports: Sequence[ChunkReport]) -> None:
+    """Raise :class:`InputFileError` if a run failed.
+
+    The error holds the problems of the first :data:`MAX_REPORTED_RUNS` failing runs (in run order), then a
+    line counting the others.
+    """
+    failures = [failure for report in reports for failure in report.failures]
+    if not failures:
+        return
+    problems = [problem for _, run_problems in failures[:MAX_REPORTED_RUNS] for problem in run_problems]
+    if len(failures) > MAX_REPORTED_RUNS:
+        more = f"{len(failures) - MAX_REPORTED_RUNS} more of the {len(runs.inserted)} runs fail too"
+        problems.append(ConfigError(str(runs.plan.path), 1, "vary", more))
+    raise InputFileError(problems)
+
+
+def build_scenarios(runs: SweepRuns, limits: Limits) -> list[Scenario]:
+    """Every run's scenario, validated, in this process; raises :class:`InputFileError` (:func:`raise_failures`)."""
+    built = [build_chunk(runs, chunk, limits) for chunk in chunks(len(runs.inserted))]
+    raise_failures(runs, [b.report for b in built])
+    return [scenario for b in built for scenario in b.scenarios if scenario is not None]
 
 
 def fly(scenario: Scenario) -> tuple[Any, ...]:
@@ -98,9 +142,9 @@ def row(runs: SweepRuns, run: int, scenario: Scenario) -> tuple[Any, ...]:
     return (run, *(column[run] for column in runs.columns), *fly(scenario))
 
 
-def fly_chunk(runs: SweepRuns, chunk: range, limits: Limits) -> list[tuple[Any, ...]]:
-    """The rows of the runs in ``chunk``, their scenarios built from the plan here (a Dask worker does this)."""
-    return [row(runs, run, scenario_from_document(runs.document(run), limits, plot=False)) for run in chunk]
+def fly_built(runs: SweepRuns, built: BuiltChunk) -> list[tuple[Any, ...]]:
+    """The rows of the runs of a built chunk, all of whose scenarios built (on Dask, where it was built)."""
+    return [row(runs, run, scenario) for run, scenario in zip(built.chunk, built.scenarios, strict=True) if scenario]
 
 
 def fly_all(
@@ -121,20 +165,30 @@ def fly_all(
     return SweepTable(column_names(runs), tuple(rows)), False
 
 
-def fly_on_dask(
-    runs: SweepRuns, limits: Limits, client: Any, progress: Callable[[int], None] | None = None
-) -> tuple[SweepTable, bool]:
-    """Fly every run on a Dask ``client``'s workers, a chunk per task; returns the table and whether stopped.
+def build_on_dask(runs: SweepRuns, limits: Limits, client: Any) -> tuple[Any, list[Any], list[ChunkReport]]:
+    """Build every chunk's scenarios on a Dask ``client``'s workers.
 
-    The plan goes to every worker once; each task builds and flies its chunk's scenarios. Rows come back
-    per chunk and are put in run order, so the table is the same whatever the workers and the order in which
-    they finish. Stopped by Ctrl-C, the table holds the chunks finished by then (in run order) and the
-    others are cancelled.
+    Returns the plan's future, each built chunk's future and the chunks' reports (gathered; the scenarios stay
+    on the workers that built them, for :func:`fly_on_dask`).
+    """
+    plan = client.scatter(runs, broadcast=True)
+    built = [client.submit(build_chunk, plan, chunk, limits, pure=False) for chunk in chunks(len(runs.inserted))]
+    reports = client.gather([client.submit(chunk_report, b, pure=False) for b in built])
+    return plan, built, reports
+
+
+def fly_on_dask(
+    runs: SweepRuns, plan: Any, built: list[Any], client: Any, progress: Callable[[int], None] | None = None
+) -> tuple[SweepTable, bool]:
+    """Fly every built chunk (:func:`build_on_dask`) where it was built; returns the table and whether stopped.
+
+    Rows come back per chunk and are put in run order, so the table is the same whatever the workers and the
+    order in which they finish. Stopped by Ctrl-C, the table holds the chunks finished by then (in run order)
+    and the others are cancelled.
     """
     from distributed import as_completed  # noqa: PLC0415 - Dask only for a sweep that asks for it
 
-    plan = client.scatter(runs, broadcast=True)
-    futures = [client.submit(fly_chunk, plan, chunk, limits, pure=False) for chunk in chunks(len(runs.inserted))]
+    futures = [client.submit(fly_built, plan, chunk, pure=False) for chunk in built]
     done: dict[int, list[tuple[Any, ...]]] = {}
     index = {future.key: i for i, future in enumerate(futures)}
     try:

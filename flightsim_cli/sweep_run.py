@@ -8,10 +8,10 @@ and logs in ``DIR/NAME-runs/`` (each log what ``flightsim run`` writes for that 
 from __future__ import annotations
 
 import sys
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 import click
 
@@ -21,14 +21,18 @@ from flightsim_cli.cli_common import EXIT_FAILED, check_outputs, fail
 from flightsim_cli.interruption import stopped
 from flightsim_cli.limits import Limits, too_much
 from flightsim_cli.runner import output_files, run_scenario
-from flightsim_cli.scenario import load_scenario
+from flightsim_cli.scenario import Scenario, load_scenario
 from flightsim_cli.sweep import (
     FIGURES,
+    ChunkReport,
     SweepTable,
-    build_scenarios,
+    build_chunk,
+    build_on_dask,
+    chunks,
     fly_all,
     fly_on_dask,
     numeric,
+    raise_failures,
     run_document_text,
     write_csv,
     write_parquet,
@@ -39,6 +43,7 @@ from flightsim_cli.yaml_source import InputFileError
 _ENDINGS = {"duration": "flew the duration", "ground_contact": "reached the ground", "diverged": "diverged"}
 PARTIAL = ".partial"  # an interrupted sweep's tables: NAME.partial.csv, NAME.partial.parquet
 SCHEDULER_TIMEOUT_S = 10  # s: how long to wait for a --scheduler to answer
+T = TypeVar("T")
 OUTCOMES = tuple(f for f in FIGURES if f not in ("termination", "model"))  # what --outcome may plot
 
 
@@ -58,26 +63,18 @@ def run_sweep(
         fail(f"{sweep_file}: --outcome {outcome!r}: not a figure of a run; one of {', '.join(OUTCOMES)}")
     plan = _load(sweep_file, limits)
     runs = expand(plan)
-    try:
-        scenarios = build_scenarios(runs, limits)
-    except InputFileError as error:
-        click.echo(str(error), err=True)
-        raise SystemExit(2) from None
-    total_steps = sum(s.estimate(figure=False).steps for s in scenarios)
-    if total_steps > limits.max_steps:
-        steps = f"its {plan.run_count:,} runs would take {total_steps:.3g} integration steps"
-        fail(f"{sweep_file}: {too_much(steps, f'{limits.max_steps:.3g}', '--max-steps')}")
     logged = _logged_runs(sweep_file, logs, plan.run_count)
     paths = _outputs(output_dir, plan.name)
     run_dir = output_dir / f"{plan.name}-runs"
     check_outputs([*paths.values(), *(run_dir / f"{plan.name}-{k}.yaml" for k in logged)])
     progress = _progress(plan.run_count) if not quiet else None
     if jobs == 1 and scheduler is None:
+        scenarios = _checked(plan, runs, limits, lambda: _built_here(runs, limits))
         table, interrupted = fly_all(runs, scenarios, progress)
     else:
-        del scenarios  # the workers build their own
         with dask_client(jobs, scheduler) as client:
-            table, interrupted = fly_on_dask(runs, limits, client, progress)
+            future_plan, built = _checked(plan, runs, limits, lambda: _built_on_dask(runs, limits, client))
+            table, interrupted = fly_on_dask(runs, future_plan, built, client, progress)
     if interrupted:
         _write_tables(output_dir / f"{plan.name}{PARTIAL}.csv", output_dir / f"{plan.name}{PARTIAL}.parquet", table)
         fail(
@@ -92,6 +89,36 @@ def run_sweep(
         _write_run(runs, k, run_dir, limits)
     if not quiet:
         _report(plan, table, paths, no_plot, [run_dir / f"{plan.name}-{k}.mcap" for k in logged])
+
+
+def _built_here(runs: SweepRuns, limits: Limits) -> tuple[list[Scenario], list[ChunkReport]]:
+    """Every run's scenario and the chunks' reports, built in this process."""
+    built = [build_chunk(runs, chunk, limits) for chunk in chunks(len(runs.inserted))]
+    return [s for b in built for s in b.scenarios if s is not None], [b.report for b in built]
+
+
+def _built_on_dask(runs: SweepRuns, limits: Limits, client: Any) -> tuple[tuple[Any, list[Any]], list[ChunkReport]]:
+    """The plan's and the built chunks' futures (the scenarios stay on the workers), and the chunks' reports."""
+    future_plan, built, reports = build_on_dask(runs, limits, client)
+    return (future_plan, built), reports
+
+
+def _checked(plan: SweepPlan, runs: SweepRuns, limits: Limits, build: Callable[[], tuple[T, list[ChunkReport]]]) -> T:
+    """What ``build`` built, once every run's scenario is valid and all of them within ``--max-steps``.
+
+    A failing run is exit 2 with its problems at its ``vary`` line; too many steps exit 2 too.
+    """
+    built, reports = build()
+    try:
+        raise_failures(runs, reports)
+    except InputFileError as error:
+        click.echo(str(error), err=True)
+        raise SystemExit(2) from None
+    total_steps = sum(report.steps for report in reports)
+    if total_steps > limits.max_steps:
+        steps = f"its {plan.run_count:,} runs would take {total_steps:.3g} integration steps"
+        fail(f"{plan.path}: {too_much(steps, f'{limits.max_steps:.3g}', '--max-steps')}")
+    return built
 
 
 @contextmanager

@@ -295,13 +295,28 @@ def test_a_missing_base_scenario_is_named(tmp_path: Path) -> None:
     assert result.stderr == f"{tmp_path / 'nowhere.yaml'}:0: no such file\n"
 
 
-def test_many_failing_runs_are_counted_not_listed(tmp_path: Path) -> None:
+@pytest.mark.parametrize("jobs", [[], ["-j", "2"]], ids=["serial", "dask"])
+def test_many_failing_runs_are_counted_not_listed(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, jobs: list[str]
+) -> None:
+    """On Dask the workers build and check the runs (two per chunk here): the same lines, in run order."""
+    monkeypatch.setattr(sweep_module, "CHUNK_RUNS", 2)
     path = write_sweep(tmp_path, "vary:\n  aircraft.mass: [-1 kg, -2 kg, -3 kg, -4 kg, -5 kg, 800 kg]\n")
-    result = invoke("sweep", path, "-o", tmp_path / "out")
+    result = invoke("sweep", path, "-o", tmp_path / "out", *jobs)
     assert result.exit_code == 2, describe(result)
+    assert not (tmp_path / "out").exists()
     lines = result.stderr.splitlines()
     assert [line.split(" (")[0] for line in lines[:3]] == [f"{path}:3: vary.aircraft.mass: run {k}" for k in range(3)]
     assert lines[3] == f"{path}:1: vary: 2 more of the 6 runs fail too"
+
+
+def test_the_step_limit_counts_the_runs_a_dask_cluster_built(tmp_path: Path) -> None:
+    path = write_sweep(tmp_path, "vary:\n  aircraft.mass: [800 kg, 810 kg, 820 kg, 830 kg, 840 kg, 850 kg]\n")
+    result = invoke("sweep", path, "-o", tmp_path / "out", "-j", "2", "--max-steps", "1e4")
+    assert result.exit_code == 2, describe(result)
+    limit = "its 6 runs would take 1.2e+04 integration steps, more than the limit 1e+04 (--max-steps)"
+    assert result.stderr == f"error: {path}: {limit}\n"
+    assert not (tmp_path / "out").exists()
 
 
 @pytest.mark.parametrize(
