@@ -20,6 +20,7 @@ So ``--update`` rewrites exactly the baselines a plain run would fail on. Baseli
 
 from __future__ import annotations
 
+import math
 import multiprocessing
 import os
 import signal
@@ -29,6 +30,8 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, Literal
 from xml.etree import ElementTree as ET
+
+import numpy as np
 
 from flightsim_cli.atomic_files import atomic_output
 from flightsim_cli.cli_common import EXIT_INTERRUPTED
@@ -193,12 +196,29 @@ def bytes_differ_because(baseline: LoggedFlight, candidate: LoggedFlight) -> str
         reasons.append(f"metadata {', '.join(changed)}")
     if baseline.attachments != candidate.attachments:
         reasons.append("the scenario file")
-    same_values = len(baseline.trajectory) == len(candidate.trajectory) and all(
-        (baseline.trajectory[name] == candidate.trajectory[name]).all() for name in baseline.trajectory.columns
-    )
-    if not same_values:
-        reasons.append("values within tolerance")
-    return ", ".join(reasons) if reasons else "the layout of the file"
+    values = differing_values(baseline, candidate)
+    if values:
+        reasons.append(f"values within tolerance ({values})")
+    return ", ".join(reasons) if reasons else "only the file's encoding (the same metadata, scenario and values)"
+
+
+SHOWN_COLUMNS = 3  # differing columns named in the line; the others are counted
+
+
+def differing_values(baseline: LoggedFlight, candidate: LoggedFlight) -> str:
+    """Which columns of two logs differ and by how much at most: ``altitude_m by up to 1.2e-13, ...``, or ``""``."""
+    old, new = baseline.trajectory, candidate.trajectory
+    if len(old) != len(new):
+        return f"{len(old)} samples against {len(new)}"
+    differing = []
+    for name in old.columns:
+        a, b = np.asarray(old[name]), np.asarray(new[name])
+        same = (a == b) | (np.isnan(a) & np.isnan(b))
+        if not same.all():
+            differing.append((name, float(np.nanmax(np.abs(a - b)[~same])) if (~same).any() else math.nan))
+    shown = ", ".join(f"{name} by up to {delta:.3g}" for name, delta in differing[:SHOWN_COLUMNS])
+    more = len(differing) - SHOWN_COLUMNS
+    return shown + (f", and {more} more columns" if more > 0 else "")
 
 
 def _update(outcome: Outcome) -> Outcome:

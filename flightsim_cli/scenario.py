@@ -14,6 +14,12 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
+from flightsim_cli.aviation_conventions import (
+    normalised_heading_rad,
+    read_height,
+    true_airspeed_mps,
+    wind_components_mps,
+)
 from flightsim_cli.core.atmosphere import (
     BOTTOM_GEOMETRIC_M,
     TOP_GEOMETRIC_M,
@@ -272,7 +278,7 @@ def scenario_from_document(
     world, origin = _read_world(world_section)
     aircraft = _read_aircraft(root, document, model_name, dict(model_options).get("aerodynamics", ""))
     initial_section = root.section("initial", required=True)
-    initial, thrust, throttle = _read_initial(initial_section)
+    initial, thrust, throttle = _read_initial(initial_section, world)
     _check_paper_speed(initial_section, model_name, world, initial)
     _check_altitude_in_atmosphere(root, world, initial)
     controls = root.section("controls")
@@ -457,14 +463,29 @@ def _read_wind(section: Section) -> Wind:
     section.check_keys(WIND)
     shear = section.section("shear")
     shear.check_keys(SHEAR)
+    east, north = _read_mean_wind(section)
     return Wind(
-        east_mps=read(section, WIND, "east"),
-        north_mps=read(section, WIND, "north"),
+        east_mps=east,
+        north_mps=north,
         up_mps=read(section, WIND, "up"),
         shear_east_per_s=read(shear, SHEAR, "east"),
         shear_north_per_s=read(shear, SHEAR, "north"),
         reference_height_m=read(shear, SHEAR, "reference_height"),
     )
+
+
+def _read_mean_wind(section: Section) -> tuple[float, float]:
+    """The mean wind's east and north components (m/s): as given, or of ``from`` (a direction) and ``speed``."""
+    if not (section.has("from") or section.has("speed")):
+        return read(section, WIND, "east"), read(section, WIND, "north")
+    for key in ("east", "north"):
+        if section.has(key):
+            section.error(key, "give the wind as east and north, or as from and speed, not both")
+    for key in ("from", "speed"):
+        if not section.has(key):
+            section.error(key, "is required with world.wind." + ("speed" if key == "from" else "from"))
+    direction = normalised_heading_rad(read(section, WIND, "from"))
+    return wind_components_mps(direction, read(section, WIND, "speed", minimum=0.0))
 
 
 def _check_altitude_in_atmosphere(root: Section, world: World, initial: InitialState) -> None:
@@ -741,20 +762,21 @@ def _parsed_preset(path: Path, _mtime_ns: int, _size: int) -> Document:
     return load_document(path)
 
 
-def _read_initial(section: Section) -> tuple[InitialState, float, float | None]:
+def _read_initial(section: Section, world: World) -> tuple[InitialState, float, float | None]:
     """The initial state, thrust (N) and throttle (None when not given); with a trim, what it does not set."""
     section.check_keys(INITIAL)
     if section.has("trim"):
         for key in ("pitch", "bank", "thrust", "throttle", "vertical_speed"):
             if section.has(key):
                 section.error(key, "is set by initial.trim: give one or the other")
+    height = read_height(section, "altitude", world.ground_altitude_m)
     initial = InitialState(
         east_m=read(section, INITIAL, "east"),
         north_m=read(section, INITIAL, "north"),
-        height_m=read(section, INITIAL, "altitude", exclusive_minimum=0.0),
-        speed_mps=read(section, INITIAL, "speed"),
+        height_m=height,
+        speed_mps=_read_initial_speed(section, world, height),
         vertical_speed_mps=read(section, INITIAL, "vertical_speed"),
-        heading_rad=read(section, INITIAL, "heading"),
+        heading_rad=normalised_heading_rad(read(section, INITIAL, "heading")),
         pitch_rad=read(section, INITIAL, "pitch", minimum=-math.pi / 2, maximum=math.pi / 2),
         bank_rad=read(section, INITIAL, "bank", minimum=-math.pi, maximum=math.pi),
     )
@@ -762,6 +784,32 @@ def _read_initial(section: Section) -> tuple[InitialState, float, float | None]:
     if throttle is not None and section.has("thrust"):
         section.error("throttle", "give initial.thrust or initial.throttle, not both")
     return initial, read(section, INITIAL, "thrust", minimum=0.0), throttle
+
+
+INITIAL_SPEEDS = ("speed", "calibrated_airspeed", "mach")  # the initial speed's ways of being given
+NEEDS_STANDARD_AIR = "needs world.atmosphere: isa (the standard atmosphere's pressure and temperature)"
+
+
+def _read_initial_speed(section: Section, world: World, height_m: float) -> float:
+    """The initial speed (m/s): ``speed``, or the true airspeed of ``calibrated_airspeed`` or ``mach`` there."""
+    given = [key for key in INITIAL_SPEEDS if section.has(key)]
+    if len(given) != 1:
+        section.error(
+            given[1] if given else "speed",
+            "give one of initial.speed, initial.calibrated_airspeed, initial.mach"
+            if given
+            else "is required (or initial.calibrated_airspeed, or initial.mach)",
+        )
+        return math.nan
+    key = given[0]
+    value = read(section, INITIAL, key, exclusive_minimum=0.0) if key != "speed" else read(section, INITIAL, key)
+    if key == "speed" or not math.isfinite(value):
+        return value
+    if not isinstance(world.atmosphere, StandardAtmosphere):
+        section.error(key, NEEDS_STANDARD_AIR)
+        return math.nan
+    altitude = world.ground_altitude_m + height_m
+    return true_airspeed_mps("mach" if key == "mach" else "calibrated_airspeed", value, altitude)
 
 
 def _check_paper_speed(section: Section, model_name: str, world: World, initial: InitialState) -> None:

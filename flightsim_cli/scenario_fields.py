@@ -113,6 +113,10 @@ WORLD = _specs(
 WIND = _specs(
     FieldSpec("east", "speed", "mean wind, east component (the direction the air moves to)", 0.0),
     FieldSpec("north", "speed", "mean wind, north component (a wind from the south is positive)", 0.0),
+    FieldSpec(
+        "from", "angle", "direction the mean wind blows from, clockwise from north (with speed; not with east, north)"
+    ),
+    FieldSpec("speed", "speed", "mean wind speed, with from"),
     FieldSpec("up", "speed", "mean wind, vertical component (up positive)", 0.0),
     FieldSpec("shear", "mapping", "linear change of the horizontal wind with height above the ground"),
     FieldSpec("turbulence", "mapping", "Dryden turbulence (MIL-F-8785C), generated once per run from a seed"),
@@ -201,10 +205,21 @@ PAPER_FIELDS = ("lift_coefficient", "drag_coefficient", "frontal_area")
 INITIAL = _specs(
     FieldSpec("east", "length", "position east of the origin", 0.0),
     FieldSpec("north", "length", "position north of the origin", 0.0),
-    FieldSpec("altitude", "length", "height above the ground", required=True),
-    FieldSpec("speed", "speed", "horizontal speed along the heading", required=True),
+    FieldSpec(
+        "altitude", "length", "height above the ground; or a flight level, 'FL100' (pressure altitude)", required=True
+    ),
+    FieldSpec(
+        "speed",
+        "speed",
+        "horizontal speed along the heading (the true airspeed in calm air); required unless calibrated_airspeed "
+        "or mach gives it",
+    ),
+    FieldSpec(
+        "calibrated_airspeed", "speed", "initial calibrated airspeed instead of speed (needs world.atmosphere: isa)"
+    ),
+    FieldSpec("mach", "dimensionless", "initial Mach number instead of speed (needs world.atmosphere: isa)"),
     FieldSpec("vertical_speed", "speed", "vertical speed, up positive", 0.0),
-    FieldSpec("heading", "angle", "heading, clockwise from north", 0.0),
+    FieldSpec("heading", "angle", "heading, clockwise from north (normalised to 0..360 deg)", 0.0),
     FieldSpec("pitch", "angle", "pitch angle alpha, nose up positive", 0.0),
     FieldSpec("bank", "angle", "bank angle phi, right wing down positive", 0.0),
     FieldSpec("thrust", "force", "thrust T", 0.0),

@@ -15,6 +15,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+from flightsim_cli.aviation_conventions import normalised_heading_rad, read_height
 from flightsim_cli.core.atmosphere import StandardAtmosphere
 from flightsim_cli.core.controls import (
     Command,
@@ -82,7 +83,10 @@ def _one_of(section: Section, specs: dict[str, FieldSpec], world: World) -> tupl
         return None
     key = given[0]
     spec = specs[key]
-    value = section.quantity(key, spec.kind, **_speed_bounds(key))  # type: ignore[arg-type]
+    if key == "altitude":
+        value = read_height(section, key, world.ground_altitude_m)
+    else:
+        value = section.quantity(key, spec.kind, **_speed_bounds(key))  # type: ignore[arg-type]
     if key in NEEDS_AIR_DATA and not isinstance(world.atmosphere, StandardAtmosphere):
         section.error(key, "needs world.atmosphere: isa (the standard atmosphere's pressure and temperature)")
     return (key, value) if math.isfinite(value) else None
@@ -116,7 +120,7 @@ def _read_bank(section: Section, model_name: str, bank_limit_rad: float) -> Bank
         heading = inner.quantity("heading", "angle")
         if model_name == "paper":
             inner.error("heading", "the paper's model cannot hold a heading: it has no yaw (use model: point-mass)")
-        return BankHold("heading", heading % (2.0 * math.pi)) if math.isfinite(heading) else None
+        return BankHold("heading", normalised_heading_rad(heading)) if math.isfinite(heading) else None
     bank = section.quantity("bank", "angle", minimum=-math.pi, maximum=math.pi)
     if math.isfinite(bank) and abs(bank) > bank_limit_rad:
         section.error("bank", f"is beyond controls.limits.bank ({math.degrees(bank_limit_rad):g} deg)")

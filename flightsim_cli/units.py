@@ -7,7 +7,9 @@ is ever evaluated by pint's parser; `pint <https://pint.readthedocs.io>`_ (loade
 tenths of a second) then only resolves the unit names and converts their product, and each factor it gives is
 kept on disk (:mod:`flightsim_cli.unit_cache`), so a later process reading the same units does not load pint at
 all. Every unit pint knows works:
-``kt``, ``ft``, ``lb``, ``lbf``, ``deg``, ``ft/min``, ``slug/ft**3``, ``2 kt / (1000 ft)``, ...
+``kt``, ``kts``, ``ft``, ``lb``, ``lbf``, ``deg``, ``ft/min``, ``slug/ft**3``, ``2 kt / (1000 ft)``, ...; and
+the aviation spellings of :data:`AVIATION_UNITS` (``NM``, ``fpm``). ``nm`` is refused: a nanometre to pint, a
+nautical mile to a pilot (:data:`AMBIGUOUS_UNITS`).
 An angle must be an angle: pint takes the radian as dimensionless, flightsim does not (``'10 deg'`` is not a
 lift coefficient, ``'20 Hz'`` not a roll rate). Inside flightsim everything is SI: m, s, kg, N, rad.
 """
@@ -59,6 +61,15 @@ SI_UNITS: dict[str, tuple[str, str, str]] = {
 }
 
 
+# Aviation spellings pint does not know (it knows kt, kts, knot, nmi, ft, lbf, ...), as pint definitions.
+AVIATION_UNITS = ("NM = nautical_mile", "fpm = foot / minute")
+# Names refused though pint knows them, because a pilot means something else: name -> what to write instead.
+AMBIGUOUS_UNITS = {
+    "nm": "nm is a nanometre to pint and a nautical mile to pilots: write NM or nmi for nautical miles "
+    "(nanometer for nanometres)",
+}
+
+
 class UnitError(ValueError):
     """A value that is not a quantity of the expected kind; the message says what was expected."""
 
@@ -68,7 +79,10 @@ def _registry() -> Any:
     import pint  # noqa: PLC0415 - lazily: only files with unit strings pay for importing pint
 
     # pint caches its parsed unit definitions in the user's cache folder: 0.02 s instead of 0.15 s a start.
-    return pint.UnitRegistry(autoconvert_offset_to_baseunit=True, cache_folder=":auto:")
+    registry = pint.UnitRegistry(autoconvert_offset_to_baseunit=True, cache_folder=":auto:")
+    for definition in AVIATION_UNITS:
+        registry.define(definition)
+    return registry
 
 
 def si_unit(kind: Kind) -> str:
@@ -132,6 +146,9 @@ def _parse_string(text: str, kind: Kind, unit: str) -> float:
         ) from None
     if not parsed.has_unit:
         return parsed.number * parsed.factor  # a number written as a string: in ``unit`` already
+    for name, _ in parsed.units:
+        if name in AMBIGUOUS_UNITS:
+            raise UnitError(f"{_shown(text)} is ambiguous: {AMBIGUOUS_UNITS[name]}")
     for name, _ in parsed.units:
         if not _known_unit(name):
             raise UnitError(

@@ -43,8 +43,10 @@ class ConfigError:
     message: str
 
     def __str__(self) -> str:
+        """``FILE:LINE: FIELD: MESSAGE``; a problem of the whole file (line 0: missing, too large) has no line."""
         where = f"{self.field}: " if self.field else ""
-        return f"{self.file}:{self.line}: {where}{self.message}"
+        line = f":{self.line}" if self.line > 0 else ""
+        return f"{self.file}{line}: {where}{self.message}"
 
 
 class InputFileError(Exception):

@@ -110,7 +110,7 @@ def test_one_bad_scenario_stops_the_batch_before_running(write_scenario: WriteSc
 def test_missing_file(tmp_path: Path) -> None:
     result = invoke("run", tmp_path / "missing.yaml")
     assert result.exit_code == 2, describe(result)
-    assert result.stderr.strip() == f"{tmp_path / 'missing.yaml'}:0: no such file"
+    assert result.stderr.strip() == f"{tmp_path / 'missing.yaml'}: no such file"
 
 
 def test_duplicate_names_refused(tmp_path: Path) -> None:

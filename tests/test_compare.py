@@ -972,7 +972,7 @@ def test_bad_tolerance_files_are_reported_by_file_line_and_field(
 def test_a_missing_tolerance_file(shipped_logs: dict[str, Path], tmp_path: Path) -> None:
     result = invoke("compare", shipped_logs["climb"], shipped_logs["climb"], "--tolerances", tmp_path / "none.yaml")
     assert result.exit_code == 2, describe(result)
-    assert result.stderr.strip() == f"{tmp_path / 'none.yaml'}:0: no such file"
+    assert result.stderr.strip() == f"{tmp_path / 'none.yaml'}: no such file"
 
 
 # --- outputs ---

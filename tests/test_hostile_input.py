@@ -128,7 +128,7 @@ def check_refused(path: Path, out: Path, message: str, line: int | None = None) 
         lines = output.splitlines()
         assert lines, output
         assert all(row.startswith(f"{path}:") for row in lines), output
-        where = f"{path}:{line}: " if line is not None else f"{path}:"
+        where = f"{path}:" if line is None else f"{path}: " if line == 0 else f"{path}:{line}: "  # 0: the whole file
         assert any(row.startswith(where) and message in row for row in lines), output
         assert not out.exists() or not any(out.iterdir()), list(out.iterdir())
 
@@ -191,7 +191,7 @@ def test_the_limits_reach_presets_validation_cases_and_tolerance_files(tmp_path:
 def test_an_endless_input_is_read_no_further_than_the_size_limit() -> None:
     code, output = _outcome(["check", "/dev/zero"])
     assert code == 2, output
-    assert output == "/dev/zero:0: is larger than 4 MB, the most flightsim reads from an input file\n"
+    assert output == "/dev/zero: is larger than 4 MB, the most flightsim reads from an input file\n"
 
 
 def test_the_4_mb_cap_holds_when_the_scenario_size_limit_is_raised(tmp_path: Path) -> None:
@@ -204,7 +204,7 @@ def test_the_4_mb_cap_holds_when_the_scenario_size_limit_is_raised(tmp_path: Pat
     ):
         code, output = _outcome(args)
         assert code == 2, output
-        assert output == f"{path}:0: is larger than 4 MB, the most flightsim reads from an input file\n"
+        assert output == f"{path}: is larger than 4 MB, the most flightsim reads from an input file\n"
     assert not (tmp_path / "out").exists()
 
 

@@ -84,7 +84,9 @@ def test_help_imports_neither_the_model_nor_any_working_library(tmp_path: Path) 
     assert packages(modules, WORKING_LIBRARIES | MODEL_LIBRARIES) == set()
 
 
-@pytest.mark.parametrize("command", ["run", "check", "schema", "plot", "validate", "compare", "regress", "calibrate"])
+@pytest.mark.parametrize(
+    "command", ["run", "check", "schema", "plot", "validate", "compare", "regress", "calibrate", "sweep", "layout"]
+)
 def test_each_commands_help_imports_neither_the_model_nor_any_working_library(tmp_path: Path, command: str) -> None:
     done, modules = imported_modules(tmp_path, command, "--help")
     assert done.returncode == 0, done.stderr

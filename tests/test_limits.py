@@ -102,7 +102,7 @@ HOSTILE_SCENARIOS: dict[str, Hostile] = {
     ),
     "a script of 200,000 commands, not even read": Hostile(
         scenario(extra=script(200_000)),
-        "0",
+        "",
         (
             "the file is 7.27 MB",
             "more than a scenario of at most 1e+04 script commands needs; it is not read",
@@ -110,14 +110,15 @@ HOSTILE_SCENARIOS: dict[str, Hostile] = {
         ),
     ),
     "a file of megabytes of comments": Hostile(
-        scenario() + "# padding\n" * 200_000, "0", ("the file is 2 MB", "(the limit 1.26 MB: --max-commands)")
+        scenario() + "# padding\n" * 200_000, "", ("the file is 2 MB", "(the limit 1.26 MB: --max-commands)")
     ),
 }
 
 
 def message_line(stderr: str, path: Path, where: str) -> str:
-    """The one line of ``stderr`` that starts ``PATH:WHERE: ``."""
-    lines = [line for line in stderr.splitlines() if line.startswith(f"{path}:{where}: ")]
+    """The one line of ``stderr`` that starts ``PATH:WHERE: `` (``PATH: `` for the whole file, ``where`` "")."""
+    prefix = f"{path}:{where}: " if where else f"{path}: "
+    lines = [line for line in stderr.splitlines() if line.startswith(prefix)]
     assert len(lines) == 1, stderr
     return lines[0]
 

@@ -448,3 +448,23 @@ def test_ctrl_c_stops_the_workers_and_leaves_the_baselines_whole(tmp_path: Path,
     assert not baselines.exists() or list(baselines.iterdir()) == []
     assert len(workers) == 2
     assert all(_gone(pid) for pid in workers)
+
+
+def test_logs_within_tolerance_say_which_values_differ_and_by_how_much() -> None:
+    from flightsim_cli.regress import bytes_differ_because
+
+    base = read_log(SCENARIOS / "baselines" / "climb.mcap")
+    assert bytes_differ_because(base, base) == "only the file's encoding (the same metadata, scenario and values)"
+    columns = {name: values.copy() for name, values in base.trajectory.columns.items()}
+    columns["altitude_m"][7] += 2e-9
+    columns["drag_n"][3] -= 5e-7
+    candidate = replace(base, trajectory=replace(base.trajectory, columns=columns))
+    assert bytes_differ_because(base, candidate) == (
+        "values within tolerance (altitude_m by up to 2e-09, drag_n by up to 5e-07)"
+    )
+    for name in ("lift_n", "thrust_n", "weight_n"):
+        columns[name] = columns[name] + 1e-6
+    assert bytes_differ_because(base, candidate) == (  # in the log's column order
+        "values within tolerance (altitude_m by up to 2e-09, thrust_n by up to 1e-06, lift_n by up to 1e-06, "
+        "and 2 more columns)"
+    )

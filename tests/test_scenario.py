@@ -462,9 +462,9 @@ BAD_SCENARIOS: list[tuple[str, str, str]] = [
         "14: world.wind.east: '10 kg' is not a speed (expected a unit convertible to m/s, e.g. '95 kt')",
     ),
     (
-        "wind as speed and direction",
+        "wind speed without its direction",
         MINIMAL_SCENARIO + "world:\n  wind: {speed: 10 kt}\n",
-        "14: world.wind.speed: unknown field; expected one of: east, north, up, shear, turbulence",
+        "14: world.wind.from: is required with world.wind.speed",
     ),
     (
         "shear in the wrong unit",
@@ -567,7 +567,7 @@ def test_all_problems_reported_at_once(write_scenario: WriteScenario) -> None:
 
 
 def test_missing_file(tmp_path: Path) -> None:
-    with pytest.raises(InputFileError, match=r"nope\.yaml:0: no such file"):
+    with pytest.raises(InputFileError, match=r"nope\.yaml: no such file"):
         load_scenario(tmp_path / "nope.yaml")
 
 

@@ -292,7 +292,7 @@ def test_a_missing_base_scenario_is_named(tmp_path: Path) -> None:
     path.write_text("scenario: nowhere.yaml\nvary:\n  aircraft.mass: [1 kg]\n", encoding="utf-8")
     result = invoke("sweep", path, "-o", tmp_path / "out")
     assert result.exit_code == 2, describe(result)
-    assert result.stderr == f"{tmp_path / 'nowhere.yaml'}:0: no such file\n"
+    assert result.stderr == f"{tmp_path / 'nowhere.yaml'}: no such file\n"
 
 
 @pytest.mark.parametrize("jobs", [[], ["-j", "2"]], ids=["serial", "dask"])

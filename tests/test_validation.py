@@ -619,7 +619,7 @@ def test_a_corrupt_reference_is_bad_input(tmp_path: Path) -> None:
         (["--json", "{folder}"], "is a folder; give a file name"),
         (["--table", "{folder}"], "is a folder; give a file name"),
         (["--junit", "{file}/x.xml"], "is not a folder"),
-        (["{folder}/missing.yaml"], "missing.yaml:0: no such file"),
+        (["{folder}/missing.yaml"], "missing.yaml: no such file"),
         (["{empty}"], "no validation cases to run"),
     ],
 )

@@ -90,6 +90,11 @@ def geopotential_altitude_m(geometric_m: ArrayOrFloat) -> ArrayOrFloat:
     return EARTH_RADIUS_M * geometric_m / (EARTH_RADIUS_M + geometric_m)
 
 
+def geometric_altitude_m(geopotential_m: ArrayOrFloat) -> ArrayOrFloat:
+    """Geometric altitude Z = r0 H / (r0 - H) (m) of geopotential altitude H (m'): the standard's eq. (18) for Z."""
+    return EARTH_RADIUS_M * geopotential_m / (EARTH_RADIUS_M - geopotential_m)
+
+
 @dataclass(frozen=True)
 class AtmosphereState:
     """Temperature T (K), pressure p (Pa), density rho (kg/m^3) and speed of sound a (m/s), arrays or floats."""
