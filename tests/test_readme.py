@@ -22,6 +22,14 @@ def test_every_command_is_in_the_command_reference() -> None:
         assert f"`flightsim {name}" in README, name
 
 
+def test_every_shipped_scenario_sweep_and_preset_is_named() -> None:
+    folder = REPO / "scenarios"
+    for path in [*folder.glob("*.yaml"), *folder.glob("sweeps/*.yaml")]:
+        assert f"`{path.name}`" in README or f"{path.relative_to(REPO)}" in README, path.name
+    for preset in (folder / "aircraft").glob("*.yaml"):
+        assert preset.stem in README, preset.name
+
+
 def test_the_two_commands_are_there() -> None:
     assert "make demo" in README
     assert "make test" in README
