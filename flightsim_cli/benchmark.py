@@ -185,19 +185,35 @@ class ChildCost:
 
 
 def child_cost(command: Sequence[str], *, cwd: Path, env: dict[str, str], ok: Sequence[int] = (0,)) -> ChildCost:
-    """Run ``command``: its own CPU time and peak memory (``os.wait4``), and its wall time; raise if not ``ok``."""
-    with tempfile.TemporaryFile() as errors:
+    """Run ``command``: its own CPU time and peak memory, and its wall time; raise if its exit is not ``ok``.
+
+    The command is started by a small launcher (:func:`spawn`, this module in a fresh interpreter), which
+    measures it with ``os.wait4``: a child's peak resident memory (``ru_maxrss``) counts the memory of the
+    process it was forked from, and this process holds JSBSim and the compiled loops by then; the
+    launcher holds a few MB.
+    """
+    with tempfile.TemporaryFile() as errors, tempfile.NamedTemporaryFile("r", suffix=".cost") as result:
+        launcher = [sys.executable, "-m", "flightsim_cli.benchmark", "--spawn", result.name, "--", *command]
         start = time.perf_counter()
-        process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=errors, cwd=cwd, env=env)
-        _, status, usage = os.wait4(process.pid, 0)
+        done = subprocess.run(launcher, stdout=subprocess.DEVNULL, stderr=errors, cwd=cwd, env=env, check=False)
         wall_s = time.perf_counter() - start
-        process.returncode = code = os.waitstatus_to_exitcode(status)
-        if code not in ok:
+        if done.returncode != 0:
+            raise RuntimeError(f"the benchmark's launcher of {shlex.join(command)} exited with {done.returncode}")
+        cpu_s, peak_bytes, code = result.read().split()
+        if int(code) not in ok:
             errors.seek(0)
             lines = errors.read().decode("utf-8", "replace").strip().splitlines() or ["(nothing on stderr)"]
             raise RuntimeError(f"{shlex.join(command)} exited with {code}: {lines[-1]}")
+    return ChildCost(float(cpu_s), int(peak_bytes), wall_s)
+
+
+def spawn(result: Path, command: Sequence[str]) -> None:
+    """The launcher's work: run ``command``, write its CPU seconds, peak memory (bytes) and exit code to ``result``."""
+    process = subprocess.Popen(command)
+    _, status, usage = os.wait4(process.pid, 0)
     kib = 1 if sys.platform == "darwin" else 1024  # ru_maxrss: bytes on macOS, KiB on Linux
-    return ChildCost(usage.ru_utime + usage.ru_stime, usage.ru_maxrss * kib, wall_s)
+    code = os.waitstatus_to_exitcode(status)
+    result.write_text(f"{usage.ru_utime + usage.ru_stime!r} {usage.ru_maxrss * kib} {code}\n", encoding="utf-8")
 
 
 @dataclass(frozen=True)
@@ -761,7 +777,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--start-costs", type=Path, metavar="SCENARIO", help="only print what a flight's process pays to start"
     )
+    parser.add_argument("--spawn", type=Path, metavar="RESULT", help="only run the command after --, measured")
+    parser.add_argument("command", nargs="*", help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
+    if args.spawn is not None:
+        spawn(args.spawn, args.command)
+        return 0
     if args.start_costs is not None:
         start_costs(args.start_costs)
         return 0

@@ -19,3 +19,17 @@ def test_start_costs_prints_one_cpu_time_per_part(tmp_path: Path) -> None:
     assert len(parts) == len(START_PARTS)
     assert all(seconds >= 0.0 for seconds in parts)
     assert parts[2] > 0.0, "the first flight loads the compiled loops: it costs CPU"
+
+
+def test_a_childs_peak_memory_is_its_own_not_the_benchmarks(tmp_path: Path) -> None:
+    """ru_maxrss of a child counts the process it was forked from: the launcher keeps that small."""
+    from flightsim_cli.benchmark import child_cost
+
+    ballast = bytearray(300 * 2**20)  # this process grows as the benchmark's does (JSBSim, compiled loops)
+    ballast[::4096] = b"x" * len(ballast[::4096])  # touched, so resident
+    small = child_cost([sys.executable, "-c", "pass"], cwd=tmp_path, env={})
+    large = child_cost([sys.executable, "-c", "b = bytearray(120 * 2**20); b[::4096] = b'x' * len(b[::4096])"],
+                       cwd=tmp_path, env={})  # fmt: skip
+    assert small.peak_rss_bytes < 100 * 2**20 < 120 * 2**20 < large.peak_rss_bytes < 250 * 2**20
+    assert small.cpu_s > 0.0
+    del ballast
