@@ -113,6 +113,7 @@ class LazyGroup(click.Group):
         "compare": "flightsim_cli.compare_cli:compare",
         "regress": "flightsim_cli.compare_cli:regress",
         "sweep": "flightsim_cli.sweep_cli:sweep",
+        "export": "flightsim_cli.export_cli:export",
     }
 
     def list_commands(self, ctx: click.Context) -> list[str]:

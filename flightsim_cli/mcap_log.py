@@ -165,13 +165,16 @@ class LoggedFlight:
 
     ``metadata`` maps each metadata record's name (``"flightsim"``) to its key/value pairs; ``attachments``
     maps each attachment's name (the scenario file's name) to its bytes, all but :data:`TRAJECTORY_ATTACHMENT`
-    (which is the trajectory).
+    (which is the trajectory). ``logged``, when :func:`read_log` is asked for it, maps each logged name
+    (:data:`LOGGED_COLUMNS`: ``pitch_deg``) to the column as the log holds it, bit for bit (degrees turned to
+    radians and back would differ in the last bit now and then): what an export writes.
     """
 
     trajectory: Trajectory
     events: tuple[Event, ...]
     metadata: dict[str, dict[str, str]]
     attachments: dict[str, bytes]
+    logged: dict[str, np.ndarray] | None = None
 
 
 # ---------------------------------------------------------------------------------------------------------
@@ -264,9 +267,39 @@ def _sample_messages(
         )
         translation = (logged["east_m"][block], logged["north_m"][block], logged["altitude_m"][block])
         transforms = fox.frame_transforms(times_ns[block], WORLD_FRAME, AIRCRAFT_FRAME, translation, rotation)
-        latitude, longitude, altitude = pymap3d.enu2geodetic(*translation, *origin, deg=True)
-        fix = (np.reshape(value, len(translation[0])) for value in (latitude, longitude, altitude))
+        fix = geodetic_position(*translation, origin)
         yield states, transforms, fox.location_fixes(times_ns[block], AIRCRAFT_FRAME, *fix)
+
+
+def geodetic_position(
+    east_m: np.ndarray, north_m: np.ndarray, up_m: np.ndarray, origin: tuple[float, float, float]
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``/gps``'s fix of ENU positions (m): WGS 84 latitude, longitude (deg) and ellipsoidal height (m).
+
+    ``origin`` is the world origin's latitude, longitude (deg) and height (m); the flat world is its ENU
+    tangent plane (``pymap3d.enu2geodetic``). The one conversion from the world to the map (exports use it too).
+    """
+    fix = pymap3d.enu2geodetic(east_m, north_m, up_m, *origin, deg=True)
+    latitude, longitude, height = (np.reshape(value, len(east_m)) for value in fix)
+    return latitude, longitude, height
+
+
+def log_origin(path: Path, metadata: Mapping[str, Mapping[str, str]]) -> tuple[float, float, float]:
+    """The world origin a log's ``/gps`` was computed from: latitude, longitude (deg), height (m).
+
+    Read back from the ``flightsim`` metadata record (:func:`log_metadata`); a :class:`LogError` if it is
+    missing or not a valid origin.
+    """
+    record = metadata.get(METADATA_NAME, {})
+    keys = ("origin_latitude_deg", "origin_longitude_deg", "origin_altitude_m")
+    try:
+        latitude_deg, longitude_deg, altitude_m = (float(record[key]) for key in keys)
+        _check_origin(latitude_deg, longitude_deg, altitude_m)
+    except KeyError as error:
+        raise LogError(path, f"its {METADATA_NAME} metadata has no {error.args[0]}: the log is damaged") from error
+    except ValueError as error:
+        raise LogError(path, f"its {METADATA_NAME} metadata holds no valid origin: {error}") from error
+    return latitude_deg, longitude_deg, altitude_m
 
 
 def _trajectory_attachment(record: np.ndarray) -> bytes:
@@ -546,8 +579,10 @@ class _Contents:
     attachments: dict[str, tuple[str, bytes]]  # name -> (media type, data)
 
 
-def read_log(path: Path) -> LoggedFlight:
+def read_log(path: Path, *, logged: bool = False) -> LoggedFlight:
     """Read a flightsim MCAP log: the trajectory in SI units (radians again), events, metadata, attachments.
+
+    ``logged``: keep the columns as the log holds them too (:attr:`LoggedFlight.logged`).
 
     The trajectory comes from the :data:`TRAJECTORY_ATTACHMENT` (the state messages are not decoded), the
     events from ``/events``. The file's summary and indexes are used when present (else it is read as a
@@ -576,7 +611,7 @@ def read_log(path: Path) -> LoggedFlight:
                 f"({LOG_FORMAT!r}) does not read: run its scenario again to get a log of this format",
             )
         raise LogError(path, f"no {TRAJECTORY_ATTACHMENT} attachment ({TRAJECTORY_MEDIA_TYPE}): the log is damaged")
-    columns = _trajectory_columns(path, stored[1], contents.state_messages)
+    columns, logged_columns = _trajectory_columns(path, stored[1], contents.state_messages, keep_logged=logged)
     samples = len(columns["time_s"])
     if contents.state_messages != samples:
         raise LogError(
@@ -586,7 +621,8 @@ def read_log(path: Path) -> LoggedFlight:
         )
     events = _events(path, contents.events)
     trajectory = Trajectory(columns, events)
-    return LoggedFlight(trajectory, events, contents.metadata, {name: item[1] for name, item in attachments.items()})
+    kept = {name: item[1] for name, item in attachments.items()}
+    return LoggedFlight(trajectory, events, contents.metadata, kept, logged_columns if logged else None)
 
 
 def _read_bytes(path: Path) -> bytes:
@@ -689,8 +725,13 @@ def _decode_json(path: Path, topic: str, messages: list[tuple[int, bytes]]) -> l
     return decoded
 
 
-def _trajectory_columns(path: Path, data: bytes, samples: int) -> dict[str, np.ndarray]:
+def _trajectory_columns(
+    path: Path, data: bytes, samples: int, *, keep_logged: bool
+) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
     """The trajectory's columns (SI, radians) from :data:`TRAJECTORY_ATTACHMENT`'s bytes, of a log of ``samples``.
+
+    And with ``keep_logged`` the columns as logged, by logged name (those not in degrees are the trajectory's
+    own arrays; the angles copies of the stored degrees), else an empty dict.
 
     The size the zstd frame declares is checked first, against what ``samples`` of every column take (and the
     header): a damaged or hostile attachment is refused before memory is taken for it.
@@ -719,13 +760,15 @@ def _trajectory_columns(path: Path, data: bytes, samples: int) -> dict[str, np.n
             f"{TRAJECTORY_ATTACHMENT} lacks {', '.join(missing)}: the log was written by another (older?) "
             "flightsim; run the scenario again to get a complete log",
         )
-    columns = {}
+    columns, logged = {}, {}
     for column in LOGGED_COLUMNS:
         values = np.asarray(record[column.logged_name], dtype=np.float64)
         if values.ndim != 1 or values.size == 0:
             raise LogError(path, f"{TRAJECTORY_ATTACHMENT}: {column.logged_name} holds no samples")
         columns[column.name] = np.radians(values) if column.in_degrees else values.copy()
-    return columns
+        if keep_logged:
+            logged[column.logged_name] = values.copy() if column.in_degrees else columns[column.name]
+    return columns, logged
 
 
 def _events(path: Path, messages: list[tuple[int, bytes]]) -> tuple[Event, ...]:

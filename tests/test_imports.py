@@ -1,9 +1,10 @@
-"""Commands import only what they need (issue 10, item 3): ``flightsim --help``, ``check`` and ``schema``.
+"""Commands import only what they need (issue 10, item 3): ``flightsim --help``, ``check``, ``schema``, ``export``.
 
 Each command runs in a fresh interpreter through the real ``main``; at exit the wrapper writes the names in
 ``sys.modules`` to a file, and the test reads them back. Listing the commands (``--help``, and every
 command's own ``--help``) imports neither the model nor any library a command needs only when it works;
-``check`` and ``schema`` import no plotting, log or JSBSim library. This checks what is imported, not how
+``check`` and ``schema`` import no plotting, log or JSBSim library; ``export`` no plotting, JSBSim or model
+library, and pyarrow only for Parquet. This checks what is imported, not how
 long it takes (speed is ``make bench``'s business).
 """
 
@@ -22,6 +23,7 @@ from flightsim_cli.cli import BLAS_THREAD_VARIABLES, main
 
 REPO = Path(__file__).resolve().parents[1]
 CLIMB = REPO / "scenarios" / "climb.yaml"
+CLIMB_LOG = REPO / "scenarios" / "baselines" / "climb.mcap"
 
 # sys.argv[1] is the file for the names of the imported modules; the rest are flightsim's arguments
 WRAPPER = """\
@@ -37,7 +39,7 @@ from flightsim_cli.cli import BLAS_THREAD_VARIABLES, main
 main(sys.argv[1:], prog_name="flightsim")
 """
 
-WORKING_LIBRARIES = frozenset({"matplotlib", "jsbsim", "mcap", "pymap3d", "PIL", "zstandard"})  # logs, figures
+WORKING_LIBRARIES = frozenset({"matplotlib", "jsbsim", "mcap", "pymap3d", "PIL", "zstandard", "pyarrow"})  # files
 MODEL_LIBRARIES = frozenset({"numpy", "pint", "yaml", "scipy", "numba", "flightsim_cli.core"})  # the model's
 
 
@@ -79,12 +81,14 @@ def test_help_imports_neither_the_model_nor_any_working_library(tmp_path: Path) 
     assert "Commands:" in done.stdout
     listed = {line.split()[0] for line in done.stdout.split("Commands:")[1].splitlines() if line.strip()}
     assert listed == set(main.list_commands(None))  # type: ignore[arg-type]
-    assert {"validate", "compare", "regress", "calibrate", "plot"} <= listed  # their modules were imported
+    assert {"validate", "compare", "regress", "calibrate", "plot", "export"} <= listed  # their modules were imported
     assert {"flightsim_cli.compare_cli", "flightsim_cli.validation.cli"} <= modules
     assert packages(modules, WORKING_LIBRARIES | MODEL_LIBRARIES) == set()
 
 
-@pytest.mark.parametrize("command", ["run", "check", "schema", "plot", "validate", "compare", "regress", "calibrate"])
+@pytest.mark.parametrize(
+    "command", ["run", "check", "schema", "plot", "validate", "compare", "regress", "calibrate", "export"]
+)
 def test_each_commands_help_imports_neither_the_model_nor_any_working_library(tmp_path: Path, command: str) -> None:
     done, modules = imported_modules(tmp_path, command, "--help")
     assert done.returncode == 0, done.stderr
@@ -112,6 +116,19 @@ def test_schema_imports_no_log_figure_jsbsim_or_unit_library(tmp_path: Path) -> 
     assert done.returncode == 0, done.stderr
     assert json.loads(done.stdout)["type"] == "object"
     assert packages(modules, WORKING_LIBRARIES | {"pint", "yaml"}) == set()
+
+
+@pytest.mark.parametrize(
+    ("export_format", "pyarrow"), [("csv", False), ("kml", False), ("acmi", False), ("parquet", True)]
+)
+def test_export_imports_no_figure_jsbsim_or_model_library(tmp_path: Path, export_format: str, pyarrow: bool) -> None:
+    target = tmp_path / f"climb.{export_format}"
+    done, modules = imported_modules(tmp_path, "export", str(CLIMB_LOG), "--to", export_format, "-o", str(target))
+    assert done.returncode == 0, done.stderr
+    assert target.exists()
+    assert {"mcap", "pymap3d", "flightsim_cli.exports"} <= modules
+    assert packages(modules, frozenset({"matplotlib", "PIL", "jsbsim", "numba", "scipy", "pint", "yaml"})) == set()
+    assert ("pyarrow" in modules) == pyarrow
 
 
 def test_check_imports_pint_only_for_units_it_has_not_converted_before(tmp_path: Path) -> None:

@@ -1,0 +1,115 @@
+"""``flightsim export LOG.mcap --to csv|parquet|kml|acmi [-o FILE]``: a log for other tools.
+
+The writers are :mod:`flightsim_cli.exports`. Only the options are here, so that listing the commands stays
+light: the log's reader, numpy and pyarrow are imported when the command runs.
+
+Bad input is one line on stderr and exit 2, before anything is written: a missing or unreadable log, a file
+that is not a flightsim log or is of an older log format, a format that is not one of :data:`SUFFIXES`, an
+output that cannot be written (a folder, no permission, no such folder) or that is the log itself. A write that
+fails for another reason (a full disk) exits 1. Either way the earlier file at the output is kept.
+"""
+
+from __future__ import annotations
+
+import errno
+from datetime import datetime, timezone
+from pathlib import Path
+from typing import Any
+
+import click
+
+from flightsim_cli.cli_common import EXIT_FAILED, InputFile, check_outputs, fail, limit_options
+from flightsim_cli.limits import Limits
+
+SUFFIXES = {"csv": ".csv", "parquet": ".parquet", "kml": ".kml", "acmi": ".acmi"}  # format -> the default suffix
+FORMATS = tuple(SUFFIXES)
+START = "1970-01-01T00:00:00Z"  # the log's time 0 by default: MCAP's log time 0 (the Unix epoch), Foxglove's too
+# write errors that are the output path's fault (bad input, exit 2) rather than the machine's (exit 1)
+PATH_ERRORS = frozenset({errno.EACCES, errno.EPERM, errno.ENOENT, errno.ENOTDIR, errno.EISDIR, errno.EROFS})
+
+
+class UtcTime(click.ParamType):
+    """A moment in ISO 8601: ``2024-06-01T12:00:00Z``, or with an offset (``+02:00``); without one, UTC."""
+
+    name = "TIME"
+
+    def convert(self, value: Any, param: click.Parameter | None, ctx: click.Context | None) -> datetime:
+        """The moment, timezone-aware."""
+        if isinstance(value, datetime):
+            return value
+        text = str(value).strip()
+        try:  # Python 3.10's fromisoformat does not read "Z"
+            moment = datetime.fromisoformat(text[:-1] + "+00:00" if text[-1:] in ("Z", "z") else text)
+        except ValueError:
+            self.fail(f"{value!r} is not an ISO 8601 time (e.g. 2024-06-01T12:00:00Z)", param, ctx)
+        return moment if moment.tzinfo is not None else moment.replace(tzinfo=timezone.utc)
+
+
+@click.command()
+@click.argument("log", type=InputFile)
+@click.option(
+    "--to",
+    "export_format",
+    metavar="|".join(FORMATS),
+    default=None,
+    help="The format (default: from the suffix of -o).",
+)
+@click.option(
+    "-o",
+    "--output",
+    type=click.Path(path_type=Path),  # a folder is refused by check_outputs, in one line
+    default=None,
+    help="The file to write (default: beside the log, its name with the format's suffix: .csv .parquet .kml .acmi).",
+)
+@click.option(
+    "--start-time",
+    type=UtcTime(),
+    default=START,
+    show_default=True,
+    help="The moment of the log's time 0, for KML's and ACMI's times (UTC unless an offset is given).",
+)
+@limit_options("max_memory_bytes")
+def export(log: Path, export_format: str | None, output: Path | None, start_time: datetime, limits: Limits) -> None:
+    """Write LOG (an MCAP file written by flightsim) as CSV, Parquet, KML (Google Earth) or Tacview ACMI.
+
+    CSV and Parquet: a row per logged sample, a column per state field (named with its unit, as in the log).
+    KML: the track with its times at absolute altitude, start and end placemarks. ACMI: the aircraft's position
+    and attitude at every sample, the log's events as Tacview events.
+    """
+    from flightsim_cli.cli import check_logs_fit
+    from flightsim_cli.exports import ExportError, export_log
+    from flightsim_cli.mcap_log import LogError, read_log
+
+    chosen = _chosen_format(export_format, output)
+    target = output if output is not None else log.with_suffix(SUFFIXES[chosen])
+    check_outputs([target])
+    if _same_file(target, log):
+        fail(f"{target}: is the log itself; give another -o")
+    check_logs_fit([log], limits)
+    try:
+        export_log(target, chosen, read_log(log, logged=True), log, start_time)
+    except (LogError, ExportError) as error:
+        fail(str(error))
+    except OSError as error:
+        fail(f"cannot write {target}: {error.strerror or error}", 2 if error.errno in PATH_ERRORS else EXIT_FAILED)
+    click.echo(f"{chosen}: {target}")
+
+
+def _chosen_format(export_format: str | None, output: Path | None) -> str:
+    """The format asked for, or the one the output's suffix names; exit 2 when there is none."""
+    if export_format is not None:
+        if export_format.lower() not in FORMATS:
+            fail(f"--to {export_format!r}: not an export format; choose one of {', '.join(FORMATS)}")
+        return export_format.lower()
+    suffix = output.suffix.lower().lstrip(".") if output is not None else ""
+    if suffix not in FORMATS:
+        fail(f"give the format: --to {'|'.join(FORMATS)} (or an -o FILE ending in .csv, .parquet, .kml or .acmi)")
+    return suffix
+
+
+def _same_file(target: Path, log: Path) -> bool:
+    """Whether writing ``target`` would replace the file ``log``."""
+    try:
+        return target.samefile(log)
+    except OSError:
+        return False
