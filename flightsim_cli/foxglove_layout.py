@@ -1,6 +1,6 @@
 """The Foxglove layout for flightsim's logs: 3D, Map, Plots and the events, built with the Foxglove SDK.
 
-``flightsim layout`` prints it; the repository ships it as ``foxglove/flightsim-layout.json`` (a test keeps the
+``flightsim layout`` prints it; the repository ships it as ``foxglove-layouts/flightsim.json`` (a test keeps the
 two equal). In Foxglove: *Layouts* -> *Import from file*, then open a log. It holds:
 
 * a **3D** panel in the ``world`` frame, following the ``aircraft`` frame of ``/tf`` (its pose: position and

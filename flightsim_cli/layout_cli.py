@@ -10,7 +10,7 @@ def layout() -> None:
     """Print the Foxglove layout for flightsim's logs (3D, Map, Plots, events) as JSON.
 
     Save it and import it in Foxglove (Layouts, Import from file); the repository ships the same file as
-    foxglove/flightsim-layout.json.
+    foxglove-layouts/flightsim.json.
     """
     from flightsim_cli.foxglove_layout import layout_json  # noqa: PLC0415 - the SDK only for this command
 

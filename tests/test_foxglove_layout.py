@@ -14,7 +14,7 @@ from flightsim_cli.foxglove_layout import PLOTS
 from flightsim_cli.mcap_log import AIRCRAFT_FRAME, EVENTS_TOPIC, GPS_TOPIC, LOGGED_COLUMNS, STATE_TOPIC, TF_TOPIC
 from tests.conftest import SCENARIOS, foxglove_decode
 
-SHIPPED = Path(__file__).resolve().parents[1] / "foxglove" / "flightsim-layout.json"
+SHIPPED = Path(__file__).resolve().parents[1] / "foxglove-layouts" / "flightsim.json"
 
 
 def printed() -> str:
