@@ -63,11 +63,17 @@ def load_all(
 
 
 def check_logs_fit(
-    paths: list[Path], limits: Limits, *, figure: bool = False, also_samples: Sequence[float] = ()
+    paths: list[Path],
+    limits: Limits,
+    *,
+    figure: bool = False,
+    also_samples: Sequence[float] = (),
+    extra_bytes: float = 0.0,
 ) -> None:
     """Exit 2 before reading the logs ``paths`` if reading them would need more memory than ``limits`` allow.
 
-    ``also_samples``: logs that are not written yet but will be read with them (a regression's new log).
+    ``also_samples``: logs that are not written yet but will be read with them (a regression's new log);
+    ``extra_bytes``: what the command needs besides (an export's library, :data:`~flightsim_cli.limits.PARQUET_BYTES`).
 
     A log's samples come from its summary's statistics (read without reading the log), else from its size at
     the best compression (:data:`~flightsim_cli.limits.READ_FILE_SAMPLE_BYTES`); a path that cannot be read is
@@ -84,7 +90,8 @@ def check_logs_fit(
         except OSError:
             return 0.0
 
-    message = read_message([*(samples(path) for path in paths), *also_samples], limits, figure=figure)
+    counts = [*(samples(path) for path in paths), *also_samples]
+    message = read_message(counts, limits, figure=figure, extra_bytes=extra_bytes)
     if message is not None:
         fail(f"{', '.join(str(path) for path in paths)}: {message}")
 

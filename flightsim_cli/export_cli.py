@@ -19,7 +19,7 @@ from typing import Any
 import click
 
 from flightsim_cli.cli_common import EXIT_FAILED, InputFile, check_outputs, fail, limit_options
-from flightsim_cli.limits import Limits
+from flightsim_cli.limits import PARQUET_BYTES, Limits
 
 SUFFIXES = {"csv": ".csv", "parquet": ".parquet", "kml": ".kml", "acmi": ".acmi"}  # format -> the default suffix
 FORMATS = tuple(SUFFIXES)
@@ -85,7 +85,7 @@ def export(log: Path, export_format: str | None, output: Path | None, start_time
     check_outputs([target])
     if _same_file(target, log):
         fail(f"{target}: is the log itself; give another -o")
-    check_logs_fit([log], limits)
+    check_logs_fit([log], limits, extra_bytes=PARQUET_BYTES if chosen == "parquet" else 0.0)
     try:
         export_log(target, chosen, read_log(log, logged=True), log, start_time)
     except (LogError, ExportError) as error:

@@ -44,6 +44,7 @@ BASE_BYTES = 80 * MB  # a run without a figure: Python, numpy, pint, the log's l
 COMPILER_BYTES = 220 * MB  # a flight: numba, LLVM and the compiled loop, compiled on a first run with the cache
 #   empty (measured 194 MB over a run's base; 113 MB when the loop is loaded from the cache)
 FIGURE_BYTES = 50 * MB  # matplotlib and a report figure drawn (measured 47 MB)
+PARQUET_BYTES = 80 * MB  # pyarrow imported and a table written (a Parquet export: measured 70 MB over a CSV's)
 SAMPLE_BYTES = 1_000  # per logged sample of a scripted flight, at the peak: writing the log, the trajectory and
 #   the record of its logged columns (measured 830 B; 660 B building the trajectory)
 CONTROLLED_SAMPLE_BYTES = 2_000  # per logged sample under holds or a throttle, their inputs kept, at the peak
@@ -230,24 +231,26 @@ def input_size_message(size_bytes: int, limits: Limits) -> str | None:
 # --- logs read back (compare, plot, regress) -------------------------------------------------------------------
 
 
-def read_memory_bytes(samples: Sequence[float], *, figure: bool = False) -> float:
+def read_memory_bytes(samples: Sequence[float], *, figure: bool = False, extra_bytes: float = 0.0) -> float:
     """The estimated peak memory (bytes) of reading logs of ``samples`` samples each, one after the other.
 
     The largest is read at the peak (:data:`READ_SAMPLE_BYTES`) while the others are held as arrays (a
     trajectory's columns, :data:`HELD_SAMPLE_BYTES`). Two logs of 60,001 samples: 164 MB (measured 129 MB
-    for ``compare``).
+    for ``compare``). ``extra_bytes``: what the command needs besides (an export's library).
     """
     if not samples:
-        return BASE_BYTES
+        return BASE_BYTES + extra_bytes
     largest = max(samples)
     held = (sum(samples) - largest) * HELD_SAMPLE_BYTES
     drawn = FIGURE_BYTES + FIGURE_SAMPLE_BYTES * sum(samples) if figure else 0
-    return BASE_BYTES + largest * READ_SAMPLE_BYTES + held + drawn
+    return BASE_BYTES + largest * READ_SAMPLE_BYTES + held + drawn + extra_bytes
 
 
-def read_message(samples: Sequence[float], limits: Limits, *, figure: bool = False) -> str | None:
+def read_message(
+    samples: Sequence[float], limits: Limits, *, figure: bool = False, extra_bytes: float = 0.0
+) -> str | None:
     """The refusal of reading logs of ``samples`` samples (a comparison, a figure), or None within the limit."""
-    need = read_memory_bytes(samples, figure=figure)
+    need = read_memory_bytes(samples, figure=figure, extra_bytes=extra_bytes)
     if need <= limits.max_memory_bytes:
         return None
     counts = " and ".join(f"{n:.3g}" for n in samples)

@@ -409,3 +409,22 @@ def test_a_start_that_would_end_after_the_year_9999_is_refused(tmp_path: Path) -
 def _text_file(path: Path) -> Path:
     path.write_text(json.dumps({"not": "a log"}), encoding="utf-8")
     return path
+
+
+def test_a_parquet_export_counts_pyarrow_in_its_memory_estimate(tmp_path: Path) -> None:
+    """Within a limit between the CSV's estimate and the Parquet's (pyarrow's share more), one runs, one is refused."""
+    from flightsim_cli.limits import PARQUET_BYTES, read_memory_bytes
+    from flightsim_cli.mcap_log import logged_sample_count
+
+    csv_need = read_memory_bytes([float(logged_sample_count(BASELINE) or 0)])
+    limit = f"{int(csv_need + PARQUET_BYTES / 2)}B"
+    ok = invoke("export", BASELINE, "--to", "csv", "-o", tmp_path / "t.csv", "--max-memory", limit)
+    assert ok.exit_code == 0, describe(ok)
+    refused = invoke("export", BASELINE, "--to", "parquet", "-o", tmp_path / "t.parquet", "--max-memory", limit)
+    assert refused.exit_code == 2, describe(refused)
+    assert "would need about" in refused.stderr
+    assert "--max-memory" in refused.stderr
+    assert not (tmp_path / "t.parquet").exists()
+    within = invoke("export", BASELINE, "--to", "parquet", "-o", tmp_path / "t.parquet", "--max-memory",
+                    f"{int(csv_need + PARQUET_BYTES)}B")  # fmt: skip
+    assert within.exit_code == 0, describe(within)
