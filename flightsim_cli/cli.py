@@ -39,6 +39,7 @@ from flightsim_cli.cli_common import (
 )
 from flightsim_cli.interruption import signals_interrupt, stopped
 from flightsim_cli.limits import DEFAULT_LIMITS, READ_FILE_SAMPLE_BYTES, Limits, format_bytes, read_message
+from flightsim_cli.output_schemas import SCHEMA_NAMES
 
 if TYPE_CHECKING:
     from flightsim_cli.runner import RunOutcome
@@ -290,11 +291,20 @@ def check(scenarios: tuple[Path, ...], limits: Limits) -> None:
 
 
 @main.command()
-def schema() -> None:
-    """Print the JSON Schema of the scenario format (for editor completion and validation)."""
-    from flightsim_cli.scenario_schema import scenario_json_schema
+@click.option(
+    "--output",
+    "name",
+    type=click.Choice(SCHEMA_NAMES),
+    default="scenario",
+    show_default=True,
+    help="Whose schema: the scenario files', or a command's JSON output (run --summary-json, compare, "
+    "regress or validate --json).",
+)
+def schema(name: str) -> None:
+    """Print the JSON Schema of the scenario format (for editor completion and validation), or of a JSON output."""
+    from flightsim_cli.output_schemas import output_schema
 
-    click.echo(json.dumps(scenario_json_schema(), indent=2))
+    click.echo(json.dumps(output_schema(name), indent=2))
 
 
 @main.command()

@@ -10,6 +10,7 @@ from __future__ import annotations
 import functools
 import math
 import re
+import time
 from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
 from typing import Any, NoReturn, Protocol, TypeVar, cast
@@ -58,10 +59,71 @@ Loaded = TypeVar("Loaded", bound=NamedInput)
 F = TypeVar("F", bound=Callable[..., Any])
 
 
+class BadInput(SystemExit):
+    """Exit 2 on bad input, once its problems are printed; ``problems`` are kept for a ``--junit`` report."""
+
+    def __init__(self, problems: Sequence[str]) -> None:
+        super().__init__(EXIT_BAD_INPUT)
+        self.problems = tuple(problems)
+
+
+def bad_input(problems: Sequence[str], prefix: str = "") -> NoReturn:
+    """Print every problem to stderr, one line each after ``prefix``, and exit 2 (:class:`BadInput`).
+
+    A problem may be several lines (a file's every problem): each is one problem of the report.
+    """
+    lines = [line for problem in problems for line in problem.splitlines()]
+    click.echo("\n".join(f"{prefix}{line}" for line in lines), err=True)
+    raise BadInput(lines)
+
+
 def fail(message: str, code: int = EXIT_BAD_INPUT) -> NoReturn:
-    """Print ``message`` to stderr as an error and exit with ``code``."""
+    """Print ``message`` to stderr as an error and exit with ``code`` (2: :func:`bad_input`)."""
+    if code == EXIT_BAD_INPUT:
+        bad_input([message], "error: ")
     click.echo(f"error: {message}", err=True)
     raise SystemExit(code)
+
+
+def junit_on_bad_input(option: str, command: str) -> Callable[[F], F]:
+    """Let ``flightsim COMMAND`` stopped by bad input still write the JUnit report its ``option`` names.
+
+    The report is one error testcase with the one-line message (:func:`~flightsim_cli.junit_report.error_suite`);
+    the command still exits 2. Nothing is written when the option was not given, or when the report's own path
+    is refused (a problem names it); a usage error in the options themselves (click's) is found before the
+    command runs, and writes none.
+    """
+
+    def decorate(body: F) -> F:
+        @functools.wraps(body)
+        def reporting(*args: Any, **kwargs: Any) -> Any:
+            started = time.perf_counter()
+            try:
+                return body(*args, **kwargs)
+            except BadInput as stopped:
+                path = kwargs.get(option)
+                if path is not None and not _refused(path, stopped.problems):
+                    _write_error_report(path, command, stopped.problems, time.perf_counter() - started)
+                raise
+
+        return cast(F, reporting)
+
+    return decorate
+
+
+def _refused(path: Path, problems: Sequence[str]) -> bool:
+    """Whether the report's path is one flightsim does not write, or one that a problem is about."""
+    return output_problem(path) is not None or any(str(path) in problem for problem in problems)
+
+
+def _write_error_report(path: Path, command: str, problems: Sequence[str], time_s: float) -> None:
+    """Write the bad-input report; if it cannot be written, say so in one more line (the exit stays 2)."""
+    from flightsim_cli.junit_report import error_suite, write_junit  # noqa: PLC0415 - only on bad input
+
+    try:
+        write_junit(path, [error_suite(command, problems, time_s)], f"flightsim {command}")
+    except OSError as error:
+        click.echo(f"error: {path}: the JUnit report cannot be written: {error.strerror or error}", err=True)
 
 
 def load_inputs(paths: Sequence[Path], load: Callable[[Path], Loaded]) -> list[Loaded]:
@@ -78,8 +140,7 @@ def load_inputs(paths: Sequence[Path], load: Callable[[Path], Loaded]) -> list[L
         except InputFileError as error:
             problems.append(str(error))
     if problems:
-        click.echo("\n".join(problems), err=True)
-        raise SystemExit(EXIT_BAD_INPUT)
+        bad_input(problems)
     check_distinct_names([(item.name, item.path) for item in loaded])
     return loaded
 

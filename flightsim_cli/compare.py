@@ -2,7 +2,7 @@
 
 Pure functions of two :class:`~flightsim_cli.core.trajectory.Trajectory` objects and a
 :class:`~flightsim_cli.tolerances.Tolerances`, giving a :class:`Comparison`; the renderers at the end turn it
-into the terminal table, a JSON-ready mapping and JUnit XML. Fields are the log's (``altitude_m``,
+into the terminal table, a JSON-ready mapping and JUnit testcases. Fields are the log's (``altitude_m``,
 ``pitch_deg``), in the log's units (angles in degrees).
 
 How two flights are lined up: only their common time span is compared, at the sample times of whichever log
@@ -26,11 +26,11 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
-from xml.etree import ElementTree as ET
 
 import numpy as np
 
 from flightsim_cli.core.trajectory import Event, Trajectory
+from flightsim_cli.junit_report import JunitCase
 from flightsim_cli.tolerances import FIELDS, TIME_FIELD, Field, Tolerance, Tolerances
 
 TOLERANCE_RULE = "|candidate - baseline| <= abs + rel * |baseline|"  # numpy.isclose's rule
@@ -433,7 +433,7 @@ def _event_time(item: EventDifference) -> float:
     return min(times)
 
 
-# --- rendering: the table, JSON and JUnit ---
+# --- rendering: the table, JSON and JUnit testcases ---
 
 
 def _number(value: float) -> str:
@@ -609,49 +609,40 @@ def comparison_dict(comparison: Comparison) -> dict[str, Any]:
     }
 
 
-def junit_testsuite(name: str, comparison: Comparison, properties: dict[str, str]) -> ET.Element:
-    """A JUnit ``testsuite`` named ``name``: one testcase per field (in log order), then span, events, final state.
+def junit_cases(comparison: Comparison, classname: str) -> list[JunitCase]:
+    """A JUnit testcase per compared figure: each field (in log order), the span, the events, each final value.
 
-    A testcase beyond tolerance has a ``failure`` whose message is one line and whose text gives the figures.
+    A testcase beyond tolerance is a failure whose one-line message names the figure, its difference and the
+    tolerance it exceeds; its text (or a passing testcase's ``system-out``) gives the statistics.
     """
-    suite = ET.Element("testsuite", name=name)
-    if properties:
-        holder = ET.SubElement(suite, "properties")
-        for key, value in properties.items():
-            ET.SubElement(holder, "property", name=key, value=value)
     by_field = {f.field: f for f in comparison.fields}
-    cases: list[tuple[str, str | None, str]] = []
+    cases = []
     for item in FIELDS:
         f = by_field[item.name]
         text = (
             f"max |Δ| {f.max_abs:.6g} {f.unit}, max rel {f.max_rel:.6g}, RMS {f.rms:.6g} {f.unit}; tolerance "
             f"{f.tolerance.describe(f.unit)}; worst {f.worst_ratio:.6g}x at t = {f.worst_time_s:.6g} s"
         )
-        cases.append((item.name, None if f.passed else describe_worst(f), text))
+        failure = None if f.passed else f"{describe_worst(f)} (tolerance {f.tolerance.describe(f.unit)})"
+        cases.append(_case(item.name, classname, failure, text))
     span = comparison.span
-    cases.append(("span", None if span.passed else describe_span(span), describe_span(span)))
+    cases.append(_case("span", classname, None if span.passed else describe_span(span), describe_span(span)))
     events = describe_events(comparison)
-    cases.append(("events", events[0] if comparison.event_differences else None, "\n".join(events)))
-    final = describe_final(comparison)
-    cases.append(("final_state", final if comparison.failed_final else None, final))
-    for case_name, failure, text in cases:
-        case = ET.SubElement(suite, "testcase", classname=f"compare.{name}", name=case_name)
-        if failure is not None:
-            ET.SubElement(case, "failure", message=failure, type="beyond_tolerance").text = text
-        else:
-            ET.SubElement(case, "system-out").text = text
-    suite.set("tests", str(len(cases)))
-    suite.set("failures", str(sum(1 for _, failure, _ in cases if failure is not None)))
-    suite.set("errors", "0")
-    suite.set("skipped", "0")
-    return suite
+    tolerance = span.time_tolerance.describe("s")
+    first_event = f"{events[0]} (time tolerance {tolerance})" if comparison.event_differences else None
+    cases.append(_case("events", classname, first_event, "\n".join(events)))
+    for final in comparison.final:
+        allowed = by_field[final.field].tolerance.describe(final.unit)
+        text = (
+            f"final {final.field}: baseline {final.baseline:.6g}, candidate {final.candidate:.6g} {final.unit} "
+            f"(Δ {final.difference:+.4g}), tolerance {allowed}"
+        )
+        cases.append(_case(f"final_state.{final.field}", classname, None if final.passed else text, text))
+    return cases
 
 
-def junit_document(suites: Sequence[ET.Element], name: str) -> bytes:
-    """A JUnit XML file: ``testsuites`` with the totals of ``suites``, UTF-8, indented, newline-terminated."""
-    root = ET.Element("testsuites", name=name)
-    for key in ("tests", "failures", "errors"):
-        root.set(key, str(sum(int(s.get(key, "0")) for s in suites)))
-    root.extend(suites)
-    ET.indent(root)
-    return ET.tostring(root, encoding="utf-8", xml_declaration=True) + b"\n"
+def _case(name: str, classname: str, failure: str | None, text: str) -> JunitCase:
+    """A testcase that passed (``failure`` None) or failed beyond tolerance with that one-line message."""
+    if failure is None:
+        return JunitCase(name, classname, text=text)
+    return JunitCase(name, classname, "failure", failure, text, "beyond_tolerance")

@@ -9,6 +9,7 @@ one line each on stderr, never a traceback.
 from __future__ import annotations
 
 import json
+import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, TypeVar
@@ -19,12 +20,13 @@ from flightsim_cli import interruption
 from flightsim_cli.atomic_files import atomic_output
 from flightsim_cli.cli import RUN_LIMITS, check_logs_fit, load_all
 from flightsim_cli.cli_common import (
-    EXIT_BAD_INPUT,
     EXIT_FAILED,
     FolderPath,
     InputFile,
+    bad_input,
     check_outputs,
     fail,
+    junit_on_bad_input,
     limit_options,
     output_dir_option,
 )
@@ -76,8 +78,7 @@ def build_tolerances(tolerance_file: Path | None, options: Sequence[str]) -> Tol
         try:
             tolerances = load_tolerances(tolerance_file)
         except InputFileError as error:
-            click.echo(str(error), err=True)
-            raise SystemExit(EXIT_BAD_INPUT) from None
+            bad_input([str(error)])
     for text in options:
         try:
             name, change = parse_tolerance_option(text)
@@ -126,7 +127,7 @@ def _json_text(data: dict[str, Any]) -> str:
     "junit_path",
     type=OutputFile,
     default=None,
-    help="Also write a JUnit XML report: a testcase per field, then span, events and final state.",
+    help="Also write a JUnit XML report: a testcase per field, then the span, the events and each final value.",
 )
 @click.option(
     "--plot",
@@ -138,6 +139,7 @@ def _json_text(data: dict[str, Any]) -> str:
         f"the {PLOTTED_FIELDS} worst fields against time into the same name with '-difference' before the suffix."
     ),
 )
+@junit_on_bad_input("junit_path", "compare")
 @limit_options("max_memory_bytes")
 def compare(
     baseline: Path,
@@ -174,9 +176,10 @@ def compare(
         compare_trajectories,
         comparison_dict,
         format_table,
-        junit_document,
-        junit_testsuite,
+        junit_cases,
     )
+    from flightsim_cli.junit_report import JunitSuite, junit_xml
+    from flightsim_cli.output_schemas import FORMATS
 
     tolerances = build_tolerances(tolerance_file, tolerance_options)
     _check_figure_path(plot_path)
@@ -184,24 +187,32 @@ def compare(
     check_outputs([plot_path], files_only="--plot also writes a second figure beside it (NAME-difference)")
     check_outputs([None if plot_path is None else difference_path(plot_path)])
     check_logs_fit([baseline, candidate], limits, figure=plot_path is not None)
+    started = time.perf_counter()
     base, other = _read_logs(baseline, candidate)
     try:
         comparison = compare_trajectories(base.trajectory, other.trajectory, tolerances)
     except ComparisonError as error:
         fail(f"{candidate}: cannot be compared with {baseline}: {error}")
+    elapsed_s = time.perf_counter() - started  # reading both logs and comparing them: the JUnit suite's time
     click.echo(f"baseline   {_describe_log(baseline, base)}")
     click.echo(f"candidate  {_describe_log(candidate, other)}")
     click.echo(f"rule       a field passes where {TOLERANCE_RULE} at every compared time")
     click.echo()
     click.echo(format_table(comparison))
     if json_path is not None:
-        data = {"baseline": str(baseline), "candidate": str(candidate), **comparison_dict(comparison)}
+        data = {
+            "format": FORMATS["compare"],
+            "baseline": str(baseline),
+            "candidate": str(candidate),
+            **comparison_dict(comparison),
+        }
         _write_text(json_path, _json_text(data))
         click.echo(f"json       {json_path}")
     if junit_path is not None:
         properties = {"baseline": str(baseline), "candidate": str(candidate), "rule": TOLERANCE_RULE}
-        suite = junit_testsuite(candidate.stem, comparison, properties)
-        _write_text(junit_path, junit_document([suite], "flightsim compare"))
+        cases = junit_cases(comparison, f"compare.{candidate.stem}")
+        suite = JunitSuite(candidate.stem, cases, elapsed_s, properties)
+        _write_text(junit_path, junit_xml([suite], "flightsim compare"))
         click.echo(f"junit      {junit_path}")
     if plot_path is not None:
         for figure in _plot(plot_path, base, other, comparison, title=f"{candidate} against {baseline}"):
@@ -219,10 +230,9 @@ def _read_logs(baseline: Path, candidate: Path) -> tuple[LoggedFlight, LoggedFli
         try:
             flights.append(read_log(path))
         except LogError as error:
-            problems.append(f"error: {error}")
+            problems.append(str(error))
     if problems:
-        click.echo("\n".join(problems), err=True)
-        raise SystemExit(EXIT_BAD_INPUT)
+        bad_input(problems, "error: ")
     return flights[0], flights[1]
 
 
@@ -306,8 +316,9 @@ def _plot(
     "junit_path",
     type=OutputFile,
     default=None,
-    help="Also write a JUnit XML report, a testcase per scenario.",
+    help="Also write a JUnit XML report: a testsuite per scenario, a testcase per compared figure.",
 )
+@junit_on_bad_input("junit_path", "regress")
 @limit_options(*RUN_LIMITS)
 def regress(
     scenario_dir: Path,
@@ -407,10 +418,10 @@ def _report_orphans(baselines: Path, scenarios: Sequence[Scenario]) -> None:
 def _write_regress_reports(
     outcomes: Sequence[Outcome], json_path: Path | None, junit_path: Path | None, *, update: bool
 ) -> None:
-    from flightsim_cli.compare import junit_document
-    from flightsim_cli.regress import junit_testsuite, results_dict
+    from flightsim_cli.junit_report import junit_xml
+    from flightsim_cli.regress import junit_suites, results_dict
 
     if json_path is not None:
         _write_text(json_path, _json_text(results_dict(outcomes, update=update)))
     if junit_path is not None:
-        _write_text(junit_path, junit_document([junit_testsuite(outcomes)], "flightsim regress"))
+        _write_text(junit_path, junit_xml(junit_suites(outcomes, update=update), "flightsim regress"))

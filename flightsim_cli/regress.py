@@ -23,19 +23,21 @@ from __future__ import annotations
 import multiprocessing
 import os
 import signal
+import time
 from collections.abc import Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, Literal
-from xml.etree import ElementTree as ET
 
 from flightsim_cli.atomic_files import atomic_output
 from flightsim_cli.cli_common import EXIT_INTERRUPTED
-from flightsim_cli.compare import Comparison, ComparisonError, compare_trajectories, comparison_dict
+from flightsim_cli.compare import Comparison, ComparisonError, compare_trajectories, comparison_dict, junit_cases
 from flightsim_cli.core.simulation import SimulationDivergedError
 from flightsim_cli.interruption import HANDLED
+from flightsim_cli.junit_report import JunitCase, JunitSuite
 from flightsim_cli.mcap_log import LogError, LoggedFlight, read_log
+from flightsim_cli.output_schemas import FORMATS
 from flightsim_cli.runner import run_scenario
 from flightsim_cli.scenario import Scenario
 from flightsim_cli.tolerances import Tolerances
@@ -64,7 +66,8 @@ class Outcome:
     """What happened to one scenario: ``status`` of the comparison, ``action`` on its baseline (``--update``).
 
     ``detail`` is the one line printed after the status; ``comparison`` is None when there was nothing to
-    compare (no baseline, a diverged run) or the logs were the same bytes.
+    compare (no baseline, a diverged run) or the logs were the same bytes. ``time_s``: the wall time (s) of its
+    run and comparison, for the JUnit report.
     """
 
     name: str
@@ -75,6 +78,7 @@ class Outcome:
     action: Action
     detail: str
     comparison: Comparison | None = None
+    time_s: float = 0.0
 
     @property
     def passed(self) -> bool:
@@ -107,7 +111,16 @@ def orphan_baselines(baselines: Path, scenarios: Sequence[Scenario]) -> list[Pat
 
 
 def run_task(task: Task) -> Outcome:
-    """Run one scenario, compare its log with the baseline and, with ``update``, rewrite a changed baseline."""
+    """Run one scenario, compare its log with the baseline and, with ``update``, rewrite a changed baseline.
+
+    The outcome's ``time_s`` is the wall time all of it took.
+    """
+    started = time.perf_counter()
+    outcome = _run_and_judge(task)
+    return replace(outcome, time_s=time.perf_counter() - started)
+
+
+def _run_and_judge(task: Task) -> Outcome:
     scenario = replace(task.scenario, outputs=replace(task.scenario.outputs, log=True, plot=False))
     base = Outcome(scenario.name, scenario.path, task.baseline, None, "not_written", "none", "")
     try:
@@ -372,6 +385,7 @@ def exit_code(outcomes: Sequence[Outcome], *, update: bool) -> int:
 def results_dict(outcomes: Sequence[Outcome], *, update: bool) -> dict[str, Any]:
     """The regression as JSON-ready data: a summary and, per scenario, status, action and comparison."""
     return {
+        "format": FORMATS["regress"],
         "passed": exit_code(outcomes, update=update) == 0,
         "summary": summary_line(outcomes, update=update),
         "scenarios": [
@@ -390,24 +404,37 @@ def results_dict(outcomes: Sequence[Outcome], *, update: bool) -> dict[str, Any]
     }
 
 
-def junit_testsuite(outcomes: Sequence[Outcome]) -> ET.Element:
-    """A JUnit ``testsuite`` ``regress``: one testcase per scenario, in scenario order.
+def junit_suites(outcomes: Sequence[Outcome], *, update: bool) -> list[JunitSuite]:
+    """A JUnit testsuite per scenario, in scenario order, timed by its run and comparison.
 
-    A testcase has a ``failure`` if the scenario is beyond tolerance, an ``error`` if it could not be compared
-    (no baseline or an unreadable one, a diverged run, a log not written).
+    With ``update`` a scenario is one testcase, ``baseline``: passed when the baseline is as it should be
+    (written, kept or unchanged), an error when it could not be.
     """
-    suite = ET.Element("testsuite", name="regress")
-    failures = errors = 0
+    suites = []
     for o in outcomes:
-        case = ET.SubElement(suite, "testcase", classname="regress", name=o.name, file=str(o.scenario_path))
-        if o.status == "beyond":
-            failures += 1
-            ET.SubElement(case, "failure", message=o.detail, type="beyond_tolerance").text = o.detail
-        elif o.status not in PASSED:
-            errors += 1
-            ET.SubElement(case, "error", message=o.detail, type=o.status).text = o.detail
-        else:
-            ET.SubElement(case, "system-out").text = o.detail
-    for key, value in (("tests", len(outcomes)), ("failures", failures), ("errors", errors), ("skipped", 0)):
-        suite.set(key, str(value))
-    return suite
+        properties = {"scenario": str(o.scenario_path), "baseline": str(o.baseline), "status": o.status}
+        if o.candidate is not None:
+            properties["candidate"] = str(o.candidate)
+        suites.append(JunitSuite(o.name, scenario_junit_cases(o, update=update), o.time_s, properties))
+    return suites
+
+
+def scenario_junit_cases(o: Outcome, *, update: bool) -> list[JunitCase]:
+    """The testcases of one scenario: a testcase per compared figure (as ``flightsim compare`` writes them).
+
+    Logs of the same bytes are one passing testcase, ``identical``; a run that could not be compared (no
+    baseline or an unreadable one, a diverged run, a log not written) one ``error``; logs that share no time
+    one ``failure``, ``span``.
+    """
+    classname = f"regress.{o.name}"
+    if update:
+        if not o.passed:
+            return [JunitCase("baseline", classname, "error", o.detail, o.detail, o.status)]
+        return [JunitCase("baseline", classname, text=f"{o.action}: {o.detail}")]
+    if o.comparison is not None:
+        return junit_cases(o.comparison, classname)
+    if o.status == "identical":
+        return [JunitCase("identical", classname, text=o.detail)]
+    if o.status == "beyond":
+        return [JunitCase("span", classname, "failure", o.detail, o.detail, "beyond_tolerance")]
+    return [JunitCase("run", classname, "error", o.detail, o.detail, o.status)]

@@ -12,6 +12,7 @@ import numpy as np
 from flightsim_cli.atomic_files import atomic_output
 from flightsim_cli.core.conversions import FPM_TO_MPS, FT_TO_M, KT_TO_MPS
 from flightsim_cli.core.trajectory import Trajectory
+from flightsim_cli.output_schemas import FORMATS
 
 
 @dataclass(frozen=True)
@@ -102,7 +103,11 @@ def _termination_text(summary: RunSummary) -> str:
 
 
 def write_summary_json(path: Path, summaries: list[RunSummary]) -> None:
-    """Write the summaries of one call as JSON: ``{"runs": [...]}`` (atomic)."""
-    text = json.dumps({"runs": [s.as_dict() for s in summaries]}, indent=2, allow_nan=False) + "\n"
+    """Write the summaries of one call as JSON: ``{"format": 1, "runs": [...]}`` (atomic).
+
+    Its schema: :func:`~flightsim_cli.output_schemas.run_summary_schema`.
+    """
+    data = {"format": FORMATS["run-summary"], "runs": [s.as_dict() for s in summaries]}
+    text = json.dumps(data, indent=2, allow_nan=False) + "\n"
     with atomic_output(path, "w") as stream:
         stream.write(text)

@@ -1000,14 +1000,18 @@ def test_json_junit_and_plot_outputs(shipped_logs: dict[str, Path], tmp_path: Pa
     suite = ET.parse(junit_path).getroot().find("testsuite")
     assert suite is not None
     cases = suite.findall("testcase")
-    assert [c.get("name") for c in cases] == [f.name for f in FIELDS] + ["span", "events", "final_state"]
+    finals = [f"final_state.{f.name}" for f in FIELDS]
+    assert [c.get("name") for c in cases] == [f.name for f in FIELDS] + ["span", "events", *finals]
     failed = [c.get("name") for c in cases if c.find("failure") is not None]
-    assert failed == [f.name for f in FIELDS if f.name in beyond] + ["events", "final_state"]
-    assert suite.get("tests") == str(len(FIELDS) + 3)
+    failed_finals = [f"final_state.{f['field']}" for f in report["final"] if not f["passed"]]
+    assert failed_finals  # the later pitch-up ends elsewhere
+    assert failed == [f.name for f in FIELDS if f.name in beyond] + ["events", *failed_finals]
+    assert suite.get("tests") == str(len(report["fields"]) + 2 + len(report["final"]))
     assert suite.get("failures") == str(len(failed))
     pitch_failure = next(c for c in cases if c.get("name") == "pitch_deg").find("failure")
     assert pitch_failure is not None
     assert "pitch_deg: max |Δ| 0.5 deg" in (pitch_failure.get("message") or "")
+    assert "(tolerance 0.001 deg)" in (pitch_failure.get("message") or "")
 
     overlay, difference = plot_path, tmp_path / "figures" / "c-difference.png"
     for figure in (overlay, difference):

@@ -24,6 +24,7 @@ import pytest
 from click.testing import Result
 
 from flightsim_cli.mcap_log import read_log
+from flightsim_cli.tolerances import FIELDS
 from tests.conftest import (
     DOCUMENTED_LIMITS,
     MINIMAL_SCENARIO,
@@ -297,17 +298,25 @@ def test_junit_and_json_reports(tmp_path: Path) -> None:
     assert result.exit_code == 2, describe(result)
 
     root = ET.parse(junit).getroot()
-    assert (root.tag, root.get("tests"), root.get("failures"), root.get("errors")) == ("testsuites", "3", "1", "1")
-    cases = {case.get("name"): case for case in root.iter("testcase")}
-    assert list(cases) == ["good", "heavier", "new"]
-    assert cases["good"].find("failure") is None
-    assert cases["good"].find("error") is None
-    failure = cases["heavier"].find("failure")
-    assert failure is not None
-    assert "first weight_n at t = 0 s" in (failure.get("message") or "")
-    error = cases["new"].find("error")
+    suites = {suite.get("name"): suite for suite in root.findall("testsuite")}
+    assert list(suites) == ["good", "heavier", "new"]  # a testsuite per scenario, in file-name order
+    good = suites["good"].findall("testcase")  # the same bytes: nothing compared, one testcase
+    assert [(c.get("name"), c.find("failure"), c.find("error")) for c in good] == [("identical", None, None)]
+    heavier = suites["heavier"].findall("testcase")  # a testcase per compared figure, as flightsim compare's
+    assert len(heavier) == len(FIELDS) + 2 + len(FIELDS)
+    weight = next(c for c in heavier if c.get("name") == "weight_n").find("failure")
+    assert weight is not None
+    assert "weight_n: max |Δ| 98.07 N" in (weight.get("message") or "")
+    assert "(tolerance 0.1 N + 1e-06·|baseline|)" in (weight.get("message") or "")
+    failures = sum(c.find("failure") is not None for c in heavier)
+    assert suites["heavier"].get("failures") == str(failures)
+    [new] = suites["new"].findall("testcase")
+    error = new.find("error")
     assert error is not None
     assert error.get("type") == "no_baseline"
+    assert f"no baseline {baselines / 'new.mcap'}" in (error.get("message") or "")
+    totals = (root.get("tests"), root.get("failures"), root.get("errors"))
+    assert totals == (str(1 + len(heavier) + 1), str(failures), "1")
 
     data = json.loads(report.read_text(encoding="utf-8"))
     assert data["passed"] is False

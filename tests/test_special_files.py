@@ -198,17 +198,18 @@ SLOW = (pytest.mark.slow,)
 REPLACED = ("link-outside", "dangling", "new")  # destinations that are regular files (or none): replaced
 REPORT: Callable[[Inputs], list[str | Path]] = lambda i: ["validate", CASE, "-q", "--report", i.root / "report"]  # noqa: E731
 SUMMARY = run_args("--no-log", "--no-plot", "--summary-json", "{target}")
+SUMMARY_START = b'{\n  "format": 1,\n  "runs"'  # how the summary JSON begins
 ROWS = [
     # flightsim run: --summary-json, the log and the figure (in -o, named after the scenario)
     Row("run-summary-dev-full", SUMMARY, "", "dev-full", 1, ("cannot write the summary", ENOSPC, "/dev/full")),
     Row("run-summary-dev-null", SUMMARY, "", "dev-null", 0),
-    Row("run-summary-fifo", SUMMARY, "special/summary.json", "fifo", 0, written=b'{\n  "runs"'),
-    Row("run-summary-link-fifo", SUMMARY, "special/summary.json", "link-fifo", 0, written=b'{\n  "runs"'),
+    Row("run-summary-fifo", SUMMARY, "special/summary.json", "fifo", 0, written=SUMMARY_START),
+    Row("run-summary-link-fifo", SUMMARY, "special/summary.json", "link-fifo", 0, written=SUMMARY_START),
     Row("run-summary-link-full", SUMMARY, "special/summary.json", "link-full", 1, (ENOSPC, "summary.json")),
     Row("run-summary-socket", SUMMARY, "special/summary.json", "socket", 2, ("is a socket", REFUSED)),
     Row("run-summary-block", SUMMARY, "special/summary.json", "block", 2, ("is a block device", REFUSED)),
-    Row("run-summary-link-outside", SUMMARY, "special/summary.json", "link-outside", 0, written=b'{\n  "runs"'),
-    Row("run-summary-dangling", SUMMARY, "special/summary.json", "dangling", 0, written=b'{\n  "runs"'),
+    Row("run-summary-link-outside", SUMMARY, "special/summary.json", "link-outside", 0, written=SUMMARY_START),
+    Row("run-summary-dangling", SUMMARY, "special/summary.json", "dangling", 0, written=SUMMARY_START),
     Row("run-summary-too-long", SUMMARY, "special/" + "s" * 220 + ".json", "new", 2, ("file name is too long",)),
     Row("run-log-link-full", run_args("--no-plot"), "out/minimal.mcap", "link-full", 1, (ENOSPC, "minimal.mcap")),
     Row("run-log-link-null", run_args("--no-plot"), "out/minimal.mcap", "link-null", 0),

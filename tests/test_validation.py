@@ -34,6 +34,7 @@ from flightsim_cli.validation.cli import validate
 from flightsim_cli.validation.jsbsim_flight import fly
 from flightsim_cli.validation.runner import load_validation_file, run_case, shipped_case_paths
 from tests.conftest import foxglove_check
+from tests.reports import junit_root, valid_output
 
 CASE_FILES = {path.stem: path for path in shipped_case_paths()}
 CASES: dict[str, Case] = {case.name: case for path in CASE_FILES.values() for case in load_validation_file(path).cases}
@@ -366,14 +367,37 @@ def test_the_report_shows_every_case_with_its_figures_logs_and_fidelity_map(repo
     assert "](737-level-turns-point_mass-fidelity-map.png)" in text
 
 
-def test_junit_has_one_testcase_per_case(suite: Run) -> None:
-    testsuite = ET.parse(suite.folder / "results.xml").getroot().find("testsuite")
-    assert testsuite is not None
-    cases = testsuite.findall("testcase")
-    assert sorted(case.get("name") for case in cases) == sorted(CASES)
-    assert testsuite.get("failures") == str(len(MISSING_CASES))
-    assert testsuite.get("errors") == "0"
-    assert all((case.find("failure") is None) == (case.get("name") not in MISSING_CASES) for case in cases)
+def test_junit_has_a_testsuite_per_case_and_a_testcase_per_check(suite: Run) -> None:
+    root = junit_root(suite.folder / "results.xml")  # valid against Jenkins' JUnit XSD
+    testsuites = {testsuite.get("name"): testsuite for testsuite in root.findall("testsuite")}
+    assert sorted(testsuites) == sorted(CASES)
+    for case in suite.data["cases"]:
+        testsuite = testsuites[case["name"]]
+        testcases = testsuite.findall("testcase")
+        checks = case["checks"]
+        assert [t.get("name") for t in testcases] == [f"{c['kind']} {c['flight']} {c['figure']}" for c in checks]
+        failed = [check for check in checks if not check["passed"]]
+        assert (testsuite.get("tests"), testsuite.get("failures")) == (str(len(checks)), str(len(failed)))
+        assert float(testsuite.get("time") or "nan") == pytest.approx(case["wall_time_s"], abs=5e-4)
+        for check, testcase in zip(checks, testcases, strict=True):
+            failure = testcase.find("failure")
+            assert (failure is None) == check["passed"], testcase.get("name")
+            if failure is not None:  # the figure, its value, JSBSim's and the limit
+                message = failure.get("message") or ""
+                assert message.startswith(f"{check['kind']} {check['flight']} {check['figure']}: "), message
+                assert " against " in message
+                assert ", allowed " in message
+                assert message.endswith("-> OUTSIDE")
+    failing = {name for name, testsuite in testsuites.items() if testsuite.get("failures") != "0"}
+    assert failing == MISSING_CASES
+    assert (root.get("tests"), root.get("errors")) == (str(sum(len(c["checks"]) for c in suite.data["cases"])), "0")
+
+
+def test_the_json_carries_its_format_and_validates_against_its_schema(suite: Run, replay: Run) -> None:
+    for done in (suite, replay):
+        data = valid_output(done.folder / "results.json", "validate")
+        assert data["format"] == 3
+    junit_root(replay.folder / "results.xml")
 
 
 def test_the_logs_read_back_say_their_mode_and_pass_foxglove_reader(reported: Run) -> None:

@@ -18,11 +18,12 @@ import click
 
 from flightsim_cli import interruption
 from flightsim_cli.cli_common import (
-    EXIT_BAD_INPUT,
     EXIT_FAILED,
+    bad_input,
     check_distinct_names,
     check_outputs,
     fail,
+    junit_on_bad_input,
     limit_options,
     load_inputs,
 )
@@ -59,11 +60,9 @@ def load_cases(paths: list[Path], limits: Limits = DEFAULT_LIMITS) -> list[Case]
     subject = f"the {len(cases)} cases of the {len(paths)} case files"
     held = cases_message("the case files hold", len(cases), limits, " in all")
     problems = [held, *validation_messages(subject, estimate, limits)]
-    for problem in problems:
-        if problem is not None:
-            click.echo(f"error: {problem}", err=True)
-    if any(problems):
-        raise SystemExit(EXIT_BAD_INPUT)
+    found = [problem for problem in problems if problem is not None]
+    if found:
+        bad_input(found, "error: ")
     return cases
 
 
@@ -99,7 +98,8 @@ def write_outputs(
     suite: SuiteResult, report: Path | None, junit: Path | None, json_file: Path | None, table: Path | None
 ) -> list[Path]:
     """Write the report, the JUnit XML, the JSON and the table asked for; exit 1 with one line if one cannot be."""
-    from flightsim_cli.validation.report import write_fidelity_table, write_junit, write_report, write_results_json
+    from flightsim_cli.junit_report import write_junit
+    from flightsim_cli.validation.report import junit_suites, write_fidelity_table, write_report, write_results_json
 
     written = []
     try:
@@ -109,7 +109,7 @@ def write_outputs(
         if report is not None:
             written.append(write_report(report, suite))
         if junit is not None:
-            write_junit(junit, suite)
+            write_junit(junit, junit_suites(suite), "flightsim validate")
             written.append(junit)
         if json_file is not None:
             write_results_json(json_file, suite)
@@ -136,7 +136,7 @@ def write_outputs(
     type=click.Path(path_type=Path),
     default=None,
     metavar="FILE",
-    help="Write JUnit XML, a testcase per case.",
+    help="Write JUnit XML: a testsuite per case, a testcase per check (also on bad input: one error).",
 )
 @click.option(
     "--json",
@@ -165,6 +165,7 @@ def write_outputs(
     "instead of predicting it.",
 )
 @click.option("-q", "--quiet", is_flag=True, help="Print only one line per case and the summary.")
+@junit_on_bad_input("junit", "validate")
 @limit_options("max_steps", "max_memory_bytes", "max_cases")
 def validate(
     cases: tuple[Path, ...],

@@ -2,17 +2,13 @@
 
 All of it reads :class:`flightsim_cli.validation.runner.CaseResult`; nothing here computes physics. Values are shown in
 the display units of :data:`validation.figures.FIGURES` (ft/min, deg, kt, ft, m) and kept SI in the JSON.
-Every file is written atomically (:mod:`flightsim_cli.atomic_files`).
-
-JUnit XML is written with the standard library's ``xml.etree.ElementTree``: the format needs a handful of
-elements (testsuites/testsuite/testcase/failure/error/system-out), which does not justify a dependency.
+Every file is written atomically (:mod:`flightsim_cli.atomic_files`); JUnit XML by :mod:`flightsim_cli.junit_report`.
 """
 
 from __future__ import annotations
 
 import itertools
 import math
-import xml.etree.ElementTree as ET
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -24,7 +20,9 @@ from flightsim_cli import __version__
 from flightsim_cli.atomic_files import atomic_output
 from flightsim_cli.core.conversions import DEG_TO_RAD, FT_TO_M, KT_TO_MPS
 from flightsim_cli.core.trajectory import Trajectory
+from flightsim_cli.junit_report import JunitCase, JunitSuite
 from flightsim_cli.mcap_log import write_log
+from flightsim_cli.output_schemas import FORMATS
 from flightsim_cli.plotting import ErrorMap, difference_figure, error_map_figure, overlay_figure
 from flightsim_cli.units import si_unit
 from flightsim_cli.validation.cases import JSBSIM_FLIGHT, Case, Tolerance
@@ -33,7 +31,6 @@ from flightsim_cli.validation.jsbsim_flight import jsbsim_version
 from flightsim_cli.validation.reference import Reference, json_number, write_json
 from flightsim_cli.validation.runner import MODE_TEXT, CaseResult, FlightResult, SuiteResult, parameter_values
 
-RESULTS_FORMAT = "flightsim validation results 2"
 REPORT_NAME = "report.md"
 STATUS_WORDS = {"pass": "PASS", "fail": "FAIL", "error": "ERROR"}
 DIFFERENCE_FIELDS = ["altitude_m", "speed_mps", "east_m", "north_m", "track_rad"]
@@ -292,7 +289,7 @@ def suite_json(suite: SuiteResult) -> dict[str, Any]:
     """The whole run as JSON-ready data: versions, figure units, every case."""
     used = {name for result in suite.results for flight in result.flights for name in flight.figures}
     return {
-        "format": RESULTS_FORMAT,
+        "format": FORMATS["validate"],
         "flightsim_version": __version__,
         "jsbsim_version": suite.jsbsim_version,
         "wall_time_s": suite.wall_time_s,
@@ -314,42 +311,38 @@ def write_results_json(path: Path, suite: SuiteResult) -> None:
 # --- JUnit XML ---------------------------------------------------------------------------------------------
 
 
-def junit_tree(suite: SuiteResult) -> ET.ElementTree:
-    """One ``testsuite`` with one ``testcase`` per case: ``failure`` for a failed check, ``error`` for an error."""
-    root = ET.Element("testsuites", name="flightsim validate", time=f"{suite.wall_time_s:.3f}")
-    testsuite = ET.SubElement(
-        root,
-        "testsuite",
-        name=f"flightsim validate ({suite.mode})",
-        tests=str(len(suite.results)),
-        failures=str(suite.count("fail")),
-        errors=str(suite.count("error")),
-        skipped="0",
-        time=f"{suite.wall_time_s:.3f}",
-    )
-    properties = ET.SubElement(testsuite, "properties")
-    ET.SubElement(properties, "property", name="jsbsim_version", value=suite.jsbsim_version)
-    ET.SubElement(properties, "property", name="flightsim_version", value=__version__)
-    for result in suite.results:
-        testcase = ET.SubElement(
-            testsuite, "testcase", classname="validation", name=result.case.name, time=f"{result.wall_time_s:.3f}"
-        )
-        if result.status == "fail":
-            failure = ET.SubElement(testcase, "failure", message=result.problem, type="tolerance")
-            failure.text = "\n".join(check.describe() for check in result.failed_checks) or result.problem
-        elif result.status == "error":
-            error = ET.SubElement(testcase, "error", message=result.problem, type="not compared")
-            error.text = result.problem
-        ET.SubElement(testcase, "system-out").text = case_text(result)
-    ET.indent(root)
-    return ET.ElementTree(root)
+def junit_suites(suite: SuiteResult) -> list[JunitSuite]:
+    """A JUnit testsuite per case, timed by its flights and checks, with a testcase per check of the case.
+
+    A check outside its band is a failure whose message (:meth:`~flightsim_cli.validation.runner.Check.describe`)
+    names the figure, its value, the target and the band. A problem the checks do not show (the case could not
+    be compared, or has no reference) is one more testcase, ``case``: an error or a failure; so is a case with
+    no checks at all, which then passes. The case's terminal report is its testsuite's ``system-out``.
+    """
+    properties = {"jsbsim_version": suite.jsbsim_version, "flightsim_version": __version__, "mode": suite.mode}
+    return [
+        JunitSuite(result.case.name, case_junit_cases(result), result.wall_time_s, properties, case_text(result))
+        for result in suite.results
+    ]
 
 
-def write_junit(path: Path, suite: SuiteResult) -> None:
-    """``--junit FILE``: JUnit XML that CI systems show per case."""
-    with atomic_output(path) as stream:
-        junit_tree(suite).write(stream, encoding="utf-8", xml_declaration=True)
-        stream.write(b"\n")
+def case_junit_cases(result: CaseResult) -> list[JunitCase]:
+    """The testcases of one case: one per check, then ``case`` if its problem is not a failed check's."""
+    classname = f"validate.{result.case.slug}"
+    cases = []
+    for check in result.checks:
+        name = f"{check.kind} {check.flight} {check.figure}"
+        if check.passed:
+            cases.append(JunitCase(name, classname, text=check.describe()))
+        else:
+            cases.append(JunitCase(name, classname, "failure", check.describe(), kind="outside_tolerance"))
+    if result.status == "error":
+        cases.append(JunitCase("case", classname, "error", result.problem, kind="not_compared"))
+    elif result.status == "fail" and not result.failed_checks:
+        cases.append(JunitCase("case", classname, "failure", result.problem, kind="no_reference"))
+    elif not cases:
+        cases.append(JunitCase("case", classname, text=STATUS_WORDS[result.status]))
+    return cases
 
 
 # --- the Markdown report, its figures and logs -------------------------------------------------------------
