@@ -422,9 +422,9 @@ def junit_suites(outcomes: Sequence[Outcome], *, update: bool) -> list[JunitSuit
 def scenario_junit_cases(o: Outcome, *, update: bool) -> list[JunitCase]:
     """The testcases of one scenario: a testcase per compared figure (as ``flightsim compare`` writes them).
 
-    Logs of the same bytes are one passing testcase, ``identical``; a run that could not be compared (no
-    baseline or an unreadable one, a diverged run, a log not written) one ``error``; logs that share no time
-    one ``failure``, ``span``.
+    Logs of the same bytes are one passing testcase, ``identical``; a scenario that could not be compared one
+    ``error``: ``baseline`` (none, or an unreadable one) or ``run`` (it diverged, its log was not written); logs
+    that share no time one ``failure``, ``span``.
     """
     classname = f"regress.{o.name}"
     if update:
@@ -437,4 +437,5 @@ def scenario_junit_cases(o: Outcome, *, update: bool) -> list[JunitCase]:
         return [JunitCase("identical", classname, text=o.detail)]
     if o.status == "beyond":
         return [JunitCase("span", classname, "failure", o.detail, o.detail, "beyond_tolerance")]
-    return [JunitCase("run", classname, "error", o.detail, o.detail, o.status)]
+    name = "baseline" if o.status in BAD_INPUT else "run"  # what could not be compared: the baseline or the run
+    return [JunitCase(name, classname, "error", o.detail, o.detail, o.status)]

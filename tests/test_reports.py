@@ -147,9 +147,25 @@ def test_regress_writes_a_testsuite_per_scenario_and_its_json_validates(tmp_path
         assert {p.get("name"): p.get("value") for p in suite.iter("property")}["status"] == entry["status"]
     assert data["scenarios"][1]["status"] == "beyond"
     assert [c.get("name") for c in suites["good"].iter("testcase")] == ["identical"]
+    assert [c.get("name") for c in suites["new"].iter("testcase")] == ["baseline"]
     [error] = suites["new"].iter("error")
     assert (error.get("type"), error.get("message")) == ("no_baseline", f"no baseline {baselines / 'new.mcap'}")
     assert root.get("errors") == "1"
+
+
+def test_a_diverged_run_is_an_error_testcase_run(tmp_path: Path) -> None:
+    folder, baselines = tmp_path / "scenarios", tmp_path / "baselines"
+    text = MINIMAL_SCENARIO.replace("name: minimal", "name: diverging")
+    scenario(folder, "diverging", text.replace("speed: 50 m/s", "speed: 50 m/s\n  thrust: 1e300 N"))
+    baselines.mkdir()
+    (baselines / "diverging.mcap").write_bytes((SCENARIOS / "baselines" / "level.mcap").read_bytes())
+    junit = tmp_path / "r.xml"
+    result = invoke("regress", folder, "--baselines", baselines, "-o", tmp_path / "out", "-j", "1", "--junit", junit)
+    assert result.exit_code == 1, describe(result)
+    [case] = junit_root(junit).iter("testcase")
+    [error] = case.findall("error")
+    assert (case.get("name"), error.get("type")) == ("run", "diverged")
+    assert (error.get("message") or "").startswith("the simulation diverged at t = ")
 
 
 # --- run ---
