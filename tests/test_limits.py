@@ -17,6 +17,7 @@ import textwrap
 from collections.abc import Callable
 from pathlib import Path
 from typing import NamedTuple
+from xml.etree import ElementTree as ET
 
 import pytest
 
@@ -246,7 +247,10 @@ def test_validate_refuses_before_flying_or_writing(tmp_path: Path, name: str) ->
     line = message_line(result.stderr, path, where)
     assert all(part in line for part in parts), line
     assert result.stdout == ""
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["case.yaml"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["case.yaml", "v.xml"]  # nothing flown: only the report
+    error = ET.parse(tmp_path / "v.xml").getroot().find("testsuite/testcase/error")  # of the bad input
+    assert error is not None
+    assert line in (error.text or "").splitlines()  # every problem printed is in the report
 
 
 def test_validate_refuses_too_many_cases_in_all(tmp_path: Path) -> None:
@@ -367,6 +371,7 @@ def test_the_estimate_adds_its_parts() -> None:
 PEAK_MEMORY = """
 import re, sys
 from pathlib import Path
+from xml.etree import ElementTree as ET
 from flightsim_cli.cli import main
 try:
     main(sys.argv[1:])

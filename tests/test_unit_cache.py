@@ -51,6 +51,7 @@ def clear_memory() -> None:
     unit_cache.stored_factors.cache_clear()
     units._cached_factor.cache_clear()
     units._known_unit.cache_clear()
+    units._parse_string.cache_clear()
 
 
 @pytest.fixture
