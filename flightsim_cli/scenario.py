@@ -75,7 +75,6 @@ from flightsim_cli.scenario_fields import (
     POLAR_FIELDS,
     RAMP,
     SHEAR,
-    THROTTLE_RAMP,
     TOP,
     TRIM,
     TURBULENCE,
@@ -218,9 +217,13 @@ def build_model(
 
 
 def read(section: Section, specs: dict[str, FieldSpec], key: str, **bounds: float) -> Any:
-    """Read field ``key`` of ``section`` as its :class:`FieldSpec` says (unit, default, choices)."""
+    """Read field ``key`` of ``section`` as its :class:`FieldSpec` says (unit, default, choices, bounds).
+
+    ``bounds`` narrow the spec's own where they depend on another field (a trim's bank within the bank limit).
+    """
     spec = specs[key]
     default = MISSING if spec.required else spec.default
+    bounds = spec.bounds | bounds
     if spec.is_quantity:
         return section.quantity(key, spec.kind, default, **bounds)  # type: ignore[arg-type]
     if spec.kind == "degrees":
@@ -230,7 +233,7 @@ def read(section: Section, specs: dict[str, FieldSpec], key: str, **bounds: floa
     if spec.kind == "boolean":
         return section.boolean(key, default)
     if spec.kind == "integer":
-        return section.integer(key, default)
+        return section.integer(key, default, minimum=None if spec.minimum is None else int(spec.minimum))
     return section.string(key, default)
 
 
@@ -260,8 +263,8 @@ def scenario_from_document(
     path = document.path
     root = document.root("scenario")
     root.check_keys(TOP)
-    duration = read(root, TOP, "duration", exclusive_minimum=0.0)
-    dt = read(root, TOP, "dt", exclusive_minimum=0.0)
+    duration = read(root, TOP, "duration")
+    dt = read(root, TOP, "dt")
     if math.isfinite(duration) and math.isfinite(dt) and dt > duration > 0:
         root.error("dt", f"must not exceed the duration ({duration:g} s), got {dt:g} s")
     _check_steps(root, duration, dt, work_limits)
@@ -410,12 +413,12 @@ def _read_world(section: Section) -> tuple[World, Origin]:
         section.error(
             "density", "is for atmosphere: constant (the standard atmosphere gives the density at each altitude)"
         )
-    density = read(section, WORLD, "density", exclusive_minimum=0.0)
+    density = read(section, WORLD, "density")
     origin_section = section.section("origin")
     origin_section.check_keys(ORIGIN)
     origin = Origin(
-        latitude_deg=read(origin_section, ORIGIN, "latitude_deg", minimum=-90.0, maximum=90.0),
-        longitude_deg=read(origin_section, ORIGIN, "longitude_deg", minimum=-180.0, maximum=180.0),
+        latitude_deg=read(origin_section, ORIGIN, "latitude_deg"),
+        longitude_deg=read(origin_section, ORIGIN, "longitude_deg"),
         altitude_m=read(origin_section, ORIGIN, "altitude"),
     )
     gravity = _read_gravity(section, origin.latitude_deg)
@@ -449,7 +452,7 @@ def _read_gravity(section: Section, latitude_deg: float) -> Gravity:
             hint = f"; did you mean '{close[0]}'?" if close else ""
             section.error("gravity", f"unknown gravity model {word!r}{hint} ({expected})")
             return ConstantGravity(math.nan)
-    return ConstantGravity(read(section, WORLD, "gravity", minimum=0.0))
+    return ConstantGravity(read(section, WORLD, "gravity"))
 
 
 def _read_wind(section: Section) -> Wind:
@@ -506,26 +509,21 @@ def _read_turbulence(section: Section, initial: InitialState, duration_s: float)
     """
     section.check_keys(TURBULENCE)
     severity = read(section, TURBULENCE, "severity") if section.has("severity") else None
-    seed = section.integer("seed", TURBULENCE["seed"].default, minimum=0)
+    seed = read(section, TURBULENCE, "seed")
     given = {
-        key: read(section, TURBULENCE, key, minimum=0.0)
-        for key in ("sigma_u", "sigma_v", "sigma_w")
+        key: read(section, TURBULENCE, key)
+        for key in ("sigma_u", "sigma_v", "sigma_w", "scale_u", "scale_v", "scale_w")
         if section.has(key)
     }
-    given |= {
-        key: read(section, TURBULENCE, key, exclusive_minimum=0.0)
-        for key in ("scale_u", "scale_v", "scale_w")
-        if section.has(key)
-    }
-    height = read(section, TURBULENCE, "height", exclusive_minimum=0.0) if section.has("height") else initial.height_m
+    height = read(section, TURBULENCE, "height") if section.has("height") else initial.height_m
     airspeed = initial.speed_mps
     if section.has("airspeed"):
-        airspeed = read(section, TURBULENCE, "airspeed", exclusive_minimum=0.0)
+        airspeed = read(section, TURBULENCE, "airspeed")
     elif math.isfinite(airspeed) and airspeed <= 0.0:
         section.error(
             "airspeed", "is required: the frozen field moves past at the airspeed, and initial.speed is not positive"
         )
-    step = read(section, TURBULENCE, "step", exclusive_minimum=0.0)
+    step = read(section, TURBULENCE, "step")
     if severity is None and len({"sigma_u", "sigma_v", "sigma_w"} & set(given)) < 3:
         section.error("severity", "is required unless sigma_u, sigma_v and sigma_w are all given")
     values = [seed, height, airspeed, step, duration_s, *given.values()]
@@ -559,12 +557,12 @@ def _read_aircraft(root: Section, document: Document, model_name: str, aerodynam
     if section.has("preset") and preset is None:
         return Aircraft("unknown", math.nan, math.nan, math.nan, math.nan, math.nan)
 
-    def get(key: str, **bounds: float) -> float:
+    def get(key: str) -> float:
         owner = preset if preset is not None and key not in section.data and key in preset.data else section
         if key in needed and not owner.has(key):
             owner.error(key, f"is required by {needed[key]}")
             return math.nan
-        return read(owner, AIRCRAFT, key, **bounds)
+        return read(owner, AIRCRAFT, key)
 
     paper_aero = model_name == "paper" or aerodynamics == "fixed"
     needed = dict.fromkeys(PAPER_FIELDS, "the paper model" if model_name == "paper" else "aerodynamics: fixed")
@@ -577,11 +575,11 @@ def _read_aircraft(root: Section, document: Document, model_name: str, aerodynam
     name = section.data.get("name") or (preset.data.get("name") or preset.document.path.stem if preset else "aircraft")
     return Aircraft(
         name=str(name),
-        mass_kg=get("mass", exclusive_minimum=0.0),
-        wing_area_m2=get("wing_area", exclusive_minimum=0.0),
+        mass_kg=get("mass"),
+        wing_area_m2=get("wing_area"),
         lift_coefficient=get("lift_coefficient"),
-        drag_coefficient=get("drag_coefficient", minimum=0.0),
-        frontal_area_m2=get("frontal_area", minimum=0.0),
+        drag_coefficient=get("drag_coefficient"),
+        frontal_area_m2=get("frontal_area"),
         polar=_read_polar(get, section),
         engine=_read_engine(preset if preset is not None and "engine" not in section.data else section),
     )
@@ -670,11 +668,14 @@ def _read_engine_table(owner: Section) -> ThrustTable | None:
 def _read_polar(get: Any, section: Section) -> LiftDragPolar | None:
     """The lift curve and drag polar (None when a field is absent or wrong: reported already if it is needed)."""
     values = {
-        "lift_slope": get("lift_slope", minimum=0.0),
-        "zero_lift_angle": get("zero_lift_angle", minimum=-math.pi / 2, maximum=math.pi / 2),
-        "max_lift_coefficient": get("max_lift_coefficient", exclusive_minimum=0.0),
-        "zero_lift_drag_coefficient": get("zero_lift_drag_coefficient", minimum=0.0),
-        "induced_drag_factor": get("induced_drag_factor", minimum=0.0),
+        key: get(key)
+        for key in (
+            "lift_slope",
+            "zero_lift_angle",
+            "max_lift_coefficient",
+            "zero_lift_drag_coefficient",
+            "induced_drag_factor",
+        )
     }
     low = get("min_lift_coefficient")
     high = values["max_lift_coefficient"]
@@ -751,17 +752,17 @@ def _read_initial(section: Section) -> tuple[InitialState, float, float | None]:
     initial = InitialState(
         east_m=read(section, INITIAL, "east"),
         north_m=read(section, INITIAL, "north"),
-        height_m=read(section, INITIAL, "altitude", exclusive_minimum=0.0),
+        height_m=read(section, INITIAL, "altitude"),
         speed_mps=read(section, INITIAL, "speed"),
         vertical_speed_mps=read(section, INITIAL, "vertical_speed"),
         heading_rad=read(section, INITIAL, "heading"),
-        pitch_rad=read(section, INITIAL, "pitch", minimum=-math.pi / 2, maximum=math.pi / 2),
-        bank_rad=read(section, INITIAL, "bank", minimum=-math.pi, maximum=math.pi),
+        pitch_rad=read(section, INITIAL, "pitch"),
+        bank_rad=read(section, INITIAL, "bank"),
     )
-    throttle = read(section, INITIAL, "throttle", minimum=0.0, maximum=1.0) if section.has("throttle") else None
+    throttle = read(section, INITIAL, "throttle") if section.has("throttle") else None
     if throttle is not None and section.has("thrust"):
         section.error("throttle", "give initial.thrust or initial.throttle, not both")
-    return initial, read(section, INITIAL, "thrust", minimum=0.0), throttle
+    return initial, read(section, INITIAL, "thrust"), throttle
 
 
 def _check_paper_speed(section: Section, model_name: str, world: World, initial: InitialState) -> None:
@@ -824,13 +825,13 @@ def _apply_trim(
         section.error("trim", f"must be 'level' or a mapping of {', '.join(TRIM)}, got {value!r}")
         return None, initial, 0.0, None
     trim_section.check_keys(TRIM)
-    throttle = read(trim_section, TRIM, "throttle", minimum=0.0, maximum=1.0) if trim_section.has("throttle") else None
+    throttle = read(trim_section, TRIM, "throttle") if trim_section.has("throttle") else None
     if throttle is not None and trim_section.has("flight_path"):
         trim_section.error("throttle", "give flight_path or throttle, not both: a climb at a throttle finds its gamma")
     condition = TrimCondition(
         airspeed_mps=initial.speed_mps,
         height_m=initial.height_m,
-        flight_path_rad=read(trim_section, TRIM, "flight_path", minimum=-math.pi / 4, maximum=math.pi / 4),
+        flight_path_rad=read(trim_section, TRIM, "flight_path"),
         bank_rad=read(trim_section, TRIM, "bank", minimum=-limits.bank_limit_rad, maximum=limits.bank_limit_rad),
         throttle=throttle,
     )
@@ -864,17 +865,17 @@ def _read_controls_hold(
 def _read_limits(section: Section) -> ControlLimits:
     section.check_keys(LIMITS)
     return ControlLimits(
-        pitch_limit_rad=read(section, LIMITS, "pitch", exclusive_minimum=0.0, maximum=math.pi / 2),
-        bank_limit_rad=read(section, LIMITS, "bank", exclusive_minimum=0.0, maximum=math.pi),
-        max_thrust_n=read(section, LIMITS, "max_thrust", minimum=0.0),
+        pitch_limit_rad=read(section, LIMITS, "pitch"),
+        bank_limit_rad=read(section, LIMITS, "bank"),
+        max_thrust_n=read(section, LIMITS, "max_thrust"),
     )
 
 
 def _read_keyboard(section: Section) -> Keyboard:
     section.check_keys(KEYBOARD)
     return Keyboard(
-        thrust_rate_nps=read(section, KEYBOARD, "thrust_rate", minimum=0.0),
-        roll_rate_radps=read(section, KEYBOARD, "roll_rate", minimum=0.0),
+        thrust_rate_nps=read(section, KEYBOARD, "thrust_rate"),
+        roll_rate_radps=read(section, KEYBOARD, "roll_rate"),
     )
 
 
@@ -906,13 +907,13 @@ def _read_script(
         if item is None:
             continue
         item.check_keys(COMMAND)
-        time_s = read(item, COMMAND, "at", minimum=0.0)
+        time_s = read(item, COMMAND, "at")
         if time_s < previous_time:
             item.error("at", f"commands must be in time order: {time_s:g} s comes after {previous_time:g} s")
         elif math.isfinite(duration_s) and time_s > duration_s:
             item.error("at", f"is after the end of the run ({duration_s:g} s)")
         previous_time = max(previous_time, time_s) if math.isfinite(time_s) else previous_time
-        actions = [key for key in COMMAND_ACTIONS if key in item.data]
+        actions = [key for key in COMMAND_ACTIONS if item.has(key)]  # a null is not given, as everywhere
         if len(actions) != 1:
             found = f"got {', '.join(actions)}" if actions else "got none"
             item.error(None, f"a command needs exactly one of {', '.join(COMMAND_ACTIONS)} ({found})")
@@ -938,14 +939,13 @@ def _read_script(
 
 def _read_command(item: Section, action: str, time_s: float, held: set[str], keyboard: Keyboard) -> Command | None:
     if action == "throttle":
-        return read_throttle_command(item, time_s, THROTTLE_RAMP)
+        return read_throttle_command(item, time_s)
     if action == "thrust" and isinstance(item.data["thrust"], dict):
         ramp = item.section("thrust")
         ramp.check_keys(RAMP)
-        target = read(ramp, RAMP, "to", minimum=0.0)
-        return RampThrust(time_s, target, read(ramp, RAMP, "over", exclusive_minimum=0.0))
+        return RampThrust(time_s, read(ramp, RAMP, "to"), read(ramp, RAMP, "over"))
     if action == "thrust":
-        return SetThrust(time_s, read(item, COMMAND, "thrust", minimum=0.0))
+        return SetThrust(time_s, read(item, COMMAND, "thrust"))
     if action == "pitch_rate":
         return SetPitchRate(time_s, read(item, COMMAND, "pitch_rate"))
     if action == "roll_rate":
@@ -975,7 +975,7 @@ def _read_key_command(item: Section, action: str, time_s: float, held: set[str],
 
 def _read_outputs(section: Section, dt_s: float) -> Outputs:
     section.check_keys(OUTPUTS)
-    rate = read(section, OUTPUTS, "log_rate", exclusive_minimum=0.0)
+    rate = read(section, OUTPUTS, "log_rate")
     if math.isfinite(rate) and math.isfinite(dt_s) and rate * dt_s > 1.0 + 1e-9:
         section.error("log_rate", f"must be at most 1/dt = {1.0 / dt_s:g} Hz, got {rate:g} Hz")
     return Outputs(

@@ -7,7 +7,7 @@ turns them into a JSON Schema, and the README's scenario reference is checked ag
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 from flightsim_cli.core.conversions import STANDARD_GRAVITY_MPS2
@@ -31,11 +31,23 @@ class FieldSpec:
     choices: tuple[str, ...] = ()  # a choice's values; for a quantity, the names it may be given instead
     required_for: str = ""  # required only in some setting (e.g. "point-mass"), named in the reference
     item_kind: Kind | None = None  # the unit kind of each number of a "quantities" list or a "table"
+    # Bounds of the value, in SI (a _deg key: in degrees; an integer: the integer): the loader refuses a value
+    # beyond them and ``flightsim schema`` writes them into the JSON Schema. None: no such bound.
+    minimum: float | None = None
+    maximum: float | None = None
+    exclusive_minimum: float | None = None
+    example: str = ""  # a value shown in the schema's examples (default: the example of the kind, SI_UNITS)
 
     @property
     def is_quantity(self) -> bool:
         """Whether the field is a physical quantity (a number in SI or a string with a unit)."""
         return self.kind in SI_UNITS
+
+    @property
+    def bounds(self) -> dict[str, float]:
+        """The bounds that are set, as keyword arguments of :meth:`~flightsim_cli.yaml_source.Section.quantity`."""
+        named = {"minimum": self.minimum, "maximum": self.maximum, "exclusive_minimum": self.exclusive_minimum}
+        return {name: value for name, value in named.items() if value is not None}
 
 
 def _specs(*fields: FieldSpec) -> dict[str, FieldSpec]:
@@ -61,8 +73,8 @@ TOP = _specs(
         "without .yaml)",
     ),
     FieldSpec("description", "string", "free text, shown in the summary and the log", ""),
-    FieldSpec("duration", "time", "simulated time to run", required=True),
-    FieldSpec("dt", "time", "integration step", 0.01),
+    FieldSpec("duration", "time", "simulated time to run", required=True, exclusive_minimum=0.0, example="2 min"),
+    FieldSpec("dt", "time", "integration step", 0.01, exclusive_minimum=0.0, example="0.01 s"),
     FieldSpec("integrator", "choice", "fixed-step integrator", "rk4", choices=INTEGRATOR_NAMES),
     FieldSpec("model", "mapping", "the flight model and its options (or just its name)", "paper"),
     FieldSpec("world", "mapping", "gravity, the atmosphere, the wind and the map origin"),
@@ -97,7 +109,11 @@ WORLD = _specs(
         choices=ATMOSPHERES,
     ),
     FieldSpec(
-        "density", "density", "air density rho, constant with altitude (paper section 4.1; constant only)", 1.225
+        "density",
+        "density",
+        "air density rho, constant with altitude (paper section 4.1; constant only)",
+        1.225,
+        exclusive_minimum=0.0,
     ),
     FieldSpec(
         "gravity",
@@ -106,6 +122,7 @@ WORLD = _specs(
         "falling with the MSL altitude)",
         STANDARD_GRAVITY_MPS2,
         choices=GRAVITY_MODELS,
+        minimum=0.0,
     ),
     FieldSpec("origin", "mapping", "where the world origin is on the map (the log's LocationFix)"),
     FieldSpec("wind", "mapping", "the air's velocity over the ground: mean, shear with height, turbulence"),
@@ -130,40 +147,102 @@ TURBULENCE = _specs(
         choices=SEVERITIES,
         required_for="unless sigma_u, sigma_v, sigma_w",
     ),
-    FieldSpec("seed", "integer", "seed of the random generator (numpy PCG64): the same seed, the same gusts", 0),
-    FieldSpec("sigma_u", "speed", "intensity of the longitudinal component (default: from severity)"),
-    FieldSpec("sigma_v", "speed", "intensity of the lateral component (default: from severity)"),
-    FieldSpec("sigma_w", "speed", "intensity of the vertical component (default: from severity)"),
-    FieldSpec("scale_u", "length", "scale length L_u (default: MIL-F-8785C at the height)"),
-    FieldSpec("scale_v", "length", "scale length L_v (default: MIL-F-8785C at the height)"),
-    FieldSpec("scale_w", "length", "scale length L_w (default: MIL-F-8785C at the height)"),
     FieldSpec(
-        "height", "length", "height above the ground of the MIL-F-8785C intensities and scales (default: initial)"
+        "seed", "integer", "seed of the random generator (numpy PCG64): the same seed, the same gusts", 0, minimum=0
     ),
-    FieldSpec("airspeed", "speed", "airspeed V of the frozen field, omega = V Omega (default: initial speed)"),
-    FieldSpec("step", "time", "sample interval of the generated series (linear in between)", 0.02),
+    FieldSpec("sigma_u", "speed", "intensity of the longitudinal component (default: from severity)", minimum=0.0),
+    FieldSpec("sigma_v", "speed", "intensity of the lateral component (default: from severity)", minimum=0.0),
+    FieldSpec("sigma_w", "speed", "intensity of the vertical component (default: from severity)", minimum=0.0),
+    FieldSpec("scale_u", "length", "scale length L_u (default: MIL-F-8785C at the height)", exclusive_minimum=0.0),
+    FieldSpec("scale_v", "length", "scale length L_v (default: MIL-F-8785C at the height)", exclusive_minimum=0.0),
+    FieldSpec("scale_w", "length", "scale length L_w (default: MIL-F-8785C at the height)", exclusive_minimum=0.0),
+    FieldSpec(
+        "height",
+        "length",
+        "height above the ground of the MIL-F-8785C intensities and scales (default: initial)",
+        exclusive_minimum=0.0,
+    ),
+    FieldSpec(
+        "airspeed",
+        "speed",
+        "airspeed V of the frozen field, omega = V Omega (default: initial speed)",
+        exclusive_minimum=0.0,
+    ),
+    FieldSpec(
+        "step", "time", "sample interval of the generated series (linear in between)", 0.02, exclusive_minimum=0.0
+    ),
 )
 ORIGIN = _specs(
-    FieldSpec("latitude_deg", "degrees", "geodetic latitude of the origin, degrees north", 0.0),
-    FieldSpec("longitude_deg", "degrees", "longitude of the origin, degrees east", 0.0),
+    FieldSpec(
+        "latitude_deg",
+        "degrees",
+        "geodetic latitude of the origin, degrees north",
+        0.0,
+        minimum=-90.0,
+        maximum=90.0,
+        example="64.13",
+    ),
+    FieldSpec(
+        "longitude_deg",
+        "degrees",
+        "longitude of the origin, degrees east",
+        0.0,
+        minimum=-180.0,
+        maximum=180.0,
+        example="-21.94 deg",
+    ),
     FieldSpec("altitude", "length", "altitude above mean sea level of the origin and of the flat ground", 0.0),
 )
 AIRCRAFT = _specs(
     FieldSpec("preset", "string", "name of a preset file aircraft/NAME.yaml (beside the scenario) to start from"),
     FieldSpec("name", "string", "aircraft name (default: the preset's name, or 'aircraft')"),
-    FieldSpec("mass", "mass", "mass m", required=True),
-    FieldSpec("wing_area", "area", "wing area S (lift, eq. 1)", required=True),
+    FieldSpec("mass", "mass", "mass m", required=True, exclusive_minimum=0.0),
+    FieldSpec("wing_area", "area", "wing area S (lift, eq. 1)", required=True, exclusive_minimum=0.0),
     FieldSpec("lift_coefficient", "dimensionless", "fixed lift coefficient C_L (eq. 1)", required_for=PAPER_AERO),
-    FieldSpec("drag_coefficient", "dimensionless", "fixed drag coefficient C_D (eq. 2)", required_for=PAPER_AERO),
-    FieldSpec("frontal_area", "area", "frontal area A (drag, eq. 2)", required_for=PAPER_AERO),
-    FieldSpec("lift_slope", "lift_slope", "lift-curve slope a = dC_L/dalpha", required_for=POLAR),
-    FieldSpec("zero_lift_angle", "angle", "angle of attack alpha_0 where C_L = 0", required_for=POLAR),
-    FieldSpec("max_lift_coefficient", "dimensionless", "C_L,max: C_L holds there beyond the stall", required_for=POLAR),
-    FieldSpec("min_lift_coefficient", "dimensionless", "C_L,min: the negative stall (default: -C_L,max)"),
     FieldSpec(
-        "zero_lift_drag_coefficient", "dimensionless", "C_D0 of the polar C_D = C_D0 + k C_L^2", required_for=POLAR
+        "drag_coefficient",
+        "dimensionless",
+        "fixed drag coefficient C_D (eq. 2)",
+        required_for=PAPER_AERO,
+        minimum=0.0,
+        example="0.04",
     ),
-    FieldSpec("induced_drag_factor", "dimensionless", "k of the polar C_D = C_D0 + k C_L^2", required_for=POLAR),
+    FieldSpec("frontal_area", "area", "frontal area A (drag, eq. 2)", required_for=PAPER_AERO, minimum=0.0),
+    FieldSpec("lift_slope", "lift_slope", "lift-curve slope a = dC_L/dalpha", required_for=POLAR, minimum=0.0),
+    FieldSpec(
+        "zero_lift_angle",
+        "angle",
+        "angle of attack alpha_0 where C_L = 0",
+        required_for=POLAR,
+        minimum=-math.pi / 2,
+        maximum=math.pi / 2,
+        example="-2 deg",
+    ),
+    FieldSpec(
+        "max_lift_coefficient",
+        "dimensionless",
+        "C_L,max: C_L holds there beyond the stall",
+        required_for=POLAR,
+        exclusive_minimum=0.0,
+        example="1.6",
+    ),
+    FieldSpec("min_lift_coefficient", "dimensionless", "C_L,min: the negative stall (default: -C_L,max)", example="-1"),
+    FieldSpec(
+        "zero_lift_drag_coefficient",
+        "dimensionless",
+        "C_D0 of the polar C_D = C_D0 + k C_L^2",
+        required_for=POLAR,
+        minimum=0.0,
+        example="0.03",
+    ),
+    FieldSpec(
+        "induced_drag_factor",
+        "dimensionless",
+        "k of the polar C_D = C_D0 + k C_L^2",
+        required_for=POLAR,
+        minimum=0.0,
+        example="0.05",
+    ),
     FieldSpec(
         "engine",
         "mapping",
@@ -201,14 +280,21 @@ PAPER_FIELDS = ("lift_coefficient", "drag_coefficient", "frontal_area")
 INITIAL = _specs(
     FieldSpec("east", "length", "position east of the origin", 0.0),
     FieldSpec("north", "length", "position north of the origin", 0.0),
-    FieldSpec("altitude", "length", "height above the ground", required=True),
+    FieldSpec("altitude", "length", "height above the ground", required=True, exclusive_minimum=0.0),
     FieldSpec("speed", "speed", "horizontal speed along the heading", required=True),
     FieldSpec("vertical_speed", "speed", "vertical speed, up positive", 0.0),
     FieldSpec("heading", "angle", "heading, clockwise from north", 0.0),
-    FieldSpec("pitch", "angle", "pitch angle alpha, nose up positive", 0.0),
-    FieldSpec("bank", "angle", "bank angle phi, right wing down positive", 0.0),
-    FieldSpec("thrust", "force", "thrust T", 0.0),
-    FieldSpec("throttle", "dimensionless", "engine throttle 0..1 instead of thrust (needs aircraft.engine)"),
+    FieldSpec("pitch", "angle", "pitch angle alpha, nose up positive", 0.0, minimum=-math.pi / 2, maximum=math.pi / 2),
+    FieldSpec("bank", "angle", "bank angle phi, right wing down positive", 0.0, minimum=-math.pi, maximum=math.pi),
+    FieldSpec("thrust", "force", "thrust T", 0.0, minimum=0.0),
+    FieldSpec(
+        "throttle",
+        "dimensionless",
+        "engine throttle 0..1 instead of thrust (needs aircraft.engine)",
+        minimum=0.0,
+        maximum=1.0,
+        example="0.7",
+    ),
     FieldSpec(
         "trim",
         "mapping",
@@ -217,11 +303,32 @@ INITIAL = _specs(
     ),
 )
 TRIM = _specs(
-    FieldSpec("flight_path", "angle", "flight-path angle gamma of a steady climb (up positive)", 0.0),
     FieldSpec(
-        "throttle", "dimensionless", "a steady climb at this throttle, gamma found by the trim (needs an engine)"
+        "flight_path",
+        "angle",
+        "flight-path angle gamma of a steady climb (up positive)",
+        0.0,
+        minimum=-math.pi / 4,
+        maximum=math.pi / 4,
+        example="3 deg",
     ),
-    FieldSpec("bank", "angle", "bank of a steady level turn (right positive)", 0.0),
+    FieldSpec(
+        "throttle",
+        "dimensionless",
+        "a steady climb at this throttle, gamma found by the trim (needs an engine)",
+        minimum=0.0,
+        maximum=1.0,
+        example="0.8",
+    ),
+    FieldSpec(
+        "bank",
+        "angle",
+        "bank of a steady level turn (right positive; within controls.limits.bank)",
+        0.0,
+        minimum=-math.pi,
+        maximum=math.pi,
+        example="30 deg",
+    ),
 )
 CONTROLS = _specs(
     FieldSpec("hold", "mapping", "holds engaged from t = 0: what the pitch, bank and thrust hold"),
@@ -230,25 +337,51 @@ CONTROLS = _specs(
     FieldSpec("script", "list", "time-ordered control commands", []),
 )
 LIMITS = _specs(
-    FieldSpec("pitch", "angle", "largest pitch angle either way", math.pi / 2),
-    FieldSpec("bank", "angle", "largest bank angle either way", math.pi),
-    FieldSpec("max_thrust", "force", "largest thrust (thrust is never below 0)", math.inf),
+    FieldSpec(
+        "pitch", "angle", "largest pitch angle either way", math.pi / 2, exclusive_minimum=0.0, maximum=math.pi / 2
+    ),
+    FieldSpec("bank", "angle", "largest bank angle either way", math.pi, exclusive_minimum=0.0, maximum=math.pi),
+    FieldSpec("max_thrust", "force", "largest thrust (thrust is never below 0)", math.inf, minimum=0.0),
 )
 HOLD = _specs(
     FieldSpec(
         "pitch", "mapping", "the pitch holds one of: an airspeed (true, calibrated, Mach), altitude, vertical speed"
     ),
     FieldSpec(
-        "bank", "angle", "the bank angle held; or {heading: ANGLE} to hold a heading through the bank (point-mass)"
+        "bank",
+        "angle",
+        "the bank angle held; or {heading: ANGLE} to hold a heading through the bank (point-mass)",
+        minimum=-math.pi,
+        maximum=math.pi,
+        example="25 deg",
     ),
     FieldSpec("thrust", "mapping", "the thrust (or the engine's throttle) holds an airspeed: true, calibrated or Mach"),
 )
+MAX_HELD_MACH = 0.99  # subsonic: the pitot relation of the air data (flightsim_cli.core.holds)
 HOLD_PITCH = _specs(
-    FieldSpec("true_airspeed", "speed", "true airspeed held by pitch"),
-    FieldSpec("calibrated_airspeed", "speed", "calibrated airspeed held by pitch (needs world.atmosphere: isa)"),
-    FieldSpec("mach", "dimensionless", "Mach number held by pitch (needs world.atmosphere: isa)"),
-    FieldSpec("altitude", "length", "height above the ground held by pitch (climbs at up to 5 m/s to reach it)"),
-    FieldSpec("vertical_speed", "speed", "vertical speed held by pitch, up positive"),
+    FieldSpec("true_airspeed", "speed", "true airspeed held by pitch", exclusive_minimum=0.0),
+    FieldSpec(
+        "calibrated_airspeed",
+        "speed",
+        "calibrated airspeed held by pitch (needs world.atmosphere: isa)",
+        exclusive_minimum=0.0,
+        example="110 kt",
+    ),
+    FieldSpec(
+        "mach",
+        "dimensionless",
+        "Mach number held by pitch (needs world.atmosphere: isa)",
+        exclusive_minimum=0.0,
+        maximum=MAX_HELD_MACH,
+        example="0.78",
+    ),
+    FieldSpec(
+        "altitude",
+        "length",
+        "height above the ground held by pitch (climbs at up to 5 m/s to reach it)",
+        exclusive_minimum=0.0,
+    ),
+    FieldSpec("vertical_speed", "speed", "vertical speed held by pitch, up positive", example="500 ft/min"),
 )
 HOLD_BANK = _specs(
     FieldSpec(
@@ -256,18 +389,28 @@ HOLD_BANK = _specs(
     ),
 )
 HOLD_THRUST = _specs(
-    FieldSpec("true_airspeed", "speed", "true airspeed held by thrust"),
-    FieldSpec("calibrated_airspeed", "speed", "calibrated airspeed held by thrust (needs world.atmosphere: isa)"),
-    FieldSpec("mach", "dimensionless", "Mach number held by thrust (needs world.atmosphere: isa)"),
+    replace(HOLD_PITCH["true_airspeed"], description="true airspeed held by thrust"),
+    replace(
+        HOLD_PITCH["calibrated_airspeed"],
+        description="calibrated airspeed held by thrust (needs world.atmosphere: isa)",
+    ),
+    replace(HOLD_PITCH["mach"], description="Mach number held by thrust (needs world.atmosphere: isa)"),
 )
 KEYBOARD = _specs(
-    FieldSpec("thrust_rate", "force_rate", "how fast W raises and S lowers thrust while held", 0.0),
-    FieldSpec("roll_rate", "angular_rate", "how fast D rolls right and A rolls left while held", 0.0),
+    FieldSpec("thrust_rate", "force_rate", "how fast W raises and S lowers thrust while held", 0.0, minimum=0.0),
+    FieldSpec("roll_rate", "angular_rate", "how fast D rolls right and A rolls left while held", 0.0, minimum=0.0),
 )
 COMMAND = _specs(
-    FieldSpec("at", "time", "when the command takes effect", required=True),
-    FieldSpec("thrust", "force", "set thrust; or {to: FORCE, over: TIME} to ramp linearly"),
-    FieldSpec("throttle", "dimensionless", "set the engine's throttle 0..1; or {to: 0..1, over: TIME} to ramp it"),
+    FieldSpec("at", "time", "when the command takes effect", required=True, minimum=0.0, example="5 s"),
+    FieldSpec("thrust", "force", "set thrust; or {to: FORCE, over: TIME} to ramp linearly", minimum=0.0),
+    FieldSpec(
+        "throttle",
+        "dimensionless",
+        "set the engine's throttle 0..1; or {to: 0..1, over: TIME} to ramp it",
+        minimum=0.0,
+        maximum=1.0,
+        example="0.9",
+    ),
     FieldSpec("hold", "mapping", "engage or retarget holds, as controls.hold (a held axis stays held to the end)"),
     FieldSpec("pitch_rate", "angular_rate", "set the pitch rate (held until changed)"),
     FieldSpec("roll_rate", "angular_rate", "set the roll rate (held until changed)"),
@@ -275,18 +418,18 @@ COMMAND = _specs(
     FieldSpec("release", "choice", "release a held key", choices=KEYS),
 )
 RAMP = _specs(
-    FieldSpec("to", "force", "thrust at the end of the ramp", required=True),
-    FieldSpec("over", "time", "duration of the ramp", required=True),
+    FieldSpec("to", "force", "thrust at the end of the ramp", required=True, minimum=0.0),
+    FieldSpec("over", "time", "duration of the ramp", required=True, exclusive_minimum=0.0, example="10 s"),
 )
 THROTTLE_RAMP = _specs(
-    FieldSpec("to", "dimensionless", "throttle at the end of the ramp", required=True),
-    FieldSpec("over", "time", "duration of the ramp", required=True),
+    FieldSpec("to", "dimensionless", "throttle at the end of the ramp", required=True, minimum=0.0, maximum=1.0),
+    RAMP["over"],
 )
 OUTPUTS = _specs(
     FieldSpec("log", "boolean", "write the MCAP log", True),
     FieldSpec("plot", "boolean", "write the report figure", True),
     FieldSpec("plot_format", "choice", "format of the report figure", "png", choices=PLOT_FORMATS),
-    FieldSpec("log_rate", "frequency", "samples per second in the log (at most 1/dt)", 20.0),
+    FieldSpec("log_rate", "frequency", "samples per second in the log (at most 1/dt)", 20.0, exclusive_minimum=0.0),
 )
 COMMAND_ACTIONS = ("thrust", "throttle", "hold", "pitch_rate", "roll_rate", "press", "release")
 

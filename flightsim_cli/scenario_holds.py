@@ -29,7 +29,15 @@ from flightsim_cli.core.controls import (
 )
 from flightsim_cli.core.holds import NEEDS_AIR_DATA, BankHold, HoldCommand, PitchHold, ThrustHold
 from flightsim_cli.core.vehicle import World
-from flightsim_cli.scenario_fields import HOLD, HOLD_BANK, HOLD_PITCH, HOLD_THRUST, FieldSpec
+from flightsim_cli.scenario_fields import (
+    COMMAND,
+    HOLD,
+    HOLD_BANK,
+    HOLD_PITCH,
+    HOLD_THRUST,
+    THROTTLE_RAMP,
+    FieldSpec,
+)
 from flightsim_cli.yaml_source import FieldPath, Section, format_path
 
 AXES = ("pitch", "bank", "thrust")
@@ -64,14 +72,6 @@ class AxisUse:
         self.thrust_source.setdefault(how, (*item.path, key))
 
 
-def _speed_bounds(key: str) -> dict[str, float]:
-    if key == "mach":
-        return {"exclusive_minimum": 0.0, "maximum": 0.99}  # subsonic: the pitot relation of the air data
-    if key == "vertical_speed":
-        return {}
-    return {"exclusive_minimum": 0.0}
-
-
 def _one_of(section: Section, specs: dict[str, FieldSpec], world: World) -> tuple[str, float] | None:
     """The one quantity an axis holds (exactly one of ``specs``), read with its unit and bounds."""
     section.check_keys(specs)
@@ -82,7 +82,7 @@ def _one_of(section: Section, specs: dict[str, FieldSpec], world: World) -> tupl
         return None
     key = given[0]
     spec = specs[key]
-    value = section.quantity(key, spec.kind, **_speed_bounds(key))  # type: ignore[arg-type]
+    value = section.quantity(key, spec.kind, **spec.bounds)  # type: ignore[arg-type]
     if key in NEEDS_AIR_DATA and not isinstance(world.atmosphere, StandardAtmosphere):
         section.error(key, "needs world.atmosphere: isa (the standard atmosphere's pressure and temperature)")
     return (key, value) if math.isfinite(value) else None
@@ -117,7 +117,7 @@ def _read_bank(section: Section, model_name: str, bank_limit_rad: float) -> Bank
         if model_name == "paper":
             inner.error("heading", "the paper's model cannot hold a heading: it has no yaw (use model: point-mass)")
         return BankHold("heading", heading % (2.0 * math.pi)) if math.isfinite(heading) else None
-    bank = section.quantity("bank", "angle", minimum=-math.pi, maximum=math.pi)
+    bank = section.quantity("bank", "angle", **HOLD["bank"].bounds)
     if math.isfinite(bank) and abs(bank) > bank_limit_rad:
         section.error("bank", f"is beyond controls.limits.bank ({math.degrees(bank_limit_rad):g} deg)")
     return BankHold("bank", bank) if math.isfinite(bank) else None
@@ -143,14 +143,14 @@ def command_axes(command: Command) -> tuple[str, ...]:
     return ()
 
 
-def read_throttle_command(item: Section, time_s: float, spec: dict[str, FieldSpec]) -> Command | None:
+def read_throttle_command(item: Section, time_s: float) -> Command | None:
     """``throttle: 0..1`` or ``throttle: {to: 0..1, over: TIME}``."""
     if isinstance(item.data["throttle"], dict):
         ramp = item.section("throttle")
-        ramp.check_keys(spec)
-        target = ramp.quantity("to", "dimensionless", minimum=0.0, maximum=1.0)
-        return RampThrottle(time_s, target, ramp.quantity("over", "time", exclusive_minimum=0.0))
-    return SetThrottle(time_s, item.quantity("throttle", "dimensionless", minimum=0.0, maximum=1.0))
+        ramp.check_keys(THROTTLE_RAMP)
+        target = ramp.quantity("to", "dimensionless", **THROTTLE_RAMP["to"].bounds)
+        return RampThrottle(time_s, target, ramp.quantity("over", "time", **THROTTLE_RAMP["over"].bounds))
+    return SetThrottle(time_s, item.quantity("throttle", "dimensionless", **COMMAND["throttle"].bounds))
 
 
 def describe_hold(hold: HoldCommand) -> str:
