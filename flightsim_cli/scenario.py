@@ -69,6 +69,7 @@ from flightsim_cli.scenario_fields import (
     LIMITS,
     MODEL,
     MODEL_NAMES,
+    MODEL_OPTIONS,
     ORIGIN,
     OUTPUTS,
     PAPER_FIELDS,
@@ -77,6 +78,7 @@ from flightsim_cli.scenario_fields import (
     SHEAR,
     TOP,
     TRIM,
+    TRIM_SETS,
     TURBULENCE,
     WIND,
     WORLD,
@@ -95,7 +97,6 @@ from flightsim_cli.yaml_source import (
 )
 
 PRESET_FOLDER = "aircraft"
-MODEL_OPTIONS = {"paper": ("forward_axis",), "point-mass": ("aerodynamics",)}  # which model.* each model takes
 SHIPPED_PRESETS = Path(__file__).resolve().parent.parent / "scenarios" / PRESET_FOLDER
 
 
@@ -746,7 +747,7 @@ def _read_initial(section: Section) -> tuple[InitialState, float, float | None]:
     """The initial state, thrust (N) and throttle (None when not given); with a trim, what it does not set."""
     section.check_keys(INITIAL)
     if section.has("trim"):
-        for key in ("pitch", "bank", "thrust", "throttle", "vertical_speed"):
+        for key in TRIM_SETS:
             if section.has(key):
                 section.error(key, "is set by initial.trim: give one or the other")
     initial = InitialState(

@@ -83,6 +83,7 @@ TOP = _specs(
     FieldSpec("controls", "mapping", "the script of player inputs, their limits and the keyboard"),
     FieldSpec("outputs", "mapping", "what to write"),
 )
+MODEL_OPTIONS = {"paper": ("forward_axis",), "point-mass": ("aerodynamics",)}  # which model.* each model takes
 MODEL = _specs(
     FieldSpec("name", "choice", "the flight model", "paper", choices=MODEL_NAMES),
     FieldSpec(
@@ -302,6 +303,7 @@ INITIAL = _specs(
         "initial.speed is then the true airspeed",
     ),
 )
+TRIM_SETS = ("pitch", "bank", "thrust", "throttle", "vertical_speed")  # the initial.* a trim sets (give neither)
 TRIM = _specs(
     FieldSpec(
         "flight_path",

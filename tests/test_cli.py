@@ -172,14 +172,15 @@ def test_schema_validates_the_shipped_scenarios_and_rejects_a_typo() -> None:
     result = invoke("schema")
     assert result.exit_code == 0, describe(result)
     schema = json.loads(result.stdout)
-    jsonschema.Draft202012Validator.check_schema(schema)
-    validator = jsonschema.Draft202012Validator(schema)
+    jsonschema.Draft7Validator.check_schema(schema)
+    validator = jsonschema.Draft7Validator(schema)
     for path in sorted(SCENARIOS.glob("*.yaml")):
         assert list(validator.iter_errors(yaml.safe_load(path.read_text()))) == [], path
     typo = yaml.safe_load((SCENARIOS / "climb.yaml").read_text()) | {"duratoin": 5}
     assert any("duratoin" in error.message for error in validator.iter_errors(typo))
     climb = yaml.safe_load((SCENARIOS / "climb.yaml").read_text())
-    gravity = schema["properties"]["world"]["properties"]["gravity"]
+    world = next(form for form in schema["properties"]["world"]["anyOf"] if form.get("type") == "object")
+    gravity = world["properties"]["gravity"]
     assert {"enum": ["wgs84"]} in gravity["anyOf"]  # offered for completion
     for value, valid in (("wgs84", True), ("32.174 ft/s^2", True), (9.81, True), (True, False), ([9.8], False)):
         scenario = climb | {"world": climb["world"] | {"gravity": value}}
