@@ -15,7 +15,11 @@ from __future__ import annotations
 import copy
 import json
 import math
+import os
 import re
+import shutil
+import subprocess
+import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -561,3 +565,51 @@ def test_the_other_tests_bad_scenarios_are_refused_by_both(
     assert loader is False, messages
     assert schema is bool(OTHER_GAPS.get(name)), messages
     assert OTHER_GAPS.get(name, "") in {"", *GAPS}
+
+
+PATTERN_SAMPLES = [
+    *("5 s", "-5 s", "0 s", "2 min", "95 kt", "174 ft²", "174 ft^2", "174 ft**2", "2 kt / (1000 ft)", "0.1 /deg"),
+    *("5 s⁻¹", "10 µs", "-21.94 °", "50 kg", "1e99 m", "1e999 m", "4 %", " 5 s ", "5\ts", "+.5e-3 h", "6000 ft/min"),
+    *("climb", ".x", "-x", "con", "CON.txt", "com1 .yaml", "a b", "a/b", "a:b", "Überflug", "x\u2028y", "x\x7f"),
+]
+JS_PATTERNS = """
+const [schema, samples] = JSON.parse(require('fs').readFileSync(0, 'utf8'));
+const patterns = new Set();
+(function walk(node) {
+  if (node && typeof node === 'object') {
+    if (typeof node.pattern === 'string') patterns.add(node.pattern);
+    Object.values(node).forEach(walk);
+  }
+})(schema);
+const out = {};
+for (const pattern of patterns) out[pattern] = samples.map((s) => new RegExp(pattern, 'u').test(s));
+console.log(JSON.stringify(out));
+"""
+
+
+def test_the_patterns_match_in_javascript_as_in_python(validator: jsonschema.Draft7Validator) -> None:
+    """The editor matches the patterns with JavaScript's RegExp (with the u flag): the same verdicts as Python's."""
+    if shutil.which("node") is None:
+        pytest.skip("node is not installed: JavaScript's RegExp cannot be compared")
+    stdin = json.dumps([validator.schema, PATTERN_SAMPLES])
+    done = subprocess.run(["node", "-e", JS_PATTERNS], input=stdin, capture_output=True, text=True, check=False)
+    assert done.returncode == 0, done.stderr
+    javascript = json.loads(done.stdout)
+    assert len(javascript) > 20  # one per kind and sign, the name's
+    for pattern, verdicts_js in javascript.items():
+        assert [re.search(pattern, text) is not None for text in PATTERN_SAMPLES] == verdicts_js, pattern
+
+
+def test_the_printed_schema_is_the_same_bytes_whatever_the_hash_seed() -> None:
+    """Nothing in it follows the order of a set (Python orders a set of strings by a per-process hash seed)."""
+    printed = [
+        subprocess.run(
+            [sys.executable, "-m", "flightsim_cli", "schema"],
+            capture_output=True,
+            check=True,
+            env={**os.environ, "PYTHONHASHSEED": seed},
+        ).stdout
+        for seed in ("1", "2")
+    ]
+    assert printed[0] == printed[1]
+    assert json.loads(printed[0])["$schema"] == DRAFT
