@@ -51,6 +51,7 @@ def clear_memory() -> None:
     unit_cache.stored_factors.cache_clear()
     units._cached_factor.cache_clear()
     units._known_unit.cache_clear()
+    units._parse_string.cache_clear()  # a text read before gives its value without converting its unit again
 
 
 @pytest.fixture
