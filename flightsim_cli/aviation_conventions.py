@@ -31,7 +31,8 @@ from flightsim_cli.yaml_source import Section
 
 AirspeedKind = Literal["true_airspeed", "calibrated_airspeed", "mach"]
 FLIGHT_LEVEL_FT = 100.0  # ft of pressure altitude per flight level
-_FLIGHT_LEVEL = re.compile(r"FL(\d{1,3})")
+FLIGHT_LEVEL_DIGITS = "[0-9]{1,3}"  # a flight level's number (ASCII digits: the schema's pattern uses the same)
+_FLIGHT_LEVEL = re.compile(f"FL({FLIGHT_LEVEL_DIGITS})")
 
 
 class FlightLevelError(ValueError):
