@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import math
 import re
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 from flightsim_cli.core.atmosphere import (
     geometric_altitude_m,
@@ -27,7 +27,9 @@ from flightsim_cli.core.atmosphere import (
     true_airspeed_from_calibrated_mps,
 )
 from flightsim_cli.core.conversions import FT_TO_M
-from flightsim_cli.yaml_source import Section
+
+if TYPE_CHECKING:  # the schema imports this module for its flight level's pattern: it reads no YAML
+    from flightsim_cli.yaml_source import Section
 
 AirspeedKind = Literal["true_airspeed", "calibrated_airspeed", "mach"]
 FLIGHT_LEVEL_FT = 100.0  # ft of pressure altitude per flight level
