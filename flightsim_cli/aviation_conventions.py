@@ -22,8 +22,8 @@ import re
 from typing import TYPE_CHECKING, Literal
 
 from flightsim_cli.core.atmosphere import (
+    deviated_state,
     geometric_altitude_m,
-    state_scalar,
     true_airspeed_from_calibrated_mps,
 )
 from flightsim_cli.core.conversions import FT_TO_M
@@ -66,15 +66,17 @@ def wind_components_mps(from_rad: float, speed_mps: float) -> tuple[float, float
     return -speed_mps * math.sin(from_rad), -speed_mps * math.cos(from_rad)
 
 
-def true_airspeed_mps(kind: AirspeedKind, value: float, altitude_msl_m: float) -> float:
+def true_airspeed_mps(
+    kind: AirspeedKind, value: float, altitude_msl_m: float, temperature_deviation_k: float = 0.0
+) -> float:
     """The true airspeed (m/s) of an airspeed of ``kind`` (m/s, or a Mach number) at ``altitude_msl_m`` (m).
 
-    Calibrated airspeed and Mach are converted through the 1976 standard atmosphere there (its pressure and
-    speed of sound); a true airspeed is returned as it is.
+    Calibrated airspeed and Mach are converted through the 1976 standard atmosphere there, ISA + dT
+    (``temperature_deviation_k``, K: its pressure and speed of sound); a true airspeed is returned as it is.
     """
     if kind == "true_airspeed":
         return value
-    _, pressure_pa, _, speed_of_sound_mps = state_scalar(altitude_msl_m)
+    _, pressure_pa, _, speed_of_sound_mps = deviated_state(altitude_msl_m, temperature_deviation_k)
     if kind == "mach":
         return value * speed_of_sound_mps
     return float(true_airspeed_from_calibrated_mps(value, pressure_pa, speed_of_sound_mps))

@@ -422,6 +422,9 @@ def _read_world(section: Section) -> tuple[World, Origin]:
             "density", "is for atmosphere: constant (the standard atmosphere gives the density at each altitude)"
         )
     density = read(section, WORLD, "density")
+    deviation = read(section, WORLD, "temperature_deviation")
+    if atmosphere_name != "isa" and section.has("temperature_deviation"):
+        section.error("temperature_deviation", "is for atmosphere: isa (a constant density has no temperature)")
     origin_section = section.section("origin")
     origin_section.check_keys(ORIGIN)
     origin = Origin(
@@ -430,7 +433,11 @@ def _read_world(section: Section) -> tuple[World, Origin]:
         altitude_m=read(origin_section, ORIGIN, "altitude"),
     )
     gravity = _read_gravity(section, origin.latitude_deg)
-    atmosphere: Atmosphere = StandardAtmosphere() if atmosphere_name == "isa" else ConstantAtmosphere(density)
+    atmosphere: Atmosphere = (
+        StandardAtmosphere(temperature_deviation_k=deviation)
+        if atmosphere_name == "isa"
+        else ConstantAtmosphere(density)
+    )
     world = World(gravity, atmosphere, ground_altitude_m=origin.altitude_m, wind=_read_wind(section.section("wind")))
     return world, origin
 
@@ -811,7 +818,8 @@ def _read_initial_speed(section: Section, world: World, height_m: float) -> floa
         section.error(key, NEEDS_STANDARD_AIR)
         return math.nan
     altitude = world.ground_altitude_m + height_m
-    return true_airspeed_mps("mach" if key == "mach" else "calibrated_airspeed", value, altitude)
+    kind = "mach" if key == "mach" else "calibrated_airspeed"
+    return true_airspeed_mps(kind, value, altitude, world.atmosphere.temperature_deviation_k)
 
 
 def _check_paper_speed(section: Section, model_name: str, world: World, initial: InitialState) -> None:

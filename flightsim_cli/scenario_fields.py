@@ -125,6 +125,15 @@ WORLD = _specs(
         choices=GRAVITY_MODELS,
         minimum=0.0,
     ),
+    FieldSpec(
+        "temperature_deviation",
+        "temperature_difference",
+        "ISA + dT: the standard atmosphere this much warmer at every altitude, its pressure unchanged (isa only)",
+        0.0,
+        minimum=-80.0,
+        maximum=80.0,
+        example="15 K",
+    ),
     FieldSpec("origin", "mapping", "where the world origin is on the map (the log's LocationFix)"),
     FieldSpec("wind", "mapping", "the air's velocity over the ground: mean, shear with height, turbulence"),
 )

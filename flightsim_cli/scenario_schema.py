@@ -203,7 +203,10 @@ def _section_rules() -> dict[str, list[dict[str, Any]]]:
                 "then": {"allOf": [given("from", "speed"), _not_given("east"), _not_given("north")]},
             }
         ],
-        "world": [{"if": given("density"), "then": _is("atmosphere", SECTIONS["world"]["atmosphere"], "constant")}],
+        "world": [
+            {"if": given("density"), "then": _is("atmosphere", SECTIONS["world"]["atmosphere"], "constant")},
+            {"if": given("temperature_deviation"), "then": _is("atmosphere", SECTIONS["world"]["atmosphere"], "isa")},
+        ],
         "world.wind.turbulence": [{"anyOf": [given("severity"), given("sigma_u", "sigma_v", "sigma_w")]}],
         "model": [  # each model's options, and no other model's
             {"if": _is("name", model, other), "then": _not_given(key)}

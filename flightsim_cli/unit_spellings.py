@@ -36,6 +36,7 @@ SPELLINGS: dict[str, tuple[str, ...]] = {
     "acceleration": ("g0", "g_0"),
     "frequency": ("Hz", "hertz", "kHz"),
     "dimensionless": ("%", "percent"),
+    "temperature_difference": ("K", "kelvin", "delta_degC", "delta_degF"),  # not degC: a temperature, refused
 }
 
 # kind (flightsim_cli.units.Kind) -> the forms its unit may take. In a form, {group} is any spelling of the
@@ -57,4 +58,5 @@ FORMS: dict[str, tuple[str, ...]] = {
     "dimensionless": ("{dimensionless}",),
     "lift_slope": ("/{angle}", "{angle}^-1"),
     "shear": ("/{time}", "{time}^-1", "{speed}/{length}", "{speed}/({count}{length})"),
+    "temperature_difference": ("{temperature_difference}",),
 }

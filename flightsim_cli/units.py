@@ -39,6 +39,7 @@ Kind = Literal[
     "dimensionless",
     "lift_slope",
     "shear",
+    "temperature_difference",
 ]
 
 # kind: (SI unit as pint spells it, how the README and messages name it, an example string)
@@ -58,6 +59,7 @@ SI_UNITS: dict[str, tuple[str, str, str]] = {
     "dimensionless": ("dimensionless", "1", "0.4"),
     "lift_slope": ("1 / radian", "1/rad", "0.1 /deg"),  # dC_L/dalpha
     "shear": ("1 / second", "1/s", "2 kt / (1000 ft)"),  # wind change per metre of height, (m/s)/m
+    "temperature_difference": ("kelvin", "K", "15 K"),  # a difference: 15 K or 15 delta_degC, never 15 degC
 }
 
 
@@ -213,7 +215,8 @@ def _pint_factor(units: tuple[tuple[str, int], ...], unit: str) -> float:
 
     pint takes angles as dimensionless (1 rad = 1), so it would read '64 deg' as the number 1.117: an angle is
     also required to be an angle to the same power on both sides (deg/s for rad/s, not Hz; a plain number for
-    C_L, not deg). No kind is a temperature, so an offset unit (degC) never converts.
+    C_L, not deg). A temperature difference is not a temperature: an offset unit (degC, degF), whose 2 degrees
+    are not twice 1, is refused (write K or delta_degC).
     """
     import pint  # noqa: PLC0415 - see _registry
 
@@ -221,6 +224,10 @@ def _pint_factor(units: tuple[tuple[str, int], ...], unit: str) -> float:
     target = registry.parse_units(unit)
     try:
         product = registry.Quantity(1.0)
+        for name, _ in units:  # an offset unit (degC: 2 degC is not twice 1 degC in kelvin) is no factor
+            one, two = (float(registry.Quantity(n, name).to_base_units().magnitude) for n in (1.0, 2.0))
+            if two != 2.0 * one:
+                raise _WrongDimensionError
         for name, power in units:
             product = product * registry.Quantity(1.0, registry.parse_units(name)) ** power
         if _angle_power(product.units) != _angle_power(target):

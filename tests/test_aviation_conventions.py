@@ -202,3 +202,79 @@ def test_headings_are_normalised_to_0_to_360_deg(write_scenario: WriteScenario, 
     s = load_scenario(write_scenario(MINIMAL_SCENARIO + f"  heading: {heading}\n"))
     assert s.initial.heading_rad == pytest.approx(radians, abs=1e-15)
     assert 0.0 <= s.initial.heading_rad < 2.0 * math.pi
+
+
+# --- a non-standard day: ISA + dT ---
+
+G0 = 9.80665
+LAPSE = 0.0065  # K/m', the troposphere's
+
+
+def standard_troposphere(altitude_m: float) -> tuple[float, float]:
+    """Temperature (K) and pressure (Pa) of the 1976 standard's troposphere at a geometric altitude (m)."""
+    h = R0_M * altitude_m / (R0_M + altitude_m)
+    temperature = 288.15 - LAPSE * h
+    return temperature, 101_325.0 * (temperature / 288.15) ** (G0 / (LAPSE * R_AIR))
+
+
+def test_a_standard_day_is_the_standard_atmosphere_bit_for_bit() -> None:
+    from flightsim_cli.core.atmosphere import deviated_state, state_scalar
+
+    for altitude in (-1000.0, 0.0, 914.4, 11_000.0, 25_000.0, 80_000.0):
+        assert deviated_state(altitude, 0.0) == state_scalar(altitude)
+
+
+@pytest.mark.parametrize("deviation", [-20.0, 15.0, 30.0])
+def test_isa_plus_dt_is_warmer_at_the_standard_pressure(deviation: float) -> None:
+    from flightsim_cli.core.atmosphere import deviated_state
+
+    temperature, pressure = standard_troposphere(2000.0)
+    t, p, rho, a = deviated_state(2000.0, deviation)
+    assert (t, p) == pytest.approx((temperature + deviation, pressure), rel=1e-12)
+    assert rho == pytest.approx(pressure / (R_AIR * (temperature + deviation)), rel=1e-12)
+    assert a == pytest.approx(math.sqrt(1.4 * R_AIR * (temperature + deviation)), rel=1e-12)
+
+
+def with_world(world: str, **initial: str) -> str:
+    return with_initial(MINIMAL_SCENARIO.replace("initial:", f"world: {world}\ninitial:"), **initial)
+
+
+def test_a_scenario_flies_the_warm_days_density(write_scenario: WriteScenario) -> None:
+    """The logged density of a flight in ISA + 20 K is p / (R (T + 20 K)) at each logged altitude."""
+    from flightsim_cli.runner import simulate_scenario
+
+    text = with_world("{atmosphere: isa, temperature_deviation: 20 K}", altitude="1000 m", speed="50 m/s")
+    s = load_scenario(write_scenario(text))
+    assert s.world.atmosphere.temperature_deviation_k == 20.0
+    trajectory = simulate_scenario(s).trajectory
+    for altitude, density in zip(trajectory["altitude_m"][::50], trajectory["density_kgpm3"][::50], strict=True):
+        temperature, pressure = standard_troposphere(float(altitude))
+        assert density == pytest.approx(pressure / (R_AIR * (temperature + 20.0)), rel=1e-12)
+
+
+def test_cas_and_mach_convert_through_the_warm_day(write_scenario: WriteScenario) -> None:
+    warm = "{atmosphere: isa, temperature_deviation: 25 delta_degC}"
+    cas = load_scenario(write_scenario(with_world(warm, altitude="3000 ft", calibrated_airspeed="95 kt"), "cas"))
+    standard = load_scenario(
+        write_scenario(with_world("{atmosphere: isa}", altitude="3000 ft", calibrated_airspeed="95 kt"), "std")
+    )
+    temperature, _ = standard_troposphere(3000 * FT)
+    ratio = math.sqrt((temperature + 25.0) / temperature)  # TAS ~ 1/sqrt(rho) at the same pressure
+    assert cas.initial.speed_mps / standard.initial.speed_mps == pytest.approx(ratio, rel=1e-3)
+    mach = load_scenario(write_scenario(with_world(warm, altitude="FL100", mach="0.3"), "mach"))
+    h = 10_000 * FT
+    assert mach.initial.speed_mps == pytest.approx(0.3 * math.sqrt(1.4 * R_AIR * (288.15 - LAPSE * h + 25.0)), rel=1e-9)
+
+
+@pytest.mark.parametrize(
+    ("world", "message"),
+    [
+        ("{atmosphere: isa, temperature_deviation: 15 degC}", "'15 degC' is not a temperature difference"),
+        ("{atmosphere: isa, temperature_deviation: 120 K}", "must be at most 80 K"),
+        ("{temperature_deviation: 15 K}", "is for atmosphere: isa (a constant density has no temperature)"),
+    ],
+)
+def test_what_is_not_a_temperature_deviation(write_scenario: WriteScenario, world: str, message: str) -> None:
+    path = write_scenario(with_world(world, altitude="1000 m", speed="50 m/s"))
+    (line,) = errors(path)
+    assert line.startswith(f"{path}:10: world.temperature_deviation: {message}"), line

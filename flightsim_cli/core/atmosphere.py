@@ -118,11 +118,12 @@ class StandardAtmosphere:
     """
 
     name: str = "isa"
+    temperature_deviation_k: float = 0.0  # ISA + dT: a day this much warmer (K) at every altitude (deviated_state)
 
     def density_kgpm3(self, altitude_msl_m: ArrayOrFloat) -> ArrayOrFloat:
         """Density (kg/m^3) at geometric altitude ``altitude_msl_m`` (m): a float, or an array (:meth:`state`)."""
         if isinstance(altitude_msl_m, float | int):
-            return state_scalar(float(altitude_msl_m))[2]  # type: ignore[return-value]
+            return deviated_state(float(altitude_msl_m), self.temperature_deviation_k)[2]  # type: ignore[return-value]
         return self.state(altitude_msl_m).density_kgpm3  # type: ignore[return-value]
 
     def state(self, altitude_msl_m: ArrayOrFloat) -> AtmosphereState:
@@ -131,16 +132,16 @@ class StandardAtmosphere:
         :func:`state_scalar` at every altitude of an array, in a compiled loop (the same equations).
         """
         z = np.asarray(altitude_msl_m, dtype=float)
-        columns = compiled(_state_columns)(np.ascontiguousarray(z.reshape(-1)))
+        columns = compiled(_state_columns)(np.ascontiguousarray(z.reshape(-1)), float(self.temperature_deviation_k))
         temperature, pressure, density, speed_of_sound = (column.reshape(z.shape) for column in columns)
         return AtmosphereState(temperature, pressure, density, speed_of_sound)
 
 
-def _state_columns(altitude_msl_m: np.ndarray) -> np.ndarray:
-    """Rows T (K), p (Pa), rho (kg/m^3), a (m/s) of :func:`state_scalar` at each altitude (m): a compiled loop."""
+def _state_columns(altitude_msl_m: np.ndarray, temperature_deviation_k: float) -> np.ndarray:
+    """Rows T (K), p (Pa), rho (kg/m^3), a (m/s) of :func:`deviated_state` at each altitude (m): a compiled loop."""
     out = np.empty((4, altitude_msl_m.size))
     for i in range(altitude_msl_m.size):
-        out[0, i], out[1, i], out[2, i], out[3, i] = state_scalar(altitude_msl_m[i])
+        out[0, i], out[1, i], out[2, i], out[3, i] = deviated_state(altitude_msl_m[i], temperature_deviation_k)
     return out
 
 
@@ -159,14 +160,31 @@ def state_scalar(altitude_msl_m: float) -> tuple[float, float, float, float]:
         i += 1
     t_b, p_b, lapse = LAYER_TEMPERATURE_K[i], LAYER_PRESSURE_PA[i], LAYER_LAPSE_K_PER_M[i]
     dh = h - LAYER_BASE_M[i]
-    temperature = t_b + lapse * dh
-    pressure = _layer_pressure(p_b, t_b, lapse, dh)
+    return gas_state(t_b + lapse * dh, _layer_pressure(p_b, t_b, lapse, dh))
+
+
+@kernel
+def gas_state(temperature_k: float, pressure_pa: float) -> tuple[float, float, float, float]:
+    """Temperature (K), pressure (Pa), density rho = p / (R T) (eq. 42) and speed of sound sqrt(gamma R T) (eq. 50)."""
     return (
-        temperature,
-        pressure,
-        pressure / (R_AIR_J_PER_KG_K * temperature),
-        math.sqrt(GAMMA_AIR * R_AIR_J_PER_KG_K * temperature),
+        temperature_k,
+        pressure_pa,
+        pressure_pa / (R_AIR_J_PER_KG_K * temperature_k),
+        math.sqrt(GAMMA_AIR * R_AIR_J_PER_KG_K * temperature_k),
     )
+
+
+@kernel
+def deviated_state(altitude_msl_m: float, temperature_deviation_k: float) -> tuple[float, float, float, float]:
+    """:func:`state_scalar` of a non-standard day, ISA + dT: the temperature dT (K) warmer at every altitude (m).
+
+    The convention of aircraft performance: the altitude is the pressure altitude, the pressure the standard's
+    there, the temperature T_std + dT, so the density p / (R T) and the speed of sound change (eqs. 42, 50).
+    The true height of a pressure level in warm air (higher by about dT / T) is not modelled: flightsim's
+    altitudes are the standard's. With dT = 0 it is :func:`state_scalar`, bit for bit.
+    """
+    temperature, pressure, _, _ = state_scalar(altitude_msl_m)
+    return gas_state(temperature + temperature_deviation_k, pressure)
 
 
 # --- air data: true, calibrated airspeed and Mach number ----------------------------------------------------

@@ -52,7 +52,7 @@ from typing import Literal, NamedTuple
 
 import numpy as np
 
-from flightsim_cli.core.atmosphere import calibrated_airspeed_mps, state_scalar
+from flightsim_cli.core.atmosphere import calibrated_airspeed_mps, deviated_state
 from flightsim_cli.core.channels import (
     CHANNEL_BANK,
     CHANNEL_PITCH,
@@ -187,7 +187,9 @@ def air_state(
     sound = cas = standard_density = math.nan
     standard = air.atmosphere == ATMOSPHERE_ISA
     if standard or standard_air_data:
-        _, pressure, standard_density, sound = state_scalar(air.ground_altitude_m + height_m)
+        _, pressure, standard_density, sound = deviated_state(
+            air.ground_altitude_m + height_m, air.temperature_deviation_k
+        )
         cas = calibrated_airspeed_mps(true_airspeed_mps, pressure, sound)
     density = standard_density if standard else density_at(air, height_m)
     return AirState(

@@ -6,7 +6,7 @@ import math
 from dataclasses import dataclass, field
 from typing import NamedTuple
 
-from flightsim_cli.core.atmosphere import Atmosphere, ConstantAtmosphere, StandardAtmosphere, state_scalar
+from flightsim_cli.core.atmosphere import Atmosphere, ConstantAtmosphere, StandardAtmosphere, deviated_state
 from flightsim_cli.core.engine import ThrustTable
 from flightsim_cli.core.gravity import STANDARD_GRAVITY, ConstantGravity, Gravity, NormalGravity, normal_gravity_mps2
 from flightsim_cli.core.jit import kernel
@@ -169,6 +169,7 @@ class AirConstants(NamedTuple):
     g_mps2: float  # the constant g, or normal gravity on the ellipsoid at the origin's latitude (m/s^2)
     c1_per_m: float  # normal gravity's height coefficients (0 for a constant g)
     c2_per_m2: float
+    temperature_deviation_k: float  # the standard atmosphere's ISA + dT (K; 0 for a standard day or constant air)
 
 
 class UnknownWorldError(TypeError):
@@ -179,9 +180,9 @@ def air_constants(world: World) -> AirConstants:
     """The :class:`AirConstants` of ``world``: its atmosphere and gravity must be the core's own kinds."""
     atmosphere, gravity = world.atmosphere, world.gravity
     if isinstance(atmosphere, ConstantAtmosphere):
-        air = (ATMOSPHERE_CONSTANT, float(atmosphere.density))
+        air = (ATMOSPHERE_CONSTANT, float(atmosphere.density), 0.0)
     elif isinstance(atmosphere, StandardAtmosphere):
-        air = (ATMOSPHERE_ISA, math.nan)
+        air = (ATMOSPHERE_ISA, math.nan, float(atmosphere.temperature_deviation_k))
     else:
         raise UnknownWorldError(f"the flight equations know the constant and the 1976 atmosphere, not {atmosphere!r}")
     if isinstance(gravity, ConstantGravity):
@@ -190,7 +191,7 @@ def air_constants(world: World) -> AirConstants:
         g = (GRAVITY_NORMAL, *gravity.coefficients)
     else:
         raise UnknownWorldError(f"the flight equations know a constant and WGS 84 normal gravity, not {gravity!r}")
-    return AirConstants(air[0], air[1], float(world.ground_altitude_m), *g)
+    return AirConstants(air[0], air[1], float(world.ground_altitude_m), *g, air[2])
 
 
 @kernel
@@ -198,7 +199,7 @@ def density_at(air: AirConstants, height_m: float) -> float:
     """The air's density (kg/m^3) at ``height_m`` (m above the ground): the constant one, or the 1976 standard's."""
     if air.atmosphere == ATMOSPHERE_CONSTANT:
         return air.density_kgpm3
-    return state_scalar(air.ground_altitude_m + height_m)[2]
+    return deviated_state(air.ground_altitude_m + height_m, air.temperature_deviation_k)[2]
 
 
 @kernel
