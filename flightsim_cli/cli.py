@@ -51,15 +51,21 @@ RUN_LIMITS = ("max_steps", "max_memory_bytes", "max_commands")  # the limits a f
 
 
 def load_all(
-    paths: tuple[Path, ...], limits: Limits = DEFAULT_LIMITS, *, plot: bool = True, compared: bool = False
+    paths: tuple[Path, ...],
+    limits: Limits = DEFAULT_LIMITS,
+    *,
+    plot: bool = True,
+    compared: bool = False,
+    model: str | None = None,
 ) -> list[Scenario]:
     """Load every scenario (all problems of all files reported at once; exit 2 if any), each within ``limits``.
 
-    ``plot``: the figure may be drawn; ``compared``: each log is read back and compared (their memory counts).
+    ``plot``: the figure may be drawn; ``compared``: each log is read back and compared (their memory counts);
+    ``model``: every scenario is flown by this model instead of its own.
     """
     from flightsim_cli.scenario import load_scenario
 
-    load = functools.partial(load_scenario, work_limits=limits, plot=plot, compared=compared)
+    load = functools.partial(load_scenario, work_limits=limits, plot=plot, compared=compared, model=model)
     return load_inputs(paths, load)
 
 
@@ -187,6 +193,17 @@ def one_blas_thread() -> None:
         os.environ["OPENBLAS_NUM_THREADS"] = "1"
 
 
+def _model_name(_ctx: click.Context, _param: click.Parameter, value: str | None) -> str | None:
+    """``--model``: one of the scenario format's model names (looked up only when given: they import the core)."""
+    if value is None:
+        return None
+    from flightsim_cli.scenario_fields import MODEL_NAMES
+
+    if value not in MODEL_NAMES:
+        raise click.BadParameter(f"{value!r} is not one of {', '.join(MODEL_NAMES)}")
+    return value
+
+
 @main.command()
 @click.argument("scenarios", nargs=-1, required=True, type=InputFile)
 @output_dir_option("the logs and figures")
@@ -205,6 +222,13 @@ def one_blas_thread() -> None:
     help="Also write the summary figures of every run to this JSON file.",
 )
 @click.option("-q", "--quiet", is_flag=True, help="Print only errors.")
+@click.option(
+    "--model",
+    default=None,
+    callback=_model_name,
+    help="Fly every scenario with this model instead of its own: a name of model.name (jsbsim: JSBSim's model "
+    "of the aircraft, which must name a JSBSim aircraft).",
+)
 @limit_options(*RUN_LIMITS)
 def run(
     scenarios: tuple[Path, ...],
@@ -214,6 +238,7 @@ def run(
     plot_format: str | None,
     summary_json: Path | None,
     quiet: bool,
+    model: str | None,
     limits: Limits,
 ) -> None:
     """Run SCENARIOS (YAML files): write NAME.mcap and NAME.png into the output folder, print a summary.
@@ -223,13 +248,14 @@ def run(
     from flightsim_cli.runner import output_files
     from flightsim_cli.summary import write_summary_json
 
-    loaded = load_all(scenarios, limits, plot=not no_plot)
+    loaded = load_all(scenarios, limits, plot=not no_plot, model=model)
     if plot_format is not None:
         from dataclasses import replace
 
         loaded = [replace(s, outputs=replace(s.outputs, plot_format=plot_format)) for s in loaded]
     outputs = [p for s in loaded for p in output_files(s, output_dir, log=not no_log, plot=not no_plot)]
     check_outputs([*outputs, summary_json])
+    check_jsbsim_runs(loaded)
     summaries: list[RunSummary] = []  # a run's trajectory is let go once it is written and printed
     interrupted = False
     for scenario in loaded:
@@ -248,6 +274,23 @@ def run(
             fail(f"cannot write the summary: {error}", EXIT_FAILED)
     if interrupted:
         raise SystemExit(interruption.exit_code())
+
+
+def check_jsbsim_runs(scenarios: list[Scenario]) -> None:
+    """Exit 2 before anything is flown or written if JSBSim cannot fly one of the model-jsbsim ``scenarios``.
+
+    JSBSim is set up and trimmed for each (milliseconds), as its run will be: a trim that fails is bad input.
+    """
+    flown = [s for s in scenarios if s.model_name == "jsbsim"]
+    if not flown:
+        return
+    from flightsim_cli.validation.jsbsim_scenario import ScenarioRefusedError, check_scenario
+
+    for scenario in flown:
+        try:
+            check_scenario(scenario)
+        except ScenarioRefusedError as error:
+            fail(f"{scenario.path}: model jsbsim: {error}; no output written")
 
 
 def _run_one(scenario: Scenario, output_dir: Path, *, log: bool, plot: bool) -> RunOutcome:
@@ -274,6 +317,9 @@ def _print_outcome(outcome: RunOutcome) -> None:
 
     click.echo(f"{outcome.scenario.path}:")
     click.echo(format_table(outcome.summary))
+    for event in outcome.result.trajectory.events:
+        if event.kind == "warning":
+            click.echo(f"  warning at {event.time_s:.2f} s: {event.text}")
     for label, path in (("log", outcome.log_path), ("figure", outcome.figure_path)):
         if path is not None:
             click.echo(f"  {label:<20}  {path}")

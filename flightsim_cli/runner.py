@@ -58,13 +58,13 @@ def describe_command(command: Command) -> str:
     return _DESCRIPTIONS[type(command)](command)
 
 
-def run_events(scenario: Scenario, result: SimulationResult) -> tuple[Event, ...]:
-    """Start, control and end events of a run, in time order, for the log."""
+def run_events(scenario: Scenario, result: SimulationResult, warnings: tuple[Event, ...] = ()) -> tuple[Event, ...]:
+    """Start, control (and ``warnings``: what a model could not fly) and end events of a run, in time order."""
     end_s = float(result.trajectory.time_s[-1])
-    events = [Event(0.0, "start", f"start of {scenario.name}: model {scenario.model_name}, {scenario.integrator}")]
-    controls = [(c.time_s, describe_command(c)) for c in scenario.commands]
-    controls += [(h.time_s, describe_hold(h)) for h in scenario.holds]
-    events += [Event(t, "control", text) for t, text in sorted(controls, key=lambda c: c[0]) if t <= end_s]
+    events = [Event(0.0, "start", f"start of {scenario.name}: model {scenario.model_name}, {integrator_of(scenario)}")]
+    controls = [Event(c.time_s, "control", describe_command(c)) for c in scenario.commands]
+    controls += [Event(h.time_s, "control", describe_hold(h)) for h in scenario.holds]
+    events += [e for e in sorted([*controls, *warnings], key=lambda e: e.time_s) if e.time_s <= end_s]
     if result.termination == "ground_contact":
         speed = float(result.trajectory["speed_mps"][-1])
         events.append(Event(end_s, "ground_contact", f"ground contact at t = {end_s:.3f} s, speed {speed:.2f} m/s"))
@@ -75,14 +75,28 @@ def run_events(scenario: Scenario, result: SimulationResult) -> tuple[Event, ...
     return tuple(events)
 
 
+def integrator_of(scenario: Scenario) -> str:
+    """The integrator that flies ``scenario``: the scenario's, or JSBSim's own for model jsbsim."""
+    return "jsbsim" if scenario.model_name == "jsbsim" else scenario.integrator
+
+
 def run_metadata(scenario: Scenario, result: SimulationResult) -> dict[str, str]:
-    """The run's description for the log's metadata (the writer adds the versions and the origin)."""
+    """The run's description for the log's metadata (the writer adds the versions and the origin).
+
+    A JSBSim run adds JSBSim's version and aircraft (``jsbsim_version``, ``jsbsim_aircraft``).
+    """
+    jsbsim = {}
+    if scenario.model_name == "jsbsim":
+        from flightsim_cli.validation.jsbsim_flight import jsbsim_version  # noqa: PLC0415 - only JSBSim runs need it
+
+        jsbsim = {"jsbsim_version": jsbsim_version(), "jsbsim_aircraft": scenario.jsbsim_aircraft}
     return {
         "scenario": scenario.name,
         "description": scenario.description,
         "model": scenario.model_name,
         "model_options": ", ".join(f"{k}={v}" for k, v in scenario.model_options),
-        "integrator": scenario.integrator,
+        **jsbsim,
+        "integrator": integrator_of(scenario),
         "dt_s": repr(scenario.dt_s),
         "duration_s": repr(scenario.duration_s),
         "log_every_steps": str(scenario.log_every_steps),
@@ -92,7 +106,17 @@ def run_metadata(scenario: Scenario, result: SimulationResult) -> dict[str, str]
 
 
 def simulate_scenario(scenario: Scenario, progress: Callable[[float], None] | None = None) -> SimulationResult:
-    """Fly ``scenario``; raises ``SimulationDivergedError`` on a non-finite state."""
+    """Fly ``scenario``; raises ``SimulationDivergedError`` on a non-finite state.
+
+    Model jsbsim is flown by JSBSim (:func:`flightsim_cli.validation.jsbsim_scenario.fly_scenario`, which also
+    raises its ``ScenarioRefusedError``); its warnings join the events.
+    """
+    if scenario.model_name == "jsbsim":
+        from flightsim_cli.validation.jsbsim_scenario import fly_scenario  # noqa: PLC0415 - imports jsbsim
+
+        flown = fly_scenario(scenario)
+        events = run_events(scenario, flown.result, flown.warnings)
+        return replace(flown.result, trajectory=replace(flown.result.trajectory, events=events))
     inputs = scenario.inputs()
     result = simulate(
         scenario.model(),
@@ -159,7 +183,7 @@ def figure_title(scenario: Scenario) -> str:
     options = ", ".join(f"{key} {value}" for key, value in scenario.model_options)
     return (
         f"{scenario.name}: {scenario.aircraft.name}, {scenario.model_name} model ({options}), "
-        f"{scenario.integrator}, dt = {scenario.dt_s:g} s"
+        f"{integrator_of(scenario)}, dt = {scenario.dt_s:g} s"
     )
 
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import difflib
 import functools
+import importlib.util
 import math
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -150,6 +151,7 @@ class Scenario:
     initial_throttle: float | None = None  # None: the scenario flies by thrust; else by the engine's throttle
     holds: tuple[HoldCommand, ...] = ()
     trim: TrimmedFlight | None = None  # the trim of initial.trim, if the scenario asks for one
+    jsbsim_aircraft: str = ""  # the JSBSim aircraft of the preset or aircraft.jsbsim ('' when none is named)
 
     def flight_world(self) -> World:
         """The world to fly in: :attr:`world` with its turbulence series generated (the loader only describes it).
@@ -216,8 +218,15 @@ class Scenario:
 def build_model(
     name: str, options: tuple[tuple[str, str], ...], aircraft: Aircraft, world: World
 ) -> PaperModel | PointMassModel:
-    """The flight model ``name`` with its options (``model.*``), flying ``aircraft`` in ``world``."""
+    """The flight model ``name`` with its options (``model.*``), flying ``aircraft`` in ``world``.
+
+    For ``jsbsim`` (flown by :mod:`flightsim_cli.validation.jsbsim_scenario`, not by this loop) it is the
+    point-mass model with the aircraft's polar: the loader trims it to check ``initial.trim`` and to find the
+    trim's flight-path angle and bank, at which JSBSim then trims itself.
+    """
     settings = dict(options)
+    if name == "jsbsim":
+        return PointMassModel(aircraft, world, aerodynamics="polar")
     if name == "point-mass":
         return PointMassModel(aircraft, world, aerodynamics=settings["aerodynamics"])  # type: ignore[arg-type]
     return PaperModel(aircraft, world, forward_axis=settings["forward_axis"])  # type: ignore[arg-type]
@@ -241,7 +250,12 @@ def read(section: Section, specs: dict[str, FieldSpec], key: str, **bounds: floa
 
 
 def load_scenario(
-    path: Path, work_limits: Limits = DEFAULT_LIMITS, *, plot: bool = True, compared: bool = False
+    path: Path,
+    work_limits: Limits = DEFAULT_LIMITS,
+    *,
+    plot: bool = True,
+    compared: bool = False,
+    model: str | None = None,
 ) -> Scenario:
     """Read, validate and convert a scenario file; raises :class:`InputFileError` listing every problem.
 
@@ -249,14 +263,19 @@ def load_scenario(
     integration steps, its memory (with the figure if ``plot``; with its log read back if ``compared``), its
     script's length, and the file's size before it is read. Nothing is simulated: the turbulence series is
     described, not generated. The trim of ``initial.trim`` is computed (milliseconds): a trim that does not
-    exist is bad input.
+    exist is bad input. ``model``: fly it with this model instead of the file's (``flightsim run --model``).
     """
     _check_file_size(path, work_limits)
-    return scenario_from_document(load_document(path), work_limits, plot=plot, compared=compared)
+    return scenario_from_document(load_document(path), work_limits, plot=plot, compared=compared, model=model)
 
 
 def scenario_from_document(
-    document: Document, work_limits: Limits = DEFAULT_LIMITS, *, plot: bool = True, compared: bool = False
+    document: Document,
+    work_limits: Limits = DEFAULT_LIMITS,
+    *,
+    plot: bool = True,
+    compared: bool = False,
+    model: str | None = None,
 ) -> Scenario:
     """The scenario of a parsed file, validated and converted as :func:`load_scenario` does (its size aside).
 
@@ -273,10 +292,12 @@ def scenario_from_document(
     _check_steps(root, duration, dt, work_limits)
     name = read(root, TOP, "name") if root.has("name") else path.stem
     _check_name(root, name)
-    model_name, model_options = _read_model(root)
+    model_name, model_options = _read_model(root, model)
     world_section = root.section("world")
     world, origin = _read_world(world_section)
-    aircraft = _read_aircraft(root, document, model_name, dict(model_options).get("aerodynamics", ""))
+    aircraft, jsbsim_name = _read_aircraft(root, document, model_name, dict(model_options).get("aerodynamics", ""))
+    if model_name == "jsbsim":
+        _check_jsbsim_aircraft(root, jsbsim_name)
     initial_section = root.section("initial", required=True)
     initial, thrust, throttle = _read_initial(initial_section, world)
     _check_paper_speed(initial_section, model_name, world, initial)
@@ -293,6 +314,8 @@ def scenario_from_document(
     holds += script_holds
     throttle = _thrust_mode(initial_section, aircraft, use, throttle)
     trimmed = None
+    if model_name == "jsbsim" and initial_section.has("trim") and aircraft.polar is None:
+        initial_section.error("trim", "model jsbsim trims where the aircraft's polar trims: the aircraft has none")
     if initial_section.has("trim") and not document.errors:
         model = build_model(model_name, model_options, aircraft, world)
         trimmed, initial, thrust, throttle = _apply_trim(initial_section, model, initial, limits, use)
@@ -324,6 +347,7 @@ def scenario_from_document(
         initial_throttle=throttle,
         holds=tuple(holds),
         trim=trimmed,
+        jsbsim_aircraft=jsbsim_name,
     )
     _check_memory(root, scenario.estimate(figure=plot, compared=compared), work_limits)
     document.raise_if_errors()
@@ -392,10 +416,14 @@ def _check_name(root: Section, name: str) -> None:
         root.error("name", f"{default} {problem}: rename the file or give a 'name'")
 
 
-def _read_model(root: Section) -> tuple[str, tuple[tuple[str, str], ...]]:
-    """The model's name and its options (each model has its own: ``MODEL_OPTIONS``)."""
-    if isinstance(root.data.get("model"), str):  # the short form, model: NAME, reported as "model"
-        section = Section(root.document, (), {"model": root.data["model"]})
+def _read_model(root: Section, override: str | None = None) -> tuple[str, tuple[tuple[str, str], ...]]:
+    """The model's name and its options (each model has its own: ``MODEL_OPTIONS``).
+
+    ``override``: a model named on the command line, in place of the file's (with its options' defaults).
+    """
+    value = override or root.data.get("model")
+    if isinstance(value, str):  # the short form, model: NAME, reported as "model"
+        section = Section(root.document, (), {"model": value})
         name = read(section, {"model": MODEL["name"]}, "model")
         return name, tuple((key, MODEL[key].default) for key in MODEL_OPTIONS.get(name, ()))
     section = root.section("model")
@@ -563,9 +591,10 @@ def _read_turbulence(section: Section, initial: InitialState, duration_s: float)
     return DrydenTurbulence(parameters, initial.heading_rad, duration_s, step, seed)
 
 
-def _read_aircraft(root: Section, document: Document, model_name: str, aerodynamics: str) -> Aircraft:
+def _read_aircraft(root: Section, document: Document, model_name: str, aerodynamics: str) -> tuple[Aircraft, str]:
     """The aircraft mapping, or a preset name, or a mapping that starts from a preset and overrides fields.
 
+    Returned with its JSBSim name (``jsbsim``, '' when neither the scenario nor the preset gives one).
     A field given in the scenario is read (and reported) there; one taken from the preset, in the preset.
     The paper's C_L, C_D and A are required by the paper model (and the point-mass model with ``aerodynamics:
     fixed``), the polar by the point-mass model; fields that are given are checked whichever model flies.
@@ -578,7 +607,7 @@ def _read_aircraft(root: Section, document: Document, model_name: str, aerodynam
     section.check_keys(AIRCRAFT)
     preset = _load_preset(section, document.path) if section.has("preset") else None
     if section.has("preset") and preset is None:
-        return Aircraft("unknown", math.nan, math.nan, math.nan, math.nan, math.nan)
+        return Aircraft("unknown", math.nan, math.nan, math.nan, math.nan, math.nan), ""
 
     def get(key: str, **bounds: float) -> float:
         owner = preset if preset is not None and key not in section.data and key in preset.data else section
@@ -591,12 +620,15 @@ def _read_aircraft(root: Section, document: Document, model_name: str, aerodynam
     needed = dict.fromkeys(PAPER_FIELDS, "the paper model" if model_name == "paper" else "aerodynamics: fixed")
     if model_name not in MODEL_NAMES or (model_name == "point-mass" and aerodynamics not in AERODYNAMICS):
         needed = {}  # the model is wrong already: no requirement to report on top
+    elif model_name == "jsbsim":
+        needed = {}  # JSBSim has its own aerodynamics (a polar, if given, lets the loader check a trim)
     elif not paper_aero:
         needed = dict.fromkeys(
             POLAR_FIELDS[:3] + POLAR_FIELDS[4:], "the point-mass model (or model.aerodynamics: fixed)"
         )
     name = section.data.get("name") or (preset.data.get("name") or preset.document.path.stem if preset else "aircraft")
-    return Aircraft(
+    jsbsim_owner = preset if preset is not None and "jsbsim" not in section.data else section
+    aircraft = Aircraft(
         name=str(name),
         mass_kg=get("mass", exclusive_minimum=0.0),
         wing_area_m2=get("wing_area", exclusive_minimum=0.0),
@@ -606,6 +638,38 @@ def _read_aircraft(root: Section, document: Document, model_name: str, aerodynam
         polar=_read_polar(get, section),
         engine=_read_engine(preset if preset is not None and "engine" not in section.data else section),
     )
+    return aircraft, str(read(jsbsim_owner, AIRCRAFT, "jsbsim") or "")
+
+
+def jsbsim_aircraft_folder() -> Path | None:
+    """The folder of the aircraft the jsbsim package ships, found without importing it (None: not installed)."""
+    spec = importlib.util.find_spec("jsbsim")
+    if spec is None or spec.origin is None:
+        return None
+    return Path(spec.origin).parent / "aircraft"
+
+
+def _check_jsbsim_aircraft(root: Section, name: str) -> None:
+    """Model jsbsim needs an aircraft JSBSim ships (``aircraft/NAME/NAME.xml`` in the jsbsim package)."""
+    if not name:
+        root.error(
+            "model",
+            "model jsbsim needs an aircraft that JSBSim has: give aircraft.jsbsim (e.g. c172p) or a preset with a "
+            "jsbsim field",
+        )
+        return
+    folder = jsbsim_aircraft_folder()
+    if folder is not None and not (folder / name / f"{name}.xml").is_file():
+        where = root.section("aircraft") if isinstance(root.data.get("aircraft"), dict) else root
+        where.error(
+            "jsbsim" if where is not root else "aircraft",
+            f"JSBSim has no aircraft {name!r} (the jsbsim package ships {', '.join(_shipped(folder))})",
+        )
+
+
+def _shipped(folder: Path) -> list[str]:
+    """The aircraft names in JSBSim's aircraft ``folder``, sorted."""
+    return sorted(p.name for p in folder.iterdir() if (p / f"{p.name}.xml").is_file())
 
 
 def _read_quantities(section: Section, key: str, kind: Kind) -> list[float]:
@@ -720,10 +784,9 @@ def load_aircraft_preset(path: Path) -> tuple[Aircraft, str]:
     :class:`InputFileError` with every problem of the file.
     """
     holder = Document(path, "", {"aircraft": {"preset": path.name}})  # a field missing from it is reported there
-    aircraft = _read_aircraft(Section(holder, (), holder.data), holder, "point-mass", "polar")
+    aircraft, jsbsim = _read_aircraft(Section(holder, (), holder.data), holder, "point-mass", "polar")
     holder.raise_if_errors()
-    jsbsim = load_document(path).data.get("jsbsim") or ""
-    return aircraft, str(jsbsim)
+    return aircraft, jsbsim
 
 
 def _load_preset(section: Section, scenario_path: Path) -> Section | None:

@@ -43,7 +43,7 @@ def _specs(*fields: FieldSpec) -> dict[str, FieldSpec]:
 
 
 INTEGRATOR_NAMES = tuple(INTEGRATORS)
-MODEL_NAMES = ("paper", "point-mass")
+MODEL_NAMES = ("paper", "point-mass", "jsbsim")
 ATMOSPHERES = ("constant", "isa")
 GRAVITY_MODELS = ("wgs84",)  # world.gravity: a constant acceleration, or one of these models
 SEVERITIES = ("light", "moderate", "severe")

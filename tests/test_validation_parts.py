@@ -263,7 +263,7 @@ def sensed(**changes: float) -> Sensors:
 
 
 def test_on_target_the_autopilot_holds_the_trim() -> None:
-    pilot = Autopilot(Targets(0.0, 95.0, 3000.0, 0.7), TRIM)
+    pilot = Autopilot(Targets(0.0, 95.0, 3000.0, 0.7, throttle_airspeed_kt=95.0), TRIM)
     commands = pilot.step(sensed(), 1 / 120)
     assert (commands.elevator, commands.aileron, commands.rudder, commands.throttle) == pytest.approx(
         (0.0, TRIM.aileron, TRIM.rudder, TRIM.throttle)
@@ -273,7 +273,7 @@ def test_on_target_the_autopilot_holds_the_trim() -> None:
 def test_the_loops_push_the_right_way() -> None:
     """JSBSim's conventions: + aileron rolls right, + elevator pitches down, + rudder yaws left."""
     dt = 1 / 120
-    turn = Targets(bank_deg=30.0, airspeed_kt=95.0, altitude_ft=3000.0, throttle=0.7)
+    turn = Targets(bank_deg=30.0, airspeed_kt=95.0, altitude_ft=3000.0, throttle=0.7, throttle_airspeed_kt=95.0)
     assert Autopilot(turn, TRIM).step(sensed(), dt).aileron > TRIM.aileron  # roll right into the bank
     assert Autopilot(turn, TRIM).step(sensed(bank_deg=30.0, altitude_ft=2900.0), dt).elevator < 0.0  # climb back
     assert Autopilot(turn, TRIM).step(sensed(bank_deg=30.0, airspeed_kt=90.0), dt).throttle > TRIM.throttle
@@ -282,10 +282,12 @@ def test_the_loops_push_the_right_way() -> None:
     slow = Autopilot(climb, TRIM).step(sensed(airspeed_kt=70.0), dt)
     assert slow.elevator > 0.0  # too slow in a climb: nose down
     assert slow.throttle == 1.0  # the climb's throttle is fixed
+    attitude = Targets(bank_deg=0.0, airspeed_kt=76.0, altitude_ft=3000.0, throttle=1.0, pitch_deg=5.0)
+    assert Autopilot(attitude, TRIM).step(sensed(pitch_deg=2.0, altitude_ft=3500.0), dt).elevator < 0.0  # nose up
 
 
 def test_a_saturated_throttle_does_not_wind_up() -> None:
-    turn = Targets(bank_deg=0.0, airspeed_kt=95.0, altitude_ft=3000.0, throttle=0.7)
+    turn = Targets(bank_deg=0.0, airspeed_kt=95.0, altitude_ft=3000.0, throttle=0.7, throttle_airspeed_kt=95.0)
     pilot = Autopilot(turn, TRIM, Gains(speed_throttle_p=0.05, speed_throttle_i=0.02))
     for _ in range(1200):  # 10 s at 20 kt too slow: the throttle is at 1 all the time
         assert pilot.step(sensed(airspeed_kt=75.0), 1 / 120).throttle == 1.0

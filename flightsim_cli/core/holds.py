@@ -389,13 +389,18 @@ def pitch_command(k: ControlConstants, h: np.ndarray, air: AirState, dt_s: float
 
 
 @kernel
+def heading_bank_rad(g: HoldGains, target_rad: float, heading_rad: float) -> float:
+    """The heading hold's bank (rad): clip(K_psi wrap(psi_t - psi), +-phi_max,heading); headings in rad."""
+    command = g.heading_bank_p * wrap_rad(target_rad - heading_rad)
+    return min(max(command, -g.max_heading_bank_rad), g.max_heading_bank_rad)
+
+
+@kernel
 def bank_command(k: ControlConstants, h: np.ndarray, air: AirState) -> float:
     """The bank hold's command (rad): the bank held, or the heading hold's bank."""
     if int(h[BANK_HOLD]) == BANK_ANGLE:
         return h[BANK_TARGET]
-    g = k.gains
-    command = g.heading_bank_p * wrap_rad(h[BANK_TARGET] - air.heading_rad)
-    return min(max(command, -g.max_heading_bank_rad), g.max_heading_bank_rad)
+    return heading_bank_rad(k.gains, h[BANK_TARGET], air.heading_rad)
 
 
 @kernel

@@ -109,14 +109,19 @@ class Commands:
 class Targets:
     """What the autopilot holds: bank (deg), airspeed (kt), altitude (ft; ``None`` in a climb), throttle.
 
-    In a climb ``altitude_ft`` is None and pitch holds the airspeed at the fixed ``throttle``; in a level turn
-    pitch holds the altitude and the throttle holds the airspeed (``throttle`` is then unused).
+    Pitch: with ``pitch_deg`` given it holds that attitude; else with ``altitude_ft`` the altitude; else the
+    airspeed ``airspeed_kt``. Throttle: with ``throttle_airspeed_kt`` given it holds that airspeed (kt), else it
+    is ``throttle``. A climb: pitch holds the airspeed at a fixed ``throttle``; a level turn: pitch holds the
+    altitude and the throttle the airspeed. (Scenarios flown by JSBSim, :mod:`flightsim_cli.validation.
+    jsbsim_scenario`, change the targets from step to step; the integrators carry on.)
     """
 
     bank_deg: float
     airspeed_kt: float
     altitude_ft: float | None
     throttle: float
+    pitch_deg: float | None = None
+    throttle_airspeed_kt: float | None = None
 
 
 def clamp(value: float, low: float, high: float) -> float:
@@ -157,6 +162,8 @@ class Autopilot:
     def pitch_command_deg(self, sensors: Sensors, dt_s: float) -> float:
         """The pitch attitude (deg) the outer loop asks for: airspeed by pitch (climb), altitude by pitch (turn)."""
         g, t = self.gains, self.targets
+        if t.pitch_deg is not None:
+            return t.pitch_deg
         if t.altitude_ft is None:
             error = t.airspeed_kt - sensors.airspeed_kt  # too slow: a positive error, nose down
             integral = self._outer.update(error, dt_s)
@@ -186,8 +193,8 @@ class Autopilot:
         rudder = trim.rudder - (g.sideslip_p * beta + g.sideslip_i * beta_integral)
 
         throttle = t.throttle
-        if t.altitude_ft is not None:
-            speed_error = t.airspeed_kt - sensors.airspeed_kt
+        if t.throttle_airspeed_kt is not None:
+            speed_error = t.throttle_airspeed_kt - sensors.airspeed_kt
             speed_integral = self._throttle.update(speed_error, dt_s, last.throttle)
             throttle = trim.throttle + g.speed_throttle_p * speed_error + g.speed_throttle_i * speed_integral
 

@@ -218,8 +218,8 @@ def _indices(fdm: jsbsim.FGFDMExec, pattern: str) -> list[int]:
     return indices
 
 
-def set_start(fdm: jsbsim.FGFDMExec, start: Start, bank_rad: float) -> None:
-    """Write the start condition to JSBSim's ``ic/`` properties, latitude and longitude first."""
+def set_start(fdm: jsbsim.FGFDMExec, start: Start, bank_rad: float, flight_path_rad: float = 0.0) -> None:
+    """Write the start condition to JSBSim's ``ic/`` properties, latitude and longitude first (angles in rad)."""
     fdm["ic/lat-geod-deg"] = start.latitude_deg
     fdm["ic/long-gc-deg"] = start.longitude_deg
     fdm["ic/h-sl-ft"] = start.altitude_m / FT_TO_M
@@ -227,7 +227,7 @@ def set_start(fdm: jsbsim.FGFDMExec, start: Start, bank_rad: float) -> None:
     fdm["ic/vc-kts" if start.airspeed_kind == "calibrated" else "ic/vt-kts"] = airspeed_kt
     fdm["ic/psi-true-deg"] = start.heading_rad / DEG_TO_RAD
     fdm["ic/phi-deg"] = bank_rad / DEG_TO_RAD
-    fdm["ic/gamma-deg"] = 0.0
+    fdm["ic/gamma-deg"] = flight_path_rad / DEG_TO_RAD
 
 
 def _run_ic(fdm: jsbsim.FGFDMExec) -> None:
@@ -404,12 +404,17 @@ def trim_point(fdm: jsbsim.FGFDMExec) -> TrimPoint:
     )
 
 
-def prepare(fdm: jsbsim.FGFDMExec, start: Start, bank_rad: float, log: MessageLog) -> TrimPoint:
-    """Start condition, weight, engines and trim (straight if ``bank_rad`` is 0, else a steady turn)."""
-    set_start(fdm, start, bank_rad)
+def prepare(
+    fdm: jsbsim.FGFDMExec, start: Start, bank_rad: float, log: MessageLog, flight_path_rad: float = 0.0
+) -> TrimPoint:
+    """Start condition, weight, engines and trim (straight if ``bank_rad`` is 0, else a steady turn; rad).
+
+    ``flight_path_rad``: the trim's flight-path angle (JSBSim's ``ic/gamma-deg``; 0: level).
+    """
+    set_start(fdm, start, bank_rad, flight_path_rad)
     _run_ic(fdm)
     load_weight(fdm, start)
-    set_start(fdm, start, bank_rad)
+    set_start(fdm, start, bank_rad, flight_path_rad)
     _run_ic(fdm)
     check_start(fdm, start)
     start_engines(fdm)
@@ -543,6 +548,7 @@ def autopilot_for(case: Case, point: TrimPoint, fdm: jsbsim.FGFDMExec) -> Autopi
         airspeed_kt=case.start.airspeed_mps / KT_TO_MPS,
         altitude_ft=case.start.altitude_m / FT_TO_M if turn else None,
         throttle=point.throttle if turn else manoeuvre.throttle,
+        throttle_airspeed_kt=case.start.airspeed_mps / KT_TO_MPS if turn else None,
     )
     trimmed = Trim(
         pitch_deg=point.pitch_rad / DEG_TO_RAD,
@@ -593,24 +599,27 @@ def _fly_loop(fdm: jsbsim.FGFDMExec, case: Case, point: TrimPoint) -> np.ndarray
     airspeed_property = "velocities/vc-kts" if case.start.airspeed_kind == "calibrated" else "velocities/vtrue-kts"
     dt = fdm.get_delta_t()
     steps = max(1, round(case.duration_s / dt))
-    thrust_properties = [f"propulsion/engine[{i}]/thrust-lbs" for i in range(engines)]
     rows = np.empty((steps + 1, len(RECORDED) + 1))
-
-    def record(n: int) -> None:
-        rows[n, :-1] = [fdm[name] for name in RECORDED]
-        rows[n, -1] = sum(fdm[name] for name in thrust_properties)
-
-    record(0)
+    rows[0] = record_row(fdm, engines)
     for n in range(1, steps + 1):
         apply(fdm, pilot.step(sensors(fdm, airspeed_property), dt), engines, throttle=turn)
         fdm.run()
-        record(n)
-        altitude_ft, speed_fps = rows[n, _COLUMN["position/h-sl-ft"]], rows[n, _COLUMN["velocities/vtrue-fps"]]
-        if not (math.isfinite(altitude_ft) and math.isfinite(speed_fps) and np.isfinite(rows[n]).all()):
-            raise FlightLostError(f"JSBSim's state became non-finite at t = {rows[n - 1, 0]:.3f} s")
-        if altitude_ft - fdm["position/terrain-elevation-asl-ft"] <= 0.0:
-            raise FlightLostError(f"JSBSim's aircraft reached the ground at t = {rows[n, 0]:.3f} s")
+        rows[n] = record_row(fdm, engines)
+        check_flying(fdm, rows[n], rows[n - 1, 0])
     return rows
+
+
+def record_row(fdm: jsbsim.FGFDMExec, engines: int) -> list[float]:
+    """One row of the raw record: the :data:`RECORDED` properties, then the total thrust (lbf)."""
+    return [*(fdm[name] for name in RECORDED), thrust_lbf(fdm, engines)]
+
+
+def check_flying(fdm: jsbsim.FGFDMExec, row: np.ndarray, previous_time_s: float) -> None:
+    """:class:`FlightLostError` if the state just recorded in ``row`` is non-finite or on the ground."""
+    if not np.isfinite(row).all():
+        raise FlightLostError(f"JSBSim's state became non-finite at t = {previous_time_s:.3f} s")
+    if row[_COLUMN["position/h-sl-ft"]] - fdm["position/terrain-elevation-asl-ft"] <= 0.0:
+        raise FlightLostError(f"JSBSim's aircraft reached the ground at t = {row[0]:.3f} s")
 
 
 def body_to_local(

@@ -1,0 +1,353 @@
+"""A scenario flown by JSBSim (``model: jsbsim``, ``flightsim run --model jsbsim``), recorded as our models' runs are.
+
+The set-up, the autopilot and the recorder are the validation's (:mod:`flightsim_cli.validation.jsbsim_flight`,
+:class:`~flightsim_cli.validation.autopilot.Autopilot`); this module turns the scenario into their inputs:
+
+* **Start**: the scenario's altitude, true airspeed, heading, origin (latitude, longitude) and the aircraft's
+  mass (payload on JSBSim's point masses) are JSBSim's initial condition; JSBSim trims at the flight-path
+  angle and bank of the scenario's ``initial.trim`` (found by the loader's trim of the aircraft's polar), or
+  of its initial state without one: straight (``do_trim(1)``, a climb at ``ic/gamma-deg``) or a steady turn.
+* **Script**: the scenario's commands are compiled into channels (:meth:`Scenario.inputs`) that start from
+  JSBSim's trim: its pitch, bank and thrust (or throttle). Pitch and roll rates become attitude targets
+  integrated in time (within ``controls.limits``) that the autopilot holds; from the first thrust command on,
+  the commanded thrust (N) is turned into JSBSim's throttle through the aircraft's thrust table
+  (:meth:`~flightsim_cli.core.engine.ThrustTable.throttle_for`, JSBSim's own steady-state thrust sampled by
+  ``flightsim calibrate``) at the current true airspeed and density; throttle commands are JSBSim's throttle.
+  Before the first thrust command the throttle stays at the trim's.
+* **Holds** are the autopilot's modes: pitch holding an airspeed (true, calibrated; Mach as the true airspeed
+  of that Mach) or the altitude; thrust holding an airspeed by throttle; bank holding an angle, or a heading
+  through :func:`~flightsim_cli.core.holds.heading_bank_rad` (our holds' law).
+* **Not flown, and said so**: a vertical-speed hold (the autopilot has none); an attitude the aircraft does not
+  follow (pitch more than :data:`PITCH_WARNING_DEG` or bank more than :data:`BANK_WARNING_DEG` off its
+  target for :data:`WARNING_AFTER_S`); a thrust beyond the engine's; an altitude hold engaged more than
+  :data:`ALTITUDE_WARNING_FT` away (the autopilot holds an altitude, it does not climb to one). Each is a
+  ``warning`` event in the log (``/events``) and a line under the run's summary.
+
+JSBSim steps at the scenario's ``dt`` (``fdm.set_dt``); every ``log_every_steps``-th step is recorded.
+"""
+
+from __future__ import annotations
+
+import math
+import tempfile
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+import jsbsim
+import numpy as np
+
+from flightsim_cli.core.atmosphere import StandardAtmosphere
+from flightsim_cli.core.channels import InputChannels
+from flightsim_cli.core.controls import KeyPress, RampThrottle, RampThrust, SetThrottle, SetThrust
+from flightsim_cli.core.conversions import DEG_TO_RAD, FPS_TO_MPS, FT_TO_M, KT_TO_MPS, SLUG_PER_FT3_TO_KG_PER_M3
+from flightsim_cli.core.holds import BankHold, HoldGains, PitchHold, ThrustHold, heading_bank_rad
+from flightsim_cli.core.simulation import SimulationDivergedError, SimulationResult, step_count
+from flightsim_cli.core.trajectory import Event
+from flightsim_cli.core.wind import Wind
+from flightsim_cli.scenario import Scenario
+from flightsim_cli.validation.autopilot import Autopilot, Sensors, Targets, Trim
+from flightsim_cli.validation.cases import Start
+from flightsim_cli.validation.jsbsim_flight import (
+    FlightLostError,
+    JsbsimError,
+    MessageLog,
+    TrimPoint,
+    apply,
+    build_trajectory,
+    check_flying,
+    engine_count,
+    new_fdm,
+    prepare,
+    quiet_jsbsim,
+    record_row,
+    sensors,
+)
+
+PITCH_WARNING_DEG = 3.0  # deg: a pitch attitude this far from its target for WARNING_AFTER_S is not flown
+BANK_WARNING_DEG = 5.0  # deg: likewise for the bank (a roll rate beyond the aircraft's)
+WARNING_AFTER_S = 2.0  # s: how long an attitude may lag its target before it is reported
+THRUST_WARNING_FRACTION = 0.01  # a thrust more than 1% above the engine's full thrust here is reported
+ALTITUDE_WARNING_FT = 100.0  # ft: an altitude hold engaged farther away than this is reported
+STRAIGHT_BANK_RAD = 1e-9  # rad: a bank below this trims straight (do_trim(1)), above it a steady turn
+
+
+class ScenarioRefusedError(JsbsimError):
+    """The scenario cannot be flown by JSBSim as it is (bad input: exit 2); ``str()`` is one line."""
+
+
+@dataclass(frozen=True)
+class JsbsimRun:
+    """A scenario flown by JSBSim: the result (as our models' runs), its warnings and JSBSim's trim."""
+
+    result: SimulationResult
+    warnings: tuple[Event, ...]
+    trim: TrimPoint
+
+
+def start_of(scenario: Scenario) -> Start:
+    """JSBSim's start condition of ``scenario`` (SI): MSL altitude, true airspeed, the mass as payload."""
+    initial = scenario.initial
+    return Start(
+        altitude_m=scenario.origin.altitude_m + initial.height_m,
+        airspeed_mps=math.hypot(initial.speed_mps, initial.vertical_speed_mps),
+        airspeed_kind="true",
+        weight_kg=scenario.aircraft.mass_kg,
+        loading="payload",
+        payload_stations=None,
+        heading_rad=initial.heading_rad,
+        latitude_deg=scenario.origin.latitude_deg,
+        longitude_deg=scenario.origin.longitude_deg,
+    )
+
+
+def trim_angles(scenario: Scenario) -> tuple[float, float]:
+    """The flight-path angle and bank (rad) JSBSim trims at: the loader's trim's, else the initial state's."""
+    if scenario.trim is not None:
+        return scenario.trim.flight_path_rad, scenario.trim.bank_rad
+    initial = scenario.initial
+    return math.atan2(initial.vertical_speed_mps, initial.speed_mps), initial.bank_rad
+
+
+def refusal(scenario: Scenario) -> str | None:
+    """Why JSBSim cannot fly ``scenario`` as written (one line), or None: what this model does not take yet."""
+    world = scenario.world
+    if world.wind != Wind():
+        return "world.wind: model jsbsim flies in still air (the wind is not passed to JSBSim yet)"
+    if scenario.origin.altitude_m != 0.0:
+        return "world.origin.altitude: model jsbsim flies over sea-level ground (origin altitude 0 m)"
+    if not isinstance(world.atmosphere, StandardAtmosphere):
+        return "world.atmosphere: model jsbsim flies in JSBSim's standard atmosphere (atmosphere: isa)"
+    by_thrust = scenario.initial_throttle is None and any(
+        isinstance(c, SetThrust | RampThrust) for c in scenario.commands
+    )
+    if by_thrust and scenario.aircraft.engine is None:
+        return (
+            "controls.script: model jsbsim turns thrust into throttle through the aircraft's engine table: it has none"
+        )
+    return None
+
+
+def check_scenario(scenario: Scenario) -> None:
+    """Set JSBSim up and trim it as :func:`fly_scenario` will (milliseconds); :class:`ScenarioRefusedError` if not."""
+    problem = refusal(scenario)
+    if problem is not None:
+        raise ScenarioRefusedError(problem)
+    with tempfile.TemporaryDirectory(prefix="flightsim-jsbsim-") as folder, quiet_jsbsim() as log:
+        fdm = new_fdm(scenario.jsbsim_aircraft, Path(folder))
+        _prepare(fdm, scenario, log)
+        del fdm  # JSBSim's destructors may print too: inside the quiet block
+
+
+def _prepare(fdm: jsbsim.FGFDMExec, scenario: Scenario, log: MessageLog) -> TrimPoint:
+    fdm.set_dt(scenario.dt_s)
+    flight_path, bank = trim_angles(scenario)
+    try:
+        return prepare(fdm, start_of(scenario), bank if abs(bank) > STRAIGHT_BANK_RAD else 0.0, log, flight_path)
+    except JsbsimError as error:
+        where = "initial.trim" if scenario.trim is not None else "initial"
+        raise ScenarioRefusedError(f"{where}: {error}") from error
+
+
+def fly_scenario(scenario: Scenario) -> JsbsimRun:
+    """Fly ``scenario`` with JSBSim; raises :class:`ScenarioRefusedError` (bad input) or ``SimulationDivergedError``."""
+    problem = refusal(scenario)
+    if problem is not None:
+        raise ScenarioRefusedError(problem)
+    with tempfile.TemporaryDirectory(prefix="flightsim-jsbsim-") as folder, quiet_jsbsim() as log:
+        fdm = new_fdm(scenario.jsbsim_aircraft, Path(folder))
+        point = _prepare(fdm, scenario, log)
+        flight = _Flight(fdm, scenario, point)
+        rows, termination, steps = flight.fly()
+        warnings = tuple(flight.warnings)
+        del fdm, flight  # JSBSim's destructors may print too: inside the quiet block
+    trajectory = build_trajectory(rows, scenario.origin.latitude_deg, scenario.origin.longitude_deg)
+    return JsbsimRun(SimulationResult(trajectory, termination, steps), warnings, point)
+
+
+def first_thrust_command_s(scenario: Scenario) -> float:
+    """When the script first commands thrust or throttle (s; infinity if never): the trim's throttle until then."""
+    times = [
+        c.time_s
+        for c in scenario.commands
+        if isinstance(c, SetThrust | RampThrust | SetThrottle | RampThrottle)
+        or (isinstance(c, KeyPress) and c.key in "WS")
+    ]
+    return min(times, default=math.inf)
+
+
+class _Warnings:
+    """Warning events, one when a condition starts (after it lasted ``after_s``), again only after it ended."""
+
+    def __init__(self) -> None:
+        self.events: list[Event] = []
+        self._since: dict[str, float] = {}
+        self._said: set[str] = set()
+
+    def note(self, key: str, time_s: float, condition: bool, text: str, after_s: float = 0.0) -> None:
+        """Record that ``condition`` holds (or not) at ``time_s``; warn with ``text`` once it lasted ``after_s``."""
+        if not condition:
+            self._since.pop(key, None)
+            self._said.discard(key)
+            return
+        since = self._since.setdefault(key, time_s)
+        if key not in self._said and time_s - since >= after_s:
+            self._said.add(key)
+            self.events.append(Event(time_s, "warning", text))
+
+
+class _Flight:
+    """The closed loop of one scenario: targets from the script and the holds, the autopilot, JSBSim, the record."""
+
+    def __init__(self, fdm: jsbsim.FGFDMExec, scenario: Scenario, point: TrimPoint) -> None:
+        self.fdm, self.scenario, self.point = fdm, scenario, point
+        self.engines = engine_count(fdm)
+        by_throttle = scenario.initial_throttle is not None
+        flown = replace(
+            scenario,
+            initial_thrust_n=point.thrust_n,
+            initial_throttle=point.throttle if by_throttle else None,
+            initial=replace(scenario.initial, pitch_rad=point.pitch_rad, bank_rad=point.bank_rad),
+        )
+        self.inputs: InputChannels = flown.inputs()
+        self.thrust_from_s = first_thrust_command_s(scenario)
+        trim = Trim(
+            point.pitch_rad / DEG_TO_RAD, fdm["fcs/aileron-cmd-norm"], fdm["fcs/rudder-cmd-norm"], point.throttle
+        )
+        self.alerts = _Warnings()
+        self.holds = sorted(scenario.holds, key=lambda h: h.time_s)
+        self.pilot = Autopilot(self._targets(0.0, None), trim)
+
+    @property
+    def warnings(self) -> list[Event]:
+        """The warning events so far, in time order."""
+        return self.alerts.events
+
+    def held(self, time_s: float) -> tuple[PitchHold | None, BankHold | None, ThrustHold | None]:
+        """The hold engaged on each axis at ``time_s`` (the latest command that set it; None: the script flies it)."""
+        pitch = bank = thrust = None
+        for hold in self.holds:
+            if hold.time_s > time_s:
+                break
+            pitch, bank, thrust = hold.pitch or pitch, hold.bank or bank, hold.thrust or thrust
+        return pitch, bank, thrust
+
+    def _speed_kt(self, kind: str, target: float) -> float:
+        """A held speed's target in knots of the autopilot's airspeed: Mach as the true airspeed of that Mach."""
+        if kind == "mach":
+            return target * self.fdm["atmosphere/a-fps"] * FPS_TO_MPS / KT_TO_MPS
+        return target / KT_TO_MPS
+
+    def airspeed_property(self, time_s: float) -> str:
+        """The airspeed the autopilot reads: calibrated when a hold holds it, else true."""
+        pitch, _, thrust = self.held(time_s)
+        kinds = {h.quantity for h in (pitch, thrust) if h is not None}
+        return "velocities/vc-kts" if "calibrated_airspeed" in kinds else "velocities/vtrue-kts"
+
+    def _targets(self, time_s: float, sensed: Sensors | None) -> Targets:
+        """The autopilot's targets at ``time_s``: the script's attitudes and thrust, or the holds engaged."""
+        pitch_hold, bank_hold, thrust_hold = self.held(time_s)
+        pitch_deg: float | None = float(self.inputs.pitch_rad(time_s)) / DEG_TO_RAD
+        airspeed_kt = self.point.true_airspeed_mps / KT_TO_MPS
+        altitude_ft = None
+        if pitch_hold is not None and pitch_hold.quantity == "altitude":
+            pitch_deg, altitude_ft = None, pitch_hold.target / FT_TO_M
+        elif pitch_hold is not None and pitch_hold.quantity != "vertical_speed":
+            pitch_deg, airspeed_kt = None, self._speed_kt(pitch_hold.quantity, pitch_hold.target)
+        bank_deg = float(self.inputs.bank_rad(time_s)) / DEG_TO_RAD
+        if bank_hold is not None and bank_hold.quantity == "bank":
+            bank_deg = bank_hold.target / DEG_TO_RAD
+        elif bank_hold is not None:
+            heading = self.fdm["attitude/psi-rad"]
+            bank_deg = heading_bank_rad(HoldGains(), bank_hold.target, heading) / DEG_TO_RAD
+        throttle_speed = None
+        if thrust_hold is not None:
+            throttle_speed = self._speed_kt(thrust_hold.quantity, thrust_hold.target)
+        return Targets(bank_deg, airspeed_kt, altitude_ft, self._throttle(time_s, sensed), pitch_deg, throttle_speed)
+
+    def _throttle(self, time_s: float, sensed: Sensors | None) -> float:
+        """The scripted throttle: the trim's before the first thrust command, then the command's (or the thrust's)."""
+        if time_s < self.thrust_from_s or sensed is None:
+            return self.point.throttle
+        if self.inputs.throttle is not None:
+            return float(self.inputs.throttle(time_s))
+        engine = self.scenario.aircraft.engine
+        assert engine is not None  # refusal() refuses thrust commands without an engine
+        thrust_n = float(self.inputs.thrust_n(time_s))
+        airspeed = self.fdm["velocities/vtrue-fps"] * FPS_TO_MPS
+        density = self.fdm["atmosphere/rho-slugs_ft3"] * SLUG_PER_FT3_TO_KG_PER_M3
+        full = engine.thrust(engine.max_throttle, airspeed, density)
+        self.alerts.note(
+            "thrust",
+            time_s,
+            thrust_n > full * (1.0 + THRUST_WARNING_FRACTION),
+            f"thrust {thrust_n:.0f} N not flown: the engine gives at most {full:.0f} N here (full throttle)",
+        )
+        return engine.throttle_for(thrust_n, airspeed, density)
+
+    def _check(self, time_s: float, targets: Targets, sensed: Sensors) -> None:
+        """Warn about what the autopilot is not flying (see the module docstring)."""
+        pitch_hold, _, _ = self.held(time_s)
+        self.alerts.note(
+            "vertical_speed",
+            time_s,
+            pitch_hold is not None and pitch_hold.quantity == "vertical_speed",
+            "vertical-speed hold not flown: the autopilot has none (pitch keeps the script's attitude)",
+        )
+        if targets.altitude_ft is not None:
+            far = abs(targets.altitude_ft - sensed.altitude_ft) > ALTITUDE_WARNING_FT
+            self.alerts.note(
+                "altitude",
+                time_s,
+                far,
+                f"altitude hold engaged {abs(targets.altitude_ft - sensed.altitude_ft):.0f} ft away: the autopilot "
+                "holds an altitude, it is not tuned to climb or descend to one",
+            )
+        if targets.pitch_deg is not None:
+            error = targets.pitch_deg - sensed.pitch_deg
+            self.alerts.note(
+                "pitch",
+                time_s,
+                abs(error) > PITCH_WARNING_DEG,
+                f"pitch {targets.pitch_deg:.1f} deg not held: JSBSim's is {sensed.pitch_deg:.1f} deg",
+                WARNING_AFTER_S,
+            )
+        error = targets.bank_deg - sensed.bank_deg
+        self.alerts.note(
+            "bank",
+            time_s,
+            abs(error) > BANK_WARNING_DEG,
+            f"bank {targets.bank_deg:.1f} deg not reached: JSBSim's is {sensed.bank_deg:.1f} deg (a roll rate beyond "
+            "what the autopilot flies)",
+            WARNING_AFTER_S,
+        )
+
+    def fly(self) -> tuple[np.ndarray, str, int]:
+        """The raw record (every logged step, the first and the last), why it ended, and the steps flown."""
+        scenario, fdm = self.scenario, self.fdm
+        dt = scenario.dt_s
+        steps = step_count(scenario.duration_s, dt)
+        every = scenario.log_every_steps
+        rows = [record_row(fdm, self.engines)]
+        termination = "duration"
+        n = 0
+        while n < steps:
+            time_s = n * dt
+            sensed = sensors(fdm, self.airspeed_property(time_s))
+            targets = self._targets(time_s, sensed)
+            self._check(time_s, targets, sensed)
+            self.pilot.targets = targets
+            apply(fdm, self.pilot.step(sensed, dt), self.engines, throttle=True)
+            fdm.run()
+            n += 1
+            row = record_row(fdm, self.engines)
+            try:
+                check_flying(fdm, np.asarray(row), rows[-1][0])
+            except FlightLostError as error:
+                if not np.isfinite(row).all():
+                    raise SimulationDivergedError(time_s, {"JSBSim": math.nan}) from error
+                rows.append(row)
+                termination = "ground_contact"
+                break
+            if n % every == 0 or n == steps:
+                rows.append(row)
+        return np.array(rows), termination, n
