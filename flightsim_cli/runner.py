@@ -77,7 +77,7 @@ def run_events(scenario: Scenario, result: SimulationResult, warnings: tuple[Eve
 
 def integrator_of(scenario: Scenario) -> str:
     """The integrator that flies ``scenario``: the scenario's, or JSBSim's own for model jsbsim."""
-    return "jsbsim" if scenario.model_name == "jsbsim" else scenario.integrator
+    return "JSBSim" if scenario.model_name == "jsbsim" else scenario.integrator
 
 
 def run_metadata(scenario: Scenario, result: SimulationResult) -> dict[str, str]:

@@ -112,6 +112,15 @@ def test_check_imports_no_log_figure_or_jsbsim_library(tmp_path: Path) -> None:
     assert "flightsim_cli.runner" not in modules  # nothing is simulated
 
 
+def test_check_of_a_jsbsim_scenario_imports_no_jsbsim(tmp_path: Path) -> None:
+    # model: jsbsim is checked (the aircraft JSBSim ships are found on disk) without importing jsbsim
+    scenario = REPO / "scenarios" / "jsbsim-climb.yaml"
+    done, modules = imported_modules(tmp_path, "check", str(scenario))
+    assert done.returncode == 0, done.stderr
+    assert f"{scenario}: ok (jsbsim-climb: 60 s" in done.stdout
+    assert packages(modules, WORKING_LIBRARIES) == set()
+
+
 def test_schema_imports_no_log_figure_jsbsim_or_unit_library(tmp_path: Path) -> None:
     done, modules = imported_modules(tmp_path, "schema")
     assert done.returncode == 0, done.stderr

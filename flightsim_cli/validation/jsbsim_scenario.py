@@ -51,6 +51,7 @@ from flightsim_cli.validation.jsbsim_flight import (
     FlightLostError,
     JsbsimError,
     MessageLog,
+    TrimFailedError,
     TrimPoint,
     apply,
     build_trajectory,
@@ -65,7 +66,7 @@ from flightsim_cli.validation.jsbsim_flight import (
 
 PITCH_WARNING_DEG = 3.0  # deg: a pitch attitude this far from its target for WARNING_AFTER_S is not flown
 BANK_WARNING_DEG = 5.0  # deg: likewise for the bank (a roll rate beyond the aircraft's)
-WARNING_AFTER_S = 2.0  # s: how long an attitude may lag its target before it is reported
+WARNING_AFTER_S = 1.0  # s: how long an attitude may lag its target before it is reported
 THRUST_WARNING_FRACTION = 0.01  # a thrust more than 1% above the engine's full thrust here is reported
 ALTITUDE_WARNING_FT = 100.0  # ft: an altitude hold engaged farther away than this is reported
 STRAIGHT_BANK_RAD = 1e-9  # rad: a bank below this trims straight (do_trim(1)), above it a steady turn
@@ -143,9 +144,10 @@ def _prepare(fdm: jsbsim.FGFDMExec, scenario: Scenario, log: MessageLog) -> Trim
     flight_path, bank = trim_angles(scenario)
     try:
         return prepare(fdm, start_of(scenario), bank if abs(bank) > STRAIGHT_BANK_RAD else 0.0, log, flight_path)
+    except TrimFailedError as error:
+        raise ScenarioRefusedError(f"{'initial.trim' if scenario.trim is not None else 'initial'}: {error}") from error
     except JsbsimError as error:
-        where = "initial.trim" if scenario.trim is not None else "initial"
-        raise ScenarioRefusedError(f"{where}: {error}") from error
+        raise ScenarioRefusedError(f"the start condition: {error}") from error
 
 
 def fly_scenario(scenario: Scenario) -> JsbsimRun:

@@ -1,0 +1,158 @@
+"""model: jsbsim (issue 13): a scenario flown by JSBSim, logged as our models' runs are.
+
+Short flights (20-60 s of flight at dt 0.01 s, a fraction of a second each). Bands are physical: a trimmed
+level flight holds altitude within 0.3 m and true airspeed within 0.02 m/s for 20 s (measured: 0.003 m and
+0.0001 m/s); a thrust step's steady climb is JSBSim's own energy balance (T - D) V / W within 2%, and within 10%
+of the point-mass model's closed form from the c172p preset's polar (they differ by JSBSim's drag, 888 N
+against the polar's 911 N, and by the thrust the engine table gives).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from flightsim_cli.core.conversions import KT_TO_MPS
+from flightsim_cli.mcap_log import read_log
+from flightsim_cli.scenario import load_aircraft_preset
+from flightsim_cli.validation.jsbsim_flight import jsbsim_version
+from tests.conftest import describe, foxglove_check, invoke
+
+REPO = Path(__file__).resolve().parents[1]
+CLIMB = REPO / "scenarios" / "jsbsim-climb.yaml"
+
+LEVEL = """\
+    name: level
+    duration: 20 s
+    dt: 0.01 s
+    model: jsbsim
+    world: {atmosphere: isa, origin: {latitude_deg: 64.13, longitude_deg: -21.94}}
+    aircraft: c172p
+    initial: {altitude: 3000 ft, speed: 95 kt, heading: 30 deg, trim: level}
+    outputs: {log_rate: 20 Hz, plot: false}
+"""
+
+
+def fly(scenario: Path, out: Path, *options: str) -> Path:
+    """``flightsim run`` the scenario into ``out``; the log's path."""
+    result = invoke("run", scenario, "-o", out, "--no-plot", *options)
+    assert result.exit_code == 0, describe(result)
+    return out / f"{scenario.stem}.mcap"  # the scenarios here are named as their files
+
+
+def test_a_level_trimmed_flight_holds_altitude_and_speed(
+    tmp_path: Path, write_scenario: Callable[[str, str], Path]
+) -> None:
+    log = fly(write_scenario(LEVEL, "level"), tmp_path)
+    trajectory = read_log(log).trajectory
+    assert trajectory.time_s[-1] == pytest.approx(20.0)
+    assert np.max(np.abs(trajectory["altitude_m"] - 3000 * 0.3048)) < 0.3
+    assert np.max(np.abs(trajectory["airspeed_mps"] - 95 * KT_TO_MPS)) < 0.02
+    assert np.max(np.abs(np.degrees(trajectory["heading_rad"]) - 30.0)) < 0.5
+    assert np.max(np.abs(trajectory["bank_rad"])) < math.radians(0.5)
+
+
+def test_a_thrust_step_climbs_as_jsbsims_energy_balance_and_the_point_mass_model_say(tmp_path: Path) -> None:
+    trajectory = read_log(fly(CLIMB, tmp_path)).trajectory
+    steady = trajectory.time_s >= 30.0  # the step is at 5-7 s; pitch has caught the airspeed by 30 s
+    climb = float(np.mean(trajectory["velocity_up_mps"][steady]))
+    thrust, drag, weight, speed = (
+        float(np.mean(trajectory[c][steady])) for c in ("thrust_n", "drag_n", "weight_n", "airspeed_mps")
+    )
+    assert thrust == pytest.approx(1500.0, rel=0.02)  # 1500 N through the engine table into JSBSim's throttle
+    assert climb > 2.0
+    assert climb == pytest.approx((thrust - drag) * speed / weight, rel=0.02)
+    aircraft, _ = load_aircraft_preset(REPO / "scenarios" / "aircraft" / "c172p.yaml")
+    assert aircraft.polar is not None
+    density = float(np.mean(trajectory["density_kgpm3"][steady]))
+    q_s = 0.5 * density * speed**2 * aircraft.wing_area_m2
+    mass_weight = aircraft.mass_kg * 9.80665
+    lift_coefficient = mass_weight / q_s
+    point_mass_drag = q_s * aircraft.polar.drag_coefficient(lift_coefficient)
+    assert climb == pytest.approx((1500.0 - point_mass_drag) * speed / mass_weight, rel=0.10)
+
+
+def test_same_input_same_log_bytes_and_the_log_reads_back(tmp_path: Path) -> None:
+    first, second = fly(CLIMB, tmp_path / "a"), fly(CLIMB, tmp_path / "b")
+    assert first.read_bytes() == second.read_bytes()
+    flight = read_log(first)
+    meta = flight.metadata["flightsim"]
+    assert meta["model"] == "jsbsim"
+    assert meta["jsbsim_aircraft"] == "c172p"
+    assert meta["jsbsim_version"] == jsbsim_version()
+    assert flight.attachments["jsbsim-climb.yaml"] == CLIMB.read_bytes()
+    kinds = [e.kind for e in flight.trajectory.events]
+    assert (kinds[0], kinds[-1], "control" in kinds) == ("start", "end", True)
+    foxglove_check(first)
+
+
+def test_the_same_file_is_flown_by_the_other_models_with_model(tmp_path: Path) -> None:
+    log = fly(CLIMB, tmp_path, "--model", "paper")
+    meta = read_log(log).metadata["flightsim"]
+    assert (meta["model"], "jsbsim_version" in meta) == ("paper", False)
+
+
+def test_a_roll_rate_beyond_the_aircraft_is_a_warning_in_the_log_and_the_summary(
+    tmp_path: Path, write_scenario: Callable[[str, str], Path]
+) -> None:
+    text = LEVEL.replace("duration: 20 s", "duration: 6 s") + (
+        "    controls:\n"
+        "      limits: {bank: 80 deg}\n"
+        "      script:\n"
+        "        - {at: 1 s, roll_rate: 90 deg/s}\n"
+        "        - {at: 1.5 s, roll_rate: 0 deg/s}\n"
+    )
+    scenario = write_scenario(text, "level")
+    result = invoke("run", scenario, "-o", tmp_path, "--no-plot")
+    assert result.exit_code == 0, describe(result)
+    warnings = [e for e in read_log(tmp_path / "level.mcap").trajectory.events if e.kind == "warning"]
+    assert warnings, "a 45 deg bank commanded in 0.5 s is beyond the c172p's roll rate"
+    assert "bank 45.0 deg not reached" in warnings[0].text
+    assert f"warning at {warnings[0].time_s:.2f} s: bank 45.0 deg not reached" in result.stdout
+
+
+BAD = {
+    "no JSBSim name": (
+        "aircraft: {name: box, mass: 800 kg, wing_area: 16 m^2, lift_coefficient: 0.4, drag_coefficient: 0.04, "
+        "frontal_area: 16 m^2}",
+        ":4: model: model jsbsim needs an aircraft that JSBSim has",
+    ),
+    "JSBSim does not have it": (
+        "aircraft: {preset: c172p, jsbsim: c999}",
+        ":6: aircraft.jsbsim: JSBSim has no aircraft 'c999'",
+    ),
+}
+
+
+@pytest.mark.parametrize("case", list(BAD))
+def test_an_aircraft_jsbsim_does_not_fly_is_one_line_exit_2_no_output(
+    tmp_path: Path, write_scenario: Callable[[str, str], Path], case: str
+) -> None:
+    aircraft, message = BAD[case]
+    text = LEVEL.replace("    aircraft: c172p", f"    {aircraft}").replace(", trim: level", "")  # no polar to trim
+    scenario = write_scenario(text, "level")
+    result = invoke("run", scenario, "-o", tmp_path / "out")
+    assert result.exit_code == 2, describe(result)
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1, describe(result)
+    assert message in lines[0]
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_trim_jsbsim_cannot_find_is_one_line_exit_2_no_output(
+    tmp_path: Path, write_scenario: Callable[[str, str], Path]
+) -> None:
+    # 150 KTAS: the point-mass model trims it (the loader's check, thrust unlimited), JSBSim's c172p does not
+    text = LEVEL.replace("speed: 95 kt", "speed: 150 kt") + "    controls:\n      script: [{at: 1 s, thrust: 1000 N}]\n"
+    scenario = write_scenario(text, "level")
+    result = invoke("run", scenario, "-o", tmp_path / "out")
+    assert result.exit_code == 2, describe(result)
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1, describe(result)
+    assert "model jsbsim: initial.trim: JSBSim's straight and level trim failed" in lines[0]
+    assert lines[0].endswith("no output written")
+    assert not (tmp_path / "out").exists()
