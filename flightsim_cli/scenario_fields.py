@@ -173,7 +173,7 @@ AIRCRAFT = _specs(
         "mapping",
         "the engine: steady-state thrust against throttle, true airspeed and density (a table; flightsim calibrate)",
     ),
-    FieldSpec("jsbsim", "string", "the JSBSim aircraft these parameters were calibrated from (flightsim calibrate)"),
+    FieldSpec("jsbsim", "string", "the JSBSim aircraft these parameters were calibrated from, and model jsbsim flies"),
 )
 ENGINE = _specs(
     FieldSpec(
