@@ -663,12 +663,12 @@ def _check_jsbsim_aircraft(root: Section, name: str) -> None:
         where = root.section("aircraft") if isinstance(root.data.get("aircraft"), dict) else root
         where.error(
             "jsbsim" if where is not root else "aircraft",
-            f"JSBSim has no aircraft {name!r} (the jsbsim package ships {', '.join(_shipped(folder))})",
+            f"JSBSim has no aircraft {name!r} (the jsbsim package ships {', '.join(shipped_jsbsim_aircraft(folder))})",
         )
 
 
-def _shipped(folder: Path) -> list[str]:
-    """The aircraft names in JSBSim's aircraft ``folder``, sorted."""
+def shipped_jsbsim_aircraft(folder: Path) -> list[str]:
+    """The aircraft in JSBSim's aircraft ``folder`` (sub-folders ``NAME/NAME.xml``), sorted."""
     return sorted(p.name for p in folder.iterdir() if (p / f"{p.name}.xml").is_file())
 
 

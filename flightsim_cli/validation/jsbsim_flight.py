@@ -70,6 +70,7 @@ from flightsim_cli.core.conversions import (
     SQFT_TO_M2,
 )
 from flightsim_cli.core.trajectory import COLUMN_NAMES, Trajectory
+from flightsim_cli.scenario import shipped_jsbsim_aircraft
 from flightsim_cli.validation.autopilot import Autopilot, Commands, Sensors, Targets, Trim
 from flightsim_cli.validation.cases import Case, Manoeuvre, Start
 from flightsim_cli.validation.figures import window_mask
@@ -105,8 +106,7 @@ def jsbsim_version() -> str:
 @lru_cache(maxsize=1)
 def aircraft_names() -> list[str]:
     """The aircraft shipped in the jsbsim package (folders ``aircraft/NAME/NAME.xml``), sorted."""
-    root = Path(jsbsim.get_default_root_dir()) / "aircraft"
-    return sorted(p.name for p in root.iterdir() if (p / f"{p.name}.xml").is_file())
+    return shipped_jsbsim_aircraft(Path(jsbsim.get_default_root_dir()) / "aircraft")
 
 
 # --- quiet JSBSim ------------------------------------------------------------------------------------------

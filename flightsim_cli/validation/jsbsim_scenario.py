@@ -30,8 +30,10 @@ from __future__ import annotations
 
 import math
 import tempfile
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import TypeVar
 
 import jsbsim
 import numpy as np
@@ -70,6 +72,8 @@ WARNING_AFTER_S = 1.0  # s: how long an attitude may lag its target before it is
 THRUST_WARNING_FRACTION = 0.01  # a thrust more than 1% above the engine's full thrust here is reported
 ALTITUDE_WARNING_FT = 100.0  # ft: an altitude hold engaged farther away than this is reported
 STRAIGHT_BANK_RAD = 1e-9  # rad: a bank below this trims straight (do_trim(1)), above it a steady turn
+
+T = TypeVar("T")
 
 
 class ScenarioRefusedError(JsbsimError):
@@ -130,13 +134,19 @@ def refusal(scenario: Scenario) -> str | None:
 
 def check_scenario(scenario: Scenario) -> None:
     """Set JSBSim up and trim it as :func:`fly_scenario` will (milliseconds); :class:`ScenarioRefusedError` if not."""
+    _with_jsbsim(scenario, lambda _fdm, _point: None)
+
+
+def _with_jsbsim(scenario: Scenario, body: Callable[[jsbsim.FGFDMExec, TrimPoint], T]) -> T:
+    """``body(fdm, trim)`` on a JSBSim set up and trimmed for ``scenario``, quiet, in a temporary folder."""
     problem = refusal(scenario)
     if problem is not None:
         raise ScenarioRefusedError(problem)
     with tempfile.TemporaryDirectory(prefix="flightsim-jsbsim-") as folder, quiet_jsbsim() as log:
         fdm = new_fdm(scenario.jsbsim_aircraft, Path(folder))
-        _prepare(fdm, scenario, log)
+        result = body(fdm, _prepare(fdm, scenario, log))
         del fdm  # JSBSim's destructors may print too: inside the quiet block
+    return result
 
 
 def _prepare(fdm: jsbsim.FGFDMExec, scenario: Scenario, log: MessageLog) -> TrimPoint:
@@ -152,18 +162,15 @@ def _prepare(fdm: jsbsim.FGFDMExec, scenario: Scenario, log: MessageLog) -> Trim
 
 def fly_scenario(scenario: Scenario) -> JsbsimRun:
     """Fly ``scenario`` with JSBSim; raises :class:`ScenarioRefusedError` (bad input) or ``SimulationDivergedError``."""
-    problem = refusal(scenario)
-    if problem is not None:
-        raise ScenarioRefusedError(problem)
-    with tempfile.TemporaryDirectory(prefix="flightsim-jsbsim-") as folder, quiet_jsbsim() as log:
-        fdm = new_fdm(scenario.jsbsim_aircraft, Path(folder))
-        point = _prepare(fdm, scenario, log)
+
+    def flown(fdm: jsbsim.FGFDMExec, point: TrimPoint) -> tuple[np.ndarray, str, int, tuple[Event, ...], TrimPoint]:
         flight = _Flight(fdm, scenario, point)
         rows, termination, steps = flight.fly()
-        warnings = tuple(flight.warnings)
-        del fdm, flight  # JSBSim's destructors may print too: inside the quiet block
+        return rows, termination, steps, tuple(flight.warnings), point
+
+    rows, termination, steps, warnings, point = _with_jsbsim(scenario, flown)
     trajectory = build_trajectory(rows, scenario.origin.latitude_deg, scenario.origin.longitude_deg)
-    return JsbsimRun(SimulationResult(trajectory, termination, steps), warnings, point)
+    return JsbsimRun(SimulationResult(trajectory, termination, steps), warnings, point)  # type: ignore[arg-type]
 
 
 def first_thrust_command_s(scenario: Scenario) -> float:
