@@ -18,7 +18,7 @@ import click
 
 from flightsim_cli import interruption
 from flightsim_cli.atomic_files import atomic_output
-from flightsim_cli.cli import RUN_LIMITS, check_logs_fit, load_all
+from flightsim_cli.cli import RUN_LIMITS, check_jsbsim_runs, check_logs_fit, load_all
 from flightsim_cli.cli_common import (
     EXIT_FAILED,
     FolderPath,
@@ -360,6 +360,7 @@ def regress(
 
     tolerances = build_tolerances(tolerance_file, tolerance_options)
     scenarios = _load_scenarios(scenario_dir, limits)
+    check_jsbsim_runs(scenarios)
     if not update and not baselines.is_dir():
         fail(f"{baselines}: no such folder of baselines (create them with --update)")
     if output_dir.resolve() == baselines.resolve():
