@@ -181,10 +181,8 @@ def write_outputs(
 def figure_title(scenario: Scenario) -> str:
     """Title of a run's report figure: the scenario, the aircraft, the model and the integrator."""
     options = ", ".join(f"{key} {value}" for key, value in scenario.model_options)
-    return (
-        f"{scenario.name}: {scenario.aircraft.name}, {scenario.model_name} model ({options}), "
-        f"{integrator_of(scenario)}, dt = {scenario.dt_s:g} s"
-    )
+    model = f"{scenario.model_name} model" + (f" ({options})" if options else "")
+    return f"{scenario.name}: {scenario.aircraft.name}, {model}, {integrator_of(scenario)}, dt = {scenario.dt_s:g} s"
 
 
 def run_scenario(

@@ -297,7 +297,7 @@ BAD_SCENARIOS: list[tuple[str, str, str]] = [
     (
         "unknown model",
         MINIMAL_SCENARIO + "model: papr\n",
-        "13: model: must be one of paper, point-mass, got 'papr'; did you mean 'paper'?",
+        "13: model: must be one of paper, point-mass, jsbsim, got 'papr'; did you mean 'paper'?",
     ),
     (
         "controls out of time order",
