@@ -55,7 +55,7 @@ def _specs(*fields: FieldSpec) -> dict[str, FieldSpec]:
 
 
 INTEGRATOR_NAMES = tuple(INTEGRATORS)
-MODEL_NAMES = ("paper", "point-mass")
+MODEL_NAMES = ("paper", "point-mass", "jsbsim")
 ATMOSPHERES = ("constant", "isa")
 GRAVITY_MODELS = ("wgs84",)  # world.gravity: a constant acceleration, or one of these models
 SEVERITIES = ("light", "moderate", "severe")
@@ -262,7 +262,7 @@ AIRCRAFT = _specs(
         "mapping",
         "the engine: steady-state thrust against throttle, true airspeed and density (a table; flightsim calibrate)",
     ),
-    FieldSpec("jsbsim", "string", "the JSBSim aircraft these parameters were calibrated from (flightsim calibrate)"),
+    FieldSpec("jsbsim", "string", "the JSBSim aircraft these parameters were calibrated from, and model jsbsim flies"),
 )
 ENGINE = _specs(
     FieldSpec(
