@@ -301,6 +301,7 @@ def test_many_failing_runs_are_counted_not_listed(
 ) -> None:
     """On Dask the workers build and check the runs (two per chunk here): the same lines, in run order."""
     monkeypatch.setattr(sweep_module, "CHUNK_RUNS", 2)
+    monkeypatch.setattr(sweep_module, "DASK_CHUNK_RUNS", 2)
     path = write_sweep(tmp_path, "vary:\n  aircraft.mass: [-1 kg, -2 kg, -3 kg, -4 kg, -5 kg, 800 kg]\n")
     result = invoke("sweep", path, "-o", tmp_path / "out", *jobs)
     assert result.exit_code == 2, describe(result)
@@ -364,7 +365,7 @@ def test_a_local_dask_cluster_gives_the_serial_table_to_the_byte(
     path = write_sweep(tmp_path, MC_SWEEP, FREE_FLIGHT.replace("duration: 10 s", "duration: 2 s"))
     serial = invoke("sweep", path, "-o", tmp_path / "serial", "--no-plot")
     assert serial.exit_code == 0, describe(serial)
-    monkeypatch.setattr(sweep_module, "CHUNK_RUNS", 4)  # 18 runs in 5 tasks, finishing in any order
+    monkeypatch.setattr(sweep_module, "DASK_CHUNK_RUNS", 4)  # 18 runs in 5 tasks, finishing in any order
     parallel = invoke("sweep", path, "-o", tmp_path / "dask", "--no-plot", "-j", "2")
     assert parallel.exit_code == 0, describe(parallel)
     for suffix in ("csv", "parquet"):
