@@ -158,7 +158,8 @@ SIGNALS = [(signal.SIGTERM, 143, "terminated (SIGTERM)"), (signal.SIGINT, 130, "
 def test_a_signal_stops_validate_with_nothing_written(tmp_path: Path, signum: int, code: int, said: str) -> None:
     case = tmp_path / "cases" / "long-climb.yaml"
     case.parent.mkdir()
-    text = CASE.read_text(encoding="utf-8").replace("duration: 60 s", "duration: 300 s")  # within the limits
+    # 600 s: within the limits (500 MB: 675 s), and long enough that a fast machine still flies when signalled
+    text = CASE.read_text(encoding="utf-8").replace("duration: 60 s", "duration: 600 s")
     case.write_text(text.replace("reference: ../reference/c172p-climb.json", "reference: long.json"), encoding="utf-8")
     before = snapshot(tmp_path)
     outputs = ["--report", tmp_path / "report", "--json", tmp_path / "v.json", "--junit", tmp_path / "v.xml"]
