@@ -112,11 +112,10 @@ def raise_failures(runs: SweepRuns, reports: Sequence[ChunkReport]) -> None:
     raise InputFileError(problems)
 
 
-def build_scenarios(runs: SweepRuns, limits: Limits) -> list[Scenario]:
-    """Every run's scenario, validated, in this process; raises :class:`InputFileError` (:func:`raise_failures`)."""
+def build_all(runs: SweepRuns, limits: Limits) -> tuple[list[Scenario], list[ChunkReport]]:
+    """Every run's scenario built and checked in this process, and the chunks' reports (:func:`raise_failures`)."""
     built = [build_chunk(runs, chunk, limits) for chunk in chunks(len(runs.inserted))]
-    raise_failures(runs, [b.report for b in built])
-    return [scenario for b in built for scenario in b.scenarios if scenario is not None]
+    return [scenario for b in built for scenario in b.scenarios if scenario is not None], [b.report for b in built]
 
 
 def fly(scenario: Scenario) -> tuple[Any, ...]:

@@ -21,14 +21,13 @@ from flightsim_cli.cli_common import EXIT_FAILED, check_outputs, fail
 from flightsim_cli.interruption import stopped
 from flightsim_cli.limits import Limits, too_much
 from flightsim_cli.runner import output_files, run_scenario
-from flightsim_cli.scenario import Scenario, load_scenario
+from flightsim_cli.scenario import load_scenario
 from flightsim_cli.sweep import (
     FIGURES,
     ChunkReport,
     SweepTable,
-    build_chunk,
+    build_all,
     build_on_dask,
-    chunks,
     fly_all,
     fly_on_dask,
     numeric,
@@ -72,7 +71,7 @@ def run_sweep(
     check_outputs([*paths.values(), *(run_dir / f"{plan.name}-{k}.yaml" for k in logged)])
     progress = _progress(plan.run_count) if not quiet else None
     if jobs == 1 and scheduler is None:
-        scenarios = _checked(plan, runs, limits, lambda: _built_here(runs, limits))
+        scenarios = _checked(plan, runs, limits, lambda: build_all(runs, limits))
         table, interrupted = fly_all(runs, scenarios, progress)
     else:
         with dask_client(jobs, scheduler) as client:
@@ -92,12 +91,6 @@ def run_sweep(
         _write_run(runs, k, run_dir, limits)
     if not quiet:
         _report(plan, table, paths, no_plot, [run_dir / f"{plan.name}-{k}.mcap" for k in logged])
-
-
-def _built_here(runs: SweepRuns, limits: Limits) -> tuple[list[Scenario], list[ChunkReport]]:
-    """Every run's scenario and the chunks' reports, built in this process."""
-    built = [build_chunk(runs, chunk, limits) for chunk in chunks(len(runs.inserted))]
-    return [s for b in built for s in b.scenarios if s is not None], [b.report for b in built]
 
 
 def _built_on_dask(runs: SweepRuns, limits: Limits, client: Any) -> tuple[tuple[Any, list[Any]], list[ChunkReport]]:

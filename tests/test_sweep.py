@@ -15,7 +15,7 @@ from conftest import SCENARIOS, describe, foxglove_check, invoke
 
 from flightsim_cli import sweep as sweep_module
 from flightsim_cli.limits import DEFAULT_LIMITS
-from flightsim_cli.sweep import CHUNK_RUNS, FIGURES, build_scenarios
+from flightsim_cli.sweep import CHUNK_RUNS, FIGURES, build_all, raise_failures
 from flightsim_cli.sweep_file import expand, load_sweep, parse_field_path, si_value
 
 # Thrust on a body without lift, drag or gravity: V(t) = V0 + T t / m along the heading (Newton's second law).
@@ -345,7 +345,8 @@ def test_work_and_options_are_checked_before_anything_flies(tmp_path: Path, args
 def test_the_shipped_sweep_builds_every_run() -> None:
     """scenarios/sweeps/climb-dispersion.yaml: every run's scenario is valid, each column in its SI unit."""
     runs = expand(load_sweep(SCENARIOS / "sweeps" / "climb-dispersion.yaml"))
-    scenarios = build_scenarios(runs, DEFAULT_LIMITS)
+    scenarios, reports = build_all(runs, DEFAULT_LIMITS)
+    raise_failures(runs, reports)  # none: it returns
     assert len(scenarios) == 150
     assert [v.unit for v in runs.plan.variations] == ["N", "rad/s", "s"]
     assert scenarios[149].commands[1].rate_radps == runs.columns[1][149]  # the drawn rate flies, in rad/s
