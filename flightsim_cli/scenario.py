@@ -92,7 +92,14 @@ from flightsim_cli.scenario_fields import (
     WORLD,
     FieldSpec,
 )
-from flightsim_cli.scenario_holds import AxisUse, command_axes, engage, read_hold, read_throttle_command
+from flightsim_cli.scenario_holds import (
+    NEEDS_STANDARD_AIR,
+    AxisUse,
+    command_axes,
+    engage,
+    read_hold,
+    read_throttle_command,
+)
 from flightsim_cli.units import Kind, UnitError, describe_value, parse_quantity
 from flightsim_cli.yaml_source import (
     MISSING,
@@ -857,9 +864,6 @@ def _read_initial(section: Section, world: World) -> tuple[InitialState, float, 
     if throttle is not None and section.has("thrust"):
         section.error("throttle", "give initial.thrust or initial.throttle, not both")
     return initial, read(section, INITIAL, "thrust"), throttle
-
-
-NEEDS_STANDARD_AIR = "needs world.atmosphere: isa (the standard atmosphere's pressure and temperature)"
 
 
 def _read_initial_speed(section: Section, world: World, height_m: float) -> float:

@@ -43,6 +43,8 @@ from flightsim_cli.yaml_source import FieldPath, Section, format_path
 
 AXES = ("pitch", "bank", "thrust")
 
+NEEDS_STANDARD_AIR = "needs world.atmosphere: isa (the standard atmosphere's pressure and temperature)"
+
 
 @dataclass
 class AxisUse:
@@ -88,7 +90,7 @@ def _one_of(section: Section, specs: dict[str, FieldSpec], world: World) -> tupl
     else:
         value = section.quantity(key, spec.kind, **spec.bounds)  # type: ignore[arg-type]
     if key in NEEDS_AIR_DATA and not isinstance(world.atmosphere, StandardAtmosphere):
-        section.error(key, "needs world.atmosphere: isa (the standard atmosphere's pressure and temperature)")
+        section.error(key, NEEDS_STANDARD_AIR)
     return (key, value) if math.isfinite(value) else None
 
 
