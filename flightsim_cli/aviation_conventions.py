@@ -29,6 +29,7 @@ from flightsim_cli.core.atmosphere import (
 from flightsim_cli.core.conversions import FT_TO_M
 
 if TYPE_CHECKING:  # the schema imports this module for its flight level's pattern: it reads no YAML
+    from flightsim_cli.scenario_fields import FieldSpec
     from flightsim_cli.yaml_source import Section
 
 AirspeedKind = Literal["true_airspeed", "calibrated_airspeed", "mach"]
@@ -88,15 +89,17 @@ def normalised_heading_rad(angle_rad: float) -> float:
     return 0.0 if heading == 2.0 * math.pi else heading
 
 
-def read_height(section: Section, key: str, ground_altitude_m: float) -> float:
-    """Field ``key`` of ``section`` as a height above the ground (m, > 0): a length, or a flight level.
+def read_height(section: Section, spec: FieldSpec, ground_altitude_m: float) -> float:
+    """The field of ``spec`` in ``section`` as a height above the ground (m): a length, or a flight level.
 
-    A flight level (:func:`flight_level_altitude_m`) is above mean sea level: the ground's altitude
-    (``world.origin.altitude``, m) is taken off. A problem is reported at the field, and NaN returned.
+    A length is read within the spec's bounds. A flight level (:func:`flight_level_altitude_m`) is above mean
+    sea level: the ground's altitude (``world.origin.altitude``, m) is taken off, and the height must be above
+    the ground. A problem is reported at the field, and NaN returned.
     """
+    key = spec.key
     value = section.data.get(key)
     if not is_flight_level(value):
-        return section.quantity(key, "length", exclusive_minimum=0.0)
+        return section.quantity(key, spec.kind, **spec.bounds)  # type: ignore[arg-type]
     try:
         height = flight_level_altitude_m(value) - ground_altitude_m
     except FlightLevelError as error:

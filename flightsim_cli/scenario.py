@@ -849,7 +849,7 @@ def _read_initial(section: Section, world: World) -> tuple[InitialState, float, 
         for key in TRIM_SETS:
             if section.has(key):
                 section.error(key, "is set by initial.trim: give one or the other")
-    height = read_height(section, "altitude", world.ground_altitude_m)
+    height = read_height(section, INITIAL["altitude"], world.ground_altitude_m)
     initial = InitialState(
         east_m=read(section, INITIAL, "east"),
         north_m=read(section, INITIAL, "north"),

@@ -416,7 +416,7 @@ HOLD_PITCH = _specs(
     FieldSpec(
         "altitude",
         "length",
-        "height above the ground held by pitch (climbs at up to 5 m/s to reach it)",
+        "height above the ground held by pitch, or a flight level (climbs at up to 5 m/s to reach it)",
         exclusive_minimum=0.0,
     ),
     FieldSpec("vertical_speed", "speed", "vertical speed held by pitch, up positive", example="500 ft/min"),

@@ -86,7 +86,7 @@ def _one_of(section: Section, specs: dict[str, FieldSpec], world: World) -> tupl
     key = given[0]
     spec = specs[key]
     if key == "altitude":
-        value = read_height(section, key, world.ground_altitude_m)
+        value = read_height(section, spec, world.ground_altitude_m)
     else:
         value = section.quantity(key, spec.kind, **spec.bounds)  # type: ignore[arg-type]
     if key in NEEDS_AIR_DATA and not isinstance(world.atmosphere, StandardAtmosphere):
