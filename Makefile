@@ -7,7 +7,7 @@ OUT ?= out
 # make bench BENCH_ARGS=--update-readme (or --check, --runs 5, ...)
 BENCH_ARGS ?=
 
-.PHONY: demo test lint bench clean
+.PHONY: demo test lint bench figures clean
 
 $(STAMP): pyproject.toml constraints.txt
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -28,6 +28,18 @@ test: lint
 
 bench: $(STAMP)
 	$(BIN)/python -m flightsim_cli.benchmark --markdown $(BENCH_ARGS)
+
+# The README's figures of one scenario flown by the three models (compare exits 1: the models differ).
+figures: $(STAMP)
+	for model in jsbsim point-mass paper; do \
+	  $(BIN)/flightsim run scenarios/jsbsim-climb.yaml --model $$model -o $(OUT)/$$model --no-plot -q || exit 1; \
+	done
+	mkdir -p docs/figures
+	for model in paper point-mass; do \
+	  $(BIN)/flightsim compare $(OUT)/$$model/jsbsim-climb.mcap $(OUT)/jsbsim/jsbsim-climb.mcap \
+	    --plot $(OUT)/$$model-vs-jsbsim.png > /dev/null; test $$? -eq 1 || exit 1; \
+	  cp $(OUT)/$$model-vs-jsbsim.png docs/figures/; \
+	done
 
 clean:
 	rm -rf $(OUT) .pytest_cache .ruff_cache

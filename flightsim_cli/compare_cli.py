@@ -261,6 +261,12 @@ def difference_path(plot_path: Path) -> Path:
     return plot_path.with_name(f"{plot_path.stem}-difference{plot_path.suffix}")
 
 
+def _label(role: str, flight: LoggedFlight) -> str:
+    """A figure's name of a log: its role, with the model that flew it where the log says (``baseline: paper``)."""
+    model = flight.metadata.get("flightsim", {}).get("model")
+    return f"{role}: {model}" if model else role
+
+
 def _plot(
     plot_path: Path, base: LoggedFlight, other: LoggedFlight, comparison: Comparison, *, title: str
 ) -> list[Path]:
@@ -268,7 +274,7 @@ def _plot(
     from flightsim_cli.plotting import difference_figure, overlay_figure  # slow import
     from flightsim_cli.tolerances import field_named
 
-    flights = [("baseline", base.trajectory), ("candidate", other.trajectory)]
+    flights = [(_label("baseline", base), base.trajectory), (_label("candidate", other), other.trajectory)]
     columns = [field_named(name).column for name in plotted_fields(comparison)]
     differences = difference_path(plot_path)
     try:

@@ -9,14 +9,18 @@ against the polar's 911 N, and by the thrust the engine table gives).
 
 from __future__ import annotations
 
+import csv
 import math
 from collections.abc import Callable
 from pathlib import Path
 
+import matplotlib.image
 import numpy as np
 import pytest
 
+from flightsim_cli.core.atmosphere import calibrated_airspeed_mps, state_scalar
 from flightsim_cli.core.conversions import KT_TO_MPS
+from flightsim_cli.core.holds import HoldGains
 from flightsim_cli.mcap_log import read_log
 from flightsim_cli.scenario import load_aircraft_preset
 from flightsim_cli.validation.jsbsim_flight import jsbsim_version
@@ -90,6 +94,33 @@ def test_same_input_same_log_bytes_and_the_log_reads_back(tmp_path: Path) -> Non
     foxglove_check(first)
 
 
+def test_plot_export_and_compare_read_a_jsbsim_log_as_they_read_ours(tmp_path: Path) -> None:
+    """The commands of a log, unchanged, on JSBSim's: the figure, the CSV read back, compare's names of the models."""
+    log = fly(CLIMB, tmp_path / "jsbsim")
+    flight = read_log(log, logged=True)
+    assert flight.logged is not None
+    figure = tmp_path / "climb.png"
+    result = invoke("plot", log, "-o", figure)
+    assert result.exit_code == 0, describe(result)
+    assert figure.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert matplotlib.image.imread(figure).shape[:2] == (1200, 1440)  # the report figure's page at its dpi
+    table = tmp_path / "climb.csv"
+    result = invoke("export", log, "--to", "csv", "-o", table)
+    assert result.exit_code == 0, describe(result)
+    with table.open(newline="") as stream:
+        rows = list(csv.DictReader(stream))
+    assert len(rows) == len(flight.trajectory.time_s)
+    for name in ("time_s", "altitude_m", "thrust_n", "pitch_deg"):
+        assert [float(row[name]) for row in rows] == flight.logged[name].tolist()
+    paper = fly(CLIMB, tmp_path / "paper", "--model", "paper")
+    overlay = tmp_path / "paper-vs-jsbsim.svg"
+    result = invoke("compare", paper, log, "--plot", overlay)
+    assert result.exit_code == 1, describe(result)  # the models differ, beyond a regression's tolerances
+    text = overlay.read_text()
+    assert ">baseline: paper<" in text
+    assert ">candidate: jsbsim<" in text
+
+
 def test_the_same_file_is_flown_by_the_other_models_with_model(tmp_path: Path) -> None:
     log = fly(CLIMB, tmp_path, "--model", "paper")
     meta = read_log(log).metadata["flightsim"]
@@ -113,6 +144,71 @@ def test_a_roll_rate_beyond_the_aircraft_is_a_warning_in_the_log_and_the_summary
     assert warnings, "a 45 deg bank commanded in 0.5 s is beyond the c172p's roll rate"
     assert "bank 45.0 deg not reached" in warnings[0].text
     assert f"warning at {warnings[0].time_s:.2f} s: bank 45.0 deg not reached" in result.stdout
+
+
+def held(script: str, duration_s: float) -> str:
+    """LEVEL flying ``script`` (YAML list items, one per line) for ``duration_s``."""
+    items = "".join(f"        - {item}\n" for item in script.splitlines())
+    return LEVEL.replace("duration: 20 s", f"duration: {duration_s} s") + f"    controls:\n      script:\n{items}"
+
+
+def test_a_distant_altitude_is_climbed_to_at_the_holds_largest_climb_rate_and_held(
+    tmp_path: Path, write_scenario: Callable[[str, str], Path]
+) -> None:
+    """Our holds' cascade: hdot_cmd = clip(0.1/s (h_t - h), +-5 m/s); 1000 ft (305 m) takes 61 s at 5 m/s."""
+    gains = HoldGains()
+    script = "{at: 2 s, hold: {pitch: {altitude: 4000 ft}, thrust: {true_airspeed: 85 kt}}}"
+    scenario = write_scenario(held(script, 130.0), "level")
+    result = invoke("run", scenario, "-o", tmp_path, "--no-plot")
+    assert result.exit_code == 0, describe(result)
+    trajectory = read_log(tmp_path / "level.mcap").trajectory
+    point_mass = read_log(fly(scenario, tmp_path / "point-mass", "--model", "point-mass")).trajectory
+    time, altitude = trajectory.time_s, trajectory["altitude_m"]
+    target = 4000 * 0.3048
+    climbing = (time > 25.0) & (altitude < target - 2 * gains.max_vertical_speed_mps / gains.altitude_vertical_speed_p)
+    assert np.count_nonzero(climbing) > 20 * 20  # at least 20 s of the climb at its largest rate, at 20 Hz
+    climb = trajectory["velocity_up_mps"][climbing]
+    assert np.mean(climb) == pytest.approx(gains.max_vertical_speed_mps, abs=0.1)
+    assert np.max(np.abs(climb - gains.max_vertical_speed_mps)) < 0.5
+    # The capture overshoots by the law's own few metres (the point-mass model flying it: 5.0 m; JSBSim: 4.8 m)
+    assert np.max(altitude) < target + 0.02 * (target - 3000 * 0.3048)
+    assert np.max(altitude) == pytest.approx(np.max(point_mass["altitude_m"]), abs=1.0)
+    assert np.max(np.abs(altitude[time >= 110.0] - target)) < 1.0
+    assert np.max(np.abs(trajectory["airspeed_mps"][time >= 60.0] - 85 * KT_TO_MPS)) < 0.5
+    assert [e.text for e in trajectory.events if e.kind == "warning"] == []
+
+
+def test_a_climb_rate_is_held_while_the_throttle_holds_the_calibrated_airspeed(
+    tmp_path: Path, write_scenario: Callable[[str, str], Path]
+) -> None:
+    """Pitch on 500 ft/min (2.54 m/s), the throttle on 80 KCAS: JSBSim's calibrated airspeed, not its true one."""
+    script = "{at: 2 s, hold: {pitch: {vertical_speed: 500 ft/min}, thrust: {calibrated_airspeed: 80 kt}}}"
+    result = invoke("run", write_scenario(held(script, 70.0), "level"), "-o", tmp_path, "--no-plot")
+    assert result.exit_code == 0, describe(result)
+    trajectory = read_log(tmp_path / "level.mcap").trajectory
+    steady = trajectory.time_s >= 45.0  # the throttle has slowed the aircraft from 95 KTAS to 80 KCAS by then
+    climb = trajectory["velocity_up_mps"][steady]
+    assert np.max(np.abs(climb - 500 * 0.3048 / 60)) < 0.1
+    calibrated = [
+        calibrated_airspeed_mps(v, state_scalar(h)[1], state_scalar(h)[3])
+        for v, h in zip(trajectory["airspeed_mps"][steady], trajectory["altitude_m"][steady], strict=True)
+    ]
+    assert np.max(np.abs(np.array(calibrated) - 80 * KT_TO_MPS)) < 0.3
+    assert np.min(trajectory["airspeed_mps"][steady]) > 80 * KT_TO_MPS + 1.0  # the true airspeed is above it at 3000 ft
+
+
+def test_a_climb_rate_beyond_the_aircraft_is_a_warning_in_the_log_and_the_summary(
+    tmp_path: Path, write_scenario: Callable[[str, str], Path]
+) -> None:
+    """2500 ft/min is about three times what the c172p climbs at full throttle."""
+    script = "{at: 1 s, hold: {pitch: {vertical_speed: 2500 ft/min}, thrust: {calibrated_airspeed: 80 kt}}}"
+    result = invoke("run", write_scenario(held(script, 30.0), "level"), "-o", tmp_path, "--no-plot")
+    assert result.exit_code == 0, describe(result)
+    warnings = [e for e in read_log(tmp_path / "level.mcap").trajectory.events if e.kind == "warning"]
+    assert len(warnings) == 1
+    assert warnings[0].time_s == pytest.approx(21.0)  # missed by more than 1 m/s from the start, for 20 s
+    assert "climb rate 12.7 m/s not held" in warnings[0].text
+    assert "warning at 21.00 s: climb rate 12.7 m/s not held" in result.stdout
 
 
 BAD = {

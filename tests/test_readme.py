@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import click
+import pytest
 
 from flightsim_cli.cli import main
 from flightsim_cli.scenario_schema import scenario_reference_markdown
 from flightsim_cli.validation.report import fidelity_summary_markdown, reference_fidelity_entries
 from flightsim_cli.validation.runner import load_references, load_validation_file, shipped_case_paths
-from tests.conftest import REPO
+from tests.conftest import REPO, invoke
 
 README = (REPO / "README.md").read_text(encoding="utf-8")
 
@@ -58,3 +61,19 @@ def test_the_performance_table_has_the_rows_the_benchmark_prints() -> None:
     assert [(row[0], row[2]) for row in cells] == [(target.figure, target.text) for target in TARGETS]
     assert all(len(row) == len(COLUMNS) and row[3] in {"PASS", "MISS"} for row in cells)
     assert "`make bench` on " in block  # the date and the machine
+
+
+def test_the_figures_are_what_make_figures_draws_today(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """docs/figures/: the scenario of the three models flown and compared as the Makefile's `figures` does."""
+    monkeypatch.chdir(tmp_path)
+    scenario = REPO / "scenarios" / "jsbsim-climb.yaml"
+    for model in ("jsbsim", "point-mass", "paper"):
+        assert invoke("run", scenario, "--model", model, "-o", f"out/{model}", "--no-plot", "-q").exit_code == 0
+    for model in ("paper", "point-mass"):
+        name = f"{model}-vs-jsbsim.png"
+        logs = (f"out/{model}/jsbsim-climb.mcap", "out/jsbsim/jsbsim-climb.mcap")
+        assert invoke("compare", *logs, "--plot", f"out/{name}").exit_code == 1  # the models differ
+        assert f"](docs/figures/{name})" in README
+        assert (tmp_path / "out" / name).read_bytes() == (REPO / "docs" / "figures" / name).read_bytes(), (
+            f"docs/figures/{name} is not what the code draws: make figures, and commit it"
+        )

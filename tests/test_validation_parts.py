@@ -297,6 +297,53 @@ def test_a_saturated_throttle_does_not_wind_up() -> None:
     assert recovered == pytest.approx(TRIM.throttle + 0.02 * 20.0 / 120, abs=1e-12)  # one step integrated
 
 
+def test_the_vertical_speed_loop_is_our_holds_law_in_degrees_and_feet() -> None:
+    """theta_cmd = theta_ref + K_p e + K_i I with our holds' gains: 0.01 rad/(m/s) is 0.1746 deg/(ft/s)."""
+    gains = Gains()
+    assert gains.vertical_speed_pitch_p == pytest.approx(0.01 * 180 / math.pi * 0.3048, rel=1e-12)
+    assert gains.vertical_speed_pitch_i == pytest.approx(0.004 * 180 / math.pi * 0.3048, rel=1e-12)
+    dt = 0.01
+    climb = Targets(bank_deg=0.0, airspeed_kt=95.0, altitude_ft=None, throttle=0.7, vertical_speed_fps=10.0)
+    pilot = Autopilot(climb, TRIM)
+    first = pilot.pitch_command_deg(sensed(vertical_speed_fps=4.0), dt)
+    # the trim's pitch (the first mode's reference) + K_p 6 ft/s + K_i 6 ft/s x 0.01 s
+    expected = TRIM.pitch_deg + gains.vertical_speed_pitch_p * 6.0 + gains.vertical_speed_pitch_i * 0.06
+    assert first == pytest.approx(expected, rel=1e-12)
+    assert Autopilot(climb, TRIM).step(sensed(vertical_speed_fps=4.0), dt).elevator < 0.0  # too slow a climb: nose up
+
+
+def test_a_change_of_pitch_mode_is_bumpless_and_the_outer_loops_keep_to_the_pitch_limit() -> None:
+    dt = 0.01
+    attitude = Targets(bank_deg=0.0, airspeed_kt=95.0, altitude_ft=None, throttle=0.7, pitch_deg=6.5)
+    pilot = Autopilot(attitude, TRIM)
+    assert pilot.pitch_command_deg(sensed(), dt) == 6.5
+    # A climb-rate hold engaged on target starts from the attitude flown, not from the trim's pitch:
+    pilot.targets = Targets(bank_deg=0.0, airspeed_kt=95.0, altitude_ft=None, throttle=0.7, vertical_speed_fps=5.0)
+    assert pilot.pitch_command_deg(sensed(vertical_speed_fps=5.0), dt) == 6.5
+    # An airspeed hold after it starts from the last command too, its integral from 0 (not the climb's):
+    pilot.targets = Targets(bank_deg=0.0, airspeed_kt=80.0, altitude_ft=None, throttle=0.7)
+    assert pilot.pitch_command_deg(sensed(airspeed_kt=80.0, vertical_speed_fps=5.0), dt) == 6.5
+    # Far too slow a climb asks beyond the limit: the command stops at it, and the integral with it.
+    limited = Targets(
+        bank_deg=0.0, airspeed_kt=95.0, altitude_ft=None, throttle=0.7, vertical_speed_fps=50.0, pitch_limit_deg=15.0
+    )
+    pilot = Autopilot(limited, TRIM)
+    commands = [pilot.pitch_command_deg(sensed(vertical_speed_fps=0.0), dt) for _ in range(500)]
+    assert commands[0] < 15.0  # 2 + 0.1746 x 50 = 10.7 deg at first
+    assert commands[-1] == 15.0
+    # Once on target the command leaves the limit at once: the integral did not wind up while it was there.
+    assert pilot.pitch_command_deg(sensed(vertical_speed_fps=50.0), dt) < 15.0
+
+
+def test_the_throttle_loop_reads_its_own_airspeed_when_given() -> None:
+    """A scenario whose pitch holds a calibrated airspeed and thrust a true one: each loop reads its kind."""
+    dt = 1 / 120
+    both = Targets(bank_deg=0.0, airspeed_kt=76.0, altitude_ft=None, throttle=0.7, throttle_airspeed_kt=95.0)
+    on_true = Autopilot(both, TRIM).step(sensed(airspeed_kt=76.0, throttle_airspeed_kt=95.0), dt).throttle
+    assert on_true == pytest.approx(TRIM.throttle, abs=1e-12)  # the true airspeed is on its target
+    assert Autopilot(both, TRIM).step(sensed(airspeed_kt=76.0), dt).throttle > TRIM.throttle  # reads 76 kt: too slow
+
+
 # --- JSBSim side ----------------------------------------------------------------------------------------------
 
 

@@ -370,6 +370,13 @@ def engage(schedule: np.ndarray, h: np.ndarray, time_s: float) -> None:
 
 
 @kernel
+def altitude_climb_rate_mps(g: HoldGains, target_m: float, height_m: float) -> float:
+    """The altitude hold's climb rate (m/s): clip(K_h (h_t - h), +-hdot_max); heights in m."""
+    limit = g.max_vertical_speed_mps
+    return min(max(g.altitude_vertical_speed_p * (target_m - height_m), -limit), limit)
+
+
+@kernel
 def pitch_command(k: ControlConstants, h: np.ndarray, air: AirState, dt_s: float) -> float:
     """The pitch hold's command (rad), its integral updated in ``h``."""
     g, quantity, reference = k.gains, int(h[PITCH_HOLD]), h[PITCH_REFERENCE]
@@ -378,8 +385,7 @@ def pitch_command(k: ControlConstants, h: np.ndarray, air: AirState, dt_s: float
     if quantity in (ALTITUDE, VERTICAL_SPEED):
         target = h[PITCH_TARGET]
         if quantity == ALTITUDE:
-            limit = g.max_vertical_speed_mps
-            target = min(max(g.altitude_vertical_speed_p * (h[PITCH_TARGET] - air.height_m), -limit), limit)
+            target = altitude_climb_rate_mps(g, h[PITCH_TARGET], air.height_m)
         error = target - air.vertical_speed_mps
         i = integrate(h[PITCH_INTEGRAL], error, dt_s, True, at_high, at_low)
         h[PITCH_INTEGRAL] = i

@@ -6,6 +6,9 @@ Loops (from ``shared/docs/jsbsim-notes.md``, "Closed-loop recipes that held stea
 * pitch hold: elevator = -(k_p e_theta + k_i int(e_theta)) + k_d q      (JSBSim: + elevator = nose down)
 * airspeed by pitch (climb): theta_cmd = theta_trim - (k_p e_V + k_i int(e_V))   (too fast: nose up)
 * altitude by pitch (turn):  theta_cmd = theta_trim + k_p e_h + k_i int(e_h) - k_d hdot
+* vertical speed by pitch:   theta_cmd = theta_ref + k_p e_hdot + k_i int(e_hdot)   (scenarios' vertical-speed
+  and altitude holds: :mod:`flightsim_cli.validation.jsbsim_scenario` asks for the climb rate our holds' altitude
+  law asks for, :func:`flightsim_cli.core.holds.altitude_climb_rate_mps`)
 * airspeed by throttle (turn): throttle = trim + k_p e_V + k_i int(e_V)
 * rudder for coordination: rudder = trim - (k_p beta + k_i int(beta))   (JSBSim: + rudder = nose left)
 
@@ -13,6 +16,10 @@ Units. This module is the one place in flightsim that is not SI: the loops work 
 tuned and measured in (degrees, deg/s, knots, feet, ft/s; commands are JSBSim's normalised -1..1 or 0..1),
 because they steer JSBSim, whose controls are set in those terms, and the gains are only meaningful in them.
 :mod:`flightsim_cli.validation.jsbsim_flight` converts at the boundary.
+
+When the pitch loop changes mode (a scenario's hold engaged after the script's attitude, an airspeed hold after
+a climb), its integral restarts and the new mode's reference theta_ref is the pitch command of the step before:
+the change is bumpless. (A validation manoeuvre keeps one mode, so theta_ref is the trim's pitch.)
 
 The integrators stop integrating while their output is saturated and the error would drive it further
 (conditional integration), so a saturated throttle does not wind up. Pure Python, no JSBSim: testable alone.
@@ -24,6 +31,11 @@ import math
 from dataclasses import dataclass
 
 from flightsim_cli.core.conversions import DEG_TO_RAD, FT_TO_M, KT_TO_MPS
+from flightsim_cli.core.holds import HoldGains
+
+# our holds' vertical-speed gains (rad per m/s, rad per m) in the autopilot's degrees and feet
+VERTICAL_SPEED_PITCH_P = HoldGains().vertical_speed_pitch_p / DEG_TO_RAD * FT_TO_M  # deg/(ft/s)
+VERTICAL_SPEED_PITCH_I = HoldGains().vertical_speed_pitch_i / DEG_TO_RAD * FT_TO_M  # deg/ft
 
 # The unit and meaning of each gain of :class:`Gains` (case files may override any of them by name).
 GAIN_UNITS: dict[str, tuple[str, str]] = {
@@ -38,6 +50,8 @@ GAIN_UNITS: dict[str, tuple[str, str]] = {
     "altitude_pitch_p": ("deg/ft", "pitch command per foot of altitude error (level turn)"),
     "altitude_pitch_i": ("deg/(ft s)", "pitch command per foot-second of integrated altitude error (level turn)"),
     "altitude_pitch_d": ("deg/(ft/s)", "pitch command per ft/s of vertical speed (damping, level turn)"),
+    "vertical_speed_pitch_p": ("deg/(ft/s)", "pitch command per ft/s of climb-rate error (scenarios' holds)"),
+    "vertical_speed_pitch_i": ("deg/ft", "pitch command per foot of integrated climb-rate error (scenarios' holds)"),
     "speed_throttle_p": ("1/kt", "throttle per knot of airspeed error (level turn)"),
     "speed_throttle_i": ("1/(kt s)", "throttle per knot-second of integrated airspeed error (level turn)"),
     "sideslip_p": ("1/deg", "rudder per degree of sideslip"),
@@ -48,6 +62,9 @@ GAIN_UNITS: dict[str, tuple[str, str]] = {
 @dataclass(frozen=True)
 class Gains:
     """The loop gains, in the units of :data:`GAIN_UNITS`; defaults are jsbsim-notes.md's but for the rudder.
+
+    The notes have no vertical-speed loop: its gains are our holds' (:class:`~flightsim_cli.core.holds.HoldGains`)
+    in degrees and feet, so a scenario's vertical-speed or altitude hold asks JSBSim's pitch what it asks ours.
 
     The notes give 0.5 and 0.5 for the rudder loop. On the 737 at 30000 ft that drove a growing Dutch roll
     (measured here: beta +-0.5 deg and a turn rate swinging 0.9..4.7 deg/s after 80 s); 0.2 and 0.2 hold beta
@@ -65,6 +82,8 @@ class Gains:
     altitude_pitch_p: float = 0.05
     altitude_pitch_i: float = 0.01
     altitude_pitch_d: float = 0.05
+    vertical_speed_pitch_p: float = VERTICAL_SPEED_PITCH_P
+    vertical_speed_pitch_i: float = VERTICAL_SPEED_PITCH_I
     speed_throttle_p: float = 0.05
     speed_throttle_i: float = 0.02
     sideslip_p: float = 0.2
@@ -83,6 +102,7 @@ class Sensors:
     airspeed_kt: float  # velocities/vc-kts (calibrated) or velocities/vtrue-kts, as the case holds
     altitude_ft: float  # position/h-sl-ft
     vertical_speed_fps: float  # velocities/h-dot-fps
+    throttle_airspeed_kt: float | None = None  # the throttle loop's airspeed, if of another kind than airspeed_kt
 
 
 @dataclass(frozen=True)
@@ -109,11 +129,13 @@ class Commands:
 class Targets:
     """What the autopilot holds: bank (deg), airspeed (kt), altitude (ft; ``None`` in a climb), throttle.
 
-    Pitch: with ``pitch_deg`` given it holds that attitude; else with ``altitude_ft`` the altitude; else the
-    airspeed ``airspeed_kt``. Throttle: with ``throttle_airspeed_kt`` given it holds that airspeed (kt), else it
-    is ``throttle``. A climb: pitch holds the airspeed at a fixed ``throttle``; a level turn: pitch holds the
-    altitude and the throttle the airspeed. (Scenarios flown by JSBSim, :mod:`flightsim_cli.validation.
-    jsbsim_scenario`, change the targets from step to step; the integrators carry on.)
+    Pitch: with ``pitch_deg`` given it holds that attitude; else with ``vertical_speed_fps`` that climb rate
+    (ft/s); else with ``altitude_ft`` the altitude; else the airspeed ``airspeed_kt``. The pitch command of the
+    outer loops is limited to +-``pitch_limit_deg``. Throttle: with ``throttle_airspeed_kt`` given it holds that
+    airspeed (kt), else it is ``throttle``. A climb: pitch holds the airspeed at a fixed ``throttle``; a level
+    turn: pitch holds the altitude and the throttle the airspeed. (Scenarios flown by JSBSim,
+    :mod:`flightsim_cli.validation.jsbsim_scenario`, change the targets from step to step; a change of the
+    pitch loop's mode is bumpless, see the module docstring.)
     """
 
     bank_deg: float
@@ -122,6 +144,8 @@ class Targets:
     throttle: float
     pitch_deg: float | None = None
     throttle_airspeed_kt: float | None = None
+    vertical_speed_fps: float | None = None
+    pitch_limit_deg: float = 90.0
 
 
 def clamp(value: float, low: float, high: float) -> float:
@@ -152,29 +176,59 @@ class Autopilot:
         self.targets = targets
         self.trim = trim
         self.gains = gains or Gains()
-        self._outer = _Integrator()  # airspeed (climb) or altitude (turn) into the pitch command: unbounded
+        self._outer = _Integrator()  # the outer loop (airspeed, altitude, climb rate) into the pitch command
+        self._mode = self._pitch_mode()
+        self._reference_deg = trim.pitch_deg  # theta_ref of the pitch loop's current mode
+        self._pitch_command_deg = trim.pitch_deg  # the last pitch command
         self._pitch = _Integrator(-1.0, -1.0, 1.0)  # a pitch error drives the elevator down (nose up)
         self._bank = _Integrator(1.0, -1.0, 1.0)
         self._sideslip = _Integrator(-1.0, -1.0, 1.0)
         self._throttle = _Integrator(1.0, 0.0, 1.0)
         self._last = Commands(0.0, trim.aileron, trim.rudder, trim.throttle)
 
-    def pitch_command_deg(self, sensors: Sensors, dt_s: float) -> float:
-        """The pitch attitude (deg) the outer loop asks for: airspeed by pitch (climb), altitude by pitch (turn)."""
-        g, t = self.gains, self.targets
+    def _pitch_mode(self) -> str:
+        """What the pitch loop holds with the current targets: attitude, vertical_speed, altitude or airspeed."""
+        t = self.targets
         if t.pitch_deg is not None:
+            return "attitude"
+        if t.vertical_speed_fps is not None:
+            return "vertical_speed"
+        return "airspeed" if t.altitude_ft is None else "altitude"
+
+    def pitch_command_deg(self, sensors: Sensors, dt_s: float) -> float:
+        """The pitch attitude (deg) the outer loop asks for (see the module docstring), within the pitch limit."""
+        mode = self._pitch_mode()
+        if mode != self._mode:  # bumpless: the new mode starts from the last command, its integral from 0
+            self._mode, self._reference_deg, self._outer = mode, self._pitch_command_deg, _Integrator()
+        command = self._outer_command_deg(mode, sensors, dt_s)
+        limit = self.targets.pitch_limit_deg
+        self._pitch_command_deg = clamp(command, -limit, limit)
+        return self._pitch_command_deg
+
+    def _outer_command_deg(self, mode: str, sensors: Sensors, dt_s: float) -> float:
+        g, t, reference = self.gains, self.targets, self._reference_deg
+        limit, last = t.pitch_limit_deg, self._pitch_command_deg
+        if mode == "attitude":
+            assert t.pitch_deg is not None
             return t.pitch_deg
-        if t.altitude_ft is None:
+        if mode == "vertical_speed":
+            assert t.vertical_speed_fps is not None
+            error = t.vertical_speed_fps - sensors.vertical_speed_fps  # too slow a climb: nose up
+            self._outer.low, self._outer.high = -limit, limit
+            integral = self._outer.update(error, dt_s, last)
+            return reference + g.vertical_speed_pitch_p * error + g.vertical_speed_pitch_i * integral
+        if mode == "airspeed":
             error = t.airspeed_kt - sensors.airspeed_kt  # too slow: a positive error, nose down
             integral = self._outer.update(error, dt_s)
-            return self.trim.pitch_deg - (g.speed_pitch_p * error + g.speed_pitch_i * integral)
+            return reference - (g.speed_pitch_p * error + g.speed_pitch_i * integral)
+        assert t.altitude_ft is not None
         error = t.altitude_ft - sensors.altitude_ft
         integral = self._outer.update(error, dt_s)
         return (
-            self.trim.pitch_deg
+            reference
             + g.altitude_pitch_p * error
             + g.altitude_pitch_i * integral
-            - g.altitude_pitch_d * sensors.vertical_speed_fps
+            - g.altitude_pitch_d * (sensors.vertical_speed_fps)
         )
 
     def step(self, sensors: Sensors, dt_s: float) -> Commands:
@@ -194,7 +248,8 @@ class Autopilot:
 
         throttle = t.throttle
         if t.throttle_airspeed_kt is not None:
-            speed_error = t.throttle_airspeed_kt - sensors.airspeed_kt
+            sensed = sensors.airspeed_kt if sensors.throttle_airspeed_kt is None else sensors.throttle_airspeed_kt
+            speed_error = t.throttle_airspeed_kt - sensed
             speed_integral = self._throttle.update(speed_error, dt_s, last.throttle)
             throttle = trim.throttle + g.speed_throttle_p * speed_error + g.speed_throttle_i * speed_integral
 

@@ -15,13 +15,17 @@ The set-up, the autopilot and the recorder are the validation's (:mod:`flightsim
   ``flightsim calibrate``) at the current true airspeed and density; throttle commands are JSBSim's throttle.
   Before the first thrust command the throttle stays at the trim's.
 * **Holds** are the autopilot's modes: pitch holding an airspeed (true, calibrated; Mach as the true airspeed
-  of that Mach) or the altitude; thrust holding an airspeed by throttle; bank holding an angle, or a heading
-  through :func:`~flightsim_cli.core.holds.heading_bank_rad` (our holds' law).
-* **Not flown, and said so**: a vertical-speed hold (the autopilot has none); an attitude the aircraft does not
-  follow (pitch more than :data:`PITCH_WARNING_DEG` or bank more than :data:`BANK_WARNING_DEG` off its
-  target for :data:`WARNING_AFTER_S`); a thrust beyond the engine's; an altitude hold engaged more than
-  :data:`ALTITUDE_WARNING_FT` away (the autopilot holds an altitude, it does not climb to one). Each is a
-  ``warning`` event in the log (``/events``) and a line under the run's summary.
+  of that Mach) or a climb rate; the altitude as our holds fly it, by the climb rate
+  :func:`~flightsim_cli.core.holds.altitude_climb_rate_mps` asks for (a distant altitude is climbed to at the
+  hold's largest climb rate); thrust holding an airspeed by throttle; bank holding an angle, or a heading
+  through :func:`~flightsim_cli.core.holds.heading_bank_rad` (our holds' law). Each loop reads its own kind of
+  airspeed. The pitch the holds ask for is limited by ``controls.limits.pitch``, as in our models.
+* **Not flown, and said so**: an attitude the aircraft does not follow (pitch more than
+  :data:`PITCH_WARNING_DEG` or bank more than :data:`BANK_WARNING_DEG` off its target for
+  :data:`WARNING_AFTER_S`); a thrust beyond the engine's; a held climb rate JSBSim stays more than
+  :data:`CLIMB_RATE_WARNING_MPS` from for :data:`CLIMB_RATE_WARNING_AFTER_S` (a climb beyond the aircraft's,
+  the pitch at its limit; an altitude hold only while it asks for its largest climb rate, not while it
+  captures). Each is a ``warning`` event in the log (``/events``) and a line under the run's summary.
 
 JSBSim steps at the scenario's ``dt`` (``fdm.set_dt``); every ``log_every_steps``-th step is recorded.
 """
@@ -42,7 +46,14 @@ from flightsim_cli.core.atmosphere import StandardAtmosphere
 from flightsim_cli.core.channels import InputChannels
 from flightsim_cli.core.controls import KeyPress, RampThrottle, RampThrust, SetThrottle, SetThrust
 from flightsim_cli.core.conversions import DEG_TO_RAD, FPS_TO_MPS, FT_TO_M, KT_TO_MPS, SLUG_PER_FT3_TO_KG_PER_M3
-from flightsim_cli.core.holds import BankHold, HoldGains, PitchHold, ThrustHold, heading_bank_rad
+from flightsim_cli.core.holds import (
+    BankHold,
+    HoldGains,
+    PitchHold,
+    ThrustHold,
+    altitude_climb_rate_mps,
+    heading_bank_rad,
+)
 from flightsim_cli.core.simulation import SimulationDivergedError, SimulationResult, step_count
 from flightsim_cli.core.trajectory import Event
 from flightsim_cli.core.wind import Wind
@@ -70,7 +81,8 @@ PITCH_WARNING_DEG = 3.0  # deg: a pitch attitude this far from its target for WA
 BANK_WARNING_DEG = 5.0  # deg: likewise for the bank (a roll rate beyond the aircraft's)
 WARNING_AFTER_S = 1.0  # s: how long an attitude may lag its target before it is reported
 THRUST_WARNING_FRACTION = 0.01  # a thrust more than 1% above the engine's full thrust here is reported
-ALTITUDE_WARNING_FT = 100.0  # ft: an altitude hold engaged farther away than this is reported
+CLIMB_RATE_WARNING_MPS = 1.0  # m/s (about 200 ft/min): a held climb rate missed by more than this ...
+CLIMB_RATE_WARNING_AFTER_S = 20.0  # s: ... for this long is reported (a climb or a capture takes seconds)
 STRAIGHT_BANK_RAD = 1e-9  # rad: a bank below this trims straight (do_trim(1)), above it a steady turn
 
 T = TypeVar("T")
@@ -188,6 +200,12 @@ def first_thrust_command_s(scenario: Scenario) -> float:
     return min(times, default=math.inf)
 
 
+def _airspeed_property(hold: PitchHold | ThrustHold | None) -> str:
+    """The JSBSim airspeed a loop holding ``hold`` reads: calibrated for a calibrated airspeed, else true."""
+    held = hold is not None and hold.quantity == "calibrated_airspeed"
+    return "velocities/vc-kts" if held else "velocities/vtrue-kts"
+
+
 class _Warnings:
     """Warning events, one when a condition starts (after it lasted ``after_s``), again only after it ended."""
 
@@ -250,21 +268,23 @@ class _Flight:
             return target * self.fdm["atmosphere/a-fps"] * FPS_TO_MPS / KT_TO_MPS
         return target / KT_TO_MPS
 
-    def airspeed_property(self, time_s: float) -> str:
-        """The airspeed the autopilot reads: calibrated when a hold holds it, else true."""
+    def sense(self, time_s: float) -> Sensors:
+        """The autopilot's inputs: each airspeed loop reads the kind it holds (calibrated or true)."""
         pitch, _, thrust = self.held(time_s)
-        kinds = {h.quantity for h in (pitch, thrust) if h is not None}
-        return "velocities/vc-kts" if "calibrated_airspeed" in kinds else "velocities/vtrue-kts"
+        sensed = sensors(self.fdm, _airspeed_property(pitch))
+        if thrust is None or _airspeed_property(thrust) == _airspeed_property(pitch):
+            return sensed
+        return replace(sensed, throttle_airspeed_kt=self.fdm[_airspeed_property(thrust)])
 
     def _targets(self, time_s: float, sensed: Sensors | None) -> Targets:
         """The autopilot's targets at ``time_s``: the script's attitudes and thrust, or the holds engaged."""
         pitch_hold, bank_hold, thrust_hold = self.held(time_s)
         pitch_deg: float | None = float(self.inputs.pitch_rad(time_s)) / DEG_TO_RAD
         airspeed_kt = self.point.true_airspeed_mps / KT_TO_MPS
-        altitude_ft = None
-        if pitch_hold is not None and pitch_hold.quantity == "altitude":
-            pitch_deg, altitude_ft = None, pitch_hold.target / FT_TO_M
-        elif pitch_hold is not None and pitch_hold.quantity != "vertical_speed":
+        climb_fps = None
+        if pitch_hold is not None and pitch_hold.quantity in ("altitude", "vertical_speed"):
+            pitch_deg, climb_fps = None, self._climb_rate_mps(pitch_hold) / FPS_TO_MPS
+        elif pitch_hold is not None:
             pitch_deg, airspeed_kt = None, self._speed_kt(pitch_hold.quantity, pitch_hold.target)
         bank_deg = float(self.inputs.bank_rad(time_s)) / DEG_TO_RAD
         if bank_hold is not None and bank_hold.quantity == "bank":
@@ -275,7 +295,34 @@ class _Flight:
         throttle_speed = None
         if thrust_hold is not None:
             throttle_speed = self._speed_kt(thrust_hold.quantity, thrust_hold.target)
-        return Targets(bank_deg, airspeed_kt, altitude_ft, self._throttle(time_s, sensed), pitch_deg, throttle_speed)
+        return Targets(
+            bank_deg,
+            airspeed_kt,
+            None,
+            self._throttle(time_s, sensed),
+            pitch_deg,
+            throttle_speed,
+            climb_fps,
+            self.scenario.limits.pitch_limit_rad / DEG_TO_RAD,
+        )
+
+    def _steady_climb_rate(self, time_s: float) -> bool:
+        """Whether the pitch holds a steady climb rate: a vertical-speed hold, or an altitude hold at its largest.
+
+        (An altitude hold capturing its altitude asks for a climb rate that falls as it nears; JSBSim, as our
+        models, lags it there by design, which is not a climb the aircraft cannot fly.)
+        """
+        pitch, _, _ = self.held(time_s)
+        if pitch is None or pitch.quantity != "altitude":
+            return True
+        asked = self._climb_rate_mps(pitch)
+        return abs(asked) >= HoldGains().max_vertical_speed_mps
+
+    def _climb_rate_mps(self, hold: PitchHold) -> float:
+        """The climb rate (m/s) a vertical-speed hold holds, or an altitude hold asks for (our holds' law)."""
+        if hold.quantity == "vertical_speed":
+            return hold.target
+        return altitude_climb_rate_mps(HoldGains(), hold.target, self.fdm["position/h-sl-ft"] * FT_TO_M)
 
     def _throttle(self, time_s: float, sensed: Sensors | None) -> float:
         """The scripted throttle: the trim's before the first thrust command, then the command's (or the thrust's)."""
@@ -299,21 +346,15 @@ class _Flight:
 
     def _check(self, time_s: float, targets: Targets, sensed: Sensors) -> None:
         """Warn about what the autopilot is not flying (see the module docstring)."""
-        pitch_hold, _, _ = self.held(time_s)
-        self.alerts.note(
-            "vertical_speed",
-            time_s,
-            pitch_hold is not None and pitch_hold.quantity == "vertical_speed",
-            "vertical-speed hold not flown: the autopilot has none (pitch keeps the script's attitude)",
-        )
-        if targets.altitude_ft is not None:
-            far = abs(targets.altitude_ft - sensed.altitude_ft) > ALTITUDE_WARNING_FT
+        if targets.vertical_speed_fps is not None:
+            error_mps = (targets.vertical_speed_fps - sensed.vertical_speed_fps) * FPS_TO_MPS
             self.alerts.note(
-                "altitude",
+                "climb_rate",
                 time_s,
-                far,
-                f"altitude hold engaged {abs(targets.altitude_ft - sensed.altitude_ft):.0f} ft away: the autopilot "
-                "holds an altitude, it is not tuned to climb or descend to one",
+                abs(error_mps) > CLIMB_RATE_WARNING_MPS and self._steady_climb_rate(time_s),
+                f"climb rate {targets.vertical_speed_fps * FPS_TO_MPS:.1f} m/s not held: JSBSim's is "
+                f"{sensed.vertical_speed_fps * FPS_TO_MPS:.1f} m/s (pitch {sensed.pitch_deg:.1f} deg)",
+                CLIMB_RATE_WARNING_AFTER_S,
             )
         if targets.pitch_deg is not None:
             error = targets.pitch_deg - sensed.pitch_deg
@@ -345,7 +386,7 @@ class _Flight:
         n = 0
         while n < steps:
             time_s = n * dt
-            sensed = sensors(fdm, self.airspeed_property(time_s))
+            sensed = self.sense(time_s)
             targets = self._targets(time_s, sensed)
             self._check(time_s, targets, sensed)
             self.pilot.targets = targets
