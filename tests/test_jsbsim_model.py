@@ -197,6 +197,26 @@ def test_a_climb_rate_is_held_while_the_throttle_holds_the_calibrated_airspeed(
     assert np.min(trajectory["airspeed_mps"][steady]) > 80 * KT_TO_MPS + 1.0  # the true airspeed is above it at 3000 ft
 
 
+def test_the_shipped_held_climb_turn_is_flown_by_jsbsim_to_its_targets(tmp_path: Path) -> None:
+    """scenarios/held-climb-turn.yaml: a 76-KCAS climb, then 2000 ft, 090 and 95 KCAS held, by JSBSim's autopilot."""
+    log = fly(REPO / "scenarios" / "held-climb-turn.yaml", tmp_path, "--model", "jsbsim")
+    trajectory = read_log(log).trajectory
+    time, altitude = trajectory.time_s, trajectory["altitude_m"]
+    climb = (time > 30.0) & (time < 90.0)
+    calibrated = np.array(
+        [
+            calibrated_airspeed_mps(v, state_scalar(h)[1], state_scalar(h)[3])
+            for v, h in zip(trajectory["airspeed_mps"], altitude, strict=True)
+        ]
+    )
+    assert np.max(np.abs(calibrated[climb] - 76 * KT_TO_MPS)) < 0.3  # pitch on the calibrated airspeed
+    end = time >= 200.0
+    assert np.max(np.abs(altitude[end] - 2000 * 0.3048)) < 1.0
+    assert np.max(np.abs(np.degrees(trajectory["heading_rad"][end]) - 90.0)) < 0.5
+    assert np.max(np.abs(calibrated[end] - 95 * KT_TO_MPS)) < 0.3  # the throttle on the calibrated airspeed
+    assert [e.text for e in trajectory.events if e.kind == "warning"] == []
+
+
 def test_a_climb_rate_beyond_the_aircraft_is_a_warning_in_the_log_and_the_summary(
     tmp_path: Path, write_scenario: Callable[[str, str], Path]
 ) -> None:

@@ -136,7 +136,8 @@ def refusal(scenario: Scenario) -> str | None:
         return "world.atmosphere: model jsbsim flies in JSBSim's standard atmosphere (atmosphere: isa)"
     if world.atmosphere.temperature_deviation_k != 0.0:
         return (
-            "world.temperature_deviation: model jsbsim flies a standard day (the deviation is not passed to JSBSim yet)"
+            "world.temperature_deviation: model jsbsim flies a standard day (JSBSim's temperature bias also changes "
+            "the pressure at an altitude, where our models keep the standard pressure)"
         )
     by_thrust = scenario.initial_throttle is None and any(
         isinstance(c, SetThrust | RampThrust) for c in scenario.commands
