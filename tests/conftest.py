@@ -72,7 +72,8 @@ def foxglove_check(path: Path) -> dict[str, Any]:
 
 
 MCAP_CHECK_ATTEMPTS = 3
-MCAP_CHECK_TIMEOUT_S = 120  # s: a read takes about a second; its first call installs the reader with npm (600 s)
+# s: a read takes about a second, so a hang costs this much; the first call installs the reader with npm (600 s)
+MCAP_CHECK_TIMEOUT_S = 30
 
 
 def _mcap_check(path: Path) -> subprocess.CompletedProcess[str]:

@@ -22,7 +22,7 @@ from flightsim_cli.core.atmosphere import calibrated_airspeed_mps, state_scalar
 from flightsim_cli.core.conversions import KT_TO_MPS
 from flightsim_cli.core.holds import HoldGains
 from flightsim_cli.mcap_log import read_log
-from flightsim_cli.scenario import load_aircraft_preset
+from flightsim_cli.scenario import load_aircraft_preset, load_scenario
 from flightsim_cli.validation.jsbsim_flight import jsbsim_version
 from tests.conftest import describe, foxglove_check, invoke
 
@@ -231,6 +231,69 @@ def test_a_climb_rate_beyond_the_aircraft_is_a_warning_in_the_log_and_the_summar
     assert "warning at 21.00 s: climb rate 12.7 m/s not held" in result.stdout
 
 
+def test_a_steady_wind_carries_the_jsbsim_flight_by_w_t_through_the_same_air(
+    tmp_path: Path, write_scenario: Callable[[str, str], Path]
+) -> None:
+    """Trimmed in still air, moved into a 10.4 m/s wind at t = 0: the flight through the air is the calm one.
+
+    The wind carries it by w t to within 0.5% of w t. The rest is the Earth's rotation, which JSBSim has and our
+    models do not: the wind's ground velocity adds a Coriolis acceleration 2 Omega sin(latitude) |w| = 1.4e-3
+    m/s^2 at 64 deg (measured: 0.13% of w t after 3 s, 0.24% after 60 s, 1.5 m).
+    """
+    calm = LEVEL.replace("duration: 20 s", "duration: 60 s")
+    windy = calm.replace("longitude_deg: -21.94}", "longitude_deg: -21.94}, wind: {east: 10 m/s, north: -3 m/s}")
+    still = read_log(fly(write_scenario(calm, "level"), tmp_path / "calm")).trajectory
+    carried = read_log(fly(write_scenario(windy, "level"), tmp_path / "wind")).trajectory
+    time = still.time_s
+    assert np.array_equal(time, carried.time_s)
+    east = carried["east_m"] - still["east_m"]
+    north = carried["north_m"] - still["north_m"]
+    assert np.all(np.hypot(east - 10.0 * time, north + 3.0 * time) <= 0.005 * math.hypot(10.0, 3.0) * time + 1e-6)
+    assert np.max(np.abs(carried["airspeed_mps"] - still["airspeed_mps"])) < 0.05
+    assert np.max(np.abs(carried["altitude_m"] - still["altitude_m"])) < 0.5
+    assert (carried["wind_east_mps"][0], carried["wind_north_mps"][0]) == pytest.approx((10.0, -3.0), abs=1e-12)
+
+
+def test_turbulence_is_the_same_dryden_series_as_our_models_fly(
+    tmp_path: Path, write_scenario: Callable[[str, str], Path]
+) -> None:
+    """JSBSim holds the wind of each step's start over the step: its log's wind at t is our series at t - dt."""
+    text = LEVEL.replace("duration: 20 s", "duration: 10 s").replace("log_rate: 20 Hz", "log_rate: 100 Hz")
+    text = text.replace(
+        "longitude_deg: -21.94}", "longitude_deg: -21.94}, wind: {turbulence: {severity: light, seed: 3}}"
+    )
+    scenario = write_scenario(text, "level")
+    jsbsim_run = read_log(fly(scenario, tmp_path / "jsbsim")).trajectory
+    ours = read_log(fly(scenario, tmp_path / "point-mass", "--model", "point-mass")).trajectory
+    series = load_scenario(scenario).world.wind.with_gusts()
+    time = jsbsim_run.time_s
+    held = series.velocity_mps(np.maximum(time - 0.01, 0.0), jsbsim_run["altitude_m"])  # no shear: time alone
+    logged = np.array([jsbsim_run[f"wind_{axis}_mps"] for axis in ("east", "north", "up")])
+    assert np.max(np.abs(logged - held)) < 1e-9
+    assert np.max(np.abs(logged)) > 0.3  # there is turbulence to see
+    same = np.array([ours[f"wind_{axis}_mps"] for axis in ("east", "north", "up")])
+    assert np.max(np.abs(same - series.velocity_mps(ours.time_s, ours["altitude_m"]))) < 1e-9
+
+
+def test_over_high_ground_jsbsim_flies_the_air_above_it_and_its_altitudes_are_heights(
+    tmp_path: Path, write_scenario: Callable[[str, str], Path]
+) -> None:
+    """Ground at 2000 ft, 200 ft above it, pitched down: the air of 2200 ft, ground contact at the ground's height."""
+    text = held("{at: 1 s, pitch_rate: -2 deg/s}\n{at: 4 s, pitch_rate: 0 deg/s}", 60.0)
+    text = text.replace("longitude_deg: -21.94}", "longitude_deg: -21.94, altitude: 2000 ft}")
+    text = text.replace("altitude: 3000 ft", "altitude: 200 ft")
+    result = invoke("run", write_scenario(text, "level"), "-o", tmp_path, "--no-plot")
+    assert result.exit_code == 0, describe(result)
+    flight = read_log(tmp_path / "level.mcap")
+    trajectory = flight.trajectory
+    assert trajectory["altitude_m"][0] == pytest.approx(200 * 0.3048, abs=1e-6)
+    assert trajectory["density_kgpm3"][0] == pytest.approx(state_scalar(2200 * 0.3048)[2], rel=1e-4)  # JSBSim's 1976
+    assert flight.metadata["flightsim"]["termination"] == "ground_contact"
+    assert trajectory.time_s[-1] < 40.0
+    # the step a wheel touched the ground at 2000 ft: the centre of gravity is then about its height above the wheels
+    assert 0.3 < trajectory["altitude_m"][-1] < 3.0
+
+
 BAD = {
     "no JSBSim name": (
         "aircraft: {name: box, mass: 800 kg, wing_area: 16 m^2, lift_coefficient: 0.4, drag_coefficient: 0.04, "
@@ -281,7 +344,7 @@ def test_a_trim_jsbsim_cannot_find_is_one_line_exit_2_no_output(
             "atmosphere: isa, temperature_deviation: 15 K",
             "world.temperature_deviation: model jsbsim flies a standard day",
         ),
-        ("atmosphere: isa, wind: {from: 270 deg, speed: 10 kt}", "world.wind: model jsbsim flies in still air"),
+        ("atmosphere: constant", "world.atmosphere: model jsbsim flies in JSBSim's standard atmosphere"),
     ],
 )
 def test_what_jsbsim_is_not_given_yet_is_refused_not_flown_otherwise(

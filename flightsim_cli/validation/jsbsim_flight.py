@@ -422,6 +422,56 @@ def prepare(
     return trim_point(fdm)
 
 
+def set_wind(fdm: jsbsim.FGFDMExec, east_mps: float, north_mps: float, up_mps: float) -> None:
+    """JSBSim's wind (``atmosphere/wind-*-fps``): the velocity of the air over the ground, ENU in m/s.
+
+    JSBSim's own turbulence stays off, so its ``atmosphere/total-wind-*`` (what the recorder logs) is this.
+    """
+    fdm["atmosphere/wind-east-fps"] = east_mps / FPS_TO_MPS
+    fdm["atmosphere/wind-north-fps"] = north_mps / FPS_TO_MPS
+    fdm["atmosphere/wind-down-fps"] = -up_mps / FPS_TO_MPS
+
+
+def start_in_wind(fdm: jsbsim.FGFDMExec, east_mps: float, north_mps: float, up_mps: float) -> None:
+    """Move a JSBSim trimmed in still air into a steady wind (ENU, m/s) without changing its flight through the air.
+
+    JSBSim's trim starts each of its iterations from the initial condition, which resets the wind, and a wind given
+    to the initial condition keeps the ground velocity (so the air's velocity turns: measured, a 30 ft/s crosswind
+    trimmed straight with 10.8 deg of sideslip). Here the trim is done in still air; then the initial condition is
+    set again from the trimmed state (attitude, body rates, position) with the ground velocity plus the wind, and
+    the wind is set after ``run_ic`` (then the models run once without integrating, so that the airspeed and the
+    wind read at t = 0 are those in the wind). The airspeed, angle of attack and sideslip are the trim's, as in our
+    models, whose initial speed is relative to the air. The controls and the engine keep their trimmed state
+    (``run_ic`` does not reset them: measured, the c172p then holds its altitude within 0.2 ft for 10 s in a 32 ft/s
+    wind, as in still air).
+    """
+    state = {name: fdm[name] for name in _RESTART}
+    for name, value in state.items():
+        fdm["ic/" + _RESTART[name]] = value
+    fdm["ic/ve-fps"] = fdm["velocities/v-east-fps"] + east_mps / FPS_TO_MPS
+    fdm["ic/vn-fps"] = fdm["velocities/v-north-fps"] + north_mps / FPS_TO_MPS
+    fdm["ic/vd-fps"] = fdm["velocities/v-down-fps"] - up_mps / FPS_TO_MPS
+    _run_ic(fdm)
+    set_wind(fdm, east_mps, north_mps, up_mps)
+    fdm.suspend_integration()  # one pass of the models at dt = 0: what is read at t = 0 (airspeed) sees the wind
+    fdm.run()
+    fdm.resume_integration()
+
+
+# the trimmed state a restart in the wind keeps: JSBSim's property -> its initial-condition property (ic/...)
+_RESTART = {
+    "position/lat-geod-deg": "lat-geod-deg",
+    "position/long-gc-deg": "long-gc-deg",
+    "position/h-sl-ft": "h-sl-ft",
+    "attitude/phi-deg": "phi-deg",
+    "attitude/theta-deg": "theta-deg",
+    "attitude/psi-deg": "psi-true-deg",
+    "velocities/p-rad_sec": "p-rad_sec",
+    "velocities/q-rad_sec": "q-rad_sec",
+    "velocities/r-rad_sec": "r-rad_sec",
+}
+
+
 def apply_settings(fdm: jsbsim.FGFDMExec, settings: Mapping[str, float]) -> None:
     """Set JSBSim properties (``{"fcs/advance-cmd-norm": 0.0}``); :class:`SetupError` for one that does not exist.
 
@@ -615,10 +665,16 @@ def record_row(fdm: jsbsim.FGFDMExec, engines: int) -> list[float]:
 
 
 def check_flying(fdm: jsbsim.FGFDMExec, row: np.ndarray, previous_time_s: float) -> None:
-    """:class:`FlightLostError` if the state just recorded in ``row`` is non-finite or on the ground."""
+    """:class:`FlightLostError` if the state just recorded in ``row`` is non-finite or on the ground.
+
+    On the ground: a wheel touches it (``gear/wow``: JSBSim's landing gear would otherwise carry the aircraft
+    along the ground, its centre of gravity a metre above it, measured with the c172p), or the centre of
+    gravity is at or below the terrain.
+    """
     if not np.isfinite(row).all():
         raise FlightLostError(f"JSBSim's state became non-finite at t = {previous_time_s:.3f} s")
-    if row[_COLUMN["position/h-sl-ft"]] - fdm["position/terrain-elevation-asl-ft"] <= 0.0:
+    touched = fdm["gear/wow"] != 0.0
+    if touched or row[_COLUMN["position/h-sl-ft"]] - fdm["position/terrain-elevation-asl-ft"] <= 0.0:
         raise FlightLostError(f"JSBSim's aircraft reached the ground at t = {row[0]:.3f} s")
 
 
@@ -637,8 +693,13 @@ def body_to_local(
     return east, north, -down
 
 
-def build_trajectory(records: np.ndarray, origin_latitude_deg: float, origin_longitude_deg: float) -> Trajectory:
-    """The flightsim columns (SI) from the raw record of :func:`fly` (see the module docstring for each)."""
+def build_trajectory(
+    records: np.ndarray, origin_latitude_deg: float, origin_longitude_deg: float, ground_altitude_m: float = 0.0
+) -> Trajectory:
+    """The flightsim columns (SI) from the raw record of :func:`fly` (see the module docstring for each).
+
+    ``ground_altitude_m``: the ground's altitude above mean sea level (m); ``altitude_m`` is the height above it.
+    """
 
     def col(name: str) -> np.ndarray:
         return records[:, _COLUMN[name]]
@@ -650,7 +711,7 @@ def build_trajectory(records: np.ndarray, origin_latitude_deg: float, origin_lon
         col("position/geod-alt-ft") * FT_TO_M,
         origin_latitude_deg,
         origin_longitude_deg,
-        0.0,
+        ground_altitude_m,
     )
     v_east, v_north = col("velocities/v-east-fps") * FPS_TO_MPS, col("velocities/v-north-fps") * FPS_TO_MPS
     v_up = -col("velocities/v-down-fps") * FPS_TO_MPS
@@ -685,7 +746,7 @@ def build_trajectory(records: np.ndarray, origin_latitude_deg: float, origin_lon
         "time_s": time,
         "east_m": np.asarray(east, dtype=float),
         "north_m": np.asarray(north, dtype=float),
-        "altitude_m": col("position/h-sl-ft") * FT_TO_M,
+        "altitude_m": col("position/h-sl-ft") * FT_TO_M - ground_altitude_m,
         "velocity_east_mps": v_east,
         "velocity_north_mps": v_north,
         "velocity_up_mps": v_up,

@@ -20,6 +20,10 @@ The set-up, the autopilot and the recorder are the validation's (:mod:`flightsim
   hold's largest climb rate); thrust holding an airspeed by throttle; bank holding an angle, or a heading
   through :func:`~flightsim_cli.core.holds.heading_bank_rad` (our holds' law). Each loop reads its own kind of
   airspeed. The pitch the holds ask for is limited by ``controls.limits.pitch``, as in our models.
+* **Wind**: the scenario's (mean, shear, the same turbulence series as our models) is JSBSim's wind, set before
+  every step from the wind at the step's start (:func:`~flightsim_cli.validation.jsbsim_flight.set_wind`);
+  JSBSim is trimmed in still air and moved into the wind at t = 0 through the same air
+  (:func:`~flightsim_cli.validation.jsbsim_flight.start_in_wind`).
 * **Not flown, and said so**: an attitude the aircraft does not follow (pitch more than
   :data:`PITCH_WARNING_DEG` or bank more than :data:`BANK_WARNING_DEG` off its target for
   :data:`WARNING_AFTER_S`); a thrust beyond the engine's; a held climb rate JSBSim stays more than
@@ -56,7 +60,7 @@ from flightsim_cli.core.holds import (
 )
 from flightsim_cli.core.simulation import SimulationDivergedError, SimulationResult, step_count
 from flightsim_cli.core.trajectory import Event
-from flightsim_cli.core.wind import Wind
+from flightsim_cli.core.wind import WindFn
 from flightsim_cli.scenario import Scenario
 from flightsim_cli.validation.autopilot import Autopilot, Sensors, Targets, Trim
 from flightsim_cli.validation.cases import Start
@@ -75,6 +79,8 @@ from flightsim_cli.validation.jsbsim_flight import (
     quiet_jsbsim,
     record_row,
     sensors,
+    set_wind,
+    start_in_wind,
 )
 
 PITCH_WARNING_DEG = 3.0  # deg: a pitch attitude this far from its target for WARNING_AFTER_S is not flown
@@ -128,10 +134,6 @@ def trim_angles(scenario: Scenario) -> tuple[float, float]:
 def refusal(scenario: Scenario) -> str | None:
     """Why JSBSim cannot fly ``scenario`` as written (one line), or None: what this model does not take yet."""
     world = scenario.world
-    if world.wind != Wind():
-        return "world.wind: model jsbsim flies in still air (the wind is not passed to JSBSim yet)"
-    if scenario.origin.altitude_m != 0.0:
-        return "world.origin.altitude: model jsbsim flies over sea-level ground (origin altitude 0 m)"
     if not isinstance(world.atmosphere, StandardAtmosphere):
         return "world.atmosphere: model jsbsim flies in JSBSim's standard atmosphere (atmosphere: isa)"
     if world.atmosphere.temperature_deviation_k != 0.0:
@@ -167,14 +169,26 @@ def _with_jsbsim(scenario: Scenario, body: Callable[[jsbsim.FGFDMExec, TrimPoint
 
 
 def _prepare(fdm: jsbsim.FGFDMExec, scenario: Scenario, log: MessageLog) -> TrimPoint:
+    """JSBSim set up, trimmed in still air and, in a wind, moved into the wind at t = 0 (:func:`start_in_wind`)."""
     fdm.set_dt(scenario.dt_s)
+    fdm["ic/terrain-elevation-ft"] = scenario.origin.altitude_m / FT_TO_M  # the ground, for contact
     flight_path, bank = trim_angles(scenario)
     try:
-        return prepare(fdm, start_of(scenario), bank if abs(bank) > STRAIGHT_BANK_RAD else 0.0, log, flight_path)
+        point = prepare(fdm, start_of(scenario), bank if abs(bank) > STRAIGHT_BANK_RAD else 0.0, log, flight_path)
     except TrimFailedError as error:
         raise ScenarioRefusedError(f"{'initial.trim' if scenario.trim is not None else 'initial'}: {error}") from error
     except JsbsimError as error:
         raise ScenarioRefusedError(f"the start condition: {error}") from error
+    wind = wind_function(scenario)
+    if wind is not None:
+        start_in_wind(fdm, *wind(0.0, 0.0, 0.0, scenario.initial.height_m))
+    return point
+
+
+def wind_function(scenario: Scenario) -> WindFn | None:
+    """The scenario's wind w(t, x, y, z) (m/s, ENU; its turbulence series generated), None in still air."""
+    wind = scenario.world.wind
+    return None if wind.is_calm else wind.with_gusts().function()
 
 
 def fly_scenario(scenario: Scenario) -> JsbsimRun:
@@ -186,7 +200,8 @@ def fly_scenario(scenario: Scenario) -> JsbsimRun:
         return rows, termination, steps, tuple(flight.warnings), point
 
     rows, termination, steps, warnings, point = _with_jsbsim(scenario, flown)
-    trajectory = build_trajectory(rows, scenario.origin.latitude_deg, scenario.origin.longitude_deg)
+    origin = scenario.origin
+    trajectory = build_trajectory(rows, origin.latitude_deg, origin.longitude_deg, origin.altitude_m)
     return JsbsimRun(SimulationResult(trajectory, termination, steps), warnings, point)  # type: ignore[arg-type]
 
 
@@ -248,6 +263,7 @@ class _Flight:
         self.alerts = _Warnings()
         self.holds = sorted(scenario.holds, key=lambda h: h.time_s)
         self.pilot = Autopilot(self._targets(0.0, None), trim)
+        self.wind = wind_function(scenario)
 
     @property
     def warnings(self) -> list[Event]:
@@ -323,7 +339,11 @@ class _Flight:
         """The climb rate (m/s) a vertical-speed hold holds, or an altitude hold asks for (our holds' law)."""
         if hold.quantity == "vertical_speed":
             return hold.target
-        return altitude_climb_rate_mps(HoldGains(), hold.target, self.fdm["position/h-sl-ft"] * FT_TO_M)
+        return altitude_climb_rate_mps(HoldGains(), hold.target, self.height_m())
+
+    def height_m(self) -> float:
+        """JSBSim's height above the scenario's ground (m): what our models' altitude and holds mean."""
+        return self.fdm["position/h-sl-ft"] * FT_TO_M - self.scenario.origin.altitude_m
 
     def _throttle(self, time_s: float, sensed: Sensors | None) -> float:
         """The scripted throttle: the trim's before the first thrust command, then the command's (or the thrust's)."""
@@ -392,6 +412,8 @@ class _Flight:
             self._check(time_s, targets, sensed)
             self.pilot.targets = targets
             apply(fdm, self.pilot.step(sensed, dt), self.engines, throttle=True)
+            if self.wind is not None:  # the scenario's wind where the aircraft is, held over the step
+                set_wind(fdm, *self.wind(time_s, 0.0, 0.0, self.height_m()))
             fdm.run()
             n += 1
             row = record_row(fdm, self.engines)
