@@ -21,6 +21,7 @@ import pytest
 from flightsim_cli.core.atmosphere import calibrated_airspeed_mps, state_scalar
 from flightsim_cli.core.conversions import KT_TO_MPS
 from flightsim_cli.core.holds import HoldGains
+from flightsim_cli.core.trajectory import Trajectory
 from flightsim_cli.mcap_log import read_log
 from flightsim_cli.scenario import load_aircraft_preset, load_scenario
 from flightsim_cli.validation.jsbsim_flight import jsbsim_version
@@ -152,6 +153,16 @@ def held(script: str, duration_s: float) -> str:
     return LEVEL.replace("duration: 20 s", f"duration: {duration_s} s") + f"    controls:\n      script:\n{items}"
 
 
+def calibrated_airspeeds(trajectory: Trajectory) -> np.ndarray:
+    """The calibrated airspeed (m/s) of every sample: the true airspeed at the 1976 standard's pressure there."""
+    return np.array(
+        [
+            calibrated_airspeed_mps(v, state_scalar(h)[1], state_scalar(h)[3])
+            for v, h in zip(trajectory["airspeed_mps"], trajectory["altitude_m"], strict=True)
+        ]
+    )
+
+
 def test_a_distant_altitude_is_climbed_to_at_the_holds_largest_climb_rate_and_held(
     tmp_path: Path, write_scenario: Callable[[str, str], Path]
 ) -> None:
@@ -159,9 +170,7 @@ def test_a_distant_altitude_is_climbed_to_at_the_holds_largest_climb_rate_and_he
     gains = HoldGains()
     script = "{at: 2 s, hold: {pitch: {altitude: 4000 ft}, thrust: {true_airspeed: 85 kt}}}"
     scenario = write_scenario(held(script, 130.0), "level")
-    result = invoke("run", scenario, "-o", tmp_path, "--no-plot")
-    assert result.exit_code == 0, describe(result)
-    trajectory = read_log(tmp_path / "level.mcap").trajectory
+    trajectory = read_log(fly(scenario, tmp_path)).trajectory
     point_mass = read_log(fly(scenario, tmp_path / "point-mass", "--model", "point-mass")).trajectory
     time, altitude = trajectory.time_s, trajectory["altitude_m"]
     target = 4000 * 0.3048
@@ -183,17 +192,11 @@ def test_a_climb_rate_is_held_while_the_throttle_holds_the_calibrated_airspeed(
 ) -> None:
     """Pitch on 500 ft/min (2.54 m/s), the throttle on 80 KCAS: JSBSim's calibrated airspeed, not its true one."""
     script = "{at: 2 s, hold: {pitch: {vertical_speed: 500 ft/min}, thrust: {calibrated_airspeed: 80 kt}}}"
-    result = invoke("run", write_scenario(held(script, 70.0), "level"), "-o", tmp_path, "--no-plot")
-    assert result.exit_code == 0, describe(result)
-    trajectory = read_log(tmp_path / "level.mcap").trajectory
+    trajectory = read_log(fly(write_scenario(held(script, 70.0), "level"), tmp_path)).trajectory
     steady = trajectory.time_s >= 45.0  # the throttle has slowed the aircraft from 95 KTAS to 80 KCAS by then
     climb = trajectory["velocity_up_mps"][steady]
     assert np.max(np.abs(climb - 500 * 0.3048 / 60)) < 0.1
-    calibrated = [
-        calibrated_airspeed_mps(v, state_scalar(h)[1], state_scalar(h)[3])
-        for v, h in zip(trajectory["airspeed_mps"][steady], trajectory["altitude_m"][steady], strict=True)
-    ]
-    assert np.max(np.abs(np.array(calibrated) - 80 * KT_TO_MPS)) < 0.3
+    assert np.max(np.abs(calibrated_airspeeds(trajectory)[steady] - 80 * KT_TO_MPS)) < 0.3
     assert np.min(trajectory["airspeed_mps"][steady]) > 80 * KT_TO_MPS + 1.0  # the true airspeed is above it at 3000 ft
 
 
@@ -203,12 +206,7 @@ def test_the_shipped_held_climb_turn_is_flown_by_jsbsim_to_its_targets(tmp_path:
     trajectory = read_log(log).trajectory
     time, altitude = trajectory.time_s, trajectory["altitude_m"]
     climb = (time > 30.0) & (time < 90.0)
-    calibrated = np.array(
-        [
-            calibrated_airspeed_mps(v, state_scalar(h)[1], state_scalar(h)[3])
-            for v, h in zip(trajectory["airspeed_mps"], altitude, strict=True)
-        ]
-    )
+    calibrated = calibrated_airspeeds(trajectory)
     assert np.max(np.abs(calibrated[climb] - 76 * KT_TO_MPS)) < 0.3  # pitch on the calibrated airspeed
     end = time >= 200.0
     assert np.max(np.abs(altitude[end] - 2000 * 0.3048)) < 1.0

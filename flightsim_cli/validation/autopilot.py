@@ -206,6 +206,7 @@ class Autopilot:
         return self._pitch_command_deg
 
     def _outer_command_deg(self, mode: str, sensors: Sensors, dt_s: float) -> float:
+        """The outer loop's pitch command (deg) in ``mode``, its integral updated (frozen at the pitch limit)."""
         g, t, reference = self.gains, self.targets, self._reference_deg
         limit, last = t.pitch_limit_deg, self._pitch_command_deg
         if mode == "attitude":
@@ -228,7 +229,7 @@ class Autopilot:
             reference
             + g.altitude_pitch_p * error
             + g.altitude_pitch_i * integral
-            - g.altitude_pitch_d * (sensors.vertical_speed_fps)
+            - g.altitude_pitch_d * sensors.vertical_speed_fps
         )
 
     def step(self, sensors: Sensors, dt_s: float) -> Commands:

@@ -445,9 +445,8 @@ def start_in_wind(fdm: jsbsim.FGFDMExec, east_mps: float, north_mps: float, up_m
     (``run_ic`` does not reset them: measured, the c172p then holds its altitude within 0.2 ft for 10 s in a 32 ft/s
     wind, as in still air).
     """
-    state = {name: fdm[name] for name in _RESTART}
-    for name, value in state.items():
-        fdm["ic/" + _RESTART[name]] = value
+    for name, initial in _RESTART.items():
+        fdm["ic/" + initial] = fdm[name]
     fdm["ic/ve-fps"] = fdm["velocities/v-east-fps"] + east_mps / FPS_TO_MPS
     fdm["ic/vn-fps"] = fdm["velocities/v-north-fps"] + north_mps / FPS_TO_MPS
     fdm["ic/vd-fps"] = fdm["velocities/v-down-fps"] - up_mps / FPS_TO_MPS

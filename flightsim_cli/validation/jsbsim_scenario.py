@@ -153,22 +153,26 @@ def refusal(scenario: Scenario) -> str | None:
 
 def check_scenario(scenario: Scenario) -> None:
     """Set JSBSim up and trim it as :func:`fly_scenario` will (milliseconds); :class:`ScenarioRefusedError` if not."""
-    _with_jsbsim(scenario, lambda _fdm, _point: None)
+    _with_jsbsim(scenario, lambda _fdm, _point, _wind: None)
 
 
-def _with_jsbsim(scenario: Scenario, body: Callable[[jsbsim.FGFDMExec, TrimPoint], T]) -> T:
-    """``body(fdm, trim)`` on a JSBSim set up and trimmed for ``scenario``, quiet, in a temporary folder."""
+def _with_jsbsim(scenario: Scenario, body: Callable[[jsbsim.FGFDMExec, TrimPoint, WindFn | None], T]) -> T:
+    """``body(fdm, trim, wind)`` on a JSBSim set up and trimmed for ``scenario``, quiet, in a temporary folder.
+
+    ``wind``: the scenario's wind (:func:`wind_function`; None in still air), its turbulence generated once.
+    """
     problem = refusal(scenario)
     if problem is not None:
         raise ScenarioRefusedError(problem)
     with tempfile.TemporaryDirectory(prefix="flightsim-jsbsim-") as folder, quiet_jsbsim() as log:
         fdm = new_fdm(scenario.jsbsim_aircraft, Path(folder))
-        result = body(fdm, _prepare(fdm, scenario, log))
+        wind = wind_function(scenario)
+        result = body(fdm, _prepare(fdm, scenario, log, wind), wind)
         del fdm  # JSBSim's destructors may print too: inside the quiet block
     return result
 
 
-def _prepare(fdm: jsbsim.FGFDMExec, scenario: Scenario, log: MessageLog) -> TrimPoint:
+def _prepare(fdm: jsbsim.FGFDMExec, scenario: Scenario, log: MessageLog, wind: WindFn | None) -> TrimPoint:
     """JSBSim set up, trimmed in still air and, in a wind, moved into the wind at t = 0 (:func:`start_in_wind`)."""
     fdm.set_dt(scenario.dt_s)
     fdm["ic/terrain-elevation-ft"] = scenario.origin.altitude_m / FT_TO_M  # the ground, for contact
@@ -179,7 +183,6 @@ def _prepare(fdm: jsbsim.FGFDMExec, scenario: Scenario, log: MessageLog) -> Trim
         raise ScenarioRefusedError(f"{'initial.trim' if scenario.trim is not None else 'initial'}: {error}") from error
     except JsbsimError as error:
         raise ScenarioRefusedError(f"the start condition: {error}") from error
-    wind = wind_function(scenario)
     if wind is not None:
         start_in_wind(fdm, *wind(0.0, 0.0, 0.0, scenario.initial.height_m))
     return point
@@ -194,8 +197,10 @@ def wind_function(scenario: Scenario) -> WindFn | None:
 def fly_scenario(scenario: Scenario) -> JsbsimRun:
     """Fly ``scenario`` with JSBSim; raises :class:`ScenarioRefusedError` (bad input) or ``SimulationDivergedError``."""
 
-    def flown(fdm: jsbsim.FGFDMExec, point: TrimPoint) -> tuple[np.ndarray, str, int, tuple[Event, ...], TrimPoint]:
-        flight = _Flight(fdm, scenario, point)
+    def flown(
+        fdm: jsbsim.FGFDMExec, point: TrimPoint, wind: WindFn | None
+    ) -> tuple[np.ndarray, str, int, tuple[Event, ...], TrimPoint]:
+        flight = _Flight(fdm, scenario, point, wind)
         rows, termination, steps = flight.fly()
         return rows, termination, steps, tuple(flight.warnings), point
 
@@ -245,7 +250,7 @@ class _Warnings:
 class _Flight:
     """The closed loop of one scenario: targets from the script and the holds, the autopilot, JSBSim, the record."""
 
-    def __init__(self, fdm: jsbsim.FGFDMExec, scenario: Scenario, point: TrimPoint) -> None:
+    def __init__(self, fdm: jsbsim.FGFDMExec, scenario: Scenario, point: TrimPoint, wind: WindFn | None) -> None:
         self.fdm, self.scenario, self.point = fdm, scenario, point
         self.engines = engine_count(fdm)
         by_throttle = scenario.initial_throttle is not None
@@ -263,7 +268,7 @@ class _Flight:
         self.alerts = _Warnings()
         self.holds = sorted(scenario.holds, key=lambda h: h.time_s)
         self.pilot = Autopilot(self._targets(0.0, None), trim)
-        self.wind = wind_function(scenario)
+        self.wind = wind
 
     @property
     def warnings(self) -> list[Event]:
