@@ -7,6 +7,7 @@ and logs in ``DIR/NAME-runs/`` (each log what ``flightsim run`` writes for that 
 
 from __future__ import annotations
 
+import signal
 import sys
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
@@ -126,7 +127,8 @@ def dask_client(jobs: int, scheduler: str | None) -> Iterator[Any]:
     """
     import logging  # noqa: PLC0415
 
-    from distributed import Client, LocalCluster  # noqa: PLC0415 - Dask only for a sweep that asks for it
+    import dask  # noqa: PLC0415 - Dask only for a sweep that asks for it
+    from distributed import Client, LocalCluster  # noqa: PLC0415
 
     logging.getLogger("distributed").setLevel(logging.ERROR)
     if scheduler is not None:
@@ -137,11 +139,30 @@ def dask_client(jobs: int, scheduler: str | None) -> Iterator[Any]:
         with client:
             yield client
         return
-    with (
-        LocalCluster(n_workers=jobs, threads_per_worker=1, processes=True, dashboard_address=None) as cluster,
-        Client(cluster) as client,
-    ):
+    quiet_workers = {"distributed.nanny.pre-spawn-environ.DASK_LOGGING__DISTRIBUTED": "error"}  # their log, too
+    with _interrupts_ignored(), dask.config.set(quiet_workers):  # SIGINT ignored by the workers, for good
+        cluster = LocalCluster(n_workers=jobs, threads_per_worker=1, processes=True, dashboard_address=None)
+    with cluster, Client(cluster) as client:
         yield client
+
+
+@contextmanager
+def _interrupts_ignored() -> Iterator[None]:
+    """SIGINT ignored while the block runs: what the local cluster's worker processes start with, for good.
+
+    A Ctrl-C at a terminal interrupts the whole foreground process group: the workers too, whose Dask event
+    loops would each print a KeyboardInterrupt traceback. A process started while SIGINT is ignored keeps it
+    ignored across exec, and Python then installs no handler of its own (nor does asyncio's runner, which
+    Dask's workers run in): they never see a Ctrl-C. This process does, once the cluster is up: it stops the
+    sweep and closes the cluster, which stops them. (Measured: the workers' masks are not this thread's, so
+    blocking the signal instead does not reach them.) A Ctrl-C in the second or two the cluster takes to
+    start is not seen; the next one is.
+    """
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
 
 
 def _load(path: Path, limits: Limits) -> SweepPlan:

@@ -1,4 +1,5 @@
-"""Real signals to real processes: SIGTERM stops run, regress (its workers too) and validate as Ctrl-C does.
+"""Real signals to real processes: SIGTERM stops run, regress (its workers too) and validate as Ctrl-C does; Ctrl-C
+stops a sweep on a local Dask cluster.
 
 A run stopped by SIGTERM writes its partial log and exits 143 (128 + 15, as a shell reports it; Ctrl-C is 130);
 no traceback, no temporary, every earlier output whole. A process killed outright (kill -9) cannot clean up:
@@ -9,6 +10,8 @@ signals it; nothing asserts on wall-clock time.
 
 from __future__ import annotations
 
+import contextlib
+import csv
 import os
 import re
 import signal
@@ -20,6 +23,7 @@ from pathlib import Path
 import pytest
 
 from flightsim_cli.mcap_log import read_log
+from flightsim_cli.sweep import DASK_CHUNK_RUNS
 from tests.conftest import MINIMAL_SCENARIO, REPO, describe, invoke
 from tests.hostile import one_line_error, snapshot, temporaries
 
@@ -40,8 +44,14 @@ def cpu_seconds(pid: int) -> float:
 
 
 def workers(pid: int) -> list[int]:
-    """The pool's worker processes among the children of ``pid`` (not multiprocessing's resource tracker)."""
-    children = [int(p) for p in Path(f"/proc/{pid}/task/{pid}/children").read_text().split()]
+    """The pool's worker processes among the children of ``pid`` (not multiprocessing's resource tracker).
+
+    The children of every thread: Dask's local cluster starts its workers from a thread of its own.
+    """
+    children = []
+    for task in Path(f"/proc/{pid}/task").iterdir():
+        with contextlib.suppress(FileNotFoundError):  # a thread that ended meanwhile
+            children += [int(p) for p in (task / "children").read_text().split()]
     return [c for c in children if b"spawn_main" in Path(f"/proc/{c}/cmdline").read_bytes()]
 
 
@@ -279,3 +289,44 @@ def test_a_signal_stops_any_command_with_one_line(
     one_line_error(result, code, f"error: {said}")
     assert snapshot(tmp_path) == before
     assert {s: signal.getsignal(s) for s in handlers} == handlers  # the command put the handlers back
+
+
+@pytest.mark.slow
+def test_ctrl_c_stops_a_dask_sweep_with_one_line_keeping_its_finished_chunks(tmp_path: Path) -> None:
+    """A terminal's Ctrl-C reaches the whole process group: the local cluster's workers must not print a word."""
+    base = MINIMAL_SCENARIO.replace("duration: 10 s", "duration: 60 s").replace("speed: 50 m/s", LEVEL)
+    (tmp_path / "base.yaml").write_text(base, encoding="utf-8")
+    runs = 10_000
+    sweep = tmp_path / "mc.yaml"
+    sweep.write_text(
+        f"name: mc\nscenario: base.yaml\nsamples: {runs}\nseed: 1\nvary:\n"
+        "  initial.thrust: {uniform: [970 N, 990 N]}\n",
+        encoding="utf-8",
+    )
+    out = tmp_path / "out"
+    process = start("sweep", sweep, "-j", "2", "--no-plot", "-q", "-o", out, start_new_session=True)
+    pool = wait_until_busy(process, pids=2, cpu_s=3.0)  # the workers are flying chunks by then
+    os.killpg(process.pid, signal.SIGINT)
+    stdout, stderr = process.communicate(timeout=120)
+    assert process.returncode == 130, stdout + stderr
+    kept = re.fullmatch(
+        rf"error: {re.escape(str(sweep))}: interrupted after (\d+) of {runs} runs: "
+        rf"{re.escape(str(out / 'mc.partial'))}\.csv and \.parquet keep the finished ones\n",
+        stderr,
+    )
+    assert kept is not None, stderr  # one line: no worker's traceback or log line
+    assert stdout == ""
+    with (out / "mc.partial.csv").open(newline="") as table:
+        flown = [int(row["run"]) for row in csv.DictReader(table)]
+    assert len(flown) == int(kept.group(1))
+    assert 0 < len(flown) < runs
+    assert flown == sorted(flown)
+    chunk = DASK_CHUNK_RUNS
+    for first in {run // chunk * chunk for run in flown}:  # whole chunks, as they came back
+        assert set(range(first, min(first + chunk, runs))) <= set(flown)
+    assert not (out / "mc.csv").exists()
+    for _ in range(1200):  # the workers end with the cluster the main process closed
+        if all(gone(pid) for pid in pool):
+            break
+        time.sleep(0.05)
+    assert all(gone(pid) for pid in pool)
