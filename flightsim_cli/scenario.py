@@ -79,6 +79,7 @@ from flightsim_cli.scenario_fields import (
     MODEL_NAMES,
     MODEL_OPTIONS,
     ORIGIN,
+    OUR_MODEL_FIELDS,
     OUTPUTS,
     PAPER_FIELDS,
     POLAR_FIELDS,
@@ -625,6 +626,10 @@ def _read_aircraft(root: Section, document: Document, model_name: str, aerodynam
 
     def get(key: str) -> float:
         owner = preset if preset is not None and key not in section.data and key in preset.data else section
+        if key in OUR_MODEL_FIELDS and not owner.has(key):  # model jsbsim: JSBSim's own (NaN: not ours to give)
+            if model_name != "jsbsim":
+                owner.error(key, "is required")
+            return math.nan
         if key in needed and not owner.has(key):
             owner.error(key, f"is required by {needed[key]}")
             return math.nan
@@ -665,6 +670,9 @@ def jsbsim_aircraft_folder() -> Path | None:
 
 def _check_jsbsim_aircraft(root: Section, name: str) -> None:
     """Model jsbsim needs an aircraft JSBSim ships (``aircraft/NAME/NAME.xml`` in the jsbsim package)."""
+    given = root.data.get("aircraft")
+    if not name and isinstance(given, dict) and given.get("jsbsim") is not None:
+        return  # aircraft.jsbsim is given but unreadable (a number): reported at its own line
     if not name:
         root.error(
             "model",

@@ -64,6 +64,7 @@ KEYS = ("W", "S", "A", "D")
 
 PAPER_AERO = "paper; point-mass with aerodynamics: fixed"
 POLAR = "point-mass"
+OUR_MODELS = "paper, point-mass; model jsbsim takes JSBSim's own"
 
 TOP = _specs(
     FieldSpec(
@@ -210,8 +211,14 @@ ORIGIN = _specs(
 AIRCRAFT = _specs(
     FieldSpec("preset", "string", "name of a preset file aircraft/NAME.yaml (beside the scenario) to start from"),
     FieldSpec("name", "string", "aircraft name (default: the preset's name, or 'aircraft')"),
-    FieldSpec("mass", "mass", "mass m", required=True, exclusive_minimum=0.0),
-    FieldSpec("wing_area", "area", "wing area S (lift, eq. 1)", required=True, exclusive_minimum=0.0),
+    FieldSpec(
+        "mass",
+        "mass",
+        "mass m (model jsbsim: JSBSim's as loaded, if not given)",
+        required_for=OUR_MODELS,
+        exclusive_minimum=0.0,
+    ),
+    FieldSpec("wing_area", "area", "wing area S (lift, eq. 1)", required_for=OUR_MODELS, exclusive_minimum=0.0),
     FieldSpec("lift_coefficient", "dimensionless", "fixed lift coefficient C_L (eq. 1)", required_for=PAPER_AERO),
     FieldSpec(
         "drag_coefficient",
@@ -291,6 +298,7 @@ POLAR_FIELDS = (
     "induced_drag_factor",
 )
 PAPER_FIELDS = ("lift_coefficient", "drag_coefficient", "frontal_area")
+OUR_MODEL_FIELDS = ("mass", "wing_area")  # what our models need of every aircraft, and model jsbsim need not
 INITIAL = _specs(
     FieldSpec("east", "length", "position east of the origin", 0.0),
     FieldSpec("north", "length", "position north of the origin", 0.0),

@@ -24,6 +24,7 @@ from flightsim_cli.scenario_fields import (
     INITIAL_SPEEDS,
     MODEL,
     MODEL_OPTIONS,
+    OUR_MODELS,
     PAPER_AERO,
     POLAR,
     SECTIONS,
@@ -215,10 +216,6 @@ def _section_rules() -> dict[str, list[dict[str, Any]]]:
             if other != name
             for key in options
         ],
-        # without a preset, the mapping gives what a preset would
-        "aircraft": [
-            {"anyOf": [given("preset"), given(*(k for k, spec in SECTIONS["aircraft"].items() if spec.required))]}
-        ],
     }
     for path in ("controls.hold.pitch", "controls.hold.thrust"):  # exactly one quantity held
         rules[path] = [{"oneOf": [given(key) for key in SECTIONS[path]]}]
@@ -255,17 +252,23 @@ def _model_is(name: str, aerodynamics: str = "") -> dict[str, Any]:
     return condition  # no model at all is the default model
 
 
-def _aircraft_needs(required_for: str) -> dict[str, Any]:
+def _aircraft_needs(required_for: str, *keys: str) -> dict[str, Any]:
     """An aircraft mapping without a preset gives every field ``required_for`` the model (a preset may instead)."""
-    keys = [key for key, spec in SECTIONS["aircraft"].items() if spec.required_for == required_for]
+    keys = keys or tuple(key for key, spec in SECTIONS["aircraft"].items() if spec.required_for == required_for)
     aircraft = {"if": {"type": "object", "not": given("preset")}, "then": given(*keys)}
     return {"properties": {"aircraft": aircraft}}
 
 
 def _root_rules() -> list[dict[str, Any]]:
-    """What each model requires of the aircraft (fields the paper's fixed coefficients, or the polar)."""
+    """What each model requires of the aircraft (a mapping without a preset; a preset may give it instead).
+
+    Our models: the mass and wing area, and the paper's fixed coefficients or the polar; model jsbsim: a
+    JSBSim aircraft (``aircraft.jsbsim``).
+    """
     paper = {"anyOf": [_model_is("paper"), _model_is("point-mass", "fixed")]}
     return [
+        {"if": {"not": _model_is("jsbsim")}, "then": _aircraft_needs(OUR_MODELS)},
+        {"if": _model_is("jsbsim"), "then": _aircraft_needs("", "jsbsim")},
         {"if": paper, "then": _aircraft_needs(PAPER_AERO)},
         {"if": _model_is("point-mass", "polar"), "then": _aircraft_needs(POLAR)},
     ]

@@ -441,7 +441,12 @@ class Section:
         if value is MISSING:
             return "" if default is MISSING or default is None else default
         if not isinstance(value, str):
-            self.error(key, f"must be a string, got {describe_value(value)}")
+            quoted = (
+                f" (quote it for a name: '{value}')"
+                if isinstance(value, int | float) and not isinstance(value, bool)
+                else ""
+            )
+            self.error(key, f"must be a string, got {describe_value(value)}{quoted}")
             return ""
         if choices is not None:
             options = list(choices)

@@ -292,6 +292,19 @@ def test_over_high_ground_jsbsim_flies_the_air_above_it_and_its_altitudes_are_he
     assert 0.3 < trajectory["altitude_m"][-1] < 3.0
 
 
+def test_an_aircraft_named_by_jsbsim_alone_flies_at_jsbsims_weight_as_loaded(
+    tmp_path: Path, write_scenario: Callable[[str, str], Path]
+) -> None:
+    """``aircraft: {jsbsim: c172p}``: no mass, no wing area; JSBSim's c172p as loaded is 1880 lb (jsbsim-notes)."""
+    text = LEVEL.replace("    aircraft: c172p", "    aircraft: {jsbsim: c172p}").replace(", trim: level", "")
+    trajectory = read_log(fly(write_scenario(text, "level"), tmp_path)).trajectory
+    assert trajectory["weight_n"][0] == pytest.approx(1880 * 0.45359237 * 9.80665, rel=0.005)  # JSBSim's g: -0.3%
+    assert np.max(np.abs(trajectory["altitude_m"] - 3000 * 0.3048)) < 0.3  # JSBSim trims it straight and level
+    result = invoke("run", write_scenario(text, "level"), "--model", "paper", "-o", tmp_path / "paper")
+    assert result.exit_code == 2, describe(result)
+    assert "aircraft.mass: is required" in result.stderr  # our models need what JSBSim knows by itself
+
+
 BAD = {
     "no JSBSim name": (
         "aircraft: {name: box, mass: 800 kg, wing_area: 16 m^2, lift_coefficient: 0.4, drag_coefficient: 0.04, "
@@ -301,6 +314,10 @@ BAD = {
     "JSBSim does not have it": (
         "aircraft: {preset: c172p, jsbsim: c999}",
         ":6: aircraft.jsbsim: JSBSim has no aircraft 'c999'",
+    ),
+    "a name YAML reads as a number": (
+        "aircraft: {jsbsim: 737}",
+        ":6: aircraft.jsbsim: must be a string, got the number 737 (quote it for a name: '737')",
     ),
 }
 

@@ -130,7 +130,14 @@ controls:
     - {at: 5 s, throttle: 0.8}
     - {at: 10 s, throttle: {to: 0.5, over: 5 s}}
 """
-BASES = {"paper": PAPER, "polar": POLAR, "held": HELD, "engine": ENGINE}
+JSBSIM = """\
+duration: 20 s
+model: jsbsim
+world: {atmosphere: isa}
+aircraft: {jsbsim: c172p}
+initial: {altitude: 3000 ft, speed: 95 kt, heading: 0 deg}
+"""
+BASES = {"paper": PAPER, "polar": POLAR, "held": HELD, "engine": ENGINE, "jsbsim": JSBSIM}
 DELETE = object()  # a change that removes the field
 NO_COMPONENTS = {"world.wind.east": DELETE, "world.wind.north": DELETE}  # the base's wind, as components
 ISA = {"world.atmosphere": "isa", "world.density": DELETE}
@@ -289,6 +296,9 @@ CASES = [
     case("mass in pounds", "paper", "aircraft.mass", "2400 lb", True),
     case("mass in pounds-force", "paper", "aircraft.mass", "2400 lbf", False),
     case("mass null", "paper", "aircraft.mass", None, False),
+    case("JSBSim's aircraft at a mass", "jsbsim", "aircraft.mass", "2300 lb", True),  # without: JSBSim's own
+    case("model jsbsim of no JSBSim aircraft", "jsbsim", "aircraft", {"mass": "1000 kg", "wing_area": "16 m^2"}, False),
+    case("the paper model of JSBSim's aircraft alone", "jsbsim", "model", "paper", False),  # no mass, no C_L
     case("wing area in metres", "paper", "aircraft.wing_area", "16 m", False),
     case("wing area in ft^2", "paper", "aircraft.wing_area", "174 ft^2", True),
     case("wing area in ft²", "paper", "aircraft.wing_area", "174 ft²", True),

@@ -103,16 +103,17 @@ DEFAULT_REGRESSION_RELATIVE = 1e-4  # 0.01 %, when a case gives no regression de
 class Start:
     """The start condition (SI): altitude above mean sea level (the ground), airspeed, gross weight, heading.
 
-    ``weight_kg`` is the gross weight as a mass (JSBSim's ``inertia/weight-lbs`` in lb); ``loading`` says how
-    it is reached from the aircraft's as-loaded weight: ``payload`` puts the difference on the point masses
-    ``payload_stations`` (default: every point mass that is empty as loaded) in equal shares, ``fuel``
-    scales every tank's contents by the same factor.
+    ``weight_kg`` is the gross weight as a mass (JSBSim's ``inertia/weight-lbs`` in lb; None: the aircraft's
+    as loaded, which a scenario flown by JSBSim without a mass takes); ``loading`` says how it is reached from
+    the aircraft's as-loaded weight: ``payload`` puts the difference on the point masses ``payload_stations``
+    (default: every point mass that is empty as loaded) in equal shares, ``fuel`` scales every tank's contents
+    by the same factor.
     """
 
     altitude_m: float
     airspeed_mps: float
     airspeed_kind: AirspeedKind
-    weight_kg: float
+    weight_kg: float | None
     loading: Loading
     payload_stations: tuple[int, ...] | None
     heading_rad: float

@@ -239,8 +239,10 @@ def load_weight(fdm: jsbsim.FGFDMExec, start: Start) -> None:
     """Bring JSBSim's gross weight to the case's: payload on point masses, or all tanks scaled alike.
 
     Needs one ``run_ic`` before (fuel is counted from then on) and one after. Raises :class:`SetupError`
-    when the weight cannot be reached that way.
+    when the weight cannot be reached that way. A start without a weight keeps the aircraft's as loaded.
     """
+    if start.weight_kg is None:
+        return
     target_lb = start.weight_kg / LB_TO_KG
     loaded_lb = fdm["inertia/weight-lbs"]
     extra_lb = target_lb - loaded_lb
@@ -295,11 +297,12 @@ def check_start(fdm: jsbsim.FGFDMExec, start: Start) -> None:
     altitude_ft = start.altitude_m / FT_TO_M
     airspeed_kt = start.airspeed_mps / KT_TO_MPS
     speed_property = "velocities/vc-kts" if start.airspeed_kind == "calibrated" else "velocities/vtrue-kts"
-    checks = (
+    checks = [
         ("altitude", fdm["position/h-sl-ft"], altitude_ft, START_TOLERANCE * altitude_ft, "ft"),
         ("airspeed", fdm[speed_property], airspeed_kt, START_TOLERANCE * airspeed_kt, "kt"),
-        ("weight", fdm["inertia/weight-lbs"], start.weight_kg / LB_TO_KG, WEIGHT_TOLERANCE_LB, "lb"),
-    )
+    ]
+    if start.weight_kg is not None:
+        checks.append(("weight", fdm["inertia/weight-lbs"], start.weight_kg / LB_TO_KG, WEIGHT_TOLERANCE_LB, "lb"))
     for what, got, wanted, tolerance, unit in checks:
         if not abs(got - wanted) <= tolerance:
             raise SetupError(f"JSBSim did not take the start {what}: {got:.6g} {unit} instead of {wanted:.6g} {unit}")

@@ -108,13 +108,16 @@ class JsbsimRun:
 
 
 def start_of(scenario: Scenario) -> Start:
-    """JSBSim's start condition of ``scenario`` (SI): MSL altitude, true airspeed, the mass as payload."""
+    """JSBSim's start condition of ``scenario`` (SI): MSL altitude, true airspeed, the mass as payload.
+
+    An aircraft without a mass (``aircraft: {jsbsim: NAME}``) flies at JSBSim's weight as loaded.
+    """
     initial = scenario.initial
     return Start(
         altitude_m=scenario.origin.altitude_m + initial.height_m,
         airspeed_mps=math.hypot(initial.speed_mps, initial.vertical_speed_mps),
         airspeed_kind="true",
-        weight_kg=scenario.aircraft.mass_kg,
+        weight_kg=mass if math.isfinite(mass := scenario.aircraft.mass_kg) else None,  # None: JSBSim's as loaded
         loading="payload",
         payload_stations=None,
         heading_rad=initial.heading_rad,
