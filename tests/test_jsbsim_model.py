@@ -305,6 +305,25 @@ def test_an_aircraft_named_by_jsbsim_alone_flies_at_jsbsims_weight_as_loaded(
     assert "aircraft.mass: is required" in result.stderr  # our models need what JSBSim knows by itself
 
 
+def test_a_start_jsbsims_trim_replaces_is_a_warning_naming_both(
+    tmp_path: Path, write_scenario: Callable[[str, str], Path]
+) -> None:
+    """No initial.trim, pitch 5 deg and 2000 N given: JSBSim starts trimmed, and says what it started from."""
+    text = LEVEL.replace(", trim: level", ", pitch: 5 deg, thrust: 2000 N").replace("duration: 20 s", "duration: 2 s")
+    result = invoke("run", write_scenario(text, "level"), "-o", tmp_path, "--no-plot")
+    assert result.exit_code == 0, describe(result)
+    trajectory = read_log(tmp_path / "level.mcap").trajectory
+    warnings = [e for e in trajectory.events if e.kind == "warning"]
+    assert [e.time_s for e in warnings] == [0.0]
+    pitch, thrust = math.degrees(trajectory["pitch_rad"][0]), trajectory["thrust_n"][0]
+    said = f"initial pitch 5.00 deg, thrust 2000 N not flown: JSBSim starts from its trim, pitch {pitch:.2f} deg"
+    assert warnings[0].text == f"{said}, thrust {thrust:.0f} N"
+    assert f"warning at 0.00 s: {said}" in result.stdout
+    # the shipped scenarios' starts are our models' trims, within 0.5 deg and 5% of JSBSim's: nothing to say
+    shipped = read_log(fly(REPO / "scenarios" / "turn-point-mass.yaml", tmp_path / "turn", "--model", "jsbsim"))
+    assert [e for e in shipped.trajectory.events if e.kind == "warning" and e.time_s == 0.0] == []
+
+
 BAD = {
     "no JSBSim name": (
         "aircraft: {name: box, mass: 800 kg, wing_area: 16 m^2, lift_coefficient: 0.4, drag_coefficient: 0.04, "

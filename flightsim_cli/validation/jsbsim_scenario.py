@@ -29,7 +29,9 @@ The set-up, the autopilot and the recorder are the validation's (:mod:`flightsim
   :data:`WARNING_AFTER_S`); a thrust beyond the engine's; a held climb rate JSBSim stays more than
   :data:`CLIMB_RATE_WARNING_MPS` from for :data:`CLIMB_RATE_WARNING_AFTER_S` (a climb beyond the aircraft's,
   the pitch at its limit; an altitude hold only while it asks for its largest climb rate, not while it
-  captures). Each is a ``warning`` event in the log (``/events``) and a line under the run's summary.
+  captures); an initial pitch, thrust or throttle given without ``initial.trim`` that JSBSim's trim replaces
+  (:func:`start_not_flown`). Each is a ``warning`` event in the log (``/events``) and a line under the run's
+  summary.
 
 JSBSim steps at the scenario's ``dt`` (``fdm.set_dt``); every ``log_every_steps``-th step is recorded.
 """
@@ -89,6 +91,9 @@ WARNING_AFTER_S = 1.0  # s: how long an attitude may lag its target before it is
 THRUST_WARNING_FRACTION = 0.01  # a thrust more than 1% above the engine's full thrust here is reported
 CLIMB_RATE_WARNING_MPS = 1.0  # m/s (about 200 ft/min): a held climb rate missed by more than this ...
 CLIMB_RATE_WARNING_AFTER_S = 20.0  # s: ... for this long is reported (a climb or a capture takes seconds)
+START_PITCH_DEG = 0.5  # deg: an initial pitch this far from JSBSim's trim is reported as not flown
+START_THRUST_FRACTION = 0.05  # likewise an initial thrust 5% off the trim's
+START_THROTTLE = 0.05  # and an initial throttle 0.05 off
 STRAIGHT_BANK_RAD = 1e-9  # rad: a bank below this trims straight (do_trim(1)), above it a steady turn
 
 T = TypeVar("T")
@@ -213,6 +218,33 @@ def fly_scenario(scenario: Scenario) -> JsbsimRun:
     return JsbsimRun(SimulationResult(trajectory, termination, steps), warnings, point)  # type: ignore[arg-type]
 
 
+def start_not_flown(scenario: Scenario, point: TrimPoint) -> str | None:
+    """A warning's text if the scenario's own start (no ``initial.trim``) is not JSBSim's trim, else None.
+
+    JSBSim always starts trimmed (a six-degree-of-freedom aircraft at an arbitrary attitude and thrust has no
+    control positions to start from): an initial pitch, thrust or throttle the scenario gives is our models'
+    start, and is said to be replaced where it is off JSBSim's trim by more than :data:`START_PITCH_DEG`,
+    :data:`START_THRUST_FRACTION` or :data:`START_THROTTLE`.
+    """
+    initial = scenario.initial
+    given = initial.pitch_rad != 0.0 or scenario.initial_thrust_n != 0.0 or scenario.initial_throttle is not None
+    if scenario.trim is not None or not given:
+        return None
+    pitch_off = abs(initial.pitch_rad - point.pitch_rad) > START_PITCH_DEG * DEG_TO_RAD
+    if scenario.initial_throttle is not None:
+        power_off = abs(scenario.initial_throttle - point.throttle) > START_THROTTLE
+        ours, jsbsim = f"throttle {scenario.initial_throttle:.2f}", f"throttle {point.throttle:.2f}"
+    else:
+        power_off = abs(scenario.initial_thrust_n - point.thrust_n) > START_THRUST_FRACTION * point.thrust_n
+        ours, jsbsim = f"thrust {scenario.initial_thrust_n:.0f} N", f"thrust {point.thrust_n:.0f} N"
+    if not (pitch_off or power_off):
+        return None
+    return (
+        f"initial pitch {initial.pitch_rad / DEG_TO_RAD:.2f} deg, {ours} not flown: JSBSim starts from its trim, "
+        f"pitch {point.pitch_rad / DEG_TO_RAD:.2f} deg, {jsbsim}"
+    )
+
+
 def first_thrust_command_s(scenario: Scenario) -> float:
     """When the script first commands thrust or throttle (s; infinity if never): the trim's throttle until then."""
     times = [
@@ -269,6 +301,7 @@ class _Flight:
             point.pitch_rad / DEG_TO_RAD, fdm["fcs/aileron-cmd-norm"], fdm["fcs/rudder-cmd-norm"], point.throttle
         )
         self.alerts = _Warnings()
+        self.alerts.note("start", 0.0, (start := start_not_flown(scenario, point)) is not None, start or "")
         self.holds = sorted(scenario.holds, key=lambda h: h.time_s)
         self.pilot = Autopilot(self._targets(0.0, None), trim)
         self.wind = wind
