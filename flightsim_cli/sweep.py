@@ -86,9 +86,31 @@ def build_chunk(runs: SweepRuns, chunk: range, limits: Limits) -> BuiltChunk:
             failures.append((run, tuple(run_errors(runs, run, error))))
             scenarios.append(None)
         else:
+            refused = jsbsim_refusal(runs, scenario)
+            if refused is not None:
+                failures.append((run, tuple(run_errors(runs, run, refused))))
+                scenarios.append(None)
+                continue
             scenarios.append(scenario)
             steps += scenario.estimate(figure=False).steps
     return BuiltChunk(chunk, tuple(scenarios), ChunkReport(tuple(failures), steps))
+
+
+def jsbsim_refusal(runs: SweepRuns, scenario: Scenario) -> InputFileError | None:
+    """Why JSBSim cannot fly a model-jsbsim run (its set-up and trim, as the flight will do them), else None.
+
+    The problem is put at the base scenario's ``model`` line, as ``flightsim run`` says it of a single file.
+    """
+    if scenario.model_name != "jsbsim":
+        return None
+    from flightsim_cli.validation.jsbsim_scenario import ScenarioRefusedError, check_scenario  # noqa: PLC0415
+
+    try:
+        check_scenario(scenario)
+    except ScenarioRefusedError as error:
+        base = runs.plan.base
+        return InputFileError([ConfigError(str(base.path), base.line(("model",)), "model", f"model jsbsim: {error}")])
+    return None
 
 
 def chunk_report(built: BuiltChunk) -> ChunkReport:

@@ -62,9 +62,6 @@ def run_sweep(
     if outcome not in OUTCOMES:
         fail(f"{sweep_file}: --outcome {outcome!r}: not a figure of a run; one of {', '.join(OUTCOMES)}")
     plan = _load(sweep_file, limits)
-    model = plan.base.data.get("model") if isinstance(plan.base.data, dict) else None
-    if (model.get("name") if isinstance(model, dict) else model) == "jsbsim":
-        fail(f"{sweep_file}: the base scenario's model jsbsim is not swept yet (fly it with flightsim run)")
     runs = expand(plan)
     logged = _logged_runs(sweep_file, logs, plan.run_count)
     paths = _outputs(output_dir, plan.name)

@@ -157,11 +157,19 @@ def test_a_row_is_the_summary_of_the_single_run_of_its_scenario(tmp_path: Path) 
         "samples: 5\nseed: 3\nvary:\n  aircraft.mass: {uniform: [840 kg, 866 kg]}\n  initial.speed: [45 m/s, 48 m/s]\n"
     )
     path = write_sweep(tmp_path, sweep)
+    row = row_of_single_run(tmp_path, path, 7)
+    assert float(row["initial.speed"]) == 48.0
+    foxglove_check(tmp_path / "out" / "sweep-runs" / "sweep-7.mcap")
+
+
+def row_of_single_run(tmp_path: Path, path: Path, run: int) -> dict[str, str]:
+    """Sweep ``path`` into ``tmp_path/out`` with run ``run``'s log; check that its row is what ``flightsim run``
+    of that run's own file says (figures to 1e-9, the log to the byte), and return the row."""
     out = tmp_path / "out"
-    result = invoke("sweep", path, "-o", out, "--logs", "7", "--no-plot")
+    result = invoke("sweep", path, "-o", out, "--logs", str(run), "--no-plot")
     assert result.exit_code == 0, describe(result)
-    row = read_csv(out / "sweep.csv")[7]
-    single = out / "sweep-runs" / "sweep-7.yaml"
+    row = read_csv(out / "sweep.csv")[run]
+    single = out / "sweep-runs" / f"sweep-{run}.yaml"
     summary = tmp_path / "single.json"
     result = invoke("run", single, "-o", tmp_path / "single", "--summary-json", summary, "-q")
     assert result.exit_code == 0, describe(result)
@@ -172,9 +180,47 @@ def test_a_row_is_the_summary_of_the_single_run_of_its_scenario(tmp_path: Path) 
             assert float(row[name]) == pytest.approx(expected, rel=1e-9), name
         else:
             assert row[name] == ("" if expected is None else str(expected)), name
-    assert (tmp_path / "single" / "sweep-7.mcap").read_bytes() == (out / "sweep-runs" / "sweep-7.mcap").read_bytes()
-    assert float(row["initial.speed"]) == 48.0
-    foxglove_check(out / "sweep-runs" / "sweep-7.mcap")
+    log = f"sweep-{run}.mcap"
+    assert (tmp_path / "single" / log).read_bytes() == (out / "sweep-runs" / log).read_bytes()
+    return row
+
+
+JSBSIM_BASE = """\
+name: base
+duration: 10 s
+dt: 0.01 s
+model: jsbsim
+world: {atmosphere: isa}
+aircraft: {preset: c172p}
+initial: {altitude: 3000 ft, speed: 95 kt, heading: 0 deg, trim: level}
+controls:
+  script:
+    - {at: 2 s, thrust: 1200 N}
+"""
+
+
+def test_a_sweep_of_a_jsbsim_base_flies_each_run_with_jsbsim_as_run_does(tmp_path: Path) -> None:
+    path = write_sweep(tmp_path, "vary:\n  aircraft.mass: [900 kg, 1100 kg]\n", JSBSIM_BASE)
+    row = row_of_single_run(tmp_path, path, 1)
+    rows = read_csv(tmp_path / "out" / "sweep.csv")
+    assert [r["model"] for r in rows] == ["jsbsim", "jsbsim"]
+    assert rows[1] == row
+    # the same thrust lifts the lighter aircraft more: (T - D) V / W, W 20% less
+    assert float(rows[0]["max_climb_rate_mps"]) > float(rows[1]["max_climb_rate_mps"]) > 0.0
+
+
+def test_a_run_jsbsim_cannot_trim_is_refused_at_its_vary_line(tmp_path: Path) -> None:
+    path = write_sweep(tmp_path, "vary:\n  initial.speed: [95 kt, 150 kt]\n", JSBSIM_BASE)
+    result = invoke("sweep", path, "-o", tmp_path / "out")
+    assert result.exit_code == 2, describe(result)
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1, result.stderr
+    assert lines[0].startswith(f"{path}:3: vary.initial.speed: run 1 (initial.speed = '150 kt'): ")
+    assert lines[0].endswith(
+        "base.yaml:4: model: model jsbsim: initial.trim: JSBSim's straight and level trim failed "
+        "(JSBSim: udot doesn't appear to be trimmable)"
+    )
+    assert not (tmp_path / "out").exists()
 
 
 def test_csv_and_parquet_hold_the_same_table_and_repeat_to_the_byte(tmp_path: Path) -> None:
