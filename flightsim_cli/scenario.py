@@ -327,10 +327,9 @@ def scenario_from_document(
     holds += script_holds
     throttle = _thrust_mode(initial_section, aircraft, use, throttle)
     trimmed = None
-    if model_name == "jsbsim" and initial_section.has("trim") and aircraft.polar is None:
-        initial_section.error("trim", "model jsbsim trims where the aircraft's polar trims: the aircraft has none")
     if initial_section.has("trim") and not document.errors:
-        model = build_model(model_name, model_options, aircraft, world)
+        by_jsbsim = model_name == "jsbsim" and aircraft.polar is None  # no polar to check the trim with: JSBSim's
+        model = None if by_jsbsim else build_model(model_name, model_options, aircraft, world)
         trimmed, initial, thrust, throttle = _apply_trim(initial_section, model, initial, limits, use)
     world = _with_turbulence(world, world_section.section("wind"), initial, duration)
     outputs = _read_outputs(root.section("outputs"), dt)
@@ -945,9 +944,16 @@ def _thrust_mode(initial: Section, aircraft: Aircraft, use: AxisUse, throttle: f
 
 
 def _apply_trim(
-    section: Section, model: PaperModel | PointMassModel, initial: InitialState, limits: ControlLimits, use: AxisUse
+    section: Section,
+    model: PaperModel | PointMassModel | None,
+    initial: InitialState,
+    limits: ControlLimits,
+    use: AxisUse,
 ) -> tuple[TrimmedFlight | None, InitialState, float, float | None]:
-    """Trim ``model`` as ``initial.trim`` asks: the trimmed initial state, thrust and throttle (or the error)."""
+    """Trim ``model`` as ``initial.trim`` asks: the trimmed initial state, thrust and throttle (or the error).
+
+    ``model`` None: model jsbsim of an aircraft without a polar, which JSBSim alone trims (:func:`_jsbsim_trim`).
+    """
     value = section.data["trim"]
     if value == "level":
         trim_section = Section(section.document, (*section.path, "trim"), {})
@@ -971,6 +977,8 @@ def _apply_trim(
         if not initial.speed_mps > 0.0:
             section.error("speed", "must be a positive true airspeed to trim at")
         return None, initial, 0.0, None
+    if model is None:
+        return _jsbsim_trim(trim_section, condition, initial)
     try:
         flight = trim(model, condition, max_thrust_n=limits.max_thrust_n)
     except TrimError as error:
@@ -979,6 +987,26 @@ def _apply_trim(
     trimmed = flight.initial_state(condition, initial.heading_rad, initial.east_m, initial.north_m)
     by_throttle = model.aircraft.engine is not None and "thrust" not in use.thrust_source
     return flight, trimmed, flight.thrust_n, flight.throttle if by_throttle else None
+
+
+def _jsbsim_trim(
+    trim_section: Section, condition: TrimCondition, initial: InitialState
+) -> tuple[TrimmedFlight | None, InitialState, float, float | None]:
+    """The trim request as JSBSim will fly it, for an aircraft without a polar: its flight path and bank.
+
+    Its pitch, thrust and coefficients are JSBSim's, known once JSBSim trims (NaN here). A climb at a throttle
+    needs the polar to find its flight-path angle, so it is refused.
+    """
+    if condition.throttle is not None:
+        trim_section.error(
+            "throttle",
+            "model jsbsim trims at a throttle through the aircraft's polar (it finds that climb's flight path): "
+            "the aircraft has none; give flight_path",
+        )
+        return None, initial, 0.0, None
+    nan = math.nan
+    flight = TrimmedFlight(nan, condition.bank_rad, nan, nan, condition.flight_path_rad, nan, nan, nan)
+    return flight, flight.initial_state(condition, initial.heading_rad, initial.east_m, initial.north_m), nan, None
 
 
 def _read_controls_hold(

@@ -305,6 +305,31 @@ def test_an_aircraft_named_by_jsbsim_alone_flies_at_jsbsims_weight_as_loaded(
     assert "aircraft.mass: is required" in result.stderr  # our models need what JSBSim knows by itself
 
 
+def test_jsbsim_alone_trims_an_aircraft_without_a_polar_at_the_requested_bank(
+    tmp_path: Path, write_scenario: Callable[[str, str], Path]
+) -> None:
+    """``trim: {bank: 30 deg}`` of ``{jsbsim: c172p}``: JSBSim's steady turn, g tan(phi) / V within JSBSim's 1.3%.
+
+    jsbsim-notes: 6.27 deg/s against 6.35 at 95 KCAS and 3000 ft (JSBSim's effective g and its rudder's side force).
+    """
+    text = LEVEL.replace("    aircraft: c172p", "    aircraft: {jsbsim: c172p}")
+    text = text.replace("trim: level", "trim: {bank: 30 deg}") + (
+        "    controls:\n      hold: {bank: 30 deg, pitch: {altitude: 3000 ft}, thrust: {true_airspeed: 95 kt}}\n"
+    )
+    trajectory = read_log(fly(write_scenario(text, "level"), tmp_path)).trajectory
+    assert math.degrees(trajectory["bank_rad"][0]) == pytest.approx(30.0, abs=0.05)
+    heading = np.unwrap(trajectory["heading_rad"])
+    rate = (heading[-1] - heading[0]) / (trajectory.time_s[-1] - trajectory.time_s[0])
+    speed = float(np.mean(trajectory["airspeed_mps"]))
+    assert rate == pytest.approx(9.80665 * math.tan(math.radians(30)) / speed, rel=0.02)
+    assert np.max(np.abs(trajectory["altitude_m"] - 3000 * 0.3048)) < 1.0
+    climb = text.replace("trim: {bank: 30 deg}", "trim: {throttle: 1}")
+    result = invoke("run", write_scenario(climb, "level"), "-o", tmp_path / "climb")
+    assert result.exit_code == 2, describe(result)
+    assert ":7: initial.trim.throttle: model jsbsim trims at a throttle through the aircraft's polar" in result.stderr
+    assert not (tmp_path / "climb").exists()
+
+
 def test_a_start_jsbsims_trim_replaces_is_a_warning_naming_both(
     tmp_path: Path, write_scenario: Callable[[str, str], Path]
 ) -> None:
