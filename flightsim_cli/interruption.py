@@ -1,4 +1,4 @@
-"""Stopping on a signal: Ctrl-C (SIGINT) and SIGTERM stop a command the same way.
+"""Stopping on a signal: Ctrl-C (SIGINT), SIGTERM and SIGHUP stop a command the same way.
 
 Python turns SIGINT into ``KeyboardInterrupt``; within :func:`signals_interrupt` SIGTERM (what ``kill``, a CI
 runner's timeout, systemd and container runtimes send) raises it too, so everything that handles Ctrl-C
@@ -6,7 +6,8 @@ handles a termination: the simulation returns what it flew (``run`` writes it as
 temporary files are removed, ``regress`` passes the interruption on to its workers, and the command prints
 one line. The exit code says which signal it was, as a shell reports a process it signalled: 128 + the
 signal's number, 130 for SIGINT and 143 for SIGTERM. A caller can thus tell a run stopped by its own
-timeout (143) from one a user interrupted (130), and both from a failure (1).
+timeout (143) from one a user interrupted (130), and both from a failure (1). SIGHUP (the terminal or the ssh
+session closed) stops it the same way, 129: the partial log is written, no temporary is left.
 
 A signal that the parent process set to be ignored (``nohup``, a background job's SIGINT) stays ignored.
 """
@@ -19,8 +20,8 @@ import threading
 from collections.abc import Iterator
 from types import FrameType
 
-HANDLED = (signal.SIGINT, signal.SIGTERM)
-_NAMES = {signal.SIGINT: "interrupted", signal.SIGTERM: "terminated (SIGTERM)"}
+HANDLED = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
+_NAMES = {signal.SIGINT: "interrupted", signal.SIGTERM: "terminated (SIGTERM)", signal.SIGHUP: "hung up (SIGHUP)"}
 _received: list[int] = []  # the signals received within signals_interrupt, first first
 
 
@@ -37,7 +38,7 @@ def record(signum: int) -> None:
 
 @contextlib.contextmanager
 def signals_interrupt() -> Iterator[None]:
-    """Within: SIGINT and SIGTERM raise ``KeyboardInterrupt`` in the main thread; the handlers are restored after.
+    """Within: SIGINT, SIGTERM and SIGHUP raise ``KeyboardInterrupt`` in the main thread; the handlers are restored.
 
     Outside the main thread (where Python cannot set handlers) it does nothing.
     """
@@ -67,5 +68,5 @@ def exit_code() -> int:
 
 
 def stopped() -> str:
-    """``interrupted`` (Ctrl-C) or ``terminated (SIGTERM)``: how the command's message says it stopped."""
+    """``interrupted`` (Ctrl-C), ``terminated (SIGTERM)`` or ``hung up (SIGHUP)``: how the message says it stopped."""
     return _NAMES.get(stopping_signal(), "interrupted")

@@ -77,7 +77,8 @@ def wait_until_busy(process: subprocess.Popen[str], pids: int = 1, cpu_s: float 
     return busy
 
 
-def test_sigterm_stops_a_run_with_its_partial_log_and_exit_143(tmp_path: Path) -> None:
+@pytest.mark.parametrize(("signum", "code"), [(signal.SIGTERM, 143), (signal.SIGHUP, 129)])
+def test_sigterm_or_a_hang_up_stops_a_run_with_its_partial_log(tmp_path: Path, signum: int, code: int) -> None:
     out = tmp_path / "out"
     short = tmp_path / "minimal.yaml"
     short.write_text(MINIMAL_SCENARIO, encoding="utf-8")
@@ -87,9 +88,9 @@ def test_sigterm_stops_a_run_with_its_partial_log_and_exit_143(tmp_path: Path) -
     before = snapshot(tmp_path)
     process = start("run", short, "-o", out)
     wait_until_busy(process)
-    process.send_signal(signal.SIGTERM)
+    process.send_signal(signum)
     stdout, stderr = process.communicate(timeout=120)
-    assert process.returncode == 143, stdout + stderr
+    assert process.returncode == code, stdout + stderr
     assert "Traceback" not in stdout + stderr
     assert "interrupted at t = " in stdout
     assert (out / "minimal.mcap").read_bytes() == good
@@ -260,7 +261,12 @@ def _signalling(signum: int) -> object:
 
 
 @pytest.mark.parametrize(
-    ("signum", "code", "said"), [(signal.SIGTERM, 143, "terminated (SIGTERM)"), (signal.SIGINT, 130, "interrupted")]
+    ("signum", "code", "said"),
+    [
+        (signal.SIGTERM, 143, "terminated (SIGTERM)"),
+        (signal.SIGINT, 130, "interrupted"),
+        (signal.SIGHUP, 129, "hung up (SIGHUP)"),
+    ],
 )
 @pytest.mark.parametrize(
     ("command", "where"),
