@@ -37,6 +37,7 @@ from flightsim_cli.cli_common import (
     load_inputs,
     output_dir_option,
 )
+from flightsim_cli.file_names import one_line
 from flightsim_cli.interruption import signals_interrupt, stopped
 from flightsim_cli.limits import DEFAULT_LIMITS, READ_FILE_SAMPLE_BYTES, Limits, format_bytes, read_message
 from flightsim_cli.output_schemas import SCHEMA_NAMES
@@ -339,8 +340,8 @@ def check(scenarios: tuple[Path, ...], limits: Limits) -> None:
     for scenario in load_all(scenarios, limits):
         estimate = scenario.estimate()
         click.echo(
-            f"{scenario.path}: ok ({scenario.name}: {scenario.duration_s:g} s at dt {scenario.dt_s:g} s, "
-            f"{len(scenario.commands)} control commands): {int(estimate.steps):,} steps, "
+            f"{one_line(str(scenario.path))}: ok ({scenario.name}: {scenario.duration_s:g} s at dt "
+            f"{scenario.dt_s:g} s, {len(scenario.commands)} control commands): {int(estimate.steps):,} steps, "
             f"{int(estimate.samples):,} logged samples, about {format_bytes(estimate.memory_bytes)} of memory"
         )
 

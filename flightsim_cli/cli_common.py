@@ -18,7 +18,7 @@ from typing import Any, NoReturn, Protocol, TypeVar, cast
 import click
 
 from flightsim_cli.atomic_files import destination_kind, output_problem
-from flightsim_cli.file_names import same_file_key
+from flightsim_cli.file_names import one_line, same_file_key
 from flightsim_cli.limits import (
     MAX_CASES,
     MAX_COMMANDS,
@@ -78,7 +78,11 @@ def bad_input(problems: Sequence[str], prefix: str = "") -> NoReturn:
 
 
 def fail(message: str, code: int = EXIT_BAD_INPUT) -> NoReturn:
-    """Print ``message`` to stderr as an error and exit with ``code`` (2: :func:`bad_input`)."""
+    """Print ``message`` to stderr as an error and exit with ``code`` (2: :func:`bad_input`).
+
+    The message is kept to one line (:func:`~flightsim_cli.file_names.one_line`): a path in it may hold a newline.
+    """
+    message = one_line(message)
     if code == EXIT_BAD_INPUT:
         bad_input([message], "error: ")
     click.echo(f"error: {message}", err=True)

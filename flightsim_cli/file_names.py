@@ -107,6 +107,16 @@ def same_file_key(name: str) -> str:
     return unicodedata.normalize("NFC", name).casefold()
 
 
+def one_line(text: str) -> str:
+    r"""``text`` with every character that is not printable (a newline, a tab, a control) escaped as Python writes it.
+
+    ``a\nb.yaml`` stays ``a\nb.yaml`` on one line: a message that names a path keeps to one line, whatever it holds.
+    """
+    if text.isprintable():
+        return text
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
+
+
 def shown_name(name: str, limit: int = 40) -> str:
     """``name`` quoted for a one-line message: escaped as Python writes it, its middle cut when it is long."""
     if len(name) > limit:

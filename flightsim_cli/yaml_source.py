@@ -19,6 +19,7 @@ from typing import Any, TypeVar
 
 import yaml
 
+from flightsim_cli.file_names import one_line
 from flightsim_cli.units import Kind, UnitError, describe_value, parse_degrees, parse_quantity, si_unit
 
 FieldPath = tuple[str | int, ...]
@@ -46,7 +47,7 @@ class ConfigError:
         """``FILE:LINE: FIELD: MESSAGE``; a problem of the whole file (line 0: missing, too large) has no line."""
         where = f"{self.field}: " if self.field else ""
         line = f":{self.line}" if self.line > 0 else ""
-        return f"{self.file}{line}: {where}{self.message}"
+        return one_line(f"{self.file}{line}: {where}{self.message}")
 
 
 class InputFileError(Exception):

@@ -119,7 +119,8 @@ def test_a_default_name_that_breaks_the_rule_asks_for_a_name(tmp_path: Path, fil
     scenario.write_text(MINIMAL_SCENARIO.replace("name: minimal\n", ""), encoding="utf-8")
     before = snapshot(tmp_path)
     result = invoke("run", scenario, "-o", tmp_path / "out")
-    one_line_error(result, 2, f"{scenario}:1: name: the default name ", fragment, "rename the file or give a 'name'")
+    shown = str(scenario).replace("\t", "\\t")  # the path in the message, its tab escaped to keep one line
+    one_line_error(result, 2, f"{shown}:1: name: the default name ", fragment, "rename the file or give a 'name'")
     assert snapshot(tmp_path) == before
     scenario.write_text(MINIMAL_SCENARIO, encoding="utf-8")  # with a name of its own it runs
     assert invoke("check", scenario).exit_code == 0
@@ -199,3 +200,26 @@ def test_the_shipped_cases_and_scenarios_pass_the_rule(tmp_path: Path) -> None:
     from flightsim_cli.validation.cli import load_cases
 
     assert len(load_cases(cases)) > len(cases)  # the grids' points too, every one a file name
+
+
+@pytest.mark.parametrize("command", ["run", "check"])
+def test_a_path_with_a_newline_is_named_on_one_line(tmp_path: Path, command: str) -> None:
+    """A file name may hold a newline (POSIX allows every byte but / and NUL): the message stays one line."""
+    missing = tmp_path / "a\nb.yaml"
+    line = one_line_error(invoke(command, missing), 2, "no such file")
+    assert "a\\nb.yaml" in line
+    bad = tmp_path / "c\td.yaml"  # a tab, too
+    bad.write_text(MINIMAL_SCENARIO.replace("duration: 10 s", "duration: -10 s"), encoding="utf-8")
+    outputs = ["-o", tmp_path / "out"] if command == "run" else []
+    line = one_line_error(invoke(command, bad, *outputs), 2, "duration")
+    assert line.startswith(f"{tmp_path!s}/c\\td.yaml:2: duration: must be greater than 0 s")
+    assert not (tmp_path / "out").exists()
+
+
+def test_check_names_a_good_file_with_a_newline_on_one_line(tmp_path: Path) -> None:
+    good = tmp_path / "e\nf.yaml"
+    good.write_text(MINIMAL_SCENARIO, encoding="utf-8")
+    result = invoke("check", good)
+    assert result.exit_code == 0, describe(result)
+    assert result.stdout.splitlines() == [result.stdout.rstrip("\n")]
+    assert result.stdout.startswith(f"{tmp_path!s}/e\\nf.yaml: ok (minimal: ")
