@@ -117,7 +117,8 @@ def junit_on_bad_input(option: str, command: str) -> Callable[[F], F]:
 
 def _refused(path: Path, problems: Sequence[str]) -> bool:
     """Whether the report's path is one flightsim does not write, or one that a problem is about."""
-    return output_problem(path) is not None or any(str(path) in problem for problem in problems)
+    shown = one_line(str(path))  # as the problems name it
+    return output_problem(path) is not None or any(shown in problem for problem in problems)
 
 
 def _write_error_report(path: Path, command: str, problems: Sequence[str], time_s: float) -> None:

@@ -670,9 +670,10 @@ def jsbsim_aircraft_folder() -> Path | None:
 def _check_jsbsim_aircraft(root: Section, name: str) -> None:
     """Model jsbsim needs an aircraft JSBSim ships (``aircraft/NAME/NAME.xml`` in the jsbsim package)."""
     given = root.data.get("aircraft")
-    if not name and isinstance(given, dict) and given.get("jsbsim") is not None:
-        return  # aircraft.jsbsim is given but unreadable (a number): reported at its own line
-    if not name:
+    written = given.get("jsbsim") if isinstance(given, dict) else None
+    if written is not None and not isinstance(written, str):
+        return  # aircraft.jsbsim is given but is no name (a number): reported at its own line
+    if not name and written is None:
         root.error(
             "model",
             "model jsbsim needs an aircraft that JSBSim has: give aircraft.jsbsim (e.g. c172p) or a preset with a "
@@ -680,11 +681,12 @@ def _check_jsbsim_aircraft(root: Section, name: str) -> None:
         )
         return
     folder = jsbsim_aircraft_folder()
-    if folder is not None and not (folder / name / f"{name}.xml").is_file():
-        where = root.section("aircraft") if isinstance(root.data.get("aircraft"), dict) else root
+    shipped = shipped_jsbsim_aircraft(folder) if folder is not None else None
+    if shipped is not None and name not in shipped:  # one of the names, not a path that may lead elsewhere
+        where = root.section("aircraft") if isinstance(given, dict) else root
         where.error(
             "jsbsim" if where is not root else "aircraft",
-            f"JSBSim has no aircraft {name!r} (the jsbsim package ships {', '.join(shipped_jsbsim_aircraft(folder))})",
+            f"JSBSim has no aircraft {name!r} (the jsbsim package ships {', '.join(shipped)})",
         )
 
 

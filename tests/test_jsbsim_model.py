@@ -359,6 +359,15 @@ BAD = {
         "aircraft: {preset: c172p, jsbsim: c999}",
         ":6: aircraft.jsbsim: JSBSim has no aircraft 'c999'",
     ),
+    "an empty name": ("aircraft: {jsbsim: ''}", ":6: aircraft.jsbsim: JSBSim has no aircraft ''"),
+    "a path, not a name": (
+        "aircraft: {jsbsim: 'c172p/../c172p'}",
+        ":6: aircraft.jsbsim: JSBSim has no aircraft 'c172p/../c172p'",
+    ),
+    "a shipped folder JSBSim cannot load": (
+        "aircraft: {jsbsim: blank}",
+        "model jsbsim: aircraft.jsbsim: JSBSim could not load the aircraft 'blank'",
+    ),
     "a name YAML reads as a number": (
         "aircraft: {jsbsim: 737}",
         ":6: aircraft.jsbsim: must be a string, got the number 737 (quote it for a name: '737')",

@@ -176,7 +176,7 @@ class Autopilot:
         self.targets = targets
         self.trim = trim
         self.gains = gains or Gains()
-        self._outer = _Integrator()  # the outer loop (airspeed, altitude, climb rate) into the pitch command
+        self._outer = self._outer_integrator()  # the outer loop (airspeed, altitude, climb rate) into the pitch
         self._mode = self._pitch_mode()
         self._reference_deg = trim.pitch_deg  # theta_ref of the pitch loop's current mode
         self._pitch_command_deg = trim.pitch_deg  # the last pitch command
@@ -199,24 +199,31 @@ class Autopilot:
         """The pitch attitude (deg) the outer loop asks for (see the module docstring), within the pitch limit."""
         mode = self._pitch_mode()
         if mode != self._mode:  # bumpless: the new mode starts from the last command, its integral from 0
-            self._mode, self._reference_deg, self._outer = mode, self._pitch_command_deg, _Integrator()
+            self._mode, self._reference_deg, self._outer = mode, self._pitch_command_deg, self._outer_integrator()
         command = self._outer_command_deg(mode, sensors, dt_s)
         limit = self.targets.pitch_limit_deg
         self._pitch_command_deg = clamp(command, -limit, limit)
         return self._pitch_command_deg
 
+    def _outer_integrator(self) -> _Integrator:
+        """A new outer-loop integral, to be frozen where the pitch command is at the pitch limit (climb rate)."""
+        limit = self.targets.pitch_limit_deg
+        return _Integrator(1.0, -limit, limit)
+
     def _outer_command_deg(self, mode: str, sensors: Sensors, dt_s: float) -> float:
-        """The outer loop's pitch command (deg) in ``mode``, its integral updated (frozen at the pitch limit)."""
+        """The outer loop's pitch command (deg) in ``mode``, its integral updated.
+
+        The climb-rate loop's integral stops while the command is at the pitch limit; the airspeed and altitude
+        loops' (the validation's, tuned so) never stop.
+        """
         g, t, reference = self.gains, self.targets, self._reference_deg
-        limit, last = t.pitch_limit_deg, self._pitch_command_deg
         if mode == "attitude":
             assert t.pitch_deg is not None
             return t.pitch_deg
         if mode == "vertical_speed":
             assert t.vertical_speed_fps is not None
             error = t.vertical_speed_fps - sensors.vertical_speed_fps  # too slow a climb: nose up
-            self._outer.low, self._outer.high = -limit, limit
-            integral = self._outer.update(error, dt_s, last)
+            integral = self._outer.update(error, dt_s, self._pitch_command_deg)
             return reference + g.vertical_speed_pitch_p * error + g.vertical_speed_pitch_i * integral
         if mode == "airspeed":
             error = t.airspeed_kt - sensors.airspeed_kt  # too slow: a positive error, nose down

@@ -173,7 +173,10 @@ def _with_jsbsim(scenario: Scenario, body: Callable[[jsbsim.FGFDMExec, TrimPoint
     if problem is not None:
         raise ScenarioRefusedError(problem)
     with tempfile.TemporaryDirectory(prefix="flightsim-jsbsim-") as folder, quiet_jsbsim() as log:
-        fdm = new_fdm(scenario.jsbsim_aircraft, Path(folder))
+        try:
+            fdm = new_fdm(scenario.jsbsim_aircraft, Path(folder))
+        except JsbsimError as error:  # the loader checks the name against the shipped ones: a broken aircraft
+            raise ScenarioRefusedError(f"aircraft.jsbsim: {error}") from error
         wind = wind_function(scenario)
         result = body(fdm, _prepare(fdm, scenario, log, wind), wind)
         del fdm  # JSBSim's destructors may print too: inside the quiet block
@@ -187,12 +190,12 @@ def _prepare(fdm: jsbsim.FGFDMExec, scenario: Scenario, log: MessageLog, wind: W
     flight_path, bank = trim_angles(scenario)
     try:
         point = prepare(fdm, start_of(scenario), bank if abs(bank) > STRAIGHT_BANK_RAD else 0.0, log, flight_path)
+        if wind is not None:
+            start_in_wind(fdm, *wind(0.0, 0.0, 0.0, scenario.initial.height_m))
     except TrimFailedError as error:
         raise ScenarioRefusedError(f"{'initial.trim' if scenario.trim is not None else 'initial'}: {error}") from error
     except JsbsimError as error:
         raise ScenarioRefusedError(f"the start condition: {error}") from error
-    if wind is not None:
-        start_in_wind(fdm, *wind(0.0, 0.0, 0.0, scenario.initial.height_m))
     return point
 
 
@@ -301,7 +304,10 @@ class _Flight:
             point.pitch_rad / DEG_TO_RAD, fdm["fcs/aileron-cmd-norm"], fdm["fcs/rudder-cmd-norm"], point.throttle
         )
         self.alerts = _Warnings()
-        self.alerts.note("start", 0.0, (start := start_not_flown(scenario, point)) is not None, start or "")
+        start = start_not_flown(scenario, point)
+        if start is not None:
+            self.alerts.events.append(Event(0.0, "warning", start))
+        self.gains = HoldGains()  # our holds' laws, where the autopilot flies them (heading, altitude)
         self.holds = sorted(scenario.holds, key=lambda h: h.time_s)
         self.pilot = Autopilot(self._targets(0.0, None), trim)
         self.wind = wind
@@ -349,38 +355,35 @@ class _Flight:
             bank_deg = bank_hold.target / DEG_TO_RAD
         elif bank_hold is not None:
             heading = self.fdm["attitude/psi-rad"]
-            bank_deg = heading_bank_rad(HoldGains(), bank_hold.target, heading) / DEG_TO_RAD
+            bank_deg = heading_bank_rad(self.gains, bank_hold.target, heading) / DEG_TO_RAD
         throttle_speed = None
         if thrust_hold is not None:
             throttle_speed = self._speed_kt(thrust_hold.quantity, thrust_hold.target)
         return Targets(
-            bank_deg,
-            airspeed_kt,
-            None,
-            self._throttle(time_s, sensed),
-            pitch_deg,
-            throttle_speed,
-            climb_fps,
-            self.scenario.limits.pitch_limit_rad / DEG_TO_RAD,
+            bank_deg=bank_deg,
+            airspeed_kt=airspeed_kt,
+            altitude_ft=None,  # an altitude hold is flown as the climb rate our holds' law asks for
+            throttle=self._throttle(time_s, sensed),
+            pitch_deg=pitch_deg,
+            throttle_airspeed_kt=throttle_speed,
+            vertical_speed_fps=climb_fps,
+            pitch_limit_deg=self.scenario.limits.pitch_limit_rad / DEG_TO_RAD,
         )
 
-    def _steady_climb_rate(self, time_s: float) -> bool:
+    def _steady_climb_rate(self, time_s: float, asked_mps: float) -> bool:
         """Whether the pitch holds a steady climb rate: a vertical-speed hold, or an altitude hold at its largest.
 
         (An altitude hold capturing its altitude asks for a climb rate that falls as it nears; JSBSim, as our
         models, lags it there by design, which is not a climb the aircraft cannot fly.)
         """
         pitch, _, _ = self.held(time_s)
-        if pitch is None or pitch.quantity != "altitude":
-            return True
-        asked = self._climb_rate_mps(pitch)
-        return abs(asked) >= HoldGains().max_vertical_speed_mps
+        return pitch is None or pitch.quantity != "altitude" or abs(asked_mps) >= self.gains.max_vertical_speed_mps
 
     def _climb_rate_mps(self, hold: PitchHold) -> float:
         """The climb rate (m/s) a vertical-speed hold holds, or an altitude hold asks for (our holds' law)."""
         if hold.quantity == "vertical_speed":
             return hold.target
-        return altitude_climb_rate_mps(HoldGains(), hold.target, self.height_m())
+        return altitude_climb_rate_mps(self.gains, hold.target, self.height_m())
 
     def height_m(self) -> float:
         """JSBSim's height above the scenario's ground (m): what our models' altitude and holds mean."""
@@ -409,12 +412,13 @@ class _Flight:
     def _check(self, time_s: float, targets: Targets, sensed: Sensors) -> None:
         """Warn about what the autopilot is not flying (see the module docstring)."""
         if targets.vertical_speed_fps is not None:
-            error_mps = (targets.vertical_speed_fps - sensed.vertical_speed_fps) * FPS_TO_MPS
+            asked_mps = targets.vertical_speed_fps * FPS_TO_MPS
+            error_mps = asked_mps - sensed.vertical_speed_fps * FPS_TO_MPS
             self.alerts.note(
                 "climb_rate",
                 time_s,
-                abs(error_mps) > CLIMB_RATE_WARNING_MPS and self._steady_climb_rate(time_s),
-                f"climb rate {targets.vertical_speed_fps * FPS_TO_MPS:.1f} m/s not held: JSBSim's is "
+                abs(error_mps) > CLIMB_RATE_WARNING_MPS and self._steady_climb_rate(time_s, asked_mps),
+                f"climb rate {asked_mps:.1f} m/s not held: JSBSim's is "
                 f"{sensed.vertical_speed_fps * FPS_TO_MPS:.1f} m/s (pitch {sensed.pitch_deg:.1f} deg)",
                 CLIMB_RATE_WARNING_AFTER_S,
             )
