@@ -21,11 +21,11 @@ from flightsim_cli.core.controls import (
     SetThrottle,
     SetThrust,
 )
-from flightsim_cli.core.simulation import SimulationResult, simulate
+from flightsim_cli.core.simulation import SimulationResult, simulate, simulate_outcome
 from flightsim_cli.core.trajectory import Event
 from flightsim_cli.scenario import Scenario
 from flightsim_cli.scenario_holds import describe_hold
-from flightsim_cli.summary import RunSummary, summarize
+from flightsim_cli.summary import RunSummary, summarize, summary_of
 
 PARTIAL_SUFFIX = ".partial"  # an interrupted run's log is NAME.partial.mcap
 
@@ -130,6 +130,38 @@ def simulate_scenario(scenario: Scenario, progress: Callable[[float], None] | No
         scenario.controller(inputs),
     )
     return replace(result, trajectory=replace(result.trajectory, events=run_events(scenario, result)))
+
+
+def flown_summary(scenario: Scenario) -> RunSummary:
+    """The summary figures of a flight of ``scenario`` (wall time 0), flown without a log.
+
+    Our models fly :func:`~flightsim_cli.core.simulation.simulate_outcome`: the steps of :func:`simulate_scenario`,
+    its memory independent of the duration, and the figures of :func:`run_summary` exactly (a test compares
+    them). Model jsbsim is flown whole. Raises ``SimulationDivergedError`` as a flight does.
+    """
+    if scenario.model_name == "jsbsim":
+        return run_summary(scenario, simulate_scenario(scenario), wall_time_s=0.0)
+    inputs = scenario.inputs()
+    outcome = simulate_outcome(
+        scenario.model(),
+        inputs,
+        scenario.initial,
+        scenario.duration_s,
+        scenario.dt_s,
+        scenario.step,
+        scenario.log_every_steps,
+        scenario.controller(inputs),
+    )
+    extremes = outcome.max_climb_rate_mps, outcome.min_climb_rate_mps
+    return summary_of(
+        outcome.final,
+        extremes,
+        scenario=scenario.name,
+        model=scenario.model_name,
+        termination=outcome.termination,
+        steps=outcome.steps,
+        wall_time_s=0.0,
+    )
 
 
 def output_paths(scenario: Scenario, output_dir: Path, *, partial: bool) -> tuple[Path, Path]:

@@ -196,17 +196,18 @@ class Scenario:
         """The integrator's step function."""
         return INTEGRATORS[self.integrator]
 
-    def estimate(self, *, figure: bool = True, compared: bool = False) -> RunEstimate:
+    def estimate(self, *, figure: bool = True, compared: bool = False, logged: bool = True) -> RunEstimate:
         """What flying it will cost (:mod:`flightsim_cli.limits`): steps, logged samples, turbulence, script.
 
         ``figure``: the report figure may be drawn (and the scenario asks for it); ``compared``: the log is
-        read back and compared with a baseline (``flightsim regress``).
+        read back and compared with a baseline (``flightsim regress``); ``logged`` False: flown without its
+        log, as a sweep flies a run (no samples kept).
         """
         steps = flight_steps(self.duration_s, self.dt_s)
         turbulence = self.world.wind.turbulence
         return RunEstimate(
             steps=steps,
-            samples=logged_samples(steps, self.outputs.log_rate_hz, self.dt_s),
+            samples=logged_samples(steps, self.outputs.log_rate_hz, self.dt_s) if logged else 0,
             gust_samples=0 if turbulence is None else turbulence.samples,
             commands=len(self.commands) + len(self.holds),
             controlled=bool(self.holds) or self.initial_throttle is not None,
@@ -289,11 +290,13 @@ def scenario_from_document(
     plot: bool = True,
     compared: bool = False,
     model: str | None = None,
+    logged: bool = True,
 ) -> Scenario:
     """The scenario of a parsed file, validated and converted as :func:`load_scenario` does (its size aside).
 
     A sweep (:mod:`flightsim_cli.sweep_file`) passes the base scenario's document with its values changed;
-    problems are reported at the lines of ``document`` (the base file's).
+    problems are reported at the lines of ``document`` (the base file's). ``logged`` False: its memory is
+    checked as a flight without its log (a sweep's run).
     """
     path = document.path
     root = document.root("scenario")
@@ -361,7 +364,7 @@ def scenario_from_document(
         trim=trimmed,
         jsbsim_aircraft=jsbsim_name,
     )
-    _check_memory(root, scenario.estimate(figure=plot, compared=compared), work_limits)
+    _check_memory(root, scenario.estimate(figure=plot, compared=compared, logged=logged), work_limits)
     document.raise_if_errors()
     return scenario
 

@@ -46,23 +46,51 @@ def summarize(
 ) -> RunSummary:
     """Figures of a finished (or interrupted) run from its logged trajectory."""
     climb = trajectory["velocity_up_mps"]
+    extremes = float(np.max(climb)), float(np.min(climb))
+    return summary_of(
+        trajectory,
+        extremes,
+        scenario=scenario,
+        model=model,
+        termination=termination,
+        steps=steps,
+        wall_time_s=wall_time_s,
+    )
+
+
+def summary_of(
+    final: Trajectory,
+    climb_extremes_mps: tuple[float, float],
+    *,
+    scenario: str,
+    model: str,
+    termination: str,
+    steps: int,
+    wall_time_s: float,
+) -> RunSummary:
+    """Figures of a run from its last sample (the last row of ``final``) and its climb rate's extremes (m/s).
+
+    What :func:`summarize` reads of a whole trajectory, and all that a flight without a log keeps
+    (:func:`~flightsim_cli.core.simulation.simulate_outcome`).
+    """
+    end_s = float(final.time_s[-1])
     return RunSummary(
         scenario=scenario,
         model=model,
         termination=termination,
-        simulated_time_s=float(trajectory.time_s[-1]),
+        simulated_time_s=end_s,
         steps=steps,
         wall_time_s=wall_time_s,
-        final_altitude_m=float(trajectory["altitude_m"][-1]),
-        final_speed_mps=float(trajectory["speed_mps"][-1]),
-        final_airspeed_mps=float(trajectory["airspeed_mps"][-1]),
-        final_pitch_deg=math.degrees(trajectory["pitch_rad"][-1]),
-        final_bank_deg=math.degrees(trajectory["bank_rad"][-1]),
-        final_heading_deg=math.degrees(trajectory["heading_rad"][-1]),
-        final_track_deg=math.degrees(trajectory["track_rad"][-1]),
-        max_climb_rate_mps=float(np.max(climb)),
-        min_climb_rate_mps=float(np.min(climb)),
-        ground_contact_time_s=float(trajectory.time_s[-1]) if termination == "ground_contact" else None,
+        final_altitude_m=float(final["altitude_m"][-1]),
+        final_speed_mps=float(final["speed_mps"][-1]),
+        final_airspeed_mps=float(final["airspeed_mps"][-1]),
+        final_pitch_deg=math.degrees(final["pitch_rad"][-1]),
+        final_bank_deg=math.degrees(final["bank_rad"][-1]),
+        final_heading_deg=math.degrees(final["heading_rad"][-1]),
+        final_track_deg=math.degrees(final["track_rad"][-1]),
+        max_climb_rate_mps=climb_extremes_mps[0],
+        min_climb_rate_mps=climb_extremes_mps[1],
+        ground_contact_time_s=end_s if termination == "ground_contact" else None,
     )
 
 

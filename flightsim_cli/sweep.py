@@ -24,7 +24,7 @@ import yaml
 from flightsim_cli.atomic_files import atomic_output
 from flightsim_cli.core.simulation import SimulationDivergedError
 from flightsim_cli.limits import Limits
-from flightsim_cli.runner import run_summary, simulate_scenario
+from flightsim_cli.runner import flown_summary
 from flightsim_cli.scenario import Scenario, scenario_from_document
 from flightsim_cli.summary import RunSummary
 from flightsim_cli.sweep_file import SweepRuns, run_errors
@@ -73,15 +73,17 @@ class BuiltChunk:
 def build_chunk(runs: SweepRuns, chunk: range, limits: Limits) -> BuiltChunk:
     """Build and check the scenario of every run of ``chunk``, as ``flightsim check`` checks a file.
 
-    A failing run's problems are put at its ``vary`` line (:func:`~flightsim_cli.sweep_file.run_errors`). On
-    Dask a worker does this, and the chunk stays in that worker's memory for its flights.
+    Its memory is checked as the sweep flies it, without a log (:func:`logged_run_failures` checks the runs
+    of ``--logs`` with theirs). A failing run's problems are put at its ``vary`` line
+    (:func:`~flightsim_cli.sweep_file.run_errors`). On Dask a worker does this, and the chunk stays in that
+    worker's memory for its flights.
     """
     scenarios: list[Scenario | None] = []
     failures: list[tuple[int, tuple[ConfigError, ...]]] = []
     steps = 0
     for run in chunk:
         try:
-            scenario = scenario_from_document(runs.document(run), limits, plot=False)
+            scenario = scenario_from_document(runs.document(run), limits, plot=False, logged=False)
         except InputFileError as error:
             failures.append((run, tuple(run_errors(runs, run, error))))
             scenarios.append(None)
@@ -111,6 +113,17 @@ def jsbsim_refusal(runs: SweepRuns, scenario: Scenario) -> InputFileError | None
         base = runs.plan.base
         return InputFileError([ConfigError(str(base.path), base.line(("model",)), "model", f"model jsbsim: {error}")])
     return None
+
+
+def logged_run_failures(runs: SweepRuns, logged: Sequence[int], limits: Limits) -> ChunkReport:
+    """The runs of ``--logs`` checked again with their logs (their memory), as :func:`build_chunk` reports them."""
+    failures = []
+    for run in logged:
+        try:
+            scenario_from_document(runs.document(run), limits, plot=False)
+        except InputFileError as error:
+            failures.append((run, tuple(run_errors(runs, run, error))))
+    return ChunkReport(tuple(failures), 0)
 
 
 def chunk_report(built: BuiltChunk) -> ChunkReport:
@@ -143,10 +156,9 @@ def build_all(runs: SweepRuns, limits: Limits) -> tuple[list[Scenario], list[Chu
 def fly(scenario: Scenario) -> tuple[Any, ...]:
     """The figures (:data:`FIGURES`) of one run, or a ``diverged`` row of empty figures."""
     try:
-        result = simulate_scenario(scenario)
+        figures = flown_summary(scenario).as_dict()  # its wall time 0: it is not in the table
     except SimulationDivergedError:
         return tuple(DIVERGED if name == "termination" else None for name in FIGURES)
-    figures = run_summary(scenario, result, wall_time_s=0.0).as_dict()  # the wall time is not in the table
     return tuple(figures[name] for name in FIGURES)
 
 

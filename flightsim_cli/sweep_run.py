@@ -31,6 +31,7 @@ from flightsim_cli.sweep import (
     build_on_dask,
     fly_all,
     fly_on_dask,
+    logged_run_failures,
     numeric,
     raise_failures,
     run_document_text,
@@ -68,6 +69,7 @@ def run_sweep(
     run_dir = output_dir / f"{plan.name}-runs"
     check_outputs([*paths.values(), *(run_dir / f"{plan.name}-{k}.yaml" for k in logged)])
     progress = _progress(plan.run_count) if not quiet else None
+    _checked(plan, runs, limits, lambda: (None, [logged_run_failures(runs, logged, limits)]))
     if jobs == 1 and scheduler is None:
         scenarios = _checked(plan, runs, limits, lambda: build_all(runs, limits))
         table, interrupted = fly_all(runs, scenarios, progress)

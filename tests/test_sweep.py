@@ -244,14 +244,14 @@ def test_csv_and_parquet_hold_the_same_table_and_repeat_to_the_byte(tmp_path: Pa
 
 
 def test_a_diverging_run_is_a_row_and_the_sweep_goes_on(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    flown = sweep_module.simulate_scenario
+    flown = sweep_module.flown_summary
 
     def diverge_heavy(scenario: object) -> object:
         if scenario.aircraft.mass_kg > 850.0:  # type: ignore[attr-defined]
             raise sweep_module.SimulationDivergedError(1.0, {"altitude_m": math.inf})
         return flown(scenario)  # type: ignore[arg-type]
 
-    monkeypatch.setattr(sweep_module, "simulate_scenario", diverge_heavy)
+    monkeypatch.setattr(sweep_module, "flown_summary", diverge_heavy)
     path = write_sweep(tmp_path, "vary:\n  aircraft.mass: [800 kg, 900 kg]\n")
     result = invoke("sweep", path, "-o", tmp_path / "out", "--no-plot")
     assert result.exit_code == 0, describe(result)
@@ -259,6 +259,24 @@ def test_a_diverging_run_is_a_row_and_the_sweep_goes_on(tmp_path: Path, monkeypa
     assert [row["termination"] for row in rows] == ["duration", "diverged"]
     assert rows[1]["final_altitude_m"] == ""
     assert "1 diverged" in result.stdout
+
+
+def test_runs_fly_without_logs_and_only_logged_runs_are_checked_with_theirs(tmp_path: Path) -> None:
+    base = FREE_FLIGHT.replace("duration: 10 s", "duration: 3000 s") + "outputs: {log_rate: 100 Hz}\n"
+    (tmp_path / "alone.yaml").write_text(base, encoding="utf-8")
+    alone = invoke("check", tmp_path / "alone.yaml")
+    assert alone.exit_code == 2, describe(alone)  # its log of 300,001 samples is past the memory limit
+    assert "outputs.log_rate: the run would need about" in alone.stderr
+    path = write_sweep(tmp_path, "vary:\n  aircraft.mass: [1000 kg, 2000 kg]\n", base)
+    result = invoke("sweep", path, "-o", tmp_path / "out", "--no-plot")
+    assert result.exit_code == 0, describe(result)
+    speeds = [float(row["final_speed_mps"]) for row in read_csv(tmp_path / "out" / "sweep.csv")]
+    assert speeds == pytest.approx([50.0 + 2000.0 * 3000.0 / m for m in (1000.0, 2000.0)], rel=1e-12)
+    logged = invoke("sweep", path, "-o", tmp_path / "logged", "--logs", "1")
+    assert logged.exit_code == 2, describe(logged)
+    assert logged.stderr.startswith(f"{path}:3: vary.aircraft.mass: run 1 (aircraft.mass = '2000 kg'): ")
+    assert "outputs.log_rate: the run would need about" in logged.stderr
+    assert not (tmp_path / "logged").exists()
 
 
 def test_ctrl_c_keeps_the_finished_chunks(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:

@@ -132,6 +132,74 @@ def simulate(
     follow ``inputs``), linear over the step. ``progress`` (if given) is called with the simulated time about a
     hundred times during the run.
     """
+    span = (duration_s, dt_s)
+    flight = _prepare(model, inputs, initial, span, step_fn, log_every_steps, controller, keep_log=True)
+    termination, steps = _integrate(flight, span, progress)
+    record = flight.record
+    time_s, states = record.samples()
+    samples = record.input_samples() if flight.controlled else sample_inputs(inputs, time_s)
+    trajectory = build_trajectory(flight.dynamics, samples, time_s, states)
+    return SimulationResult(trajectory, termination, steps)
+
+
+@dataclass(frozen=True)
+class FlightOutcome:
+    """What a flight ended with, without its log.
+
+    Its last sample (all the trajectory's columns, one row), the extremes of the climb rate over the samples a
+    log would hold (m/s), why it stopped and its steps.
+    """
+
+    final: Trajectory
+    max_climb_rate_mps: float
+    min_climb_rate_mps: float
+    termination: Termination
+    steps: int
+
+
+def simulate_outcome(
+    model: FlightModel,
+    inputs: InputChannels,
+    initial: InitialState,
+    duration_s: float,
+    dt_s: float,
+    step_fn: StepFn,
+    log_every_steps: int = 1,
+    controller: Controller | None = None,
+) -> FlightOutcome:
+    """:func:`simulate` keeping no log: the same compiled loop and steps, its memory independent of the duration.
+
+    The loop keeps the climb rate's extremes over the samples it would log (every ``log_every_steps``-th step,
+    the start and the end), and the last sample is built as :func:`simulate` builds every sample, so a summary of
+    the outcome equals the summary of the whole trajectory exactly. For many flights: a sweep's runs.
+    """
+    span = (duration_s, dt_s)
+    flight = _prepare(model, inputs, initial, span, step_fn, log_every_steps, controller, keep_log=False)
+    termination, steps = _integrate(flight, span, None)
+    record = flight.record
+    time_s, states = record.final_sample()
+    samples = record.final_inputs() if flight.controlled else sample_inputs(inputs, time_s)
+    final = build_trajectory(flight.dynamics, samples, time_s, states)
+    high, low = record.climb_extremes()
+    return FlightOutcome(final, high, low, termination, steps)
+
+
+def _prepare(
+    model: FlightModel,
+    inputs: InputChannels,
+    initial: InitialState,
+    span: tuple[float, float],
+    step_fn: StepFn,
+    log_every_steps: int,
+    controller: Controller | None,
+    *,
+    keep_log: bool,
+) -> _Flight:
+    """The flight the compiled loop flies: its dynamics, start, inputs and record.
+
+    The record is a log of every n-th step, or without ``keep_log`` only the climb rate's extremes and the
+    last sample.
+    """
     active = controller if controller is not None and controller.active else None
     if active is not None and model.name == "paper" and active.turns_by_heading:
         raise HoldError("the paper's model cannot hold a heading: it has no yaw, its heading never changes")
@@ -140,14 +208,9 @@ def simulate(
     control = script_control(inputs, dynamics.constants.air) if active is None else active.program()
     air = _air(dynamics, control[0], 0.0, state) if active is not None else NO_AIR
     controls = start_state(*control, air)
-    span = (duration_s, dt_s)
-    record = _Record(step_count(*span) // log_every_steps + 2, state, controls)
-    flight = _Flight(dynamics, integrator_code(step_fn), log_every_steps, record, control, span)
-    termination, steps = _integrate(flight, span, progress)
-    time_s, states = record.samples()
-    samples = record.input_samples() if active is not None else sample_inputs(inputs, time_s)
-    trajectory = build_trajectory(dynamics, samples, time_s, states)
-    return SimulationResult(trajectory, termination, steps)
+    capacity = step_count(*span) // log_every_steps + 2 if keep_log else 1
+    record = _Record(capacity, state, controls, keep_log=keep_log)
+    return _Flight(dynamics, integrator_code(step_fn), log_every_steps, record, control, span, active is not None)
 
 
 def _air(dynamics: Dynamics, k: ControlConstants, t_s: float, state: State) -> AirState:
@@ -168,16 +231,20 @@ class _Record:
     rad: rows 7-9) and the pitch and bank rates (rad/s) of the steps that start there (rows 10, 11; ``status``
     counts them); ``status`` the steps done, the samples logged, the simulated time (s) of ``state``, the loop's
     status (:data:`RUNNING`, ...), at a ground contact the fraction of the last step, and the rates logged.
-    ``controls`` is the controller's state (:data:`flightsim_cli.core.holds.STATE_SIZE`), the inputs with it.
+    ``controls`` is the controller's state (:data:`flightsim_cli.core.holds.STATE_SIZE`), the inputs with it;
+    ``climb`` the largest and the smallest climb rate (m/s) of the samples logged. Without ``keep_log`` the log
+    holds the start only (one column): the loop counts the samples and keeps ``climb`` but writes no column.
     All are updated in place, so a signal that stops the loop between two chunks finds them consistent.
     """
 
-    def __init__(self, capacity: int, state: State, controls: np.ndarray) -> None:
+    def __init__(self, capacity: int, state: State, controls: np.ndarray, *, keep_log: bool = True) -> None:
         self.log = np.empty((LOG_ROWS, capacity))
         self.log[:10, 0] = (0.0, *state, *self._inputs(controls))
         self.state = np.array(state, dtype=float)
         self.status = np.array([0.0, 1.0, 0.0, RUNNING, 0.0, 0.0])
         self.controls = controls
+        self.climb = np.array([state[5], state[5]], dtype=float)
+        self.keep_log = keep_log
 
     @staticmethod
     def _inputs(controls: np.ndarray) -> tuple[float, float, float]:
@@ -191,14 +258,23 @@ class _Record:
     def add_final(self) -> None:
         """Log the current state unless it is the last logged sample (the end, a contact, an interruption)."""
         n, t_state = self.logged, float(self.status[TIME])
-        if self.log[0, n - 1] != t_state:
+        if self.keep_log and self.log[0, n - 1] != t_state:
             self.log[:10, n] = (t_state, *self.state, *self._inputs(self.controls))
             self.status[LOGGED] = n + 1
+        self.climb[0], self.climb[1] = max(self.climb[0], self.state[5]), min(self.climb[1], self.state[5])
 
     def samples(self) -> tuple[np.ndarray, np.ndarray]:
         """The logged times (s) and states, shape (6, N)."""
         n = self.logged
         return self.log[0, :n].copy(), self.log[1:7, :n].copy()
+
+    def final_sample(self) -> tuple[np.ndarray, np.ndarray]:
+        """The time (s) and the state, shape (6, 1), of the last sample (once :meth:`add_final` is done)."""
+        return np.array([self.status[TIME]]), self.state.reshape(6, 1).copy()
+
+    def climb_extremes(self) -> tuple[float, float]:
+        """The largest and the smallest climb rate (m/s) of the samples (once :meth:`add_final` is done)."""
+        return float(self.climb[0]), float(self.climb[1])
 
     def input_samples(self) -> InputSamples:
         """The controller's inputs at the samples; the last sample has the rate of the step that ended there."""
@@ -206,6 +282,11 @@ class _Record:
         self.log[10:12, rates:n] = self.log[10:12, rates - 1 : rates] if rates else 0.0
         u = self.log[7:12, :n].copy()
         return InputSamples(u[0], u[1], u[2], u[3], u[4])
+
+    def final_inputs(self) -> InputSamples:
+        """The controller's inputs at the last sample, rates NaN (a record without its log keeps no rates)."""
+        thrust, pitch, bank = (np.array([v]) for v in self._inputs(self.controls))
+        return InputSamples(thrust, pitch, bank, np.array([math.nan]), np.array([math.nan]))
 
 
 @dataclass(frozen=True)
@@ -218,6 +299,7 @@ class _Flight:
     record: _Record
     control: tuple[ControlConstants, ControlArrays]
     span: tuple[float, float]  # duration, dt (s)
+    controlled: bool  # an active controller sets the inputs (else the script's channels)
 
     def fly(self, first: int, last: int) -> int:
         """Steps ``first`` to ``last`` in one compiled call; returns the loop's status."""
@@ -225,7 +307,17 @@ class _Flight:
         n_steps = step_count(*self.span)
         timing = (n_steps, *self.span, first, last, self.log_every_steps)
         compiled(_run_steps)(
-            self.integrator, d.constants, d.gusts, *self.control, r.controls, *timing, r.state, r.log, r.status
+            self.integrator,
+            d.constants,
+            d.gusts,
+            *self.control,
+            r.controls,
+            *timing,
+            r.state,
+            r.log,
+            r.status,
+            r.climb,
+            r.keep_log,
         )
         return int(r.status[STATUS])
 
@@ -305,14 +397,18 @@ def _run_steps(
     state: np.ndarray,
     log: np.ndarray,
     status: np.ndarray,
+    climb: np.ndarray,
+    keep_log: bool,
 ) -> None:
     """The compiled loop: steps ``first`` to ``last`` of ``n_steps`` from ``state``, logging every n-th into ``log``.
 
     The inputs of each step come from :func:`~flightsim_cli.core.holds.advance` (the script's channels, or the
-    controller's laws reading the air at the step's start), the controller's state in ``controls``; ``state``,
-    ``log`` and ``status`` are a :class:`_Record`'s, updated in place. Stops at a non-finite state (status
-    :data:`DIVERGED`, the state as it came out) or at a ground contact (:data:`GROUND_CONTACT`: the state, the
-    time and the inputs interpolated linearly to altitude 0 within the step, and the fraction of the step).
+    controller's laws reading the air at the step's start), the controller's state in ``controls``. ``state``,
+    ``log``, ``status`` and ``climb`` (the logged climb rates' extremes) are a :class:`_Record`'s, updated in
+    place; without ``keep_log`` the samples are counted and ``climb`` kept, but ``log`` is not written. Stops
+    at a non-finite state (status :data:`DIVERGED`, the state as it came out) or at a ground contact
+    (:data:`GROUND_CONTACT`: the state, the time and the inputs interpolated linearly to altitude 0 within the
+    step, and the fraction of the step).
     """
     n, rates = int(status[LOGGED]), int(status[RATES])
     thrust0, pitch0, bank0 = controls[THRUST], controls[PITCH], controls[BANK]
@@ -326,7 +422,7 @@ def _run_steps(
             middle, end = advance(k, e, controls, t0, t1, air)
         else:
             middle, end = script_inputs(e, 0.5 * (t0 + t1), t1)
-        if rates < n:
+        if keep_log and rates < n:
             log[10, rates], log[11, rates] = (end[1] - pitch0) / (t1 - t0), (end[2] - bank0) / (t1 - t0)
             rates += 1
             status[RATES] = rates
@@ -357,10 +453,12 @@ def _run_steps(
         controls[THRUST], controls[PITCH], controls[BANK] = end
         sp0, cp0, sb0, cb0 = sp1, cp1, sb1, cb1
         if (i + 1) % log_every_steps == 0:
-            log[0, n] = t1
-            for j in range(6):
-                log[j + 1, n] = s[j]
-            log[7, n], log[8, n], log[9, n] = end
+            climb[0], climb[1] = max(climb[0], s[5]), min(climb[1], s[5])
+            if keep_log:
+                log[0, n] = t1
+                for j in range(6):
+                    log[j + 1, n] = s[j]
+                log[7, n], log[8, n], log[9, n] = end
             n += 1
             status[LOGGED] = n
 
