@@ -20,13 +20,13 @@ import numpy as np
 
 from flightsim_cli.core.dynamics import FlightConstants, StageInputs
 from flightsim_cli.core.flight_equations import acceleration
-from flightsim_cli.core.jit import kernel
+from flightsim_cli.core.jit import inlined_kernel
 
 State = tuple[float, float, float, float, float, float]
 StepFn = Callable[[FlightConstants, np.ndarray, StageInputs, StageInputs, StageInputs, float, State], State]
 
 
-@kernel
+@inlined_kernel
 def rk4_step(
     c: FlightConstants, gusts: np.ndarray, u0: StageInputs, u_mid: StageInputs, u1: StageInputs, dt: float, state: State
 ) -> State:
@@ -51,7 +51,7 @@ def rk4_step(
     )
 
 
-@kernel
+@inlined_kernel
 def semi_implicit_euler_step(
     c: FlightConstants,
     gusts: np.ndarray,
@@ -72,7 +72,7 @@ INTEGRATORS: dict[str, StepFn] = {"rk4": rk4_step, "semi-implicit-euler": semi_i
 RK4, SEMI_IMPLICIT_EULER = 0, 1  # the compiled loop's codes of the step functions, in INTEGRATORS' order
 
 
-@kernel
+@inlined_kernel
 def step(
     integrator: int,
     c: FlightConstants,

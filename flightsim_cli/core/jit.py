@@ -49,11 +49,11 @@ def kernel(function: F) -> F:
 def inlined_kernel(function: F) -> F:
     """A :func:`kernel` that numba inlines into its callers' IR (``inline="always"``), not calls.
 
-    For the few small kernels of the step's hot path whose arguments (the tuples of a flight's constants)
-    cost more to pass than their arithmetic: the acceleration, the script's channels, the step's times and
-    sines. Each inlined copy is compiled again, so the kernels that call many others (the integrators, the
-    holds) stay called: inlining those too made the loop about twice as fast but the first compile about
-    30 s of CPU longer (measured; the README's compiled-loop section).
+    For the kernels of the step's hot path whose arguments (the tuples of a flight's constants) cost more to
+    pass than their arithmetic: the integrators' steps, the acceleration, the script's channels, the step's
+    times and sines. Each inlined copy is compiled again, so the kernels that call many others (the holds,
+    the models' forces, the wind) stay called: inlining those too added 2 s to 45 s of CPU to the first
+    compile for 2-3% of speed (measured; the README's compiled-loop section).
     """
     _INLINED.add(function)
     return kernel(function)
