@@ -539,18 +539,19 @@ class Bench:
         return [sys.executable, "-m", "flightsim_cli.benchmark", "--jsbsim-flight", f"{seconds:g}"]
 
 
-def integration_rows(repeats: int, folder: Path) -> tuple[list[Row], str, float]:
+def integration_rows(repeats: int, folder: Path) -> tuple[list[Row], str, float, dict[str, float]]:
     """The integration speed of each model and of JSBSim (steps/s, also returned), in this process."""
     jsbsim = jsbsim_speed(repeats)
+    speeds = {model: model_speed(model, repeats, folder) for model in SOURCES}
     rows = [
         Row(INTEGRATION[model], ours / jsbsim, f"{ours:,.0f} steps/s", f"{jsbsim:,.0f} steps/s")
-        for model, ours in ((model, model_speed(model, repeats, folder)) for model in SOURCES)
+        for model, ours in speeds.items()
     ]
     note = (
         f"Integration: {SHORT_S / DT_S:,.0f} RK4 steps per call (10 minutes at dt {DT_S:g} s), best of {repeats} "
         f"after a warm-up; JSBSim {SHORT_S * 120:,.0f} steps per repeat (10 minutes at 1/120 s), the same."
     )
-    return rows, note, jsbsim
+    return rows, note, jsbsim, speeds
 
 
 def logged_rows(bench: Bench, logged: Path) -> tuple[list[Row], list[str]]:
@@ -619,8 +620,11 @@ def sweep_file(folder: Path, model: str) -> Path:
     return path
 
 
-def sweep_rows(bench: Bench, jsbsim_steps_per_s: float) -> tuple[list[Row], list[str]]:
-    """Each model's sweep of :data:`SWEEP_RUNS` flights, whole process, once; the paper's again with ``-j 2``."""
+def sweep_rows(bench: Bench, jsbsim_steps_per_s: float, speeds: dict[str, float]) -> tuple[list[Row], list[str]]:
+    """Each model's sweep of :data:`SWEEP_RUNS` flights, whole process, once; the paper's again with ``-j 2``.
+
+    ``speeds`` (steps/s of each model's integration) say how much of a run's CPU its steps alone take.
+    """
     rows, notes, serial = [], [], {}
     steps = SWEEP_RUNS * round(SWEEP_S / DT_S)
     for model in SOURCES:
@@ -646,10 +650,17 @@ def sweep_rows(bench: Bench, jsbsim_steps_per_s: float) -> tuple[list[Row], list
     )
     usable = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
     cpu = ", ".join(f"{model} {cost.cpu_s:.1f} s" for model, cost in serial.items())
+    run_steps = round(SWEEP_S / DT_S)
+    per_run = ", ".join(
+        f"{model} {cost.cpu_s / SWEEP_RUNS * 1e3:.2f} ms, of which its {run_steps:,} steps at the integration's "
+        f"rate {run_steps / speeds[model] * 1e3:.2f} ms"
+        for model, cost in serial.items()
+    )
     notes.append(
         f"Sweeps: {SWEEP_RUNS:,} flights each ({steps:,} aircraft-steps), the initial thrust drawn within "
-        f"{SWEEP_THRUST_SPREAD:.0%} of the trim's, once each; CPU {cpu}. -j 2: wall time on this machine's "
-        f"{usable} usable CPUs, whatever else runs on them (the target is for 2 idle cores)."
+        f"{SWEEP_THRUST_SPREAD:.0%} of the trim's, once each; CPU {cpu}; a run's CPU (the whole process over "
+        f"the runs): {per_run}. -j 2: wall time on this machine's {usable} usable CPUs, whatever else runs on "
+        "them (the target is for 2 idle cores)."
     )
     return rows, notes
 
@@ -673,9 +684,14 @@ def measure(repeats: int, runs: int) -> Report:
     """Measure everything (the module's docstring says what and how) and return the rows and notes."""
     with tempfile.TemporaryDirectory(prefix="flightsim-bench-") as tmp:
         bench = Bench(Path(tmp), runs)
-        integration, note, jsbsim = integration_rows(repeats, bench.folder)
+        integration, note, jsbsim, speeds = integration_rows(repeats, bench.folder)
         logged = flight_scenario(bench.folder, "paper", SHORT_S, 1 / DT_S)
-        parts = [logged_rows(bench, logged), command_rows(bench, logged), long_rows(bench), sweep_rows(bench, jsbsim)]
+        parts = [
+            logged_rows(bench, logged),
+            command_rows(bench, logged),
+            long_rows(bench),
+            sweep_rows(bench, jsbsim, speeds),
+        ]
         start = start_rows(bench)
         stage_times = stages(logged, bench.folder / "stages")
         floor = math_floor_note(repeats)

@@ -34,7 +34,6 @@ from typing import Any, Literal
 import numpy as np
 
 from flightsim_cli.atomic_files import atomic_output
-from flightsim_cli.cli_common import EXIT_INTERRUPTED
 from flightsim_cli.compare import Comparison, ComparisonError, compare_trajectories, comparison_dict, junit_cases
 from flightsim_cli.core.simulation import SimulationDivergedError
 from flightsim_cli.interruption import HANDLED
@@ -269,9 +268,14 @@ _interrupted = False  # in a worker process: whether it has been interrupted (it
 
 
 def _worker_interrupt(_signum: int, _frame: Any) -> None:
-    """A worker's SIGINT and SIGTERM handler: stop the task it runs (its temporaries are removed), or end if idle.
+    """A worker's SIGINT and SIGTERM handler: stop the task it runs (its temporaries are removed).
 
-    One interruption is enough: later ones are ignored while the task unwinds. The main process reports it.
+    One interruption is enough: later ones are ignored while the task unwinds. The main process reports it
+    and shuts the pool down, which ends every worker. An idle worker only notes it (it starts no task after),
+    and waits for the pool's end as it waits for a task: ending it there could leave the pool's task queue
+    locked (an idle worker waits for a task holding the queue's lock), and the worker still unwinding its
+    task could then never take its end from the queue (measured: a regress -j 2 whose one worker had finished
+    hung after Ctrl-C).
     """
     global _interrupted  # noqa: PLW0603 - per worker process, shared with _run_in_worker
     if _interrupted:
@@ -279,7 +283,6 @@ def _worker_interrupt(_signum: int, _frame: Any) -> None:
     _interrupted = True
     if _busy:
         raise KeyboardInterrupt
-    os._exit(EXIT_INTERRUPTED)  # idle, between tasks: nothing to clean up, and no traceback from the pool
 
 
 def _init_worker() -> None:

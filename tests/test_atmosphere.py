@@ -3,16 +3,18 @@
 Table values: *U.S. Standard Atmosphere, 1976* (NOAA, NASA, USAF; NOAA-S/T 76-1562), Table I, geometric
 altitude in SI units, as printed: temperature to 0.001 K, pressure and density to five significant figures,
 speed of sound to 0.01 m/s. Layer-base pressures: the same document, Table 4. Independent reference: the
-``ambiance`` package (ICAO Standard Atmosphere 1993, identical to the 1976 standard to 80 km).
+``ambiance`` package's values (ICAO Standard Atmosphere 1993, identical to the 1976 standard to 80 km), kept in
+``tests/data/ambiance-atmosphere.csv`` (the package is not a dependency: it pulls in scipy, whose import numba
+then makes in every flight's process, a quarter of a second of CPU).
 """
 
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
-from ambiance import Atmosphere as Ambiance
 
 from flightsim_cli.core.atmosphere import (
     LAYER_PRESSURE_PA,
@@ -27,6 +29,7 @@ from flightsim_cli.core.atmosphere import (
 from flightsim_cli.core.conversions import FT_TO_M, KT_TO_MPS
 
 ISA = StandardAtmosphere()
+AMBIANCE = Path(__file__).parent / "data" / "ambiance-atmosphere.csv"  # ambiance 1.3.1's values, -5 km to 80 km
 
 # geometric altitude m: temperature K, pressure Pa, density kg/m^3, speed of sound m/s (Table I)
 TABLE_I: dict[float, tuple[float, float, float, float]] = {
@@ -66,14 +69,16 @@ def test_layer_base_pressures_of_table_4() -> None:
 
 
 def test_against_ambiance_from_minus_5_to_80_km() -> None:
-    altitude = np.linspace(-5000.0, 80000.0, 341)
-    ours, reference = ISA.state(altitude), Ambiance(altitude)
-    assert ours.temperature_k == pytest.approx(reference.temperature, abs=1e-6)
-    assert ours.speed_of_sound_mps == pytest.approx(reference.speed_of_sound, rel=1e-6)  # R again: 3.5e-7
+    altitude, temperature, pressure, density, speed_of_sound = np.loadtxt(AMBIANCE, delimiter=",", skiprows=5).T
+    assert len(altitude) == 341
+    assert altitude == pytest.approx(np.linspace(-5000.0, 80000.0, 341), abs=1e-9)
+    ours = ISA.state(altitude)
+    assert ours.temperature_k == pytest.approx(temperature, abs=1e-6)
+    assert ours.speed_of_sound_mps == pytest.approx(speed_of_sound, rel=1e-6)  # R again: 3.5e-7
     # ambiance takes the gas constant of air as 287.05287 J/(kg K); the 1976 standard's R*/M0 is 287.05307:
     # the pressures part by up to 1e-5 at 70-80 km
-    assert ours.pressure_pa == pytest.approx(reference.pressure, rel=2e-5)
-    assert ours.density_kgpm3 == pytest.approx(reference.density, rel=2e-5)
+    assert ours.pressure_pa == pytest.approx(pressure, rel=2e-5)
+    assert ours.density_kgpm3 == pytest.approx(density, rel=2e-5)
 
 
 def test_the_fast_float_path_is_the_array_path() -> None:

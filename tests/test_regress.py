@@ -421,16 +421,21 @@ def _gone(pid: int) -> bool:
     return not status.exists() or "zombie" in status.read_text()
 
 
+def long_flight(hours: int) -> str:
+    """MINIMAL_SCENARIO in level flight (L = W, T = D) for ``hours``, logged every 100 s (36 samples an hour)."""
+    level = "speed: 50.0169614088 m/s\n  thrust: 980.665 N"
+    text = MINIMAL_SCENARIO.replace("duration: 10 s", f"duration: {hours} h").replace("speed: 50 m/s", level)
+    return text + "outputs: {log_rate: 0.01 Hz}\n"
+
+
 @pytest.mark.slow
 @pytest.mark.skipif(not Path("/proc/self/task").exists(), reason="needs Linux /proc to find the worker processes")
 @pytest.mark.parametrize("whom", ["the main process", "the process group"])
 def test_ctrl_c_stops_the_workers_and_leaves_the_baselines_whole(tmp_path: Path, whom: str) -> None:
-    # Two 10-hour flights (3.6 million steps each) in two workers: interrupted while both are flying. Ctrl-C
-    # at a terminal reaches every process of the group; a kill of the main process alone must stop the
-    # workers too, not leave them flying for hours.
-    level = "speed: 50.0169614088 m/s\n  thrust: 980.665 N"  # L = W, T = D: level flight
-    long_text = MINIMAL_SCENARIO.replace("duration: 10 s", "duration: 10 h").replace("speed: 50 m/s", level)
-    long_text += "outputs: {log_rate: 1 Hz}\n"  # 36,000 samples: at 20 Hz it would need 690 MB (--max-memory)
+    # Two 250-hour flights (90 million steps each, 7 s) in two workers: interrupted while both are
+    # flying. Ctrl-C at a terminal reaches every process of the group; a kill of the main process alone must
+    # stop the workers too, not leave them flying for hours.
+    long_text = long_flight(hours=250)
     suite = write_suite(tmp_path / "scenarios", {n: long_text.replace("name: minimal", f"name: {n}") for n in "ab"})
     baselines = tmp_path / "baselines"
     command = [sys.executable, "-m", "flightsim_cli", "regress", str(suite), "--baselines", str(baselines)]
@@ -456,6 +461,35 @@ def test_ctrl_c_stops_the_workers_and_leaves_the_baselines_whole(tmp_path: Path,
     assert stdout == ""
     assert not baselines.exists() or list(baselines.iterdir()) == []
     assert len(workers) == 2
+    assert all(_gone(pid) for pid in workers)
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not Path("/proc/self/task").exists(), reason="needs Linux /proc to find the worker processes")
+def test_ctrl_c_with_one_worker_idle_stops_the_other_and_ends(tmp_path: Path) -> None:
+    # Scenario a (10 s) is done and its worker idle while b (250 hours) still flies: Ctrl-C of the main process
+    # then once hung for good (the idle worker ended holding the pool's task queue, which b's worker needed).
+    short = MINIMAL_SCENARIO.replace("name: minimal", "name: a")
+    suite = write_suite(tmp_path / "scenarios", {"a": short, "b": long_flight(hours=250).replace("minimal", "b")})
+    baselines = tmp_path / "baselines"
+    command = [sys.executable, "-m", "flightsim_cli", "regress", str(suite), "--baselines", str(baselines)]
+    process = subprocess.Popen(
+        [*command, "--update", "-j", "2", "-o", str(tmp_path / "out")],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+    )
+    for _ in range(1200):  # up to a minute of polling, until a's baseline is written and b flies
+        workers = _workers(process.pid)
+        if (baselines / "a.mcap").exists() and len(workers) == 2 and max(map(_cpu_seconds, workers)) > 2.0:
+            break
+        time.sleep(0.05)
+    process.send_signal(signal.SIGINT)
+    stdout, stderr = process.communicate(timeout=60)
+    assert process.returncode == 130, stdout + stderr
+    assert stderr == "error: interrupted after 1 of 2 scenarios; every baseline is whole\n"
+    assert sorted(p.name for p in baselines.iterdir()) == ["a.mcap"]
     assert all(_gone(pid) for pid in workers)
 
 
