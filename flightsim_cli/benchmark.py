@@ -26,7 +26,12 @@ at dt 0.01 s with RK4. Measured, in this order:
    600``: import, load, trim, fly), best of ``--runs``: beside the 10-minute figures, for scale;
 6. a 6-hour flight of each model, no log, no figure, a whole ``flightsim run --no-log --no-plot``, the
    states kept once a second for its summary (at the default 20 Hz the run is past the default memory
-   limit), against JSBSim flying 6 hours in a fresh interpreter; each once (about a minute in all today).
+   limit), against JSBSim flying 6 hours in a fresh interpreter; each best of ``--runs`` (JSBSim's three
+   flights of 6 hours take most of the benchmark's time);
+7. issue 11's sweeps: each model's sweep of 10 000 of its flights of 60 s (the initial thrust drawn within
+   1% of the trim's), a whole ``flightsim sweep`` once, in aircraft-steps per CPU second against JSBSim's
+   steps/s of 1., with how much of a run's CPU its steps take at the rate of 1.; the paper model's sweep again
+   with ``-j 2``, in wall time against the serial one.
 
 It is a measurement, not a test: it exits 0 whatever the numbers, unless ``--check`` is given, when a missed
 target exits 1. ``--markdown`` also prints the table as the README shows it, ``--update-readme`` writes it
@@ -666,16 +671,19 @@ def sweep_rows(bench: Bench, jsbsim_steps_per_s: float, speeds: dict[str, float]
 
 
 def long_rows(bench: Bench) -> tuple[list[Row], list[str]]:
-    """The 6-hour flight of each model against JSBSim's, each in a fresh process, once."""
-    jsbsim = bench.costs(bench.jsbsim(LONG_S), 1).best_s
+    """The 6-hour flight of each model against JSBSim's, each in a fresh process, best of ``bench.runs``.
+
+    JSBSim's flight is timed as often as ours, so that the noise of a busy machine favours neither.
+    """
+    jsbsim = bench.costs(bench.jsbsim(LONG_S)).best_s
     rows = []
     for model in SOURCES:
         path = flight_scenario(bench.folder, model, LONG_S, LONG_LOG_RATE_HZ)
-        ours = bench.costs(bench.flightsim("run", path, "-q", "--no-log", "--no-plot"), 1).best_s
+        ours = bench.costs(bench.flightsim("run", path, "-q", "--no-log", "--no-plot")).best_s
         rows.append(Row(LONG_FLIGHT[model], jsbsim / ours, f"{ours:.2f} s", f"{jsbsim:.2f} s"))
     notes = [
-        f"6-hour flights: once each, {LONG_S / DT_S:,.0f} steps, the states kept at {LONG_LOG_RATE_HZ:g} Hz for "
-        f"the summary; JSBSim {LONG_S * 120:,.0f} steps.",
+        f"6-hour flights: best of {bench.runs} each, JSBSim's too, {LONG_S / DT_S:,.0f} steps, the states kept at "
+        f"{LONG_LOG_RATE_HZ:g} Hz for the summary; JSBSim {LONG_S * 120:,.0f} steps.",
     ]
     return rows, notes
 
