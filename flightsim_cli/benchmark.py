@@ -54,6 +54,7 @@ import sys
 import tempfile
 import time
 from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
@@ -75,6 +76,7 @@ COMPARE_MEMORY_LIMIT = "4GB"  # compare's --max-memory: the memory is measured, 
 MIB = 2**20
 SWEEP_RUNS = 10_000  # flights of each model's sweep (issue 11's targets)
 SWEEP_S = 60.0  # s: each of them
+PAIR_RUNS = 1_000  # flights of each of two sweeps run at once: what two processes at once cost here
 SWEEP_THRUST_SPREAD = 0.01  # the sweep draws the initial thrust uniformly within 1% of the trim's
 
 JSBSIM_AIRCRAFT = "c172p"
@@ -600,7 +602,7 @@ def command_rows(bench: Bench, logged: Path) -> tuple[list[Row], list[str]]:
     return rows, notes
 
 
-def sweep_file(folder: Path, model: str) -> Path:
+def sweep_file(folder: Path, model: str, runs: int = SWEEP_RUNS) -> Path:
     """A sweep of :data:`SWEEP_RUNS` flights of the model's benchmark flight (:func:`flight_scenario`), 60 s.
 
     Each flight's initial thrust is drawn within :data:`SWEEP_THRUST_SPREAD` of the trim's; the flights log
@@ -614,13 +616,13 @@ def sweep_file(folder: Path, model: str) -> Path:
     thrust_n = parse_quantity(yaml.safe_load(base.read_text(encoding="utf-8"))["initial"]["thrust"], "force")
     low, high = (thrust_n * (1.0 + sign * SWEEP_THRUST_SPREAD) for sign in (-1, 1))
     sweep = {
-        "name": f"bench-sweep-{model}",
+        "name": f"bench-sweep-{model}" + ("" if runs == SWEEP_RUNS else f"-{runs}"),
         "scenario": base.name,
-        "samples": SWEEP_RUNS,
+        "samples": runs,
         "seed": 1,
         "vary": {"initial.thrust": {"uniform": [f"{low!r} N", f"{high!r} N"]}},
     }
-    path = folder / f"bench-sweep-{model}.yaml"
+    path = folder / f"{sweep['name']}.yaml"
     path.write_text(yaml.safe_dump(sweep, sort_keys=False), encoding="utf-8")
     return path
 
@@ -653,6 +655,11 @@ def sweep_rows(bench: Bench, jsbsim_steps_per_s: float, speeds: dict[str, float]
             f"{parallel.wall_s:.1f} s against {serial['paper'].wall_s:.1f} s",
         )
     )
+    small = [
+        bench.flightsim("sweep", sweep_file(bench.folder, "paper", PAIR_RUNS), "-q", "--no-plot", "-o", o) for o in "ab"
+    ]
+    alone = bench.costs(small[0]).best_s
+    slowdown = min(sum(run.cpu_s for run in pair(bench, *small)) / 2 for _ in range(bench.runs)) / alone
     usable = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
     cpu = ", ".join(f"{model} {cost.cpu_s:.1f} s" for model, cost in serial.items())
     run_steps = round(SWEEP_S / DT_S)
@@ -665,7 +672,9 @@ def sweep_rows(bench: Bench, jsbsim_steps_per_s: float, speeds: dict[str, float]
         f"Sweeps: {SWEEP_RUNS:,} flights each ({steps:,} aircraft-steps), the initial thrust drawn within "
         f"{SWEEP_THRUST_SPREAD:.0%} of the trim's, once each; CPU {cpu}; a run's CPU (the whole process over "
         f"the runs): {per_run}. -j 2: wall time on this machine's {usable} usable CPUs, whatever else runs on "
-        "them (the target is for 2 idle cores)."
+        f"them (the target is for 2 idle cores). Two serial sweeps of {PAIR_RUNS:,} paper-model flights started "
+        f"together each took {slowdown:.2f}x the CPU of one alone (best of {bench.runs}), so on this machine "
+        f"`-j 2` can be at most {2 / slowdown:.2f}x faster than serial, before Dask's own costs."
     )
     return rows, notes
 
@@ -686,6 +695,13 @@ def long_rows(bench: Bench) -> tuple[list[Row], list[str]]:
         f"{LONG_LOG_RATE_HZ:g} Hz for the summary; JSBSim {LONG_S * 120:,.0f} steps.",
     ]
     return rows, notes
+
+
+def pair(bench: Bench, first: Sequence[str], second: Sequence[str]) -> tuple[ChildCost, ChildCost]:
+    """Two commands started together, each measured as :func:`child_cost` measures one."""
+    with ThreadPoolExecutor(2) as threads:
+        started = [threads.submit(bench.costs, command, 1) for command in (first, second)]
+        return started[0].result().runs[0], started[1].result().runs[0]
 
 
 def measure(repeats: int, runs: int) -> Report:

@@ -22,7 +22,7 @@ from flightsim_cli.cli_common import EXIT_FAILED, check_outputs, fail
 from flightsim_cli.interruption import stopped
 from flightsim_cli.limits import Limits, too_much
 from flightsim_cli.runner import output_files, run_scenario
-from flightsim_cli.scenario import load_scenario
+from flightsim_cli.scenario import load_scenario, scenario_from_document
 from flightsim_cli.sweep import (
     FIGURES,
     ChunkReport,
@@ -64,6 +64,7 @@ def run_sweep(
         fail(f"{sweep_file}: --outcome {outcome!r}: not a figure of a run; one of {', '.join(OUTCOMES)}")
     plan = _load(sweep_file, limits)
     runs = expand(plan)
+    _check_steps_early(plan, runs, limits)
     logged = _logged_runs(sweep_file, logs, plan.run_count)
     paths = _outputs(output_dir, plan.name)
     run_dir = output_dir / f"{plan.name}-runs"
@@ -110,10 +111,7 @@ def _checked(plan: SweepPlan, runs: SweepRuns, limits: Limits, build: Callable[[
     except InputFileError as error:
         click.echo(str(error), err=True)
         raise SystemExit(2) from None
-    total_steps = sum(report.steps for report in reports)
-    if total_steps > limits.max_steps:
-        steps = f"its {plan.run_count:,} runs would take {total_steps:.3g} integration steps"
-        fail(f"{plan.path}: {too_much(steps, f'{limits.max_steps:.3g}', '--max-steps')}")
+    _refuse_steps(plan, sum(report.steps for report in reports), limits)
     return built
 
 
@@ -162,6 +160,29 @@ def _interrupts_ignored() -> Iterator[None]:
         yield
     finally:
         signal.signal(signal.SIGINT, previous)
+
+
+def _check_steps_early(plan: SweepPlan, runs: SweepRuns, limits: Limits) -> None:
+    """Refuse a sweep past ``--max-steps`` before its runs are built, when every run takes the first one's steps.
+
+    That is when neither ``duration`` nor ``dt`` is varied: then the first run's steps times the runs is the
+    sweep's work, and a sweep too large is refused at once rather than after building every run (a 40,000-run
+    sweep took 10 s to build). A first run that does not build is reported with the others, later.
+    """
+    if any(v.path[0] in ("duration", "dt") for v in plan.variations):
+        return
+    try:
+        first = scenario_from_document(runs.document(0), limits, plot=False, logged=False)
+    except InputFileError:
+        return
+    _refuse_steps(plan, first.estimate(figure=False).steps * plan.run_count, limits)
+
+
+def _refuse_steps(plan: SweepPlan, total_steps: float, limits: Limits) -> None:
+    """Exit 2 if the sweep's ``total_steps`` are past ``--max-steps``."""
+    if total_steps > limits.max_steps:
+        steps = f"its {plan.run_count:,} runs would take {total_steps:.3g} integration steps"
+        fail(f"{plan.path}: {too_much(steps, f'{limits.max_steps:.3g}', '--max-steps')}")
 
 
 def _load(path: Path, limits: Limits) -> SweepPlan:

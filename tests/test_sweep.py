@@ -376,10 +376,29 @@ def test_many_failing_runs_are_counted_not_listed(
 
 
 def test_the_step_limit_counts_the_runs_a_dask_cluster_built(tmp_path: Path) -> None:
-    path = write_sweep(tmp_path, "vary:\n  aircraft.mass: [800 kg, 810 kg, 820 kg, 830 kg, 840 kg, 850 kg]\n")
+    # the duration varies, so the steps are counted as the workers build the runs: 2 x (1900 + 2000 + 2100)
+    path = write_sweep(tmp_path, "vary:\n  duration: [19 s, 20 s, 21 s]\n  aircraft.mass: [800 kg, 810 kg]\n")
     result = invoke("sweep", path, "-o", tmp_path / "out", "-j", "2", "--max-steps", "1e4")
     assert result.exit_code == 2, describe(result)
     limit = "its 6 runs would take 1.2e+04 integration steps, more than the limit 1e+04 (--max-steps)"
+    assert result.stderr == f"error: {path}: {limit}\n"
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_sweep_past_the_step_limit_is_refused_before_its_runs_are_built(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    path = write_sweep(tmp_path, "samples: 3\nvary:\n  aircraft.mass: {uniform: [800 kg, 900 kg]}\n")
+    at_the_limit = invoke("sweep", path, "-o", tmp_path / "ok", "--no-plot", "--max-steps", "6000")  # 3 x 2,000
+    assert at_the_limit.exit_code == 0, describe(at_the_limit)
+
+    def never(*_: object) -> None:
+        raise AssertionError("a run was built")
+
+    monkeypatch.setattr(sweep_module, "build_chunk", never)
+    result = invoke("sweep", path, "-o", tmp_path / "out", "--max-steps", "5999")
+    assert result.exit_code == 2, describe(result)
+    limit = "its 3 runs would take 6e+03 integration steps, more than the limit 6e+03 (--max-steps)"
     assert result.stderr == f"error: {path}: {limit}\n"
     assert not (tmp_path / "out").exists()
 
