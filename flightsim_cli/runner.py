@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import Any
 
 from flightsim_cli.atomic_files import remove_stale_temporaries
+from flightsim_cli.core.channels import InputChannels
 from flightsim_cli.core.controls import (
     Command,
     KeyPress,
@@ -118,7 +119,13 @@ def simulate_scenario(scenario: Scenario, progress: Callable[[float], None] | No
         events = run_events(scenario, flown.result, flown.warnings)
         return replace(flown.result, trajectory=replace(flown.result.trajectory, events=events))
     inputs = scenario.inputs()
-    result = simulate(
+    result = simulate(*_flight(scenario, inputs), progress, scenario.controller(inputs))
+    return replace(result, trajectory=replace(result.trajectory, events=run_events(scenario, result)))
+
+
+def _flight(scenario: Scenario, inputs: InputChannels) -> tuple[Any, ...]:
+    """The first arguments of :func:`simulate` and :func:`simulate_outcome` for ``scenario`` and its ``inputs``."""
+    return (
         scenario.model(),
         inputs,
         scenario.initial,
@@ -126,10 +133,7 @@ def simulate_scenario(scenario: Scenario, progress: Callable[[float], None] | No
         scenario.dt_s,
         scenario.step,
         scenario.log_every_steps,
-        progress,
-        scenario.controller(inputs),
     )
-    return replace(result, trajectory=replace(result.trajectory, events=run_events(scenario, result)))
 
 
 def flown_summary(scenario: Scenario) -> RunSummary:
@@ -142,16 +146,7 @@ def flown_summary(scenario: Scenario) -> RunSummary:
     if scenario.model_name == "jsbsim":
         return run_summary(scenario, simulate_scenario(scenario), wall_time_s=0.0)
     inputs = scenario.inputs()
-    outcome = simulate_outcome(
-        scenario.model(),
-        inputs,
-        scenario.initial,
-        scenario.duration_s,
-        scenario.dt_s,
-        scenario.step,
-        scenario.log_every_steps,
-        scenario.controller(inputs),
-    )
+    outcome = simulate_outcome(*_flight(scenario, inputs), scenario.controller(inputs))
     extremes = outcome.max_climb_rate_mps, outcome.min_climb_rate_mps
     return summary_of(
         outcome.final,

@@ -421,6 +421,18 @@ def _gone(pid: int) -> bool:
     return not status.exists() or "zombie" in status.read_text()
 
 
+def start_regress_update(suite: Path, baselines: Path, out: Path) -> subprocess.Popen[str]:
+    """``flightsim regress SUITE --baselines DIR --update -j 2`` started in its own process group, as a shell would."""
+    command = [sys.executable, "-m", "flightsim_cli", "regress", str(suite), "--baselines", str(baselines)]
+    return subprocess.Popen(
+        [*command, "--update", "-j", "2", "-o", str(out)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+    )
+
+
 def long_flight(hours: int) -> str:
     """MINIMAL_SCENARIO in level flight (L = W, T = D) for ``hours``, logged every 100 s (36 samples an hour)."""
     level = "speed: 50.0169614088 m/s\n  thrust: 980.665 N"
@@ -438,14 +450,7 @@ def test_ctrl_c_stops_the_workers_and_leaves_the_baselines_whole(tmp_path: Path,
     long_text = long_flight(hours=250)
     suite = write_suite(tmp_path / "scenarios", {n: long_text.replace("name: minimal", f"name: {n}") for n in "ab"})
     baselines = tmp_path / "baselines"
-    command = [sys.executable, "-m", "flightsim_cli", "regress", str(suite), "--baselines", str(baselines)]
-    process = subprocess.Popen(
-        [*command, "--update", "-j", "2", "-o", str(tmp_path / "out")],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-        start_new_session=True,  # its own process group, as a shell gives a command
-    )
+    process = start_regress_update(suite, baselines, tmp_path / "out")
     for _ in range(1200):  # up to a minute of polling, until both workers have started and are flying
         workers = _workers(process.pid)
         if len(workers) == 2 and all(_cpu_seconds(w) > 1.0 for w in workers):
@@ -472,14 +477,7 @@ def test_ctrl_c_with_one_worker_idle_stops_the_other_and_ends(tmp_path: Path) ->
     short = MINIMAL_SCENARIO.replace("name: minimal", "name: a")
     suite = write_suite(tmp_path / "scenarios", {"a": short, "b": long_flight(hours=250).replace("minimal", "b")})
     baselines = tmp_path / "baselines"
-    command = [sys.executable, "-m", "flightsim_cli", "regress", str(suite), "--baselines", str(baselines)]
-    process = subprocess.Popen(
-        [*command, "--update", "-j", "2", "-o", str(tmp_path / "out")],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-        start_new_session=True,
-    )
+    process = start_regress_update(suite, baselines, tmp_path / "out")
     for _ in range(1200):  # up to a minute of polling, until a's baseline is written and b flies
         workers = _workers(process.pid)
         if (baselines / "a.mcap").exists() and len(workers) == 2 and max(map(_cpu_seconds, workers)) > 2.0:

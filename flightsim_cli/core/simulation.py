@@ -132,9 +132,8 @@ def simulate(
     follow ``inputs``), linear over the step. ``progress`` (if given) is called with the simulated time about a
     hundred times during the run.
     """
-    span = (duration_s, dt_s)
-    flight = _prepare(model, inputs, initial, span, step_fn, log_every_steps, controller, keep_log=True)
-    termination, steps = _integrate(flight, span, progress)
+    flight = _prepare(model, inputs, initial, (duration_s, dt_s), step_fn, log_every_steps, controller, keep_log=True)
+    termination, steps = _integrate(flight, flight.span, progress)
     record = flight.record
     time_s, states = record.samples()
     samples = record.input_samples() if flight.controlled else sample_inputs(inputs, time_s)
@@ -173,9 +172,8 @@ def simulate_outcome(
     the start and the end), and the last sample is built as :func:`simulate` builds every sample, so a summary of
     the outcome equals the summary of the whole trajectory exactly. For many flights: a sweep's runs.
     """
-    span = (duration_s, dt_s)
-    flight = _prepare(model, inputs, initial, span, step_fn, log_every_steps, controller, keep_log=False)
-    termination, steps = _integrate(flight, span, None)
+    flight = _prepare(model, inputs, initial, (duration_s, dt_s), step_fn, log_every_steps, controller, keep_log=False)
+    termination, steps = _integrate(flight, flight.span, None)
     record = flight.record
     time_s, states = record.final_sample()
     samples = record.final_inputs() if flight.controlled else sample_inputs(inputs, time_s)
