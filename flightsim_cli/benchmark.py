@@ -12,7 +12,8 @@ at dt 0.01 s with RK4. Measured, in this order:
    ``flightsim run`` calls) of a 10-minute flight, 60 000 steps, only its first and last states kept; best
    of ``--repeats`` after a warm-up (which also compiles whatever is compiled). Against JSBSim's c172p
    trimmed straight and level at 3000 ft, 95 KCAS: ``fdm.run()`` alone for 10 minutes at its dt of 1/120 s,
-   72 000 steps, from a fresh trim each repeat; best of ``--repeats`` after a warm-up;
+   72 000 steps, from a fresh trim each repeat; best of ``--repeats`` after a warm-up. JSBSim and the two
+   models take turns, repeat by repeat, so that a busy spell of the machine slows them alike;
 2. the paper's 10-minute flight logged every step (60 001 samples), a whole ``flightsim run`` without and
    with its PNG figure; best of ``--runs``. Every command of the benchmark runs with caches of its own
    (``XDG_CACHE_HOME``, ``NUMBA_CACHE_DIR`` and ``PYTHONPYCACHEPREFIX`` in a temporary folder): the first run
@@ -317,18 +318,9 @@ def jsbsim_flight(seconds: float) -> None:
         fly_jsbsim(trimmed_c172p(Path(tmp)), seconds)
 
 
-def jsbsim_speed(repeats: int) -> float:
-    """Steps/s of JSBSim's ``fdm.run()`` alone over 10 minutes of flight, from a fresh trim each repeat."""
-    steps = 0
-    with tempfile.TemporaryDirectory(prefix="flightsim-bench-") as tmp:
-
-        def run() -> float:
-            nonlocal steps
-            steps, cpu_s = fly_jsbsim(trimmed_c172p(Path(tmp)), SHORT_S)
-            return cpu_s
-
-        best = best_cpu(repeats, run)
-    return steps / best
+def jsbsim_timer(folder: Path) -> Callable[[], tuple[int, float]]:
+    """One timed flight of JSBSim's ``fdm.run()`` alone over 10 minutes, from a fresh trim: (steps, CPU s)."""
+    return lambda: fly_jsbsim(trimmed_c172p(folder), SHORT_S)
 
 
 # --- flightsim ---
@@ -361,26 +353,41 @@ def flight_scenario(folder: Path, model: str, duration_s: float, log_rate_hz: fl
     return path
 
 
-def model_speed(model: str, repeats: int, folder: Path) -> float:
-    """Steps/s of :func:`~flightsim_cli.runner.simulate_scenario` on the model's 10-minute flight, no states kept."""
+def model_timer(model: str, folder: Path) -> Callable[[], tuple[int, float]]:
+    """One timed :func:`~flightsim_cli.runner.simulate_scenario` of the model's 10-minute flight: (steps, CPU s).
+
+    No states are kept but the first and the last.
+    """
     from flightsim_cli.runner import simulate_scenario  # noqa: PLC0415
     from flightsim_cli.scenario import load_scenario  # noqa: PLC0415
 
-    scenario = load_scenario(flight_scenario(folder, model, SHORT_S, 0.1 / SHORT_S))  # first and last states
-    steps = 0
+    scenario = load_scenario(flight_scenario(folder, model, SHORT_S, 0.1 / SHORT_S))
 
-    def run() -> float:
-        nonlocal steps
+    def run() -> tuple[int, float]:
         start = time.process_time()
         result = simulate_scenario(scenario)
         cpu_s = time.process_time() - start
         if result.termination != "duration" or len(result.trajectory) != 2:
             raise RuntimeError(f"the {model} model's benchmark flight ended early ({result.termination})")
-        steps = result.steps
-        return cpu_s
+        return result.steps, cpu_s
 
-    best = best_cpu(repeats, run)
-    return steps / best
+    return run
+
+
+def interleaved_speeds(repeats: int, timers: dict[str, Callable[[], tuple[int, float]]]) -> dict[str, float]:
+    """Steps/s of each timer, its best of ``repeats`` after a warm-up; the timers take turns, repeat by repeat.
+
+    Taking turns, rather than timing one after the other, spreads a busy spell of the machine over all of them.
+    """
+    for timer in timers.values():
+        timer()
+    best = dict.fromkeys(timers, math.inf)
+    steps = dict.fromkeys(timers, 0)
+    for _ in range(repeats):
+        for name, timer in timers.items():
+            steps[name], cpu_s = timer()
+            best[name] = min(best[name], cpu_s)
+    return {name: steps[name] / best[name] for name in timers}
 
 
 def flightsim_command() -> list[str]:
@@ -548,15 +555,17 @@ class Bench:
 
 def integration_rows(repeats: int, folder: Path) -> tuple[list[Row], str, float, dict[str, float]]:
     """The integration speed of each model and of JSBSim (steps/s, also returned), in this process."""
-    jsbsim = jsbsim_speed(repeats)
-    speeds = {model: model_speed(model, repeats, folder) for model in SOURCES}
+    timers = {"jsbsim": jsbsim_timer(folder), **{model: model_timer(model, folder) for model in SOURCES}}
+    speeds = interleaved_speeds(repeats, timers)
+    jsbsim = speeds.pop("jsbsim")
     rows = [
         Row(INTEGRATION[model], ours / jsbsim, f"{ours:,.0f} steps/s", f"{jsbsim:,.0f} steps/s")
         for model, ours in speeds.items()
     ]
     note = (
         f"Integration: {SHORT_S / DT_S:,.0f} RK4 steps per call (10 minutes at dt {DT_S:g} s), best of {repeats} "
-        f"after a warm-up; JSBSim {SHORT_S * 120:,.0f} steps per repeat (10 minutes at 1/120 s), the same."
+        f"after a warm-up; JSBSim {SHORT_S * 120:,.0f} steps per repeat (10 minutes at 1/120 s), the same; "
+        "JSBSim and the two models take turns, repeat by repeat."
     )
     return rows, note, jsbsim, speeds
 
