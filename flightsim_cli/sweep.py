@@ -154,11 +154,17 @@ def build_all(runs: SweepRuns, limits: Limits) -> tuple[list[Scenario], list[Chu
 
 
 def fly(scenario: Scenario) -> tuple[Any, ...]:
-    """The figures (:data:`FIGURES`) of one run, or a ``diverged`` row of empty figures."""
+    """The figures (:data:`FIGURES`) of one run, or a ``diverged`` row of empty figures.
+
+    A flight stopped by Ctrl-C (or SIGTERM) ends as ``interrupted``, a partial flight: that stops the sweep
+    (``KeyboardInterrupt``), whose finished chunks are kept; it is never a row.
+    """
     try:
         figures = flown_summary(scenario).as_dict()  # its wall time 0: it is not in the table
     except SimulationDivergedError:
         return tuple(DIVERGED if name == "termination" else None for name in FIGURES)
+    if figures["termination"] == "interrupted":
+        raise KeyboardInterrupt
     return tuple(figures[name] for name in FIGURES)
 
 

@@ -14,6 +14,7 @@ import pytest
 from conftest import SCENARIOS, describe, foxglove_check, invoke
 
 from flightsim_cli import sweep as sweep_module
+from flightsim_cli.core import simulation
 from flightsim_cli.limits import DEFAULT_LIMITS
 from flightsim_cli.sweep import CHUNK_RUNS, FIGURES, build_all, raise_failures
 from flightsim_cli.sweep_file import expand, load_sweep, parse_field_path, si_value
@@ -298,6 +299,33 @@ def test_ctrl_c_keeps_the_finished_chunks(tmp_path: Path, monkeypatch: pytest.Mo
     assert f"after {CHUNK_RUNS} of 100 runs" in result.stderr
     assert [int(row["run"]) for row in read_csv(out / "sweep.partial.csv")] == list(range(CHUNK_RUNS))
     assert pq.read_table(out / "sweep.partial.parquet").num_rows == CHUNK_RUNS
+    assert not (out / "sweep.csv").exists()
+
+
+def test_ctrl_c_inside_a_flight_stops_the_sweep_not_the_flight_alone(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # A Ctrl-C that lands in the compiled loop ends that flight as "interrupted" (a partial run's summary); the
+    # sweep once took it as the run's row and flew on to exit 0. It must stop the sweep as any Ctrl-C does.
+    flights = []
+    fly_steps = simulation._Flight.fly
+
+    def interrupted_in_second_chunk(flight: object, first: int, last: int) -> int:
+        flights.append(1)
+        if len(flights) == CHUNK_RUNS + 3:
+            raise KeyboardInterrupt
+        return fly_steps(flight, first, last)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(simulation._Flight, "fly", interrupted_in_second_chunk)
+    base = FREE_FLIGHT.replace("duration: 10 s", "duration: 0.2 s")
+    path = write_sweep(tmp_path, "samples: 100\nvary:\n  aircraft.mass: {uniform: [800 kg, 900 kg]}\n", base)
+    out = tmp_path / "out"
+    result = invoke("sweep", path, "-o", out)
+    assert result.exit_code == 130, describe(result)
+    assert f"after {CHUNK_RUNS} of 100 runs" in result.stderr
+    rows = read_csv(out / "sweep.partial.csv")
+    assert [int(row["run"]) for row in rows] == list(range(CHUNK_RUNS))
+    assert {row["termination"] for row in rows} == {"duration"}
     assert not (out / "sweep.csv").exists()
 
 
