@@ -6,6 +6,7 @@ turns them into a JSON Schema, and the README's scenario reference is checked ag
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, replace
 from typing import Any
@@ -43,9 +44,12 @@ class FieldSpec:
         """Whether the field is a physical quantity (a number in SI or a string with a unit)."""
         return self.kind in SI_UNITS
 
-    @property
+    @functools.cached_property
     def bounds(self) -> dict[str, float]:
-        """The bounds that are set, as keyword arguments of :meth:`~flightsim_cli.yaml_source.Section.quantity`."""
+        """The bounds that are set, as keyword arguments of :meth:`~flightsim_cli.yaml_source.Section.quantity`.
+
+        Cached (a sweep reads every field of every run); the caller must not change the mapping.
+        """
         named = {"minimum": self.minimum, "maximum": self.maximum, "exclusive_minimum": self.exclusive_minimum}
         return {name: value for name, value in named.items() if value is not None}
 
