@@ -70,13 +70,14 @@ def run_sweep(
     run_dir = output_dir / f"{plan.name}-runs"
     check_outputs([*paths.values(), *(run_dir / f"{plan.name}-{k}.yaml" for k in logged)])
     progress = _progress(plan.run_count) if not quiet else None
-    _checked(plan, runs, limits, lambda: (None, [logged_run_failures(runs, logged, limits)]))
     if jobs == 1 and scheduler is None:
         scenarios = _checked(plan, runs, limits, lambda: build_all(runs, limits))
+        _check_logged(plan, runs, logged, limits)
         table, interrupted = fly_all(runs, scenarios, progress)
     else:
         with dask_client(jobs, scheduler) as client:
             future_plan, built = _checked(plan, runs, limits, lambda: _built_on_dask(runs, limits, client))
+            _check_logged(plan, runs, logged, limits)
             table, interrupted = fly_on_dask(runs, future_plan, built, client, progress)
     if interrupted:
         _write_tables(output_dir / f"{plan.name}{PARTIAL}.csv", output_dir / f"{plan.name}{PARTIAL}.parquet", table)
@@ -160,6 +161,11 @@ def _interrupts_ignored() -> Iterator[None]:
         yield
     finally:
         signal.signal(signal.SIGINT, previous)
+
+
+def _check_logged(plan: SweepPlan, runs: SweepRuns, logged: list[int], limits: Limits) -> None:
+    """Exit 2 if a run of ``--logs`` fails with its log (its memory), once every run has built without one."""
+    _checked(plan, runs, limits, lambda: (None, [logged_run_failures(runs, logged, limits)]))
 
 
 def _check_steps_early(plan: SweepPlan, runs: SweepRuns, limits: Limits) -> None:
