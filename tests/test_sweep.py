@@ -291,15 +291,7 @@ def test_ctrl_c_keeps_the_finished_chunks(tmp_path: Path, monkeypatch: pytest.Mo
         return flown(scenario)  # type: ignore[arg-type]
 
     monkeypatch.setattr(sweep_module, "fly", interrupt_in_second_chunk)
-    base = FREE_FLIGHT.replace("duration: 10 s", "duration: 0.2 s")
-    path = write_sweep(tmp_path, "samples: 100\nvary:\n  aircraft.mass: {uniform: [800 kg, 900 kg]}\n", base)
-    out = tmp_path / "out"
-    result = invoke("sweep", path, "-o", out)
-    assert result.exit_code == 130, describe(result)
-    assert f"after {CHUNK_RUNS} of 100 runs" in result.stderr
-    assert [int(row["run"]) for row in read_csv(out / "sweep.partial.csv")] == list(range(CHUNK_RUNS))
-    assert pq.read_table(out / "sweep.partial.parquet").num_rows == CHUNK_RUNS
-    assert not (out / "sweep.csv").exists()
+    sweep_stopped_in_second_chunk(tmp_path)
 
 
 def test_ctrl_c_inside_a_flight_stops_the_sweep_not_the_flight_alone(
@@ -317,6 +309,15 @@ def test_ctrl_c_inside_a_flight_stops_the_sweep_not_the_flight_alone(
         return fly_steps(flight, first, last)  # type: ignore[arg-type]
 
     monkeypatch.setattr(simulation._Flight, "fly", interrupted_in_second_chunk)
+    sweep_stopped_in_second_chunk(tmp_path)
+
+
+def sweep_stopped_in_second_chunk(tmp_path: Path) -> None:
+    """Sweep 100 short runs, whose Ctrl-C (patched in by the caller) comes in the second chunk's fourth run.
+
+    It must exit 130 with one line, keep the first chunk's rows (whole flights) in the partial tables, and write
+    no complete table.
+    """
     base = FREE_FLIGHT.replace("duration: 10 s", "duration: 0.2 s")
     path = write_sweep(tmp_path, "samples: 100\nvary:\n  aircraft.mass: {uniform: [800 kg, 900 kg]}\n", base)
     out = tmp_path / "out"
@@ -326,6 +327,7 @@ def test_ctrl_c_inside_a_flight_stops_the_sweep_not_the_flight_alone(
     rows = read_csv(out / "sweep.partial.csv")
     assert [int(row["run"]) for row in rows] == list(range(CHUNK_RUNS))
     assert {row["termination"] for row in rows} == {"duration"}
+    assert pq.read_table(out / "sweep.partial.parquet").num_rows == CHUNK_RUNS
     assert not (out / "sweep.csv").exists()
 
 
