@@ -4,15 +4,17 @@ Importing pint and building its registry costs 0.3-0.5 s of CPU (pint imports nu
 dask), most of what ``flightsim check`` would take. :mod:`flightsim_cli.units` asks pint for the factor of each
 unit expression once and keeps it here: the file holds pint's answers, never unit definitions, each factor as
 the exact float pint computed (``float.hex``), so a value read through the cache is the value pint gives, bit for
-bit. Only conversions that worked are kept; anything else (an unknown name, a wrong dimension) asks pint again,
-whose words the messages quote.
+bit. It also keeps the answer "does not convert" (``null``) for units pint knows that are of another kind than the
+one asked (``'891 N'`` asked as a length): the message then is flightsim's own, and a sweep file's values, whose
+kind is found by trying each kind in turn, are read without pint. Anything else (a name pint does not know) asks
+pint again, whose words the messages quote.
 
 The file is ``$XDG_CACHE_HOME/flightsim/units-HASH.json`` (``~/.cache/flightsim/``, beside the compile cache of
-:mod:`flightsim_cli.core.jit`), named after a hash of all its answers depend on: the source of
-:mod:`flightsim_cli.units` (how a factor is computed), pint's version (the name of its ``dist-info`` folder) and
-pint's unit definitions (``default_en.txt``, ``constants_en.txt``). Another pint or another flightsim uses
-another file. A file that cannot be read or does not hold what it should is ignored, a folder that cannot be
-written is not written: pint answers then, as before, only slower to start.
+:mod:`flightsim_cli.core.jit`), named after a hash of all its answers depend on: the sources of
+:mod:`flightsim_cli.units` (how a factor is computed) and of this module (how it is written), pint's version
+(the name of its ``dist-info`` folder) and pint's unit definitions (``default_en.txt``, ``constants_en.txt``).
+Another pint or another flightsim uses another file. A file that cannot be read or does not hold what it should
+is ignored, a folder that cannot be written is not written: pint answers then, as before, only slower to start.
 """
 
 from __future__ import annotations
@@ -25,12 +27,14 @@ import json
 import os
 from pathlib import Path
 
-MAX_ENTRIES = 512  # unit expressions kept (the shipped files and the README use about 30)
+MAX_ENTRIES = 2048  # answers kept (the shipped files and the README use about 30 units, each asked as a few kinds)
 UNITS_SOURCE = Path(__file__).resolve().with_name("units.py")
+CACHE_SOURCE = Path(__file__).resolve()
 PINT_DEFINITIONS = ("default_en.txt", "constants_en.txt")  # the files pint's default registry reads
 
 Units = tuple[tuple[str, int], ...]  # unit names with their powers, as flightsim_cli.quantity_syntax reads them
 FactorKey = tuple[Units, str]  # the units and the pint unit they convert to
+Factor = float | None  # pint's factor, or None: the units do not convert to that unit
 
 
 @functools.lru_cache(maxsize=1)
@@ -42,7 +46,7 @@ def cache_file() -> Path | None:
     package = Path(next(iter(spec.submodule_search_locations)))
     try:
         versions = sorted(p.name for p in package.parent.iterdir() if p.name.lower().startswith("pint-"))
-        digest = hashlib.sha256(UNITS_SOURCE.read_bytes())
+        digest = hashlib.sha256(UNITS_SOURCE.read_bytes() + b"\0" + CACHE_SOURCE.read_bytes())
         for name in PINT_DEFINITIONS:
             digest.update(b"\0" + (package / name).read_bytes())
         base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
@@ -55,26 +59,26 @@ def cache_file() -> Path | None:
 
 
 @functools.lru_cache(maxsize=1)
-def stored_factors() -> dict[FactorKey, float]:
-    """The factors kept in :func:`cache_file` (empty if there is none or it does not hold what it should)."""
+def stored_factors() -> dict[FactorKey, Factor]:
+    """The answers kept in :func:`cache_file` (empty if there is none or it does not hold what it should)."""
     path = cache_file()
     if path is None:
         return {}
     try:
         entries = json.loads(path.read_text(encoding="utf-8"))
-        factors = {_key(units, unit): float.fromhex(factor) for units, unit, factor in entries}
+        factors = {_key(units, unit): _factor(factor) for units, unit, factor in entries}
     except (OSError, ValueError, TypeError):  # missing, unreadable, not JSON, or not lists of the right shapes
         return {}
     return factors if len(factors) <= MAX_ENTRIES else {}
 
 
 def known_names() -> frozenset[str]:
-    """Every unit name of a kept factor: pint knows each of them."""
+    """Every unit name of a kept answer: pint knows each of them (units are converted only once it does)."""
     return frozenset(name for units, _ in stored_factors() for name, _ in units)
 
 
-def remember(key: FactorKey, factor: float) -> None:
-    """Keep pint's ``factor`` for ``key`` in memory and, where it can be written, in :func:`cache_file`.
+def remember(key: FactorKey, factor: Factor) -> None:
+    """Keep pint's ``factor`` (None: they do not convert) for ``key`` in memory and, where it can be, in the file.
 
     The file is replaced whole (written beside it, then renamed), so a process reading it at the same time sees
     the old or the new file, never a part; two processes writing at once may lose one answer, asked again later.
@@ -84,7 +88,7 @@ def remember(key: FactorKey, factor: float) -> None:
     if path is None or len(factors) >= MAX_ENTRIES:
         return
     factors[key] = factor
-    entries = [[[list(part) for part in units], unit, value.hex()] for (units, unit), value in factors.items()]
+    entries = [[[list(part) for part in units], unit, _written(value)] for (units, unit), value in factors.items()]
     temporary = path.with_name(f".{path.name}.{os.getpid()}")
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
@@ -93,6 +97,19 @@ def remember(key: FactorKey, factor: float) -> None:
     except OSError:  # a cache folder that cannot be written: pint is asked in every process
         with contextlib.suppress(OSError):
             temporary.unlink(missing_ok=True)
+
+
+def _written(factor: Factor) -> str | None:
+    return None if factor is None else factor.hex()
+
+
+def _factor(written: object) -> Factor:
+    """A factor read from the file: ``float.hex`` text, or None (``TypeError`` for anything else)."""
+    if written is None:
+        return None
+    if not isinstance(written, str):
+        raise TypeError("not a cache entry")
+    return float.fromhex(written)
 
 
 def _key(units: object, unit: object) -> FactorKey:

@@ -4,9 +4,9 @@
 read first by flightsim's own grammar (:mod:`flightsim_cli.quantity_syntax`: a number, then a unit expression
 of names, ``*``, ``/``, small integer powers and parentheses, at most 64 characters), so nothing a user writes
 is ever evaluated by pint's parser; `pint <https://pint.readthedocs.io>`_ (loaded on first use: it costs a few
-tenths of a second) then only resolves the unit names and converts their product, and each factor it gives is
-kept on disk (:mod:`flightsim_cli.unit_cache`), so a later process reading the same units does not load pint at
-all. Every unit pint knows works:
+tenths of a second) then only resolves the unit names and converts their product, and each factor it gives (or
+that the units are of another kind) is kept on disk (:mod:`flightsim_cli.unit_cache`), so a later process reading
+the same units does not load pint at all. Every unit pint knows works:
 ``kt``, ``kts``, ``ft``, ``lb``, ``lbf``, ``deg``, ``ft/min``, ``slug/ft**3``, ``2 kt / (1000 ft)``, ...; and
 the aviation spellings of :data:`AVIATION_UNITS` (``NM``, ``fpm``). ``nm`` is refused: a nanometre to pint, a
 nautical mile to a pilot (:data:`AMBIGUOUS_UNITS`).
@@ -200,13 +200,21 @@ class _WrongDimensionError(Exception):
 def _cached_factor(units: tuple[tuple[str, int], ...], unit: str) -> float:
     """The factor from the product of ``units`` to ``unit``: pint's, kept by :mod:`flightsim_cli.unit_cache`.
 
-    Raises :class:`_WrongDimensionError` as :func:`_pint_factor` does (such answers are not kept).
+    Raises :class:`_WrongDimensionError` as :func:`_pint_factor` does; that answer is kept too (as None).
     """
-    stored = unit_cache.stored_factors().get((units, unit))
-    if stored is not None:
-        return stored
-    factor = _pint_factor(units, unit)
-    unit_cache.remember((units, unit), factor)
+    key = (units, unit)
+    stored = unit_cache.stored_factors()
+    if key in stored:
+        factor = stored[key]
+        if factor is None:
+            raise _WrongDimensionError
+        return factor
+    try:
+        factor = _pint_factor(units, unit)
+    except _WrongDimensionError:
+        unit_cache.remember(key, None)  # flightsim's own message says so: kept, so that pint is not asked again
+        raise
+    unit_cache.remember(key, factor)
     return factor
 
 

@@ -11,6 +11,7 @@ import pytest
 
 from flightsim_cli import unit_cache, units
 from flightsim_cli.quantity_syntax import QuantitySyntaxError, parse_quantity_text
+from flightsim_cli.sweep_file import quantity_kind
 from flightsim_cli.units import SI_UNITS, UnitError, parse_quantity
 from flightsim_cli.yaml_source import load_document
 
@@ -102,15 +103,41 @@ def test_factors_read_back_from_the_file_are_pints_bit_for_bit_without_pint(
     assert all(units._known_unit(name) for found, _ in expected for name, _ in found)
 
 
-def test_what_pint_refuses_is_not_kept_and_keeps_its_message(cache_file: Path) -> None:
-    with pytest.raises(UnitError, match=r"'500 m' is not an angle"):
-        parse_quantity("500 m", "angle")
+def test_a_unit_pint_does_not_know_is_not_kept_and_keeps_pints_words(cache_file: Path) -> None:
     with pytest.raises(UnitError, match=r"'furlongz' is not defined in the unit registry"):
         parse_quantity("3 furlongz", "length")
-    assert not cache_file.exists()  # only conversions that worked are written
+    assert not cache_file.exists()  # pint is asked again next time: the message quotes its words
     assert parse_quantity("3 ft", "length") == pytest.approx(0.9144, rel=1e-15)
     factor = units._pint_factor((("ft", 1),), "meter")
     assert json.loads(cache_file.read_text(encoding="utf-8")) == [[[["ft", 1]], "meter", factor.hex()]]
+
+
+def test_a_unit_of_another_kind_is_kept_as_not_converting_and_refused_again_without_pint(
+    cache_file: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    with pytest.raises(UnitError, match=r"^'500 m' is not an angle \(expected a unit convertible to rad"):
+        parse_quantity("500 m", "angle")
+    assert json.loads(cache_file.read_text(encoding="utf-8")) == [[[["m", 1]], "radian", None]]
+    clear_memory()
+    monkeypatch.setattr(units, "_registry", no_pint)  # a second process: the answer from the file
+    with pytest.raises(UnitError, match=r"^'500 m' is not an angle \(expected a unit convertible to rad"):
+        parse_quantity("500 m", "angle")
+    with pytest.raises(UnitError, match=r"^'2 m' is not an angle"):  # another text of the same unit, the same
+        parse_quantity("2 m", "angle")
+
+
+def test_a_sweep_files_quantity_of_a_later_kind_is_read_without_pint_the_second_time(
+    cache_file: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # A sweep file's value has no field to give its kind: each kind is tried in turn (length, speed, mass, force,
+    # ...), so a force is refused as three other kinds first, and those answers must be kept as well.
+    assert quantity_kind("891.5 N") == "force"
+    kept = {unit: factor for _, unit, factor in json.loads(cache_file.read_text(encoding="utf-8"))}
+    assert kept == {"meter": None, "meter / second": None, "kilogram": None, "newton": (1.0).hex()}
+    clear_memory()
+    monkeypatch.setattr(units, "_registry", no_pint)
+    assert quantity_kind("900.25 N") == "force"
+    assert parse_quantity("900.25 N", "force") == 900.25
 
 
 @pytest.mark.parametrize(
@@ -124,6 +151,8 @@ def test_what_pint_refuses_is_not_kept_and_keeps_its_message(cache_file: Path) -
         '[[["ft"], "meter", "0x1.0p-1"]]',
         '[[[["ft", 1]], 7, "0x1.0p-1"]]',
         '[[[["ft", 1]], "meter"]]',
+        '[[[["ft", 1]], "meter", 0]]',  # neither a factor nor null
+        '[[[["ft", 1]], "meter", true]]',
         "\udcff",
     ],
 )
