@@ -22,6 +22,7 @@ from flightsim_cli.file_names import one_line, same_file_key
 from flightsim_cli.limits import (
     MAX_CASES,
     MAX_COMMANDS,
+    MAX_LOGS,
     MAX_MEMORY_BYTES,
     MAX_RUNS,
     MAX_STEPS,
@@ -249,6 +250,7 @@ _LIMIT_OPTIONS: dict[str, tuple[click.ParamType, Any, str]] = {
     "max_commands": (Count(), MAX_COMMANDS, "Refuse a scenario whose script holds more commands than this."),
     "max_cases": (Count(), MAX_CASES, "Refuse to fly more validation cases than this (a grid's every point)."),
     "max_runs": (Count(), MAX_RUNS, "Refuse a sweep of more runs than this (grid points times samples)."),
+    "max_logs": (Count(), MAX_LOGS, "Refuse to write more logs of a sweep's runs than this (--logs)."),
 }
 
 

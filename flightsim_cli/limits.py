@@ -5,7 +5,8 @@ the integration steps of a flight (CPU time), its peak memory (the logged sample
 the script, a log read back), the length of a scenario's script, the number of validation cases. Past a
 limit it refuses with exit 2 and a message naming the figure and the limit, as ``FILE:LINE: field: message``
 where a field is to blame, and nothing runs and nothing is written. Each limit has an option that changes it
-(:data:`OPTION_NAMES`): ``--max-steps``, ``--max-memory``, ``--max-commands``, ``--max-cases``, ``--max-runs``.
+(:data:`OPTION_NAMES`): ``--max-steps``, ``--max-memory``, ``--max-commands``, ``--max-cases``, ``--max-runs``,
+``--max-logs``.
 
 The costs below were measured on the README's machine (2-core Xeon VM, CPython 3.11.7, numpy 2.4.6): peak
 resident memory by ``/usr/bin/time -f %M`` over inputs of growing size (the slope is the cost per item),
@@ -36,6 +37,8 @@ MAX_COMMANDS = 10_000  # commands of one scenario's script: 4.3 s to read (0.2 m
 MAX_CASES = 1_000  # validation cases of one call (a grid's every point): about 25 minutes at 1.5 s a case
 MAX_RUNS = 100_000  # runs of one sweep: every run's scenario is built and checked before the first flies
 #   (about 2 ms each), and the table holds a row each
+MAX_LOGS = 100  # runs of one sweep given a log of their own by --logs: each is a flightsim run of its scenario
+#   (a 60-s flight at 20 Hz: a 0.2 MB log and about 0.3 s), so that min:/COLUMN=VALUE cannot write thousands
 
 # --- measured costs --------------------------------------------------------------------------------------------
 
@@ -71,6 +74,7 @@ OPTION_NAMES = {  # the option that changes each limit
     "max_commands": "--max-commands",
     "max_cases": "--max-cases",
     "max_runs": "--max-runs",
+    "max_logs": "--max-logs",
 }
 
 
@@ -83,6 +87,7 @@ class Limits:
     max_commands: float = MAX_COMMANDS
     max_cases: float = MAX_CASES
     max_runs: float = MAX_RUNS
+    max_logs: float = MAX_LOGS
 
     @property
     def max_input_bytes(self) -> float:

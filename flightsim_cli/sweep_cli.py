@@ -16,7 +16,12 @@ from flightsim_cli.cli_common import InputFile, limit_options, output_dir_option
 @click.command()
 @click.argument("sweep_file", type=InputFile)
 @output_dir_option("the tables, the figure and the runs' logs")
-@click.option("--logs", default="", help="Also write these runs' scenarios and MCAP logs, e.g. 0,17,4321.")
+@click.option(
+    "--logs",
+    default="",
+    help="Also write these runs' scenarios and MCAP logs: run numbers, min:COLUMN, max:COLUMN or COLUMN=VALUE "
+    "of the table, comma-separated (e.g. 0,17,min:final_altitude_m,termination=ground_contact).",
+)
 @click.option(
     "--outcome",
     default="final_altitude_m",
@@ -40,7 +45,7 @@ from flightsim_cli.cli_common import InputFile, limit_options, output_dir_option
 )
 @click.option("--no-plot", is_flag=True, help="Do not draw the figure.")
 @click.option("-q", "--quiet", is_flag=True, help="Print only errors.")
-@limit_options("max_runs", "max_steps", "max_memory_bytes", "max_commands")
+@limit_options("max_runs", "max_steps", "max_memory_bytes", "max_commands", "max_logs")
 def sweep(**options: Any) -> None:
     """Fly every run of SWEEP_FILE (a base scenario and the fields to vary) and tabulate their figures.
 

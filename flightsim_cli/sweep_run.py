@@ -2,7 +2,8 @@
 
 Writes ``DIR/NAME.csv`` and ``DIR/NAME.parquet`` (a row per run: :mod:`flightsim_cli.sweep`), the figure
 ``DIR/NAME.png`` of ``--outcome`` over the varied fields, and with ``--logs`` the chosen runs' scenarios
-and logs in ``DIR/NAME-runs/`` (each log what ``flightsim run`` writes for that scenario file).
+and logs in ``DIR/NAME-runs/`` (each log what ``flightsim run`` writes for that scenario file; the runs by
+number or by figure: :mod:`flightsim_cli.sweep_logs`).
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ from flightsim_cli import interruption
 from flightsim_cli.atomic_files import atomic_output
 from flightsim_cli.cli_common import EXIT_FAILED, check_outputs, fail
 from flightsim_cli.interruption import stopped
-from flightsim_cli.limits import Limits, too_much
+from flightsim_cli.limits import OPTION_NAMES, Limits, too_much
 from flightsim_cli.runner import output_files, run_scenario
 from flightsim_cli.scenario import load_scenario, scenario_from_document
 from flightsim_cli.sweep import (
@@ -29,6 +30,7 @@ from flightsim_cli.sweep import (
     SweepTable,
     build_all,
     build_on_dask,
+    column_names,
     fly_all,
     fly_on_dask,
     logged_run_failures,
@@ -39,6 +41,7 @@ from flightsim_cli.sweep import (
     write_parquet,
 )
 from flightsim_cli.sweep_file import SweepPlan, SweepRuns, expand, load_sweep
+from flightsim_cli.sweep_logs import LogItem, LogsError, chosen_runs, numbered_runs, parse_logs
 from flightsim_cli.yaml_source import InputFileError
 
 _ENDINGS = {"duration": "flew the duration", "ground_contact": "reached the ground", "diverged": "diverged"}
@@ -65,7 +68,8 @@ def run_sweep(
     plan = _load(sweep_file, limits)
     runs = expand(plan)
     _check_steps_early(plan, runs, limits)
-    logged = _logged_runs(sweep_file, logs, plan.run_count)
+    items = _log_items(sweep_file, logs, runs, limits)
+    logged = numbered_runs(items)
     paths = _outputs(output_dir, plan.name)
     run_dir = output_dir / f"{plan.name}-runs"
     check_outputs([*paths.values(), *(run_dir / f"{plan.name}-{k}.yaml" for k in logged)])
@@ -86,13 +90,19 @@ def run_sweep(
             f"{output_dir / (plan.name + PARTIAL)}.csv and .parquet keep the finished ones",
             interruption.exit_code(),
         )
+    chosen = _chosen(sweep_file, logs, items, table, limits)
+    if len(chosen) > len(logged):
+        check_outputs([run_dir / f"{plan.name}-{k}.yaml" for k in chosen])
+        _check_logged(plan, runs, [k for k in chosen if k not in logged], limits)
     _write_tables(paths["csv"], paths["parquet"], table)
     if not no_plot:
         _figure(paths["figure"], plan, runs, table, outcome)
-    for k in logged:
-        _write_run(runs, k, run_dir, limits)
+    written = {k: _write_run(runs, k, run_dir, limits) for k in chosen}
     if not quiet:
-        _report(plan, table, paths, no_plot, [run_dir / f"{plan.name}-{k}.mcap" for k in logged])
+        _report(plan, table, paths, no_plot, [log for log in written.values() if isinstance(log, Path)])
+    diverged = [f"run {k} {problem}" for k, problem in written.items() if isinstance(problem, str)]
+    if diverged:
+        fail(f"{sweep_file}: no log of {'; '.join(diverged)}", EXIT_FAILED)
 
 
 def _built_on_dask(runs: SweepRuns, limits: Limits, client: Any) -> tuple[tuple[Any, list[Any]], list[ChunkReport]]:
@@ -202,15 +212,32 @@ def _load(path: Path, limits: Limits) -> SweepPlan:
     return plan
 
 
-def _logged_runs(path: Path, text: str, run_count: int) -> list[int]:
-    """The run numbers of ``--logs`` (comma-separated, each in 0 .. run_count - 1), in the order given."""
-    runs: list[int] = []
-    for item in filter(None, (part.strip() for part in text.split(","))):
-        if not item.isdigit() or int(item) >= run_count:
-            fail(f"{path}: --logs {text!r}: {item!r} is not a run of this sweep (0 to {run_count - 1})")
-        if int(item) not in runs:
-            runs.append(int(item))
-    return runs
+def _log_items(path: Path, text: str, runs: SweepRuns, limits: Limits) -> list[LogItem]:
+    """The items of ``--logs`` (:mod:`flightsim_cli.sweep_logs`), checked before anything flies; exit 2 if wrong."""
+    numeric = ["run", *(v.written for v, c in zip(runs.plan.variations, runs.columns, strict=True) if _numbers(c))]
+    try:
+        items = parse_logs(text, column_names(runs), [*numeric, *OUTCOMES], runs.plan.run_count)
+    except LogsError as error:
+        fail(f"{path}: --logs {text!r}: {error}")
+    _refuse_logs(path, text, len(numbered_runs(items)), limits)
+    return items
+
+
+def _chosen(path: Path, text: str, items: list[LogItem], table: SweepTable, limits: Limits) -> list[int]:
+    """The runs ``--logs`` names, once the table is complete; exit 2 past ``--max-logs``, before any is written."""
+    chosen = chosen_runs(items, table)
+    _refuse_logs(path, text, len(chosen), limits)
+    return chosen
+
+
+def _refuse_logs(path: Path, text: str, count: int, limits: Limits) -> None:
+    if count > limits.max_logs:
+        what = f"--logs {text!r} names {count:,} runs"
+        fail(f"{path}: {too_much(what, f'{limits.max_logs:.3g}', OPTION_NAMES['max_logs'])}")
+
+
+def _numbers(column: list[Any]) -> bool:
+    return all(isinstance(x, int | float) and not isinstance(x, bool) for x in column)
 
 
 def _outputs(output_dir: Path, name: str) -> dict[str, Path]:
@@ -243,7 +270,7 @@ def _figure(path: Path, plan: SweepPlan, runs: SweepRuns, table: SweepTable, out
     varied = [
         (f"{v.written} ({v.unit})" if v.unit else v.written, numeric(column))
         for v, column in zip(plan.variations, runs.columns, strict=True)
-        if all(isinstance(x, int | float) and not isinstance(x, bool) for x in column)
+        if _numbers(column)
     ]
     title = f"{plan.name}: {outcome} over {plan.run_count} runs"
     try:
@@ -252,8 +279,14 @@ def _figure(path: Path, plan: SweepPlan, runs: SweepRuns, table: SweepTable, out
         fail(f"cannot write the figure: {error}", EXIT_FAILED)
 
 
-def _write_run(runs: SweepRuns, run: int, run_dir: Path, limits: Limits) -> None:
-    """Run ``run``'s scenario as a file of its own, then ``flightsim run`` of it (log only) into ``run_dir``."""
+def _write_run(runs: SweepRuns, run: int, run_dir: Path, limits: Limits) -> Path | str | None:
+    """Run ``run``'s scenario as a file of its own, then ``flightsim run`` of it (log only) into ``run_dir``.
+
+    Returns the log's path (None if the scenario asks for no log), or for a run whose simulation diverges (no
+    log, as ``flightsim run`` writes none) what happened, its scenario file kept to fly it again.
+    """
+    from flightsim_cli.core.simulation import SimulationDivergedError  # noqa: PLC0415 - as the runner has it
+
     name = f"{runs.plan.name}-{run}"
     scenario_path = run_dir / f"{name}.yaml"
     try:
@@ -268,9 +301,12 @@ def _write_run(runs: SweepRuns, run: int, run_dir: Path, limits: Limits) -> None
         fail(f"run {run} cannot be flown from a file of its own (a preset beside the base scenario?): {error}")
     check_outputs(output_files(scenario, run_dir, plot=False))
     try:
-        run_scenario(scenario, run_dir, plot=False)
+        outcome = run_scenario(scenario, run_dir, plot=False)
+    except SimulationDivergedError as error:
+        return f"({scenario_path}): {error}"
     except OSError as error:
         fail(f"{scenario_path}: cannot write its log: {error}", EXIT_FAILED)
+    return outcome.log_path
 
 
 def _report(plan: SweepPlan, table: SweepTable, paths: dict[str, Path], no_plot: bool, logs: list[Path]) -> None:

@@ -16,8 +16,9 @@ from conftest import SCENARIOS, describe, foxglove_check, invoke
 from flightsim_cli import sweep as sweep_module
 from flightsim_cli.core import simulation
 from flightsim_cli.limits import DEFAULT_LIMITS
-from flightsim_cli.sweep import CHUNK_RUNS, FIGURES, build_all, raise_failures
+from flightsim_cli.sweep import CHUNK_RUNS, FIGURES, SweepTable, build_all, raise_failures
 from flightsim_cli.sweep_file import expand, load_sweep, parse_field_path, si_value
+from flightsim_cli.sweep_logs import chosen_runs, parse_logs
 
 # Thrust on a body without lift, drag or gravity: V(t) = V0 + T t / m along the heading (Newton's second law).
 FREE_FLIGHT = """\
@@ -514,3 +515,127 @@ def test_a_scheduler_out_of_reach_is_one_line(tmp_path: Path, monkeypatch: pytes
     assert result.stderr.startswith("error: --scheduler tcp://127.0.0.1:1: cannot reach the Dask scheduler: ")
     assert len(result.stderr.splitlines()) == 1
     assert not (tmp_path / "out").exists()
+
+
+# --- --logs by figure: min:COLUMN, max:COLUMN, COLUMN=VALUE ---
+
+MASS_GRID = (
+    "vary:\n  aircraft.mass: [800 kg, 810 kg, 820 kg, 830 kg, 840 kg, 850 kg]\n  initial.speed: [40 m/s, 50 m/s]\n"
+)
+
+
+def logged_runs(folder: Path) -> list[int]:
+    """The runs whose logs a sweep wrote into ``folder``, in run order."""
+    return sorted(int(path.stem.rsplit("-", 1)[1]) for path in folder.glob("sweep-*.mcap"))
+
+
+def test_logs_by_figure_are_the_runs_the_table_says(tmp_path: Path) -> None:
+    path = write_sweep(tmp_path, MASS_GRID)
+    items = "min:final_altitude_m,max:max_climb_rate_mps,initial.speed=40,3"
+    result = invoke("sweep", path, "-o", tmp_path / "out", "--no-plot", "--logs", items)
+    assert result.exit_code == 0, describe(result)
+    rows = read_csv(tmp_path / "out" / "sweep.csv")
+    altitude = [float(row["final_altitude_m"]) for row in rows]
+    climb = [float(row["max_climb_rate_mps"]) for row in rows]
+    expected = {
+        altitude.index(min(altitude)),
+        climb.index(max(climb)),
+        *(int(row["run"]) for row in rows if float(row["initial.speed"]) == 40.0),
+        3,
+    }
+    assert len(expected) < len(rows)  # the items choose some runs, not all
+    assert logged_runs(tmp_path / "out" / "sweep-runs") == sorted(expected)
+    shown = [line.strip() for line in result.stdout.splitlines() if line.strip().endswith(".mcap")]
+    first = altitude.index(min(altitude))
+    assert shown[0] == str(tmp_path / "out" / "sweep-runs" / f"sweep-{first}.mcap")  # in the items' order
+    for run in expected:
+        foxglove_check(tmp_path / "out" / "sweep-runs" / f"sweep-{run}.mcap")
+
+
+@pytest.mark.parametrize(("limit", "code"), [("4", 0), ("3", 2)])
+def test_logs_by_figure_stop_at_max_logs(tmp_path: Path, limit: str, code: int) -> None:
+    path = write_sweep(tmp_path, MASS_GRID.replace("[40 m/s, 50 m/s]", "[50 m/s]").replace(", 840 kg, 850 kg", ""))
+    result = invoke(
+        "sweep", path, "-o", tmp_path / "out", "--no-plot", "--logs", "termination=duration", "--max-logs", limit
+    )
+    assert result.exit_code == code, describe(result)
+    if code:  # four runs flew the duration: past the limit, after the flights and before anything is written
+        limit_text = "--logs 'termination=duration' names 4 runs, more than the limit 3 (--max-logs)"
+        assert result.stderr == f"error: {path}: {limit_text}\n"
+        assert not (tmp_path / "out").exists()
+    else:
+        assert logged_runs(tmp_path / "out" / "sweep-runs") == [0, 1, 2, 3]
+
+
+def test_logs_by_number_past_max_logs_are_refused_before_anything_flies(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    def never(*_: object) -> None:
+        raise AssertionError("a run flew")
+
+    monkeypatch.setattr(sweep_module, "fly", never)
+    path = write_sweep(tmp_path, MASS_GRID)
+    result = invoke("sweep", path, "-o", tmp_path / "out", "--logs", "0,1,2", "--max-logs", "2")
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr == f"error: {path}: --logs '0,1,2' names 3 runs, more than the limit 2 (--max-logs)\n"
+
+
+def test_a_run_chosen_by_figure_is_checked_with_its_log_before_anything_is_written(tmp_path: Path) -> None:
+    base = FREE_FLIGHT.replace("duration: 10 s", "duration: 3000 s") + "outputs: {log_rate: 100 Hz}\n"
+    path = write_sweep(tmp_path, "vary:\n  aircraft.mass: [1000 kg, 2000 kg]\n", base)
+    result = invoke("sweep", path, "-o", tmp_path / "out", "--logs", "max:aircraft.mass")
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr.startswith(f"{path}:3: vary.aircraft.mass: run 1 (aircraft.mass = '2000 kg'): ")
+    assert "outputs.log_rate: the run would need about" in result.stderr
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_logged_run_that_diverges_keeps_its_scenario_and_the_other_logs(tmp_path: Path) -> None:
+    path = write_sweep(tmp_path, "vary:\n  aircraft.mass: [1e-300 kg, 850 kg]\n")
+    result = invoke("sweep", path, "-o", tmp_path / "out", "--no-plot", "--logs", "termination=diverged,1")
+    assert result.exit_code == 1, describe(result)
+    runs = tmp_path / "out" / "sweep-runs"
+    assert result.stderr.startswith(
+        f"error: {path}: no log of run 0 ({runs / 'sweep-0.yaml'}): the simulation diverged"
+    )
+    assert "Traceback" not in result.stderr
+    assert logged_runs(runs) == [1]
+    again = invoke("run", runs / "sweep-0.yaml", "-o", tmp_path / "again")  # the kept file flies it again
+    assert again.exit_code == 1, describe(again)
+    assert "the simulation diverged at t = 0.01 s" in again.stderr
+
+
+@pytest.mark.parametrize(
+    ("logs", "message"),
+    [
+        ("min:termination", "'termination' holds text, not numbers, for min: to choose by it, write termination=VALUE"),
+        ("1,max:final_altitud_m", "'final_altitud_m' is not a column of the table; did you mean 'final_altitude_m'?"),
+        ("mni:x", "'mni:x' is not a run of this sweep (0 to 5), nor min:COLUMN, max:COLUMN or COLUMN=VALUE"),
+        ("=3", "'' is not a column of the table; the columns are run, aircraft.mass, model, termination, "),
+    ],
+)
+def test_logs_by_figure_are_checked_before_anything_flies(tmp_path: Path, logs: str, message: str) -> None:
+    path = write_sweep(tmp_path, "vary:\n  aircraft.mass: [800 kg, 810 kg, 820 kg, 830 kg, 840 kg, 850 kg]\n")
+    result = invoke("sweep", path, "-o", tmp_path / "out", "--logs", logs)
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr.startswith(f"error: {path}: --logs {logs!r}: {message}")
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_pick_chooses_from_numbers_and_text_as_the_table_holds_them() -> None:
+    table = SweepTable(
+        ("run", "aircraft.mass", "termination", "final_altitude_m"),
+        (
+            (0, 800.0, "diverged", None),
+            (1, 810.0, "duration", 5.0),
+            (2, 820.0, "ground_contact", 0.0),
+            (3, 830.0, "duration", math.nan),
+            (4, 840.0, "ground_contact", 0.0),
+        ),
+    )
+    columns, numeric = table.columns, ("run", "aircraft.mass", "final_altitude_m")
+    items = parse_logs("min:final_altitude_m,termination=duration,aircraft.mass=8.2e2,max:run,4", columns, numeric, 5)
+    assert chosen_runs(items, table) == [2, 1, 3, 4]  # the first of a tie; each run once, in the items' order
+    assert chosen_runs(parse_logs("max:final_altitude_m", columns, numeric, 5), table) == [1]  # NaN and None passed
+    assert chosen_runs(parse_logs("final_altitude_m=", columns, numeric, 5), table) == [0]  # an empty figure
+    assert chosen_runs(parse_logs("termination=landed", columns, numeric, 5), table) == []
