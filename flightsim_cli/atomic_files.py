@@ -119,6 +119,20 @@ def output_problem(path: Path) -> str | None:
     return None
 
 
+def folder_problem(folder: Path) -> str | None:
+    """Why files cannot be put in ``folder`` (it, or the nearest of its parents that exists, is not a folder).
+
+    None when they can, as far as such a check can tell (permissions are found when writing). For commands
+    that check their output folder before long work, rather than when writing at its end.
+    """
+    existing = folder
+    while not existing.exists() and existing != existing.parent:
+        existing = existing.parent
+    if existing.is_dir():
+        return None
+    return "is not a folder" if existing == folder else f"is inside {existing}, which is not a folder"
+
+
 def _name_max(folder: Path) -> int:
     """The longest file name (bytes) the file system of ``folder`` (or its nearest existing parent) allows."""
     while not folder.exists() and folder != folder.parent:

@@ -262,20 +262,34 @@ def write_csv(path: Path, table: SweepTable) -> None:
         stream.write(csv_text(table))
 
 
-def write_parquet(path: Path, table: SweepTable) -> None:
-    """Write the table as Parquet to ``path`` (atomic): numbers as float64 or int64, text as strings."""
+def arrow_table(table: SweepTable) -> Any:
+    """The table as a pyarrow table (what :func:`write_parquet` writes): built before any file is written.
+
+    Numbers are float64, or int64 where every value is a whole number within int64; whole numbers beyond it
+    (a grid of huge seeds) are text, exactly as the CSV writes them; text is text.
+    """
     import pyarrow as pa  # noqa: PLC0415 - pyarrow is large: only a sweep that writes a table loads it
+
+    return pa.table({name: _arrow_array(pa, table.column(name)) for name in table.columns})
+
+
+def write_parquet(path: Path, arrow: Any) -> None:
+    """Write :func:`arrow_table`'s table as Parquet to ``path`` (atomic)."""
     import pyarrow.parquet as pq  # noqa: PLC0415
 
-    arrays = {name: _arrow_array(pa, table.column(name)) for name in table.columns}
     with atomic_output(path) as stream:
-        pq.write_table(pa.table(arrays), stream, compression="zstd")
+        pq.write_table(arrow, stream, compression="zstd")
+
+
+INT64_RANGE = range(-(2**63), 2**63)
 
 
 def _arrow_array(pa: Any, values: list[Any]) -> Any:
     present = [v for v in values if v is not None]
     if present and all(isinstance(v, int) and not isinstance(v, bool) for v in present):
-        return pa.array(values, type=pa.int64())
+        if all(v in INT64_RANGE for v in present):
+            return pa.array(values, type=pa.int64())
+        return pa.array([None if v is None else str(v) for v in values], type=pa.string())
     if present and all(isinstance(v, int | float) and not isinstance(v, bool) for v in present):
         return pa.array([None if v is None else float(v) for v in values], type=pa.float64())
     if present and all(isinstance(v, bool) for v in present):

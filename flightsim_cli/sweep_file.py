@@ -35,6 +35,7 @@ from flightsim_cli.units import SI_UNITS, UnitError, describe_value, parse_degre
 from flightsim_cli.yaml_source import ConfigError, Document, FieldPath, InputFileError, Section, load_document
 
 DISTRIBUTIONS = ("uniform", "normal", "choice", "integers")  # in the order the messages list them
+INT64_MIN, INT64_MAX = -(2**63), 2**63 - 1  # what integers draws (numpy's generator, in int64)
 SWEEP_KEYS = ("name", "description", "scenario", "samples", "seed", "vary")
 MAX_GRID_VALUES = 100_000  # values of one grid axis or choice: beyond any sweep's need, bounds what is read
 _PATH = re.compile(r"(?:^|\.)([A-Za-z_][A-Za-z0-9_]*)|\[(\d+)\]")
@@ -62,6 +63,18 @@ class Variation:
     def is_axis(self) -> bool:
         """Whether this is a grid axis (else a distribution)."""
         return not self.distribution
+
+    def put_in(self, value: Any) -> Any:
+        """``value`` as the run's scenario gets it: a draw of a quantity as text in its SI unit (``'851.2 kg'``).
+
+        So the loader checks it is a quantity of the field's own kind, as it checks a grid's values: a speed
+        drawn in kg is refused, not flown as m/s. It reads back as the same float (the factor is 1). Anything
+        else (a grid's value or a choice as written, a number, degrees, an integer) goes in as it is.
+        """
+        if self.distribution not in ("uniform", "normal") or self.unit in ("", "deg", "1"):
+            return value
+        unit = self.unit[1:] if self.unit.startswith("1/") else self.unit  # '/rad': the grammar's 1/rad
+        return f"{value!r} {unit}"
 
 
 @dataclass(frozen=True)
@@ -112,7 +125,7 @@ class SweepRuns:
         """The base scenario's document with run ``run``'s values put in (the base is not changed)."""
         data = self.plan.base.data
         for variation, value in zip(self.plan.variations, self.inserted[run], strict=True):
-            data = _with_value(data, variation.path, value)
+            data = _with_value(data, variation.path, variation.put_in(value))
         base = self.plan.base
         return Document(base.path, base.text, data, base.lines)
 
@@ -144,14 +157,18 @@ def load_sweep(path: Path) -> SweepPlan:
     root = document.root("sweep")
     root.check_keys(SWEEP_KEYS)
     name = root.string("name") if root.has("name") else path.stem
-    if root.has("name") and (problem := name_problem(name)) is not None:
-        root.error("name", f"{shown_name(name)} {problem}")
+    if name and (problem := name_problem(name)) is not None:  # the file's own name too: it names the outputs
+        where = "name" if root.has("name") else None
+        named = "" if root.has("name") else " (the sweep file's name, as no name: is given)"
+        root.error(where, f"{shown_name(name)}{named} {problem}")
     description = root.string("description") if root.has("description") else ""
     samples = _count(root, "samples", 1) if root.has("samples") else 0
     seed = _count(root, "seed", 0) if root.has("seed") else 0
     base = _base_document(root, path)
     variations = _read_variations(root, base) if base is not None else []
-    if variations and all(v.is_axis for v in variations) and root.has("samples"):
+    entries = root.data.get("vary")
+    whole = isinstance(entries, dict) and len(variations) == len(entries)  # else an entry's error says enough
+    if whole and all(v.is_axis for v in variations) and root.has("samples"):
         root.error("samples", "nothing under vary is drawn from a distribution: samples has nothing to count")
     if any(not v.is_axis for v in variations) and not root.has("samples"):
         root.error("vary", "a distribution is given: say how many draws per grid point with samples: N")
@@ -175,6 +192,8 @@ def _base_document(root: Section, sweep_path: Path) -> Document | None:
         return None
     written = root.string("scenario")
     if not written:
+        if isinstance(root.data.get("scenario"), str):  # else root.string said what it is
+            root.error("scenario", "must name the base scenario file, relative to the sweep file, e.g. base.yaml")
         return None
     try:
         return load_document(sweep_path.parent / written)
@@ -219,8 +238,11 @@ def _path_problem(data: Any, path: FieldPath) -> str | None:
     """
     node: Any = data
     for depth, part in enumerate(path):
-        if node is None:
-            return None  # a section the base does not write: created for the run
+        if node is None:  # a section the base does not write: created for the run, but with no list items
+            index = next((i for i in range(depth, len(path)) if isinstance(path[i], int)), None)
+            if index is None:
+                return None
+            return f"there is no {_join(path[:index])} list to take item {path[index]} of"
         if isinstance(part, int):
             if not isinstance(node, list):
                 return f"{_join(path[:depth])} is not a list"
@@ -230,8 +252,14 @@ def _path_problem(data: Any, path: FieldPath) -> str | None:
         elif isinstance(node, dict):
             node = node.get(part)
         else:
-            return f"{_join(path[:depth]) or 'the file'} is a value ({node!r}), not a mapping of fields"
+            return f"{_join(path[:depth]) or 'the file'} is a value ({_short(node)}), not a mapping of fields"
     return None
+
+
+def _short(value: Any, limit: int = 60) -> str:
+    """``repr(value)``, cut after ``limit`` characters for a message (a base that is one long text)."""
+    text = repr(value)
+    return text if len(text) <= limit else f"{text[:limit]}..."
 
 
 def _join(path: Sequence[str | int]) -> str:
@@ -319,6 +347,8 @@ def _integers(data: Any, _path: FieldPath) -> tuple[Any, ...]:
     low, high = _pair(data, "integers")
     if any(isinstance(v, bool) or not isinstance(v, int) for v in (low, high)) or low > high:
         raise _SpecError(None, f"integers takes [low, high], whole numbers with low <= high, got {data}")
+    if not INT64_MIN <= low <= high <= INT64_MAX:
+        raise _SpecError(None, f"integers draws 64-bit integers: [low, high] within +-{INT64_MAX:.3g}, got {data}")
     return int(low), int(high)
 
 

@@ -58,7 +58,7 @@ def parse_logs(text: str, columns: Sequence[str], numeric: Sequence[str], run_co
 
 
 def _item(item: str, columns: Sequence[str], numeric: Sequence[str], run_count: int) -> LogItem:
-    if item.isdigit():
+    if item.isascii() and item.isdigit():  # not "²": a digit to str.isdigit, not to int()
         if int(item) >= run_count:
             raise LogsError(f"{item!r} is not a run of this sweep (0 to {run_count - 1})")
         return int(item)

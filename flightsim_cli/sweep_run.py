@@ -18,16 +18,18 @@ from typing import Any, TypeVar
 import click
 
 from flightsim_cli import interruption
-from flightsim_cli.atomic_files import atomic_output
+from flightsim_cli.atomic_files import atomic_output, folder_problem, output_problem
 from flightsim_cli.cli_common import EXIT_FAILED, check_outputs, fail
+from flightsim_cli.file_names import name_problem, one_line, shown_name
 from flightsim_cli.interruption import stopped
 from flightsim_cli.limits import OPTION_NAMES, Limits, too_much
-from flightsim_cli.runner import output_files, run_scenario
+from flightsim_cli.runner import PARTIAL_SUFFIX, run_scenario
 from flightsim_cli.scenario import load_scenario, scenario_from_document
 from flightsim_cli.sweep import (
     FIGURES,
     ChunkReport,
     SweepTable,
+    arrow_table,
     build_all,
     build_on_dask,
     column_names,
@@ -42,7 +44,7 @@ from flightsim_cli.sweep import (
 )
 from flightsim_cli.sweep_file import SweepPlan, SweepRuns, expand, load_sweep
 from flightsim_cli.sweep_logs import LogItem, LogsError, chosen_runs, numbered_runs, parse_logs
-from flightsim_cli.yaml_source import InputFileError
+from flightsim_cli.yaml_source import InputFileError, parse_document
 
 _ENDINGS = {"duration": "flew the duration", "ground_contact": "reached the ground", "diverged": "diverged"}
 PARTIAL = ".partial"  # an interrupted sweep's tables: NAME.partial.csv, NAME.partial.parquet
@@ -72,16 +74,19 @@ def run_sweep(
     logged = numbered_runs(items)
     paths = _outputs(output_dir, plan.name)
     run_dir = output_dir / f"{plan.name}-runs"
-    check_outputs([*paths.values(), *(run_dir / f"{plan.name}-{k}.yaml" for k in logged)])
+    _check_folder(output_dir)
+    check_outputs([paths["csv"], paths["parquet"], *([] if no_plot else [paths["figure"]])])
+    for problem in _run_file_problems(runs, logged, run_dir):
+        fail(f"{sweep_file}: --logs {logs!r}: {problem}")
     progress = _progress(plan.run_count) if not quiet else None
     if jobs == 1 and scheduler is None:
         scenarios = _checked(plan, runs, limits, lambda: build_all(runs, limits))
-        _check_logged(plan, runs, logged, limits)
+        _check_logged(plan, runs, logged, run_dir, limits)
         table, interrupted = fly_all(runs, scenarios, progress)
     else:
         with dask_client(jobs, scheduler) as client:
             future_plan, built = _checked(plan, runs, limits, lambda: _built_on_dask(runs, limits, client))
-            _check_logged(plan, runs, logged, limits)
+            _check_logged(plan, runs, logged, run_dir, limits)
             table, interrupted = fly_on_dask(runs, future_plan, built, client, progress)
     if interrupted:
         _write_tables(output_dir / f"{plan.name}{PARTIAL}.csv", output_dir / f"{plan.name}{PARTIAL}.parquet", table)
@@ -90,13 +95,11 @@ def run_sweep(
             f"{output_dir / (plan.name + PARTIAL)}.csv and .parquet keep the finished ones",
             interruption.exit_code(),
         )
-    chosen = _chosen(sweep_file, logs, items, table, limits)
-    if len(chosen) > len(logged):
-        check_outputs([run_dir / f"{plan.name}-{k}.yaml" for k in chosen])
-        _check_logged(plan, runs, [k for k in chosen if k not in logged], limits)
     _write_tables(paths["csv"], paths["parquet"], table)
     if not no_plot:
         _figure(paths["figure"], plan, runs, table, outcome)
+    chosen = _chosen(sweep_file, logs, items, table, limits, paths["csv"])
+    _check_chosen(sweep_file, logs, runs, [k for k in chosen if k not in logged], run_dir, limits, paths["csv"])
     written = {k: _write_run(runs, k, run_dir, limits) for k in chosen}
     if not quiet:
         _report(plan, table, paths, no_plot, [log for log in written.values() if isinstance(log, Path)])
@@ -140,11 +143,7 @@ def dask_client(jobs: int, scheduler: str | None) -> Iterator[Any]:
 
     logging.getLogger("distributed").setLevel(logging.ERROR)
     if scheduler is not None:
-        try:
-            client = Client(scheduler, timeout=SCHEDULER_TIMEOUT_S)
-        except (OSError, TimeoutError, ValueError) as error:
-            fail(f"--scheduler {scheduler}: cannot reach the Dask scheduler: {error}")
-        with client:
+        with _scheduler_client(scheduler, Client) as client:
             yield client
         return
     quiet_workers = {"distributed.nanny.pre-spawn-environ.DASK_LOGGING__DISTRIBUTED": "error"}  # their log, too
@@ -152,6 +151,41 @@ def dask_client(jobs: int, scheduler: str | None) -> Iterator[Any]:
         cluster = LocalCluster(n_workers=jobs, threads_per_worker=1, processes=True, dashboard_address=None)
     with cluster, Client(cluster) as client:
         yield client
+
+
+@contextmanager
+def _scheduler_client(scheduler: str, client_class: Any) -> Iterator[Any]:
+    """A client of the scheduler at ``scheduler``; one line and exit 2 if it is not one that answers.
+
+    Dask's own handshake is tried first, within :data:`SCHEDULER_TIMEOUT_S`: a server that is not Dask's
+    could otherwise hold the client forever (one that never answers) or send what Dask reads as a frame of
+    exabytes (a web server). An address Dask cannot use (``ucx://`` without UCX, ``inproc://`` of another
+    process) is one line too.
+    """
+    try:
+        _handshake(scheduler)
+        client = client_class(scheduler, timeout=SCHEDULER_TIMEOUT_S)
+    except Exception as error:  # whatever a wrong address or a server not Dask's gives: one line
+        reason = str(error) or type(error).__name__
+        fail(f"--scheduler {scheduler}: cannot reach the Dask scheduler: {one_line(reason)}")
+    with client:
+        yield client
+
+
+def _handshake(address: str) -> None:
+    """Dask's handshake with ``address``, within :data:`SCHEDULER_TIMEOUT_S` whatever the other end does."""
+    import asyncio  # noqa: PLC0415
+
+    from distributed.comm import connect  # noqa: PLC0415
+
+    async def shake() -> None:
+        comm = await connect(address, timeout=SCHEDULER_TIMEOUT_S)
+        await comm.close()
+
+    try:
+        asyncio.run(asyncio.wait_for(shake(), SCHEDULER_TIMEOUT_S))
+    except TimeoutError:
+        raise TimeoutError(f"no answer in {SCHEDULER_TIMEOUT_S} s") from None
 
 
 @contextmanager
@@ -173,9 +207,14 @@ def _interrupts_ignored() -> Iterator[None]:
         signal.signal(signal.SIGINT, previous)
 
 
-def _check_logged(plan: SweepPlan, runs: SweepRuns, logged: list[int], limits: Limits) -> None:
-    """Exit 2 if a run of ``--logs`` fails with its log (its memory), once every run has built without one."""
+def _check_logged(plan: SweepPlan, runs: SweepRuns, logged: list[int], run_dir: Path, limits: Limits) -> None:
+    """Exit 2 if a run of ``--logs`` fails with its log (its memory) or cannot fly from a file of its own.
+
+    Checked once every run has built without its log.
+    """
     _checked(plan, runs, limits, lambda: (None, [logged_run_failures(runs, logged, limits)]))
+    for problem in _own_file_problems(runs, logged, run_dir, limits):
+        fail(f"{plan.path}: --logs: {problem}")
 
 
 def _check_steps_early(plan: SweepPlan, runs: SweepRuns, limits: Limits) -> None:
@@ -223,17 +262,76 @@ def _log_items(path: Path, text: str, runs: SweepRuns, limits: Limits) -> list[L
     return items
 
 
-def _chosen(path: Path, text: str, items: list[LogItem], table: SweepTable, limits: Limits) -> list[int]:
-    """The runs ``--logs`` names, once the table is complete; exit 2 past ``--max-logs``, before any is written."""
+def _chosen(
+    path: Path, text: str, items: list[LogItem], table: SweepTable, limits: Limits, table_path: Path
+) -> list[int]:
+    """The runs ``--logs`` names, once the table is written; exit 2 past ``--max-logs``, with no log written."""
     chosen = chosen_runs(items, table)
-    _refuse_logs(path, text, len(chosen), limits)
+    _refuse_logs(path, text, len(chosen), limits, _tables_kept(table_path))
     return chosen
 
 
-def _refuse_logs(path: Path, text: str, count: int, limits: Limits) -> None:
+def _check_chosen(
+    path: Path, text: str, runs: SweepRuns, chosen: list[int], run_dir: Path, limits: Limits, table_path: Path
+) -> None:
+    """Exit 2 if a run chosen from the table cannot have its log (its memory, its files); the tables are written."""
+    if not chosen:
+        return
+    try:
+        raise_failures(runs, [logged_run_failures(runs, chosen, limits)])
+    except InputFileError as error:
+        click.echo(str(error), err=True)
+        fail(f"{path}: --logs {text!r}: a run it chooses fails with its log (above){_tables_kept(table_path)}")
+    for problem in [*_run_file_problems(runs, chosen, run_dir), *_own_file_problems(runs, chosen, run_dir, limits)]:
+        fail(f"{path}: --logs {text!r}: {problem}{_tables_kept(table_path)}")
+
+
+def _run_file_problems(runs: SweepRuns, logged: list[int], run_dir: Path) -> Iterator[str]:
+    """What stops a run of ``logged`` from having its scenario file and log in ``run_dir``, before any is written.
+
+    The folder, and each file's name and kind (:func:`~flightsim_cli.cli_common.check_outputs`'s).
+    """
+    if logged and (problem := folder_problem(run_dir)) is not None:
+        yield f"{run_dir} {problem}"
+    for run in logged:
+        name = f"{runs.plan.name}-{run}"
+        if (problem := name_problem(name)) is not None:
+            yield f"run {run}'s file name {shown_name(name)} {problem}"
+            continue
+        files = (run_dir / f"{name}.yaml", run_dir / f"{name}.mcap", run_dir / f"{name}{PARTIAL_SUFFIX}.mcap")
+        yield from (f"{file}: {problem}" for file in files if (problem := output_problem(file)) is not None)
+
+
+def _own_file_problems(runs: SweepRuns, logged: list[int], run_dir: Path, limits: Limits) -> Iterator[str]:
+    """What stops a run of ``logged``, valid as a run of the sweep, from flying from its own file in ``run_dir``.
+
+    Its scenario is read as that file will be: a preset looked up beside the base scenario is not found there.
+    """
+    for run in logged:
+        name = f"{runs.plan.name}-{run}"
+        try:
+            scenario_from_document(
+                parse_document(run_dir / f"{name}.yaml", run_document_text(runs, run, name)), limits, plot=False
+            )
+        except InputFileError as error:
+            yield f"run {run} cannot be flown from a file of its own in {run_dir} (its preset?): {one_line(str(error))}"
+
+
+def _check_folder(folder: Path) -> None:
+    """Exit 2 if files cannot be put in the output folder: found before the runs fly, not after."""
+    if (problem := folder_problem(folder)) is not None:
+        fail(f"{folder}: {problem}")
+
+
+def _tables_kept(table_path: Path) -> str:
+    """What a refusal of the runs chosen from the table adds: the tables are written, no log is."""
+    return f"; {table_path} and {table_path.with_suffix('.parquet')} hold every run, no log is written"
+
+
+def _refuse_logs(path: Path, text: str, count: int, limits: Limits, then: str = "") -> None:
     if count > limits.max_logs:
         what = f"--logs {text!r} names {count:,} runs"
-        fail(f"{path}: {too_much(what, f'{limits.max_logs:.3g}', OPTION_NAMES['max_logs'])}")
+        fail(f"{path}: {too_much(what, f'{limits.max_logs:.3g}', OPTION_NAMES['max_logs'])}{then}")
 
 
 def _numbers(column: list[Any]) -> bool:
@@ -256,10 +354,11 @@ def _progress(total: int) -> object:
 
 
 def _write_tables(csv_path: Path, parquet_path: Path, table: SweepTable) -> None:
+    arrow = arrow_table(table)  # before either file is replaced
     try:
         csv_path.parent.mkdir(parents=True, exist_ok=True)
         write_csv(csv_path, table)
-        write_parquet(parquet_path, table)
+        write_parquet(parquet_path, arrow)
     except OSError as error:
         fail(f"cannot write the sweep's table: {error}", EXIT_FAILED)
 
@@ -282,8 +381,9 @@ def _figure(path: Path, plan: SweepPlan, runs: SweepRuns, table: SweepTable, out
 def _write_run(runs: SweepRuns, run: int, run_dir: Path, limits: Limits) -> Path | str | None:
     """Run ``run``'s scenario as a file of its own, then ``flightsim run`` of it (log only) into ``run_dir``.
 
-    Returns the log's path (None if the scenario asks for no log), or for a run whose simulation diverges (no
-    log, as ``flightsim run`` writes none) what happened, its scenario file kept to fly it again.
+    Its files were checked before (:func:`_run_file_problems`). Returns the log's path (None if the scenario
+    asks for no log), or for a run whose simulation diverges (no log, as ``flightsim run`` writes none) what
+    happened, its scenario file kept to fly it again.
     """
     from flightsim_cli.core.simulation import SimulationDivergedError  # noqa: PLC0415 - as the runner has it
 
@@ -293,19 +393,11 @@ def _write_run(runs: SweepRuns, run: int, run_dir: Path, limits: Limits) -> Path
         run_dir.mkdir(parents=True, exist_ok=True)
         with atomic_output(scenario_path, "w") as stream:  # an earlier file there is replaced only when complete
             stream.write(run_document_text(runs, run, name))
-    except OSError as error:
-        fail(f"cannot write {scenario_path}: {error}", EXIT_FAILED)
-    try:
-        scenario = load_scenario(scenario_path, limits, plot=False)
-    except InputFileError as error:
-        fail(f"run {run} cannot be flown from a file of its own (a preset beside the base scenario?): {error}")
-    check_outputs(output_files(scenario, run_dir, plot=False))
-    try:
-        outcome = run_scenario(scenario, run_dir, plot=False)
+        outcome = run_scenario(load_scenario(scenario_path, limits, plot=False), run_dir, plot=False)
     except SimulationDivergedError as error:
         return f"({scenario_path}): {error}"
     except OSError as error:
-        fail(f"{scenario_path}: cannot write its log: {error}", EXIT_FAILED)
+        fail(f"{scenario_path}: cannot write it or its log: {error}", EXIT_FAILED)
     return outcome.log_path
 
 

@@ -120,6 +120,11 @@ def load_document(path: Path) -> Document:
     if text is None:
         message = f"is larger than {MAX_FILE_BYTES // 1_000_000} MB, the most flightsim reads from an input file"
         raise InputFileError([ConfigError(str(path), 0, "", message)])
+    return parse_document(path, text)
+
+
+def parse_document(path: Path, text: str) -> Document:
+    """Parse ``text`` as the YAML of a file at ``path`` (read or not); bad YAML raises :class:`InputFileError`."""
     document = Document(path, text, None)
     try:
         try:

@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import json
 import math
+import socket
 import textwrap
+import threading
 from pathlib import Path
 
 import numpy as np
@@ -363,6 +366,30 @@ BAD_SWEEPS = [
     ("an unknown key", "vari:\n  aircraft.mass: [1 kg]\n", 2, "vari: unknown field; did you mean 'vary'?"),
     ("a bad name", "name: ../x\nvary:\n  aircraft.mass: [1 kg]\n", 2, "name:"),
     (
+        "an item of a section the base lacks",
+        "vary:\n  world.wind.layers[0].speed: [1 m/s]\n",
+        3,
+        "there is no world.wind.layers list to take item 0 of in base.yaml",
+    ),
+    (
+        "integers past int64",
+        "samples: 2\nvary:\n  world.wind.turbulence.seed: {integers: [0, 100000000000000000000]}\n",
+        4,
+        "integers draws 64-bit integers: [low, high] within +-9.22e+18",
+    ),
+    (
+        "a speed drawn in kilograms",
+        "samples: 2\nvary:\n  initial.speed: {uniform: [45 kg, 50 kg]}\n",
+        4,
+        " kg' is not a speed (expected a unit convertible to m/s",
+    ),
+    (
+        "a duration drawn in kilometres",
+        "samples: 2\nvary:\n  duration: {normal: {mean: 30 km, sd: 1 km}}\n",
+        4,
+        " m' is not a time (expected a unit convertible to s",
+    ),
+    (
         "a mass drawn negative",
         "samples: 20\nvary:\n  aircraft.mass: {normal: {mean: 10 kg, sd: 100 kg}}\n",
         4,
@@ -379,6 +406,123 @@ def test_bad_sweeps_are_refused_at_their_line(tmp_path: Path, sweep: str, line: 
     assert any(row.startswith(f"{path}:{line}: ") and message in row for row in result.stderr.splitlines()), (
         result.stderr
     )
+    assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize(
+    ("file_name", "text", "message"),
+    [
+        ("sweep.yaml", "scenario: ''\nvary: {aircraft.mass: [1 kg]}\n", "sweep.yaml:1: scenario: must name the base"),
+        ("con.yaml", "scenario: base.yaml\nvary: {aircraft.mass: [1 kg]}\n", "con.yaml:1: 'con' (the sweep file's"),
+        (".hidden.yaml", "scenario: base.yaml\nvary: {aircraft.mass: [1 kg]}\n", "must not start with '.'"),
+        ("sweep.yaml", "scenario: long.txt\nvary: {aircraft.mass: [1 kg]}\n", "the file is a value ('xxxxxxxxx"),
+    ],
+)
+def test_a_sweep_file_of_its_own_kind_of_wrong_is_one_line(
+    tmp_path: Path, file_name: str, text: str, message: str
+) -> None:
+    (tmp_path / "base.yaml").write_text(CLIMB, encoding="utf-8")
+    (tmp_path / "long.txt").write_text("x" * 5000, encoding="utf-8")  # a YAML scalar, not a scenario
+    path = tmp_path / file_name
+    path.write_text(text, encoding="utf-8")
+    result = invoke("sweep", path, "-o", tmp_path / "out")
+    assert result.exit_code == 2, describe(result)
+    assert message in result.stderr
+    assert len(result.stderr) < 300  # the long base is cut in the message
+    assert "Traceback" not in result.stderr
+    assert not (tmp_path / "out").exists()
+
+
+def test_whole_numbers_past_int64_are_text_in_the_parquet_table_as_in_the_csv(tmp_path: Path) -> None:
+    huge = 10**23  # a mass the loader takes; its column cannot be int64
+    path = write_sweep(tmp_path, f"vary:\n  aircraft.mass: [{huge}, 1000]\n", FREE_FLIGHT)
+    result = invoke("sweep", path, "-o", tmp_path / "out", "--no-plot")
+    assert result.exit_code == 0, describe(result)
+    assert [row["aircraft.mass"] for row in read_csv(tmp_path / "out" / "sweep.csv")] == [str(huge), "1000"]
+    table = pq.read_table(tmp_path / "out" / "sweep.parquet")
+    assert table.column("aircraft.mass").to_pylist() == [str(huge), "1000"]
+    assert table.column("final_speed_mps").to_pylist()[1] == pytest.approx(50.0 + 2000.0 * 10.0 / 1000.0)
+
+
+def flights_forbidden(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Make any flight of a sweep fail the test: what is refused must be refused before the runs fly."""
+
+    def never(*_: object) -> None:
+        raise AssertionError("a run flew")
+
+    monkeypatch.setattr(sweep_module, "fly", never)
+
+
+@pytest.mark.parametrize(
+    ("setup", "args", "message"),
+    [
+        (lambda d: (d / "f").write_text(""), ["-o", "{d}/f/sub"], "{d}/f/sub: is inside {d}/f, which is not a folder"),
+        (lambda _: None, ["-o", "/dev/null"], "/dev/null: is not a folder"),
+        (
+            lambda d: (
+                (d / "out" / "sweep-runs").mkdir(parents=True) or (d / "out" / "sweep-runs" / "sweep-1.mcap").mkdir()
+            ),
+            ["-o", "{d}/out", "--logs", "1"],
+            "--logs '1': {d}/out/sweep-runs/sweep-1.mcap: is a folder",
+        ),
+        (
+            lambda d: (d / "out").mkdir() or (d / "out" / "sweep-runs").write_text(""),
+            ["-o", "{d}/out", "--logs", "1"],
+            "--logs '1': {d}/out/sweep-runs is not a folder",
+        ),
+    ],
+    ids=["under a file", "a device", "a log that is a folder", "runs folder that is a file"],
+)
+def test_outputs_that_cannot_be_written_are_refused_before_the_runs_fly(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, setup: object, args: list[str], message: str
+) -> None:
+    flights_forbidden(monkeypatch)
+    path = write_sweep(tmp_path, "vary:\n  aircraft.mass: [800 kg, 900 kg]\n")
+    setup(tmp_path)  # type: ignore[operator]
+    result = invoke("sweep", path, *(arg.format(d=tmp_path) for arg in args))
+    assert result.exit_code == 2, describe(result)
+    assert message.format(d=tmp_path) in result.stderr
+    assert len(result.stderr.splitlines()) == 1
+
+
+def test_a_figure_path_that_is_a_folder_is_no_matter_without_the_figure(tmp_path: Path) -> None:
+    path = write_sweep(tmp_path, "vary:\n  aircraft.mass: [800 kg, 900 kg]\n")
+    (tmp_path / "out" / "sweep.png").mkdir(parents=True)
+    assert invoke("sweep", path, "-o", tmp_path / "out", "--no-plot").exit_code == 0
+    refused = invoke("sweep", path, "-o", tmp_path / "out")
+    assert refused.exit_code == 2, describe(refused)
+    assert "sweep.png: is a folder" in refused.stderr
+
+
+def test_a_logged_run_that_cannot_fly_from_its_own_file_is_refused_before_the_runs_fly(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    flights_forbidden(monkeypatch)
+    (tmp_path / "aircraft").mkdir()
+    preset = {"name": "mine", "mass": "850 kg", "wing_area": "16 m^2", "frontal_area": "16 m^2"}
+    preset |= {"lift_coefficient": 0.4, "drag_coefficient": 0.03}
+    (tmp_path / "aircraft" / "mine.yaml").write_text(json.dumps(preset), encoding="utf-8")  # JSON is YAML
+    base = "\n".join("aircraft: {preset: mine}" if line.startswith("aircraft:") else line for line in CLIMB.split("\n"))
+    path = write_sweep(tmp_path, "vary:\n  initial.speed: [45 m/s, 50 m/s]\n", base)
+    runs = expand(load_sweep(path))
+    raise_failures(runs, build_all(runs, DEFAULT_LIMITS)[1])  # as runs of the sweep, beside the preset, they build
+    result = invoke("sweep", path, "-o", tmp_path / "out", "--logs", "1")
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr.startswith(f"error: {path}: --logs: run 1 cannot be flown from a file of its own in ")
+    assert "aircraft.preset: no aircraft preset 'mine'" in result.stderr
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_logged_runs_file_name_is_checked_before_the_runs_fly(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    flights_forbidden(monkeypatch)
+    name = "x" * 128  # a sweep's name may be 128 characters; its run 1's file, NAME-1, may not
+    path = write_sweep(tmp_path, f"name: {name}\nvary:\n  aircraft.mass: [800 kg, 900 kg]\n")
+    result = invoke("sweep", path, "-o", tmp_path / "out", "--logs", "1")
+    assert result.exit_code == 2, describe(result)
+    assert "--logs '1': run 1's file name " in result.stderr
+    assert "is too long (130 characters)" in result.stderr
     assert not (tmp_path / "out").exists()
 
 
@@ -505,6 +649,38 @@ def test_an_existing_dask_scheduler_flies_the_runs(tmp_path: Path) -> None:
         assert float(row["final_speed_mps"]) == pytest.approx(expected, rel=1e-12)
 
 
+@pytest.mark.parametrize("answer", [b"", b"HTTP/1.0 400 Bad request\r\n\r\n" * 4], ids=["silent", "a web server"])
+def test_a_server_that_is_not_a_dask_scheduler_is_one_line_within_the_timeout(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, answer: bytes
+) -> None:
+    from flightsim_cli import sweep_run
+
+    monkeypatch.setattr(sweep_run, "SCHEDULER_TIMEOUT_S", 1)
+    server = socket.create_server(("127.0.0.1", 0))
+    accepted: list[socket.socket] = []
+
+    def serve() -> None:
+        with contextlib.suppress(OSError):
+            while True:
+                connection, _ = server.accept()
+                accepted.append(connection)
+                connection.sendall(answer)  # then never a word more (the connection is held open)
+
+    threading.Thread(target=serve, daemon=True).start()
+    address = f"tcp://127.0.0.1:{server.getsockname()[1]}"
+    try:
+        path = write_sweep(tmp_path, MC_SWEEP)
+        result = invoke("sweep", path, "-o", tmp_path / "out", "--scheduler", address)
+    finally:
+        server.close()
+        for connection in accepted:
+            connection.close()
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr.startswith(f"error: --scheduler {address}: cannot reach the Dask scheduler: ")
+    assert len(result.stderr.splitlines()) == 1
+    assert not (tmp_path / "out").exists()
+
+
 def test_a_scheduler_out_of_reach_is_one_line(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     from flightsim_cli import sweep_run
 
@@ -559,10 +735,14 @@ def test_logs_by_figure_stop_at_max_logs(tmp_path: Path, limit: str, code: int) 
         "sweep", path, "-o", tmp_path / "out", "--no-plot", "--logs", "termination=duration", "--max-logs", limit
     )
     assert result.exit_code == code, describe(result)
-    if code:  # four runs flew the duration: past the limit, after the flights and before anything is written
+    out = tmp_path / "out"
+    if code:  # four runs flew the duration: past the limit, once the tables are written and before any log
         limit_text = "--logs 'termination=duration' names 4 runs, more than the limit 3 (--max-logs)"
-        assert result.stderr == f"error: {path}: {limit_text}\n"
-        assert not (tmp_path / "out").exists()
+        kept = f"{out / 'sweep.csv'} and {out / 'sweep.parquet'} hold every run, no log is written"
+        assert result.stderr == f"error: {path}: {limit_text}; {kept}\n"
+        assert len(read_csv(out / "sweep.csv")) == 4
+        assert pq.read_table(out / "sweep.parquet").num_rows == 4
+        assert not (out / "sweep-runs").exists()
     else:
         assert logged_runs(tmp_path / "out" / "sweep-runs") == [0, 1, 2, 3]
 
@@ -580,14 +760,19 @@ def test_logs_by_number_past_max_logs_are_refused_before_anything_flies(
     assert result.stderr == f"error: {path}: --logs '0,1,2' names 3 runs, more than the limit 2 (--max-logs)\n"
 
 
-def test_a_run_chosen_by_figure_is_checked_with_its_log_before_anything_is_written(tmp_path: Path) -> None:
+def test_a_run_chosen_by_figure_is_checked_with_its_log_before_any_log_is_written(tmp_path: Path) -> None:
     base = FREE_FLIGHT.replace("duration: 10 s", "duration: 3000 s") + "outputs: {log_rate: 100 Hz}\n"
     path = write_sweep(tmp_path, "vary:\n  aircraft.mass: [1000 kg, 2000 kg]\n", base)
-    result = invoke("sweep", path, "-o", tmp_path / "out", "--logs", "max:aircraft.mass")
+    out = tmp_path / "out"
+    result = invoke("sweep", path, "-o", out, "--no-plot", "--logs", "max:aircraft.mass")
     assert result.exit_code == 2, describe(result)
     assert result.stderr.startswith(f"{path}:3: vary.aircraft.mass: run 1 (aircraft.mass = '2000 kg'): ")
     assert "outputs.log_rate: the run would need about" in result.stderr
-    assert not (tmp_path / "out").exists()
+    kept = f"{out / 'sweep.csv'} and {out / 'sweep.parquet'} hold every run, no log is written"
+    chosen = "--logs 'max:aircraft.mass': a run it chooses fails with its log (above)"
+    assert result.stderr.endswith(f"error: {path}: {chosen}; {kept}\n")
+    assert [row["aircraft.mass"] for row in read_csv(out / "sweep.csv")] == ["1000.0", "2000.0"]
+    assert not (out / "sweep-runs").exists()
 
 
 def test_a_logged_run_that_diverges_keeps_its_scenario_and_the_other_logs(tmp_path: Path) -> None:
@@ -612,6 +797,7 @@ def test_a_logged_run_that_diverges_keeps_its_scenario_and_the_other_logs(tmp_pa
         ("1,max:final_altitud_m", "'final_altitud_m' is not a column of the table; did you mean 'final_altitude_m'?"),
         ("mni:x", "'mni:x' is not a run of this sweep (0 to 5), nor min:COLUMN, max:COLUMN or COLUMN=VALUE"),
         ("=3", "'' is not a column of the table; the columns are run, aircraft.mass, model, termination, "),
+        ("\u00b2", "'\u00b2' is not a run of this sweep (0 to 5), nor min:COLUMN"),  # a digit to str.isdigit only
     ],
 )
 def test_logs_by_figure_are_checked_before_anything_flies(tmp_path: Path, logs: str, message: str) -> None:
