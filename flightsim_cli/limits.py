@@ -56,6 +56,10 @@ FIGURE_SAMPLE_BYTES = 120  # per sample drawn in the report figure (measured 104
 LOG_SAMPLE_BYTES = 600  # per sample in the MCAP log on disk, zstd JSON: 147 B steady, 550 B in turbulence
 GUST_SAMPLE_BYTES = 300  # per sample of a turbulence series while it is generated (measured 280: 2.8 GB for 1e7)
 COMMAND_BYTES = 4_500  # per script command while the scenario is read (measured 4.1 kB)
+KEPT_RUN_BYTES = 4_000  # a sweep's run, its scenario built and kept until it flies (measured 3.1 kB, 3 commands)
+KEPT_COMMAND_BYTES = 120  # per script command of such a kept scenario (measured 98 B: 32 kB with 300 commands)
+MAX_KEPT_BYTES = 100 * MB  # the most a sweep keeps of its runs' built scenarios; past it (30,000 runs of a few
+#   commands) each chunk is built again when it flies, about 0.2 ms a run more, and the memory is that of a chunk
 READ_SAMPLE_BYTES = 1_000  # per sample of a log read back, at the peak: the file, its trajectory attachment
 #   decompressed, the columns (measured 790 B)
 HELD_SAMPLE_BYTES = 400  # per sample of a log read before, its trajectory held (40 float64 columns: 320 B)

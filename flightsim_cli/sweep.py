@@ -23,7 +23,7 @@ import yaml
 
 from flightsim_cli.atomic_files import atomic_output
 from flightsim_cli.core.simulation import SimulationDivergedError
-from flightsim_cli.limits import Limits
+from flightsim_cli.limits import KEPT_COMMAND_BYTES, KEPT_RUN_BYTES, MAX_KEPT_BYTES, Limits
 from flightsim_cli.runner import flown_summary
 from flightsim_cli.scenario import Scenario, scenario_from_document
 from flightsim_cli.summary import RunSummary
@@ -63,20 +63,39 @@ class ChunkReport(NamedTuple):
 
 @dataclass(frozen=True)
 class BuiltChunk:
-    """The scenarios of the runs of ``chunk``, built and checked (None for a run that failed), and the report."""
+    """The runs of ``chunk`` built and checked, and the report.
+
+    ``scenarios`` holds their scenarios (None for a run that failed), or is None when they are not kept
+    (:func:`keeps_built`): :func:`fly_built` builds them again, with ``limits``.
+    """
 
     chunk: range
-    scenarios: tuple[Scenario | None, ...]
+    scenarios: tuple[Scenario | None, ...] | None
     report: ChunkReport
+    limits: Limits
 
 
-def build_chunk(runs: SweepRuns, chunk: range, limits: Limits) -> BuiltChunk:
+def keeps_built(runs: SweepRuns) -> bool:
+    """Whether the sweep keeps its runs' scenarios from their check until they fly (else builds them twice).
+
+    It does while they come to at most :data:`~flightsim_cli.limits.MAX_KEPT_BYTES`, estimated from the runs
+    and the base's script (:data:`~flightsim_cli.limits.KEPT_RUN_BYTES` a run and
+    :data:`~flightsim_cli.limits.KEPT_COMMAND_BYTES` a command), so that a sweep's memory stays that of a chunk
+    however many runs it has.
+    """
+    controls = runs.plan.base.data.get("controls") if isinstance(runs.plan.base.data, dict) else None
+    script = controls.get("script") if isinstance(controls, dict) else None
+    commands = len(script) if isinstance(script, list) else 0
+    return len(runs.inserted) * (KEPT_RUN_BYTES + KEPT_COMMAND_BYTES * commands) <= MAX_KEPT_BYTES
+
+
+def build_chunk(runs: SweepRuns, chunk: range, limits: Limits, *, keep: bool = True) -> BuiltChunk:
     """Build and check the scenario of every run of ``chunk``, as ``flightsim check`` checks a file.
 
     Its memory is checked as the sweep flies it, without a log (:func:`logged_run_failures` checks the runs
     of ``--logs`` with theirs). A failing run's problems are put at its ``vary`` line
-    (:func:`~flightsim_cli.sweep_file.run_errors`). On Dask a worker does this, and the chunk stays in that
-    worker's memory for its flights.
+    (:func:`~flightsim_cli.sweep_file.run_errors`). On Dask a worker does this, and with ``keep`` the chunk
+    stays in that worker's memory for its flights.
     """
     scenarios: list[Scenario | None] = []
     failures: list[tuple[int, tuple[ConfigError, ...]]] = []
@@ -95,7 +114,7 @@ def build_chunk(runs: SweepRuns, chunk: range, limits: Limits) -> BuiltChunk:
                 continue
             scenarios.append(scenario)
             steps += scenario.estimate(figure=False).steps
-    return BuiltChunk(chunk, tuple(scenarios), ChunkReport(tuple(failures), steps))
+    return BuiltChunk(chunk, tuple(scenarios) if keep else None, ChunkReport(tuple(failures), steps), limits)
 
 
 def jsbsim_refusal(runs: SweepRuns, scenario: Scenario) -> InputFileError | None:
@@ -147,10 +166,20 @@ def raise_failures(runs: SweepRuns, reports: Sequence[ChunkReport]) -> None:
     raise InputFileError(problems)
 
 
-def build_all(runs: SweepRuns, limits: Limits) -> tuple[list[Scenario], list[ChunkReport]]:
-    """Every run's scenario built and checked in this process, and the chunks' reports (:func:`raise_failures`)."""
-    built = [build_chunk(runs, chunk, limits) for chunk in chunks(len(runs.inserted))]
-    return [scenario for b in built for scenario in b.scenarios if scenario is not None], [b.report for b in built]
+def build_all(runs: SweepRuns, limits: Limits) -> tuple[list[BuiltChunk], list[ChunkReport]]:
+    """Every run built and checked in this process, by chunks, and their reports (:func:`raise_failures`)."""
+    keep = keeps_built(runs)
+    built = [build_chunk(runs, chunk, limits, keep=keep) for chunk in chunks(len(runs.inserted))]
+    return built, [b.report for b in built]
+
+
+def built_scenarios(built: BuiltChunk, runs: SweepRuns) -> tuple[Scenario | None, ...]:
+    """The scenarios of a built chunk: kept, or built again (the same documents, so the same scenarios)."""
+    if built.scenarios is not None:
+        return built.scenarios
+    again = build_chunk(runs, built.chunk, built.limits).scenarios
+    assert again is not None  # built with keep
+    return again
 
 
 def fly(scenario: Scenario) -> tuple[Any, ...]:
@@ -186,20 +215,21 @@ def row(runs: SweepRuns, run: int, scenario: Scenario) -> tuple[Any, ...]:
 
 def fly_built(runs: SweepRuns, built: BuiltChunk) -> list[tuple[Any, ...]]:
     """The rows of the runs of a built chunk, all of whose scenarios built (on Dask, where it was built)."""
-    return [row(runs, run, scenario) for run, scenario in zip(built.chunk, built.scenarios, strict=True) if scenario]
+    scenarios = built_scenarios(built, runs)
+    return [row(runs, run, scenario) for run, scenario in zip(built.chunk, scenarios, strict=True) if scenario]
 
 
 def fly_all(
-    runs: SweepRuns, scenarios: Sequence[Scenario], progress: Callable[[int], None] | None = None
+    runs: SweepRuns, built: Sequence[BuiltChunk], progress: Callable[[int], None] | None = None
 ) -> tuple[SweepTable, bool]:
-    """Fly every run in order, in this process; returns the table and whether Ctrl-C stopped it.
+    """Fly every built chunk in order, in this process; returns the table and whether Ctrl-C stopped it.
 
     Stopped, the table holds the runs of the chunks finished before.
     """
     rows: list[tuple[Any, ...]] = []
     try:
-        for chunk in chunks(len(scenarios)):
-            rows.extend([row(runs, run, scenarios[run]) for run in chunk])
+        for chunk in built:
+            rows.extend(fly_built(runs, chunk))
             if progress is not None:
                 progress(len(rows))
     except KeyboardInterrupt:
@@ -215,7 +245,8 @@ def build_on_dask(runs: SweepRuns, limits: Limits, client: Any) -> tuple[Any, li
     """
     plan = client.scatter(runs, broadcast=True)
     tasks = chunks(len(runs.inserted), DASK_CHUNK_RUNS)
-    built = [client.submit(build_chunk, plan, chunk, limits, pure=False) for chunk in tasks]
+    keep = keeps_built(runs)
+    built = [client.submit(build_chunk, plan, chunk, limits, keep=keep, pure=False) for chunk in tasks]
     reports = client.gather([client.submit(chunk_report, b, pure=False) for b in built])
     return plan, built, reports
 

@@ -80,9 +80,9 @@ def run_sweep(
         fail(f"{sweep_file}: --logs {logs!r}: {problem}")
     progress = _progress(plan.run_count) if not quiet else None
     if jobs == 1 and scheduler is None:
-        scenarios = _checked(plan, runs, limits, lambda: build_all(runs, limits))
+        built_chunks = _checked(plan, runs, limits, lambda: build_all(runs, limits))
         _check_logged(plan, runs, logged, run_dir, limits)
-        table, interrupted = fly_all(runs, scenarios, progress)
+        table, interrupted = fly_all(runs, built_chunks, progress)
     else:
         with dask_client(jobs, scheduler) as client:
             future_plan, built = _checked(plan, runs, limits, lambda: _built_on_dask(runs, limits, client))

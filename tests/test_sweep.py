@@ -16,10 +16,11 @@ import pyarrow.parquet as pq
 import pytest
 from conftest import SCENARIOS, describe, foxglove_check, invoke
 
+from flightsim_cli import limits
 from flightsim_cli import sweep as sweep_module
 from flightsim_cli.core import simulation
 from flightsim_cli.limits import DEFAULT_LIMITS
-from flightsim_cli.sweep import CHUNK_RUNS, FIGURES, SweepTable, build_all, raise_failures
+from flightsim_cli.sweep import CHUNK_RUNS, FIGURES, SweepTable, build_all, built_scenarios, raise_failures
 from flightsim_cli.sweep_file import expand, load_sweep, parse_field_path, si_value
 from flightsim_cli.sweep_logs import chosen_runs, parse_logs
 
@@ -603,12 +604,34 @@ def test_work_and_options_are_checked_before_anything_flies(tmp_path: Path, args
 def test_the_shipped_sweep_builds_every_run() -> None:
     """scenarios/sweeps/climb-dispersion.yaml: every run's scenario is valid, each column in its SI unit."""
     runs = expand(load_sweep(SCENARIOS / "sweeps" / "climb-dispersion.yaml"))
-    scenarios, reports = build_all(runs, DEFAULT_LIMITS)
+    built, reports = build_all(runs, DEFAULT_LIMITS)
     raise_failures(runs, reports)  # none: it returns
+    scenarios = [scenario for chunk in built for scenario in built_scenarios(chunk, runs)]
     assert len(scenarios) == 150
+    assert all(scenario is not None for scenario in scenarios)
     assert [v.unit for v in runs.plan.variations] == ["N", "rad/s", "s"]
-    assert scenarios[149].commands[1].rate_radps == runs.columns[1][149]  # the drawn rate flies, in rad/s
+    assert scenarios[149].commands[1].rate_radps == runs.columns[1][149]  # type: ignore[union-attr]
     assert 0.8 <= math.degrees(min(runs.columns[1])) < math.degrees(max(runs.columns[1])) <= 1.2
+
+
+def test_a_sweep_too_large_to_keep_its_built_runs_builds_each_chunk_again_for_the_same_table(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # Kept: 2 chunks of runs of 2 commands, each run estimated at KEPT_RUN_BYTES + 2 KEPT_COMMAND_BYTES.
+    path = write_sweep(tmp_path, "samples: 70\nseed: 5\nvary:\n  aircraft.mass: {uniform: [800 kg, 900 kg]}\n")
+    runs = expand(load_sweep(path))
+    need = 70 * (limits.KEPT_RUN_BYTES + 2 * limits.KEPT_COMMAND_BYTES)
+    built = {}
+    for label, most in (("kept", need), ("built again", need - 1)):  # just inside, just outside
+        monkeypatch.setattr(sweep_module, "MAX_KEPT_BYTES", most)
+        chunks, _ = build_all(runs, DEFAULT_LIMITS)
+        built[label] = [chunk.scenarios for chunk in chunks]
+        result = invoke("sweep", path, "-o", tmp_path / label, "--no-plot")
+        assert result.exit_code == 0, describe(result)
+    assert all(scenarios is not None and len(scenarios) for scenarios in built["kept"])
+    assert built["built again"] == [None, None]  # CHUNK_RUNS 64: two chunks, neither kept
+    kept, again = ((tmp_path / label / "sweep.csv").read_bytes() for label in ("kept", "built again"))
+    assert again == kept
 
 
 # --- on Dask: the same table whatever the workers and the chunks ---
