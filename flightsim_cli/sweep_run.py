@@ -396,6 +396,8 @@ def _write_run(runs: SweepRuns, run: int, run_dir: Path, limits: Limits) -> Path
         outcome = run_scenario(load_scenario(scenario_path, limits, plot=False), run_dir, plot=False)
     except SimulationDivergedError as error:
         return f"({scenario_path}): {error}"
+    except InputFileError as error:  # checked before (_own_file_problems): its preset changed since
+        fail(f"run {run} cannot be flown from a file of its own: {one_line(str(error))}")
     except OSError as error:
         fail(f"{scenario_path}: cannot write it or its log: {error}", EXIT_FAILED)
     return outcome.log_path
