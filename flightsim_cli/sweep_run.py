@@ -81,12 +81,12 @@ def run_sweep(
     progress = _progress(plan.run_count) if not quiet else None
     if jobs == 1 and scheduler is None:
         built_chunks = _checked(plan, runs, limits, lambda: build_all(runs, limits))
-        _check_logged(plan, runs, logged, run_dir, limits)
+        _check_logged(plan, runs, (logs, logged), run_dir, limits)
         table, interrupted = fly_all(runs, built_chunks, progress)
     else:
         with dask_client(jobs, scheduler) as client:
             future_plan, built = _checked(plan, runs, limits, lambda: _built_on_dask(runs, limits, client))
-            _check_logged(plan, runs, logged, run_dir, limits)
+            _check_logged(plan, runs, (logs, logged), run_dir, limits)
             table, interrupted = fly_on_dask(runs, future_plan, built, client, progress)
     if interrupted:
         _write_tables(output_dir / f"{plan.name}{PARTIAL}.csv", output_dir / f"{plan.name}{PARTIAL}.parquet", table)
@@ -207,14 +207,15 @@ def _interrupts_ignored() -> Iterator[None]:
         signal.signal(signal.SIGINT, previous)
 
 
-def _check_logged(plan: SweepPlan, runs: SweepRuns, logged: list[int], run_dir: Path, limits: Limits) -> None:
+def _check_logged(plan: SweepPlan, runs: SweepRuns, logs: tuple[str, list[int]], run_dir: Path, limits: Limits) -> None:
     """Exit 2 if a run of ``--logs`` fails with its log (its memory) or cannot fly from a file of its own.
 
-    Checked once every run has built without its log.
+    ``logs``: the option as written and its numbered runs. Checked once every run has built without its log.
     """
+    text, logged = logs
     _checked(plan, runs, limits, lambda: (None, [logged_run_failures(runs, logged, limits)]))
     for problem in _own_file_problems(runs, logged, run_dir, limits):
-        fail(f"{plan.path}: --logs: {problem}")
+        fail(f"{plan.path}: --logs {text!r}: {problem}")
 
 
 def _check_steps_early(plan: SweepPlan, runs: SweepRuns, limits: Limits) -> None:

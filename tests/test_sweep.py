@@ -509,7 +509,7 @@ def test_a_logged_run_that_cannot_fly_from_its_own_file_is_refused_before_the_ru
     raise_failures(runs, build_all(runs, DEFAULT_LIMITS)[1])  # as runs of the sweep, beside the preset, they build
     result = invoke("sweep", path, "-o", tmp_path / "out", "--logs", "1")
     assert result.exit_code == 2, describe(result)
-    assert result.stderr.startswith(f"error: {path}: --logs: run 1 cannot be flown from a file of its own in ")
+    assert result.stderr.startswith(f"error: {path}: --logs '1': run 1 cannot be flown from a file of its own in ")
     assert "aircraft.preset: no aircraft preset 'mine'" in result.stderr
     assert not (tmp_path / "out").exists()
 
