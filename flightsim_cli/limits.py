@@ -58,6 +58,11 @@ GUST_SAMPLE_BYTES = 300  # per sample of a turbulence series while it is generat
 COMMAND_BYTES = 4_500  # per script command while the scenario is read (measured 4.1 kB)
 KEPT_RUN_BYTES = 4_000  # a sweep's run, its scenario built and kept until it flies (measured 3.1 kB, 3 commands)
 KEPT_COMMAND_BYTES = 120  # per script command of such a kept scenario (measured 98 B: 32 kB with 300 commands)
+SWEEP_BASE_BYTES = 330 * MB  # a sweep's process before its runs: a flight's, pyarrow, the loop compiled with the
+#   cache empty (measured 297 MB; 193 MB with the compiled loops loaded from the cache); FIGURE_BYTES more with
+#   its figure
+SWEEP_RUN_BYTES = 3_000  # per run of a sweep, all through it: its varied values, its row, the tables written
+#   (measured 2.5 kB a run with three varied fields: 297 MB at 42,000 runs against 193 MB for 3 runs)
 MAX_KEPT_BYTES = 100 * MB  # the most a sweep keeps of its runs' built scenarios; past it (30,000 runs of a few
 #   commands) each chunk is built again when it flies, about 0.2 ms a run more, and the memory is that of a chunk
 READ_SAMPLE_BYTES = 1_000  # per sample of a log read back, at the peak: the file, its trajectory attachment

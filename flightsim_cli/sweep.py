@@ -23,11 +23,20 @@ import yaml
 
 from flightsim_cli.atomic_files import atomic_output
 from flightsim_cli.core.simulation import SimulationDivergedError
-from flightsim_cli.limits import KEPT_COMMAND_BYTES, KEPT_RUN_BYTES, MAX_KEPT_BYTES, Limits
+from flightsim_cli.limits import (
+    FIGURE_BYTES,
+    KEPT_COMMAND_BYTES,
+    KEPT_RUN_BYTES,
+    MAX_KEPT_BYTES,
+    SWEEP_BASE_BYTES,
+    SWEEP_RUN_BYTES,
+    Limits,
+    format_bytes,
+)
 from flightsim_cli.runner import flown_summary
 from flightsim_cli.scenario import Scenario, scenario_from_document
 from flightsim_cli.summary import RunSummary
-from flightsim_cli.sweep_file import SweepRuns, run_errors
+from flightsim_cli.sweep_file import SweepPlan, SweepRuns, run_errors
 from flightsim_cli.yaml_source import ConfigError, InputFileError
 
 CHUNK_RUNS = 64  # runs flown between two progress reports (and kept whole when interrupted)
@@ -66,7 +75,7 @@ class BuiltChunk:
     """The runs of ``chunk`` built and checked, and the report.
 
     ``scenarios`` holds their scenarios (None for a run that failed), or is None when they are not kept
-    (:func:`keeps_built`): :func:`fly_built` builds them again, with ``limits``.
+    (:func:`keeps_scenarios`): :func:`fly_built` builds them again, with ``limits``.
     """
 
     chunk: range
@@ -75,18 +84,42 @@ class BuiltChunk:
     limits: Limits
 
 
-def keeps_built(runs: SweepRuns) -> bool:
-    """Whether the sweep keeps its runs' scenarios from their check until they fly (else builds them twice).
+def kept_bytes(plan: SweepPlan) -> int:
+    """The estimated memory (bytes) of every run's scenario, kept from its check until it flies.
 
-    It does while they come to at most :data:`~flightsim_cli.limits.MAX_KEPT_BYTES`, estimated from the runs
-    and the base's script (:data:`~flightsim_cli.limits.KEPT_RUN_BYTES` a run and
-    :data:`~flightsim_cli.limits.KEPT_COMMAND_BYTES` a command), so that a sweep's memory stays that of a chunk
-    however many runs it has.
+    :data:`~flightsim_cli.limits.KEPT_RUN_BYTES` a run and :data:`~flightsim_cli.limits.KEPT_COMMAND_BYTES` a
+    command of the base's script.
     """
-    controls = runs.plan.base.data.get("controls") if isinstance(runs.plan.base.data, dict) else None
+    controls = plan.base.data.get("controls") if isinstance(plan.base.data, dict) else None
     script = controls.get("script") if isinstance(controls, dict) else None
     commands = len(script) if isinstance(script, list) else 0
-    return len(runs.inserted) * (KEPT_RUN_BYTES + KEPT_COMMAND_BYTES * commands) <= MAX_KEPT_BYTES
+    return plan.run_count * (KEPT_RUN_BYTES + KEPT_COMMAND_BYTES * commands)
+
+
+def sweep_memory(plan: SweepPlan, *, figure: bool, keep: bool) -> tuple[float, str]:
+    """The estimated peak memory (bytes) of a sweep in this process, and what grows with it, for a message.
+
+    :data:`~flightsim_cli.limits.SWEEP_BASE_BYTES` (and the figure's), then
+    :data:`~flightsim_cli.limits.SWEEP_RUN_BYTES` a run, and with ``keep`` the runs' scenarios
+    (:func:`kept_bytes`). Each run's own flight is checked on its own, as the sweep flies it.
+    """
+    fixed = SWEEP_BASE_BYTES + (FIGURE_BYTES if figure else 0)
+    kept = kept_bytes(plan) if keep else 0
+    parts = f"{plan.run_count:,} runs at {format_bytes(SWEEP_RUN_BYTES)}" + (
+        f" and their scenarios kept, {format_bytes(kept)}" if kept else ""
+    )
+    return fixed + plan.run_count * SWEEP_RUN_BYTES + kept, parts
+
+
+def keeps_scenarios(plan: SweepPlan, limits: Limits, *, figure: bool) -> bool:
+    """Whether the sweep keeps its runs' scenarios from their check until they fly (else builds them twice).
+
+    It does while they come to at most :data:`~flightsim_cli.limits.MAX_KEPT_BYTES` and the sweep with them is
+    within ``--max-memory``; else each chunk is built again when it flies, and the sweep's memory grows only by
+    its table however many runs it has.
+    """
+    need, _ = sweep_memory(plan, figure=figure, keep=True)
+    return kept_bytes(plan) <= MAX_KEPT_BYTES and need <= limits.max_memory_bytes
 
 
 def build_chunk(runs: SweepRuns, chunk: range, limits: Limits, *, keep: bool = True) -> BuiltChunk:
@@ -166,9 +199,11 @@ def raise_failures(runs: SweepRuns, reports: Sequence[ChunkReport]) -> None:
     raise InputFileError(problems)
 
 
-def build_all(runs: SweepRuns, limits: Limits) -> tuple[list[BuiltChunk], list[ChunkReport]]:
-    """Every run built and checked in this process, by chunks, and their reports (:func:`raise_failures`)."""
-    keep = keeps_built(runs)
+def build_all(runs: SweepRuns, limits: Limits, *, keep: bool) -> tuple[list[BuiltChunk], list[ChunkReport]]:
+    """Every run built and checked in this process, by chunks (``keep``: their scenarios kept), and their reports.
+
+    The reports are for :func:`raise_failures`.
+    """
     built = [build_chunk(runs, chunk, limits, keep=keep) for chunk in chunks(len(runs.inserted))]
     return built, [b.report for b in built]
 
@@ -237,7 +272,9 @@ def fly_all(
     return SweepTable(column_names(runs), tuple(rows)), False
 
 
-def build_on_dask(runs: SweepRuns, limits: Limits, client: Any) -> tuple[Any, list[Any], list[ChunkReport]]:
+def build_on_dask(
+    runs: SweepRuns, limits: Limits, client: Any, *, keep: bool
+) -> tuple[Any, list[Any], list[ChunkReport]]:
     """Build every chunk's scenarios on a Dask ``client``'s workers.
 
     Returns the plan's future, each built chunk's future and the chunks' reports (gathered; the scenarios stay
@@ -245,7 +282,6 @@ def build_on_dask(runs: SweepRuns, limits: Limits, client: Any) -> tuple[Any, li
     """
     plan = client.scatter(runs, broadcast=True)
     tasks = chunks(len(runs.inserted), DASK_CHUNK_RUNS)
-    keep = keeps_built(runs)
     built = [client.submit(build_chunk, plan, chunk, limits, keep=keep, pure=False) for chunk in tasks]
     reports = client.gather([client.submit(chunk_report, b, pure=False) for b in built])
     return plan, built, reports

@@ -22,7 +22,7 @@ from flightsim_cli.atomic_files import atomic_output, folder_problem, output_pro
 from flightsim_cli.cli_common import EXIT_FAILED, check_outputs, fail
 from flightsim_cli.file_names import name_problem, one_line, shown_name
 from flightsim_cli.interruption import stopped
-from flightsim_cli.limits import OPTION_NAMES, Limits, too_much
+from flightsim_cli.limits import OPTION_NAMES, Limits, format_bytes, too_much
 from flightsim_cli.runner import PARTIAL_SUFFIX, run_scenario
 from flightsim_cli.scenario import load_scenario, scenario_from_document
 from flightsim_cli.sweep import (
@@ -35,10 +35,12 @@ from flightsim_cli.sweep import (
     column_names,
     fly_all,
     fly_on_dask,
+    keeps_scenarios,
     logged_run_failures,
     numeric,
     raise_failures,
     run_document_text,
+    sweep_memory,
     write_csv,
     write_parquet,
 )
@@ -68,6 +70,7 @@ def run_sweep(
     if outcome not in OUTCOMES:
         fail(f"{sweep_file}: --outcome {outcome!r}: not a figure of a run; one of {', '.join(OUTCOMES)}")
     plan = _load(sweep_file, limits)
+    keep = _memory_plan(plan, limits, figure=not no_plot)
     runs = expand(plan)
     _check_steps_early(plan, runs, limits)
     items = _log_items(sweep_file, logs, runs, limits)
@@ -80,12 +83,12 @@ def run_sweep(
         fail(f"{sweep_file}: --logs {logs!r}: {problem}")
     progress = _progress(plan.run_count) if not quiet else None
     if jobs == 1 and scheduler is None:
-        built_chunks = _checked(plan, runs, limits, lambda: build_all(runs, limits))
+        built_chunks = _checked(plan, runs, limits, lambda: build_all(runs, limits, keep=keep))
         _check_logged(plan, runs, (logs, logged), run_dir, limits)
         table, interrupted = fly_all(runs, built_chunks, progress)
     else:
         with dask_client(jobs, scheduler) as client:
-            future_plan, built = _checked(plan, runs, limits, lambda: _built_on_dask(runs, limits, client))
+            future_plan, built = _checked(plan, runs, limits, lambda: _built_on_dask(runs, limits, client, keep))
             _check_logged(plan, runs, (logs, logged), run_dir, limits)
             table, interrupted = fly_on_dask(runs, future_plan, built, client, progress)
     if interrupted:
@@ -108,9 +111,11 @@ def run_sweep(
         fail(f"{sweep_file}: no log of {'; '.join(diverged)}", EXIT_FAILED)
 
 
-def _built_on_dask(runs: SweepRuns, limits: Limits, client: Any) -> tuple[tuple[Any, list[Any]], list[ChunkReport]]:
+def _built_on_dask(
+    runs: SweepRuns, limits: Limits, client: Any, keep: bool
+) -> tuple[tuple[Any, list[Any]], list[ChunkReport]]:
     """The plan's and the built chunks' futures (the scenarios stay on the workers), and the chunks' reports."""
-    future_plan, built, reports = build_on_dask(runs, limits, client)
+    future_plan, built, reports = build_on_dask(runs, limits, client, keep=keep)
     return (future_plan, built), reports
 
 
@@ -250,6 +255,21 @@ def _load(path: Path, limits: Limits) -> SweepPlan:
     if plan.run_count > limits.max_runs:
         fail(f"{path}: {too_much(f'the sweep has {plan.run_count:,} runs', f'{limits.max_runs:.3g}', '--max-runs')}")
     return plan
+
+
+def _memory_plan(plan: SweepPlan, limits: Limits, *, figure: bool) -> bool:
+    """Whether the sweep keeps its runs' scenarios (:func:`~flightsim_cli.sweep.keeps_scenarios`).
+
+    Exit 2, before its runs are expanded, if even without them its estimated memory is past ``--max-memory``.
+    """
+    if keeps_scenarios(plan, limits, figure=figure):
+        return True
+    need, parts = sweep_memory(plan, figure=figure, keep=False)
+    if need > limits.max_memory_bytes:
+        what = f"the sweep would need about {format_bytes(need)} of memory"
+        limit = too_much(what, format_bytes(limits.max_memory_bytes), OPTION_NAMES["max_memory_bytes"])
+        fail(f"{plan.path}: {limit}: {parts}")
+    return False
 
 
 def _log_items(path: Path, text: str, runs: SweepRuns, limits: Limits) -> list[LogItem]:

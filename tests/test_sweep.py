@@ -16,7 +16,7 @@ import pyarrow.parquet as pq
 import pytest
 from conftest import SCENARIOS, describe, foxglove_check, invoke
 
-from flightsim_cli import limits
+from flightsim_cli import limits, sweep_run
 from flightsim_cli import sweep as sweep_module
 from flightsim_cli.core import simulation
 from flightsim_cli.limits import DEFAULT_LIMITS
@@ -506,7 +506,7 @@ def test_a_logged_run_that_cannot_fly_from_its_own_file_is_refused_before_the_ru
     base = "\n".join("aircraft: {preset: mine}" if line.startswith("aircraft:") else line for line in CLIMB.split("\n"))
     path = write_sweep(tmp_path, "vary:\n  initial.speed: [45 m/s, 50 m/s]\n", base)
     runs = expand(load_sweep(path))
-    raise_failures(runs, build_all(runs, DEFAULT_LIMITS)[1])  # as runs of the sweep, beside the preset, they build
+    raise_failures(runs, build_all(runs, DEFAULT_LIMITS, keep=False)[1])  # as runs of the sweep, beside the preset
     result = invoke("sweep", path, "-o", tmp_path / "out", "--logs", "1")
     assert result.exit_code == 2, describe(result)
     assert result.stderr.startswith(f"error: {path}: --logs '1': run 1 cannot be flown from a file of its own in ")
@@ -604,7 +604,7 @@ def test_work_and_options_are_checked_before_anything_flies(tmp_path: Path, args
 def test_the_shipped_sweep_builds_every_run() -> None:
     """scenarios/sweeps/climb-dispersion.yaml: every run's scenario is valid, each column in its SI unit."""
     runs = expand(load_sweep(SCENARIOS / "sweeps" / "climb-dispersion.yaml"))
-    built, reports = build_all(runs, DEFAULT_LIMITS)
+    built, reports = build_all(runs, DEFAULT_LIMITS, keep=True)
     raise_failures(runs, reports)  # none: it returns
     scenarios = [scenario for chunk in built for scenario in built_scenarios(chunk, runs)]
     assert len(scenarios) == 150
@@ -619,19 +619,47 @@ def test_a_sweep_too_large_to_keep_its_built_runs_builds_each_chunk_again_for_th
 ) -> None:
     # Kept: 2 chunks of runs of 2 commands, each run estimated at KEPT_RUN_BYTES + 2 KEPT_COMMAND_BYTES.
     path = write_sweep(tmp_path, "samples: 70\nseed: 5\nvary:\n  aircraft.mass: {uniform: [800 kg, 900 kg]}\n")
-    runs = expand(load_sweep(path))
+    plan = load_sweep(path)
+    runs = expand(plan)
     need = 70 * (limits.KEPT_RUN_BYTES + 2 * limits.KEPT_COMMAND_BYTES)
     built = {}
     for label, most in (("kept", need), ("built again", need - 1)):  # just inside, just outside
         monkeypatch.setattr(sweep_module, "MAX_KEPT_BYTES", most)
-        chunks, _ = build_all(runs, DEFAULT_LIMITS)
-        built[label] = [chunk.scenarios for chunk in chunks]
+        keep = sweep_module.keeps_scenarios(plan, DEFAULT_LIMITS, figure=False)
+        built[label] = [chunk.scenarios for chunk in build_all(runs, DEFAULT_LIMITS, keep=keep)[0]]
         result = invoke("sweep", path, "-o", tmp_path / label, "--no-plot")
         assert result.exit_code == 0, describe(result)
     assert all(scenarios is not None and len(scenarios) for scenarios in built["kept"])
     assert built["built again"] == [None, None]  # CHUNK_RUNS 64: two chunks, neither kept
     kept, again = ((tmp_path / label / "sweep.csv").read_bytes() for label in ("kept", "built again"))
     assert again == kept
+
+
+@pytest.mark.parametrize("figure", [False, True], ids=["no figure", "figure"])
+def test_a_sweep_whose_memory_is_past_the_limit_is_refused_before_its_runs_are_expanded(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, figure: bool
+) -> None:
+    # 70 runs of a 2-command script: past --max-memory with their scenarios kept, they are built again; past it
+    # even then, the sweep is refused before expand() holds every run's values.
+    path = write_sweep(tmp_path, "samples: 70\nseed: 5\nvary:\n  aircraft.mass: {uniform: [800 kg, 900 kg]}\n")
+    fixed = limits.SWEEP_BASE_BYTES + (limits.FIGURE_BYTES if figure else 0)
+    table = 70 * limits.SWEEP_RUN_BYTES
+    kept = 70 * (limits.KEPT_RUN_BYTES + 2 * limits.KEPT_COMMAND_BYTES)
+    plan = load_sweep(path)
+    for most, keeps in ((fixed + table + kept, True), (fixed + table + kept - 1, False), (fixed + table, False)):
+        assert sweep_module.keeps_scenarios(plan, limits.Limits(max_memory_bytes=most), figure=figure) is keeps
+    expanded = []
+    monkeypatch.setattr(sweep_run, "expand", lambda plan: expanded.append(plan) or expand(plan))
+    plot = [] if figure else ["--no-plot"]
+    fits = invoke("sweep", path, "-o", tmp_path / "fits", *plot, "--max-memory", str(fixed + table))
+    assert fits.exit_code == 0, describe(fits)
+    assert len(expanded) == 1
+    refused = invoke("sweep", path, "-o", tmp_path / "out", *plot, "--max-memory", str(fixed + table - 1))
+    assert refused.exit_code == 2, describe(refused)
+    assert refused.stderr.startswith(f"error: {path}: the sweep would need about ")
+    assert refused.stderr.endswith("(--max-memory): 70 runs at 3 kB\n")
+    assert len(expanded) == 1  # not expanded again
+    assert not (tmp_path / "out").exists()
 
 
 # --- on Dask: the same table whatever the workers and the chunks ---
