@@ -31,6 +31,7 @@ from flightsim_cli import interruption
 from flightsim_cli.cli_common import (
     EXIT_FAILED,
     InputFile,
+    check_distinct,
     check_outputs,
     fail,
     limit_options,
@@ -39,7 +40,15 @@ from flightsim_cli.cli_common import (
 )
 from flightsim_cli.file_names import one_line
 from flightsim_cli.interruption import signals_interrupt, stopped
-from flightsim_cli.limits import DEFAULT_LIMITS, READ_FILE_SAMPLE_BYTES, Limits, format_bytes, read_message
+from flightsim_cli.limits import (
+    DEFAULT_LIMITS,
+    OPTION_NAMES,
+    READ_FILE_SAMPLE_BYTES,
+    Limits,
+    format_bytes,
+    read_message,
+    too_much,
+)
 from flightsim_cli.output_schemas import SCHEMA_NAMES
 
 if TYPE_CHECKING:
@@ -87,7 +96,7 @@ def check_logs_fit(
     the best compression (:data:`~flightsim_cli.limits.READ_FILE_SAMPLE_BYTES`); a path that cannot be read is
     left for the reader to report.
     """
-    from flightsim_cli.mcap_log import logged_sample_count  # mcap is only needed for logs
+    from flightsim_cli.mcap_log import decompressed_bytes, logged_sample_count  # mcap is only needed for logs
 
     def samples(path: Path) -> float:
         count = logged_sample_count(path)
@@ -102,6 +111,10 @@ def check_logs_fit(
     message = read_message(counts, limits, figure=figure, extra_bytes=extra_bytes)
     if message is not None:
         fail(f"{', '.join(str(path) for path in paths)}: {message}")
+    for path in paths:  # what the chunks declare, whatever the statistics say (a decompression bomb)
+        if (size := decompressed_bytes(path)) > limits.max_memory_bytes:
+            what = f"its chunks hold {format_bytes(size)} decompressed"
+            fail(f"{path}: {too_much(what, format_bytes(limits.max_memory_bytes), OPTION_NAMES['max_memory_bytes'])}")
 
 
 @contextmanager
@@ -256,6 +269,7 @@ def run(
         loaded = [replace(s, outputs=replace(s.outputs, plot_format=plot_format)) for s in loaded]
     outputs = [p for s in loaded for p in output_files(s, output_dir, log=not no_log, plot=not no_plot)]
     check_outputs([*outputs, summary_json])
+    check_distinct([summary_json, *outputs], [s.path for s in loaded])
     check_jsbsim_runs(loaded)
     summaries: list[RunSummary] = []  # a run's trajectory is let go once it is written and printed
     interrupted = False
@@ -385,6 +399,7 @@ def plot(log: Path, output: Path | None, limits: Limits) -> None:
         fail(str(error))
     target = output if output is not None else log.with_suffix(".png")
     check_outputs([target])
+    check_distinct([target], [log])
     meta = flight.metadata.get("flightsim", {})
     title = f"{meta.get('scenario', log.stem)}: {meta.get('model', '?')} model, {meta.get('integrator', '?')}"
     try:

@@ -184,6 +184,37 @@ def check_outputs(paths: Iterable[Path | None], *, files_only: str = "") -> None
             fail(f"{path}: {problem}")
 
 
+def check_distinct(outputs: Iterable[Path | None], inputs: Iterable[Path | None] = ()) -> None:
+    """Exit 2 before any work if an output is also an input, or if two outputs are one file.
+
+    Writing such an output would replace that input (``compare a.mcap b.mcap --json a.mcap``), or the output
+    written before it.
+    """
+    sources = [path for path in inputs if path is not None]
+    written: list[Path] = []
+    for path in outputs:
+        if path is None:
+            continue
+        for source in sources:
+            if _same_file(path, source):
+                which = "" if str(path) == str(source) else f" ({source})"
+                fail(f"{path}: is an input of this command{which}: writing it would replace it; give another path")
+        for other in written:
+            if _same_file(path, other):
+                fail(f"{path}: is given for two outputs: the second would replace the first; give each its own")
+        written.append(path)
+
+
+def _same_file(a: Path, b: Path) -> bool:
+    """Whether ``a`` and ``b`` name one file: the same existing file, or the same absolute path."""
+    try:
+        if a.exists() and b.exists():
+            return a.samefile(b)
+    except OSError:
+        pass
+    return same_file_key(str(a.absolute())) == same_file_key(str(b.absolute()))
+
+
 def _special(path: Path) -> bool:
     """Whether ``path`` is written in place (a device, a FIFO) or to a standard stream, not replaced."""
     try:

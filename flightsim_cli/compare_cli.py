@@ -24,6 +24,7 @@ from flightsim_cli.cli_common import (
     FolderPath,
     InputFile,
     bad_input,
+    check_distinct,
     check_outputs,
     fail,
     junit_on_bad_input,
@@ -186,6 +187,8 @@ def compare(
     check_outputs([json_path, junit_path])
     check_outputs([plot_path], files_only="--plot also writes a second figure beside it (NAME-difference)")
     check_outputs([None if plot_path is None else difference_path(plot_path)])
+    figures = [plot_path, None if plot_path is None else difference_path(plot_path)]
+    check_distinct([json_path, junit_path, *figures], [baseline, candidate, tolerance_file])
     check_logs_fit([baseline, candidate], limits, figure=plot_path is not None)
     started = time.perf_counter()
     base, other = _read_logs(baseline, candidate)
@@ -374,6 +377,8 @@ def regress(
     tasks = [Task(s, baseline_path(baselines, s), output_dir, tolerances, update) for s in scenarios]
     check_outputs([json_path, junit_path])
     logs = [path for s in scenarios for path in output_files(s, output_dir, plot=False)]
+    inputs = [*(s.path for s in scenarios), *(task.baseline for task in tasks), tolerance_file]
+    check_distinct([json_path, junit_path, *logs], inputs)
     check_outputs([task.baseline for task in tasks], files_only="a baseline is read, and rewritten by --update")
     check_outputs(logs, files_only="regress reads each new log back to compare it with its baseline")
     for scenario in scenarios:  # after the kinds of the files are known: the size of a regular file only

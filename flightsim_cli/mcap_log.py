@@ -70,6 +70,7 @@ from flightsim_cli import foxglove_schemas as fox
 from flightsim_cli import protobuf_rows as pb
 from flightsim_cli.atomic_files import atomic_output
 from flightsim_cli.core.trajectory import COLUMNS, Event, Trajectory
+from flightsim_cli.limits import format_bytes
 
 STATE_TOPIC = "/aircraft/state"
 TF_TOPIC = "/tf"
@@ -596,7 +597,9 @@ def read_log(path: Path, *, logged: bool = False) -> LoggedFlight:
     try:
         contents = _read_indexed(data) or _read_stream(data)
     except _MCAP_FAILURES as error:
-        raise LogError(path, f"corrupt MCAP file: {error or type(error).__name__}") from error
+        raise LogError(path, f"corrupt MCAP file: {str(error) or type(error).__name__}") from error
+    except MemoryError:  # a chunk that declares more than this machine holds: no flightsim log does
+        raise LogError(path, "corrupt MCAP file: a chunk does not fit in memory when decompressed") from None
     if STATE_TOPIC not in contents.encodings:
         topics = ", ".join(sorted(contents.encodings)) or "none"
         raise LogError(path, f"no {STATE_TOPIC} channel: not a flightsim log (its topics: {topics})")
@@ -626,7 +629,10 @@ def read_log(path: Path, *, logged: bool = False) -> LoggedFlight:
 
 
 def _read_bytes(path: Path) -> bytes:
+    """The file's bytes; a device or a FIFO (``/dev/zero``) is refused before it is read, as no log is one."""
     try:
+        if Path(path).exists() and not Path(path).is_file() and not Path(path).is_dir():
+            raise LogError(path, "is not a regular file (a device, a FIFO): a log is a file")
         return Path(path).read_bytes()
     except FileNotFoundError as error:
         raise LogError(path, "no such file") from error
@@ -663,6 +669,30 @@ def _check_integrity(path: Path, data: bytes) -> None:
         length, data_crc = struct.unpack_from("<QI", data, data_end + 1)
         if length == 4 and data_crc and zlib.crc32(memoryview(data)[:data_end]) != data_crc:
             raise LogError(path, "corrupt MCAP file: the data section's CRC does not match")
+    declared = _declared_chunk_bytes(data)
+    if declared > max(MIN_BOMB_BYTES, MAX_EXPANSION * len(data)):
+        raise LogError(
+            path,
+            f"its chunks declare {format_bytes(declared)} decompressed from {format_bytes(len(data))}: more than "
+            f"{MAX_EXPANSION} times its size, which no flightsim log is (a damaged or hostile file)",
+        )
+
+
+MAX_EXPANSION = 100  # a flightsim log's chunks decompress to a few times its size; 100x is a decompression bomb
+MIN_BOMB_BYTES = 64 * 1_000_000  # below this, a chunk is read whatever its ratio (a log of constant values)
+
+
+def _declared_chunk_bytes(data: bytes) -> int:
+    """The decompressed sizes (bytes) the data section's chunk records declare, read from their headers."""
+    total, position, end = 0, len(MCAP0_MAGIC), len(data) - len(MCAP0_MAGIC)
+    while position + 9 <= end:
+        opcode, length = struct.unpack_from("<BQ", data, position)
+        if opcode == Opcode.CHUNK and position + 9 + 24 <= end:
+            total += struct.unpack_from("<Q", data, position + 9 + 16)[0]  # after the start and end times
+        if opcode == Opcode.FOOTER or length > end:
+            break
+        position += 9 + length
+    return total
 
 
 def _read_indexed(data: bytes) -> _Contents | None:
@@ -722,6 +752,10 @@ def _decode_json(path: Path, topic: str, messages: list[tuple[int, bytes]]) -> l
             raise LogError(
                 path, f"{topic}: message {number} (t = {time_ns / NS_PER_S:.9g} s) is not valid JSON: {error}"
             ) from error
+        except RecursionError:  # JSON nested thousands deep: no flightsim event is
+            raise LogError(
+                path, f"{topic}: message {number} (t = {time_ns / NS_PER_S:.9g} s) is JSON nested too deep to read"
+            ) from None
     return decoded
 
 
@@ -762,12 +796,19 @@ def _trajectory_columns(
         )
     columns, logged = {}, {}
     for column in LOGGED_COLUMNS:
+        if record.dtype[column.logged_name].base.kind != "f":
+            raise LogError(path, f"{TRAJECTORY_ATTACHMENT}: {column.logged_name} holds no floats (written otherwise)")
         values = np.asarray(record[column.logged_name], dtype=np.float64)
         if values.ndim != 1 or values.size == 0:
             raise LogError(path, f"{TRAJECTORY_ATTACHMENT}: {column.logged_name} holds no samples")
         columns[column.name] = np.radians(values) if column.in_degrees else values.copy()
         if keep_logged:
             logged[column.logged_name] = values.copy() if column.in_degrees else columns[column.name]
+    time_s = columns["time_s"]
+    if not (np.all(np.isfinite(time_s)) and time_s[0] >= 0.0 and np.all(np.diff(time_s) >= 0.0)):
+        raise LogError(
+            path, f"{TRAJECTORY_ATTACHMENT}: time_s is not finite, from 0 and increasing: the log is damaged"
+        )
     return columns, logged
 
 
@@ -791,15 +832,29 @@ def logged_sample_count(path: Path) -> int | None:
     :mod:`flightsim_cli.limits`). None when the file cannot be opened or read so, or keeps no statistics, and
     for anything but a regular file (opening a FIFO would wait for a writer; its reader says what is wrong).
     """
-    if not Path(path).is_file():
-        return None
-    try:
-        with Path(path).open("rb") as stream:
-            summary = SeekingReader(stream, validate_crcs=False).get_summary()
-    except (OSError, *_MCAP_FAILURES):
-        return None
+    summary = _summary(path)
     if summary is None or summary.statistics is None:
         return None
     ids = [channel.id for channel in summary.channels.values() if channel.topic == STATE_TOPIC]
     counts = summary.statistics.channel_message_counts
     return sum(counts.get(channel_id, 0) for channel_id in ids) if ids else None
+
+
+def decompressed_bytes(path: Path) -> int:
+    """What the log's chunks take decompressed (bytes), as its summary's chunk indexes declare; 0 if unknown.
+
+    A small file can declare gigabytes (a decompression bomb): the reader would take them all.
+    """
+    summary = _summary(path)
+    return 0 if summary is None else sum(index.uncompressed_size for index in summary.chunk_indexes)
+
+
+def _summary(path: Path) -> Any:
+    """The summary of the MCAP file at ``path`` (footer and summary only), or None (see :func:`logged_sample_count`)."""
+    if not Path(path).is_file():
+        return None
+    try:
+        with Path(path).open("rb") as stream:
+            return SeekingReader(stream, validate_crcs=False).get_summary()
+    except (OSError, *_MCAP_FAILURES):
+        return None

@@ -216,7 +216,10 @@ def parse_absolute(value: object, target: Field) -> float:
     elif isinstance(value, bool) or not isinstance(value, int | float):
         raise UnitError(f"expected a number or a string with a unit, got {describe_value(value)}")
     else:
-        number = float(value)
+        try:
+            number = float(value)
+        except OverflowError:  # a whole number beyond the largest float (YAML reads 1 and 400 zeros as an int)
+            raise UnitError(f"{str(value)[:20]}... is not a finite number") from None
     return _non_negative(number, value, f" {target.unit}" if target.unit != "1" else "")
 
 
