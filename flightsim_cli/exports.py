@@ -40,6 +40,7 @@ from __future__ import annotations
 
 import csv
 import heapq
+import re
 import xml.etree.ElementTree as ET
 from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass
@@ -265,8 +266,13 @@ def _kml(tag: str) -> str:
 
 def _child(parent: ET.Element, tag: str, text: str | None = None, **attributes: str) -> ET.Element:
     element = ET.SubElement(parent, _kml(tag), attributes)
-    element.text = text
+    element.text = None if text is None else _XML_FORBIDDEN.sub(lambda m: repr(m.group())[1:-1], text)
     return element
+
+
+# Characters XML 1.0 does not allow in a document (ElementTree writes them, and the file is then no XML): a
+# control character in a log's scenario name is written as Python writes it, \x01.
+_XML_FORBIDDEN = re.compile("[\x00-\x08\x0b\x0c\x0e-\x1f\ufffe\uffff]")
 
 
 def _positions(track: Track) -> tuple[list[float], list[float], list[float]]:

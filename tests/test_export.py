@@ -25,7 +25,7 @@ import pytest
 
 from flightsim_cli import exports
 from flightsim_cli.core.trajectory import Event
-from flightsim_cli.mcap_log import LOGGED_COLUMNS, read_log
+from flightsim_cli.mcap_log import LOGGED_COLUMNS, read_log, write_log
 from tests.conftest import SCENARIOS, describe, flat_trajectory, invoke, write_trajectory_log
 from tests.test_mcap_log import _fields, _log_of_format_1, _raw_messages
 
@@ -158,6 +158,18 @@ def test_kml_has_start_and_end_placemarks(tmp_path: Path, logged: LogValues) -> 
         assert (longitude, latitude) == (logged.longitude_deg[index], logged.latitude_deg[index])
         assert altitude == logged.origin_altitude_m + logged.state["altitude_m"][index]
     assert root.findtext(f"{KML}Document/{KML}name") == "turn"
+
+
+def test_kml_of_a_log_whose_scenario_name_holds_control_characters_is_xml(tmp_path: Path) -> None:
+    log = tmp_path / "log.mcap"
+    trajectory = flat_trajectory([0.0, 1.0], altitude_m=[100.0, 101.0])
+    name = "bad\x01name\x1f"  # found by fuzzing: ElementTree wrote them, and no XML parser read the file
+    origin = {"origin_latitude_deg": 0.0, "origin_longitude_deg": 0.0, "origin_altitude_m": 0.0}
+    write_log(log, trajectory, **origin, metadata={"scenario": name})
+    result = invoke("export", log, "--to", "kml")
+    assert result.exit_code == 0, describe(result)
+    root = ET.parse(tmp_path / "log.kml").getroot()  # it parses
+    assert root.findtext(f"{KML}Document/{KML}name") == "bad\\x01name\\x1f"
 
 
 # --- ACMI --------------------------------------------------------------------------------------------------
