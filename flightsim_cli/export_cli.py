@@ -18,7 +18,7 @@ from typing import Any
 
 import click
 
-from flightsim_cli.cli_common import EXIT_FAILED, InputFile, check_outputs, fail, limit_options
+from flightsim_cli.cli_common import EXIT_FAILED, InputFile, check_distinct, check_outputs, fail, limit_options
 from flightsim_cli.limits import PARQUET_BYTES, Limits
 
 SUFFIXES = {"csv": ".csv", "parquet": ".parquet", "kml": ".kml", "acmi": ".acmi"}  # format -> the default suffix
@@ -88,8 +88,7 @@ def export(log: Path, export_format: str | None, output: Path | None, start_time
     chosen = _chosen_format(export_format, output)
     target = output if output is not None else log.with_suffix(SUFFIXES[chosen])
     check_outputs([target])
-    if _same_file(target, log):
-        fail(f"{target}: is the log itself; give another -o")
+    check_distinct([target], [log])
     check_logs_fit([log], limits, extra_bytes=PARQUET_BYTES if chosen == "parquet" else 0.0)
     try:
         export_log(target, chosen, read_log(log, logged=True), log, start_time)
@@ -110,11 +109,3 @@ def _chosen_format(export_format: str | None, output: Path | None) -> str:
     if suffix not in FORMATS:
         fail(f"give the format: --to {'|'.join(FORMATS)} (or an -o FILE ending in .csv, .parquet, .kml or .acmi)")
     return suffix
-
-
-def _same_file(target: Path, log: Path) -> bool:
-    """Whether writing ``target`` would replace the file ``log``."""
-    try:
-        return target.samefile(log)
-    except OSError:
-        return False

@@ -669,7 +669,7 @@ def _check_integrity(path: Path, data: bytes) -> None:
         length, data_crc = struct.unpack_from("<QI", data, data_end + 1)
         if length == 4 and data_crc and zlib.crc32(memoryview(data)[:data_end]) != data_crc:
             raise LogError(path, "corrupt MCAP file: the data section's CRC does not match")
-    declared = _declared_chunk_bytes(data)
+    declared = declared_chunk_bytes(io.BytesIO(data))
     if declared > max(MIN_BOMB_BYTES, MAX_EXPANSION * len(data)):
         raise LogError(
             path,
@@ -682,16 +682,25 @@ MAX_EXPANSION = 100  # a flightsim log's chunks decompress to a few times its si
 MIN_BOMB_BYTES = 64 * 1_000_000  # below this, a chunk is read whatever its ratio (a log of constant values)
 
 
-def _declared_chunk_bytes(data: bytes) -> int:
-    """The decompressed sizes (bytes) the data section's chunk records declare, read from their headers."""
-    total, position, end = 0, len(MCAP0_MAGIC), len(data) - len(MCAP0_MAGIC)
-    while position + 9 <= end:
-        opcode, length = struct.unpack_from("<BQ", data, position)
-        if opcode == Opcode.CHUNK and position + 9 + 24 <= end:
-            total += struct.unpack_from("<Q", data, position + 9 + 16)[0]  # after the start and end times
-        if opcode == Opcode.FOOTER or length > end:
+def declared_chunk_bytes(stream: IO[bytes]) -> int:
+    """The decompressed sizes (bytes) that an MCAP file's chunk records declare, read from their headers only.
+
+    ``stream`` is at the file's start; the records are walked by their lengths, each chunk's header read and
+    its body skipped, so a small file declaring gigabytes (a decompression bomb) is known before it is read.
+    """
+    total = 0
+    stream.seek(len(MCAP0_MAGIC))
+    while len(head := stream.read(9)) == 9:
+        opcode, length = struct.unpack("<BQ", head)
+        if opcode == Opcode.FOOTER:
             break
-        position += 9 + length
+        if opcode == Opcode.CHUNK:
+            sizes = stream.read(24)  # start and end times, then the uncompressed size
+            if len(sizes) < 24:
+                break
+            total += struct.unpack_from("<Q", sizes, 16)[0]
+            length -= 24
+        stream.seek(length, io.SEEK_CUR)
     return total
 
 
@@ -807,7 +816,7 @@ def _trajectory_columns(
     time_s = columns["time_s"]
     if not (np.all(np.isfinite(time_s)) and time_s[0] >= 0.0 and np.all(np.diff(time_s) >= 0.0)):
         raise LogError(
-            path, f"{TRAJECTORY_ATTACHMENT}: time_s is not finite, from 0 and increasing: the log is damaged"
+            path, f"{TRAJECTORY_ATTACHMENT}: time_s is not finite, from 0 and never falling: the log is damaged"
         )
     return columns, logged
 
@@ -832,7 +841,13 @@ def logged_sample_count(path: Path) -> int | None:
     :mod:`flightsim_cli.limits`). None when the file cannot be opened or read so, or keeps no statistics, and
     for anything but a regular file (opening a FIFO would wait for a writer; its reader says what is wrong).
     """
-    summary = _summary(path)
+    if not Path(path).is_file():
+        return None
+    try:
+        with Path(path).open("rb") as stream:
+            summary = SeekingReader(stream, validate_crcs=False).get_summary()
+    except (OSError, *_MCAP_FAILURES):
+        return None
     if summary is None or summary.statistics is None:
         return None
     ids = [channel.id for channel in summary.channels.values() if channel.topic == STATE_TOPIC]
@@ -841,20 +856,14 @@ def logged_sample_count(path: Path) -> int | None:
 
 
 def decompressed_bytes(path: Path) -> int:
-    """What the log's chunks take decompressed (bytes), as its summary's chunk indexes declare; 0 if unknown.
+    """What the log's chunks take decompressed (bytes), as they declare: :func:`declared_chunk_bytes`.
 
-    A small file can declare gigabytes (a decompression bomb): the reader would take them all.
+    0 if the file is not a regular file or cannot be read (its reader says what is wrong).
     """
-    summary = _summary(path)
-    return 0 if summary is None else sum(index.uncompressed_size for index in summary.chunk_indexes)
-
-
-def _summary(path: Path) -> Any:
-    """The summary of the MCAP file at ``path`` (footer and summary only), or None (see :func:`logged_sample_count`)."""
     if not Path(path).is_file():
-        return None
+        return 0
     try:
         with Path(path).open("rb") as stream:
-            return SeekingReader(stream, validate_crcs=False).get_summary()
-    except (OSError, *_MCAP_FAILURES):
-        return None
+            return declared_chunk_bytes(stream)
+    except (OSError, struct.error, ValueError):
+        return 0

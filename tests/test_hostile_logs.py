@@ -50,7 +50,7 @@ def test_a_trajectory_column_that_is_not_floats_is_refused(tmp_path: Path, dtype
 )
 def test_times_not_finite_from_0_and_rising_are_refused(tmp_path: Path, times: list[float]) -> None:
     data = attachment(3, np.array(times))
-    with pytest.raises(LogError, match=r"time_s is not finite, from 0 and (increasing|rising)"):
+    with pytest.raises(LogError, match=r"time_s is not finite, from 0 and never falling: the log is damaged"):
         mcap_log._trajectory_columns(tmp_path / "log.mcap", data, 3, keep_logged=False)
     kept = mcap_log._trajectory_columns(
         tmp_path / "log.mcap", attachment(3, np.array([0.0, 1.0, 1.0])), 3, keep_logged=False
@@ -87,7 +87,7 @@ def test_a_chunk_that_declares_far_more_than_its_file_is_refused_before_it_is_de
         with pytest.raises(LogError, match=r"its chunks declare .* decompressed from .*: more than 100 times its size"):
             read_log(tmp_path / "bomb.mcap")
     else:  # not refused for its size (what the reader makes of the altered header is its own affair)
-        assert mcap_log._declared_chunk_bytes(bytes(data)) == declared
+        assert mcap_log.declared_chunk_bytes(io.BytesIO(bytes(data))) == declared
         mcap_log._check_integrity(tmp_path / "bomb.mcap", bytes(data))  # passes
 
 
@@ -112,3 +112,16 @@ def test_a_tolerance_past_the_largest_float_is_one_line(tmp_path: Path) -> None:
     result = invoke("compare", log, log, "--tolerances", tmp_path / "t.yaml")
     assert result.exit_code == 2, describe(result)
     assert "t.yaml:1: altitude_m: 10000000000000000000... is not a finite number" in result.stderr
+
+
+def test_a_log_whose_chunks_declare_more_than_the_memory_limit_is_refused_before_it_is_read(tmp_path: Path) -> None:
+    log = write_trajectory_log(tmp_path / "log.mcap", flat_trajectory([0.0, 1.0, 2.0], altitude_m=[1.0, 2.0, 3.0]))
+    data = bytearray(log.read_bytes())
+    struct.pack_into("<Q", data, chunk_header_at(bytes(data)), 600_000_000)  # with no summary read, or with one
+    (tmp_path / "bomb.mcap").write_bytes(bytes(data))
+    assert mcap_log.decompressed_bytes(tmp_path / "bomb.mcap") == 600_000_000
+    result = invoke("export", tmp_path / "bomb.mcap", "--to", "csv", "-o", tmp_path / "bomb.csv")
+    assert result.exit_code == 2, describe(result)
+    limit = "its chunks hold 600 MB decompressed, more than the limit 500 MB (--max-memory)"
+    assert result.stderr == f"error: {tmp_path / 'bomb.mcap'}: {limit}\n"
+    assert not (tmp_path / "bomb.csv").exists()
