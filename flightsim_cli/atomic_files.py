@@ -95,19 +95,21 @@ def _standard_stream(status: os.stat_result) -> int | None:
 
 
 def output_problem(path: Path) -> str | None:
-    """Why ``path`` cannot be written (a phrase after the path), or None: a refused kind or a too long name.
+    """Why ``path`` cannot be written (a phrase after the path), or None: its kind, its name, or its folder.
 
-    For commands to check before any work. Other problems (no permission, a file where a folder should be)
-    are found when writing, as a write error.
+    A refused kind, a name too long, or a file where its folder should be (:func:`folder_problem`). For
+    commands to check before any work. Other problems (no permission) are found when writing, as a write error.
     """
     try:
         kind = destination_kind(path)
     except RefusedOutputError as refused:
         return refused.strerror
-    except OSError:
-        return None
+    except OSError as error:
+        return "its file name is too long for this system" if error.errno == errno.ENAMETOOLONG else None
     if kind != "replace":
         return None
+    if (problem := folder_problem(path.parent)) is not None:
+        return f"cannot be written: its folder {path.parent} {problem}" if problem == "is not a folder" else problem
     longest = len(os.fsencode(_temporary_prefix(path, "9" * _PID_DIGITS))) + 8 + len(TEMPORARY_SUFFIX)
     limit = _name_max(path.parent)
     if longest > limit:
@@ -117,6 +119,18 @@ def output_problem(path: Path) -> str | None:
             f"(this folder allows {limit})"
         )
     return None
+
+
+def write_failure(error: OSError, what: str, path: Path | None = None) -> str:
+    """The one line that says an output was not written: ``cannot write WHAT PATH: REASON``.
+
+    ``what`` names the output (``the summary``; empty for a file named by its path alone); the path is the
+    one the error names (this module's errors name the destination), else ``path``; the reason is the
+    system's words (``No space left on device``), not Python's ``[Errno 28]``.
+    """
+    where = error.filename if error.filename is not None else path
+    named = " ".join(str(part) for part in (what, where) if part not in (None, ""))
+    return f"cannot write {named}: {error.strerror or error}"
 
 
 def folder_problem(folder: Path) -> str | None:

@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING
 
 import click
 
-from flightsim_cli.atomic_files import atomic_output
+from flightsim_cli.atomic_files import atomic_output, write_failure
 from flightsim_cli.cli_common import EXIT_FAILED, check_outputs, fail
 from flightsim_cli.units import Kind, UnitError, parse_quantity
 
@@ -227,5 +227,5 @@ def calibrate(
             with atomic_output(output, "w") as file:
                 file.write(text)
         except OSError as error:
-            fail(f"{output}: cannot write: {error.strerror or error}", EXIT_FAILED)
+            fail(write_failure(error, "the preset", output), EXIT_FAILED)
         click.echo(f"preset: {output}")

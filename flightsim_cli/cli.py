@@ -28,6 +28,7 @@ from typing import TYPE_CHECKING, Any, ClassVar
 import click
 
 from flightsim_cli import interruption
+from flightsim_cli.atomic_files import write_failure
 from flightsim_cli.cli_common import (
     EXIT_FAILED,
     InputFile,
@@ -286,7 +287,7 @@ def run(
         try:
             write_summary_json(summary_json, summaries)
         except OSError as error:
-            fail(f"cannot write the summary: {error}", EXIT_FAILED)
+            fail(write_failure(error, "the summary", summary_json), EXIT_FAILED)
     if interrupted:
         raise SystemExit(interruption.exit_code())
 
@@ -324,7 +325,7 @@ def _run_one(scenario: Scenario, output_dir: Path, *, log: bool, plot: bool) -> 
             interruption.exit_code(),
         )
     except OSError as error:
-        fail(f"{scenario.path}: cannot write outputs: {error}", EXIT_FAILED)
+        fail(f"{scenario.path}: {write_failure(error, '')}", EXIT_FAILED)
 
 
 def _print_outcome(outcome: RunOutcome) -> None:
@@ -390,22 +391,24 @@ def schema(name: str) -> None:
 def plot(log: Path, output: Path | None, limits: Limits) -> None:
     """Draw the report figure of an existing LOG (an MCAP file written by flightsim run)."""
     from flightsim_cli.mcap_log import LogError, read_log
-    from flightsim_cli.plotting import report_figure
+    from flightsim_cli.plotting import figure_format, report_figure
 
+    target = output if output is not None else log.with_suffix(".png")
+    try:
+        figure_format(target)
+    except ValueError as error:  # names the file and the suffix
+        fail(str(error))
+    check_outputs([target])
+    check_distinct([target], [log])
     check_logs_fit([log], limits, figure=True)
     try:
         flight = read_log(log)
     except LogError as error:
         fail(str(error))
-    target = output if output is not None else log.with_suffix(".png")
-    check_outputs([target])
-    check_distinct([target], [log])
     meta = flight.metadata.get("flightsim", {})
     title = f"{meta.get('scenario', log.stem)}: {meta.get('model', '?')} model, {meta.get('integrator', '?')}"
     try:
         report_figure(flight.trajectory, target, title=title, subtitle=meta.get("description", ""))
-    except ValueError as error:
-        fail(f"{target}: {error}")
     except OSError as error:
-        fail(f"cannot write the figure: {error}", EXIT_FAILED)
+        fail(write_failure(error, "the figure", target), EXIT_FAILED)
     click.echo(f"figure: {target}")

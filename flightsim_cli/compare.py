@@ -301,11 +301,21 @@ def compare_field(
         tolerance=tolerance,
         max_abs=float(np.max(size)),
         max_rel=float(np.max(relative)),
-        rms=float(np.sqrt(np.mean(np.square(size)))),
+        rms=root_mean_square(size),
         worst_ratio=float(ratio[worst]),
         worst_time_s=float(times[worst]),
         first_beyond_s=float(times[beyond[0]]) if len(beyond) else None,
     )
+
+
+def root_mean_square(values: np.ndarray) -> float:
+    """sqrt(mean(values^2)); for values whose squares overflow (beyond 1e154), the same scaled by the largest."""
+    with np.errstate(over="ignore"):
+        rms = float(np.sqrt(np.mean(np.square(values))))
+    if math.isinf(rms) and np.isfinite(values).all():
+        scale = float(np.max(np.abs(values)))
+        rms = scale * float(np.sqrt(np.mean(np.square(values / scale))))
+    return rms
 
 
 def _ratio(numerator: np.ndarray, denominator: np.ndarray) -> np.ndarray:

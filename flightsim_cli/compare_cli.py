@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING, Any, TypeVar
 import click
 
 from flightsim_cli import interruption
-from flightsim_cli.atomic_files import atomic_output
+from flightsim_cli.atomic_files import atomic_output, write_failure
 from flightsim_cli.cli import RUN_LIMITS, check_jsbsim_runs, check_logs_fit, load_all
 from flightsim_cli.cli_common import (
     EXIT_FAILED,
@@ -108,7 +108,7 @@ def _write_text(path: Path, text: str | bytes) -> None:
         with atomic_output(path) as stream:
             stream.write(data)
     except OSError as error:
-        fail(f"{path}: cannot be written: {error.strerror or error}", EXIT_FAILED)
+        fail(write_failure(error, "", path), EXIT_FAILED)
 
 
 def _json_text(data: dict[str, Any]) -> str:
@@ -284,7 +284,7 @@ def _plot(
         overlay_figure(flights, plot_path, title=title)
         difference_figure(flights[0], flights[1:], differences, title=f"{title}: differences", fields=columns)
     except OSError as error:
-        fail(f"{plot_path}: cannot be written: {error.strerror or error}", EXIT_FAILED)
+        fail(write_failure(error, "the figure", plot_path), EXIT_FAILED)
     return [plot_path, differences]
 
 

@@ -5,27 +5,26 @@ light: the log's reader, numpy and pyarrow are imported when the command runs.
 
 Bad input is one line on stderr and exit 2, before anything is written: a missing or unreadable log, a file
 that is not a flightsim log or is of an older log format, a format that is not one of :data:`SUFFIXES`, an
-output that cannot be written (a folder, no permission, no such folder) or that is the log itself. A write that
-fails for another reason (a full disk) exits 1. Either way the earlier file at the output is kept.
+output that cannot be written (a folder, a name too long, a file where its folder should be) or that is the log
+itself. A write that fails (no permission, a full disk) exits 1, as every command's does; a missing folder is
+created, as every output's is. Either way the earlier file at the output is kept.
 """
 
 from __future__ import annotations
 
-import errno
 from datetime import datetime, timezone
 from pathlib import Path
 from typing import Any
 
 import click
 
+from flightsim_cli.atomic_files import write_failure
 from flightsim_cli.cli_common import EXIT_FAILED, InputFile, check_distinct, check_outputs, fail, limit_options
 from flightsim_cli.limits import PARQUET_BYTES, Limits
 
 SUFFIXES = {"csv": ".csv", "parquet": ".parquet", "kml": ".kml", "acmi": ".acmi"}  # format -> the default suffix
 FORMATS = tuple(SUFFIXES)
 START = "1970-01-01T00:00:00Z"  # the log's time 0 by default: MCAP's log time 0 (the Unix epoch), Foxglove's too
-# write errors that are the output path's fault (bad input, exit 2) rather than the machine's (exit 1)
-PATH_ERRORS = frozenset({errno.EACCES, errno.EPERM, errno.ENOENT, errno.ENOTDIR, errno.EISDIR, errno.EROFS})
 
 
 class UtcTime(click.ParamType):
@@ -95,7 +94,7 @@ def export(log: Path, export_format: str | None, output: Path | None, start_time
     except (LogError, ExportError) as error:
         fail(str(error))
     except OSError as error:
-        fail(f"cannot write {target}: {error.strerror or error}", 2 if error.errno in PATH_ERRORS else EXIT_FAILED)
+        fail(write_failure(error, "", target), EXIT_FAILED)
     click.echo(f"{chosen}: {target}")
 
 

@@ -191,6 +191,13 @@ def flight_track(log: Path, flight: LoggedFlight, start: datetime) -> Track:
             f"{log}: starting at {utc_text(start, 0)}, the flight would end after the year 9999"
         ) from error
     latitude, longitude, _ = geodetic_position(east, north, altitude, origin)
+    off_map = ~(np.isfinite(latitude) & np.isfinite(longitude))
+    if off_map.any():
+        first = int(np.argmax(off_map))
+        raise ExportError(
+            f"{log}: the sample at t = {times_ns[first] / NS_PER_S:.9g} s is too far from the origin to have a "
+            f"latitude and longitude (east {east[first]:.6g} m, north {north[first]:.6g} m, up {altitude[first]:.6g} m)"
+        )
     meta = flight.metadata.get(METADATA_NAME, {})
     return Track(
         name=meta.get("scenario", log.stem),

@@ -279,8 +279,10 @@ def geodetic_position(
 
     ``origin`` is the world origin's latitude, longitude (deg) and height (m); the flat world is its ENU
     tangent plane (``pymap3d.enu2geodetic``). The one conversion from the world to the map (exports use it too).
+    A position too far for that arithmetic (its squares overflow) has NaN for its fix, without a warning.
     """
-    fix = pymap3d.enu2geodetic(east_m, north_m, up_m, *origin, deg=True)
+    with np.errstate(all="ignore"):  # a position beyond the ellipsoid's arithmetic (1e300 m) has no fix: NaN
+        fix = pymap3d.enu2geodetic(east_m, north_m, up_m, *origin, deg=True)
     latitude, longitude, height = (np.reshape(value, len(east_m)) for value in fix)
     return latitude, longitude, height
 
@@ -669,7 +671,15 @@ def _check_integrity(path: Path, data: bytes) -> None:
         length, data_crc = struct.unpack_from("<QI", data, data_end + 1)
         if length == 4 and data_crc and zlib.crc32(memoryview(data)[:data_end]) != data_crc:
             raise LogError(path, "corrupt MCAP file: the data section's CRC does not match")
-    declared = declared_chunk_bytes(io.BytesIO(data))
+    headers = list(chunk_headers(io.BytesIO(data)))
+    unknown = sorted({name for _, name in headers} - CHUNK_COMPRESSIONS)
+    if unknown:
+        raise LogError(
+            path,
+            f"corrupt MCAP file: a chunk's compression is {unknown[0].decode('utf-8', 'replace')!r}, not one of "
+            "MCAP's: '' (none), 'zstd', 'lz4'",
+        )
+    declared = sum(size for size, _ in headers)
     if declared > max(MIN_BOMB_BYTES, MAX_EXPANSION * len(data)):
         raise LogError(
             path,
@@ -678,30 +688,37 @@ def _check_integrity(path: Path, data: bytes) -> None:
         )
 
 
+CHUNK_COMPRESSIONS = frozenset({b"", b"zstd", b"lz4"})  # the MCAP specification's (mcap reads others as none)
 MAX_EXPANSION = 100  # a flightsim log's chunks decompress to a few times its size; 100x is a decompression bomb
 MIN_BOMB_BYTES = 64 * 1_000_000  # below this, a chunk is read whatever its ratio (a log of constant values)
 
 
-def declared_chunk_bytes(stream: IO[bytes]) -> int:
-    """The decompressed sizes (bytes) that an MCAP file's chunk records declare, read from their headers only.
+def chunk_headers(stream: IO[bytes]) -> Iterator[tuple[int, bytes]]:
+    """The decompressed size (bytes) and the compression of each chunk record of an MCAP file, from its header.
 
     ``stream`` is at the file's start; the records are walked by their lengths, each chunk's header read and
     its body skipped, so a small file declaring gigabytes (a decompression bomb) is known before it is read.
+    A compression name longer than any the MCAP specification knows is given cut to its first 64 bytes.
     """
-    total = 0
     stream.seek(len(MCAP0_MAGIC))
     while len(head := stream.read(9)) == 9:
         opcode, length = struct.unpack("<BQ", head)
         if opcode == Opcode.FOOTER:
             break
         if opcode == Opcode.CHUNK:
-            sizes = stream.read(24)  # start and end times, then the uncompressed size
-            if len(sizes) < 24:
+            header = stream.read(32)  # start and end times, the uncompressed size and CRC, the name's length
+            if len(header) < 32:
                 break
-            total += struct.unpack_from("<Q", sizes, 16)[0]
-            length -= 24
+            size, name_length = struct.unpack_from("<Q4xI", header, 16)
+            name = stream.read(min(name_length, 64))
+            yield size, name
+            length -= 32 + len(name)
         stream.seek(length, io.SEEK_CUR)
-    return total
+
+
+def declared_chunk_bytes(stream: IO[bytes]) -> int:
+    """The decompressed sizes (bytes) that an MCAP file's chunk records declare (:func:`chunk_headers`)."""
+    return sum(size for size, _ in chunk_headers(stream))
 
 
 def _read_indexed(data: bytes) -> _Contents | None:

@@ -19,6 +19,7 @@ for each other rather than change each other's style. Separate processes are ind
 from __future__ import annotations
 
 import contextlib
+import errno
 import math
 import threading
 from collections.abc import Callable, Iterator, Sequence
@@ -294,11 +295,45 @@ def _figure_style() -> Iterator[None]:
         yield
 
 
+DRAWABLE_MAX = 1e300  # |value| beyond which matplotlib cannot scale an axis (its span and margins overflow)
+
+
+class FigureError(OSError):
+    """A figure not written, since its data cannot be drawn (values beyond :data:`DRAWABLE_MAX`).
+
+    An ``OSError`` (``ERANGE``, naming the file): every command reports it as it reports an output it could
+    not write, and nothing is written.
+    """
+
+
+def _check_drawable(path: Path, figure: Figure) -> None:
+    """Raise :class:`FigureError` if an axes of ``figure`` holds data beyond +-:data:`DRAWABLE_MAX`.
+
+    Near the largest float, matplotlib's axis limits, margins and ticks overflow: it raises deep inside its
+    drawing, or warns and draws nonsense. Empty axes (limits +-inf) are not data.
+    """
+    for axis in figure.axes:
+        points = axis.dataLim.get_points().ravel()
+        finite = points[np.isfinite(points)]
+        if finite.size and np.abs(finite).max() > DRAWABLE_MAX:
+            panel = axis.get_title() or axis.get_ylabel() or "a panel"
+            reason = (
+                f"{panel!r} would reach {np.abs(finite).max():.3g}, beyond +-{DRAWABLE_MAX:g}, which matplotlib "
+                "cannot scale an axis to"
+            )
+            raise FigureError(errno.ERANGE, reason, str(path))
+
+
 def _render(path: Path, build: Callable[[], Figure]) -> None:
-    """Save the figure ``build`` makes to ``path`` atomically, in the format of its suffix (checked first)."""
+    """Save the figure ``build`` makes to ``path`` atomically, in the format of its suffix (checked first).
+
+    Raises :class:`FigureError`, before anything is written, for data it cannot draw (:func:`_check_drawable`).
+    """
     fmt = figure_format(path)
     with _figure_style():
-        figure = build()
+        with np.errstate(all="ignore"):  # an overflow to inf is not drawn, or refused just below
+            figure = build()
+        _check_drawable(path, figure)
         with atomic_output(path) as stream:
             figure.savefig(stream, format=fmt, dpi=PNG_DPI, metadata=_METADATA[fmt])
 

@@ -33,7 +33,7 @@ from typing import Any, Literal
 
 import numpy as np
 
-from flightsim_cli.atomic_files import atomic_output
+from flightsim_cli.atomic_files import atomic_output, write_failure
 from flightsim_cli.compare import Comparison, ComparisonError, compare_trajectories, comparison_dict, junit_cases
 from flightsim_cli.core.simulation import SimulationDivergedError
 from flightsim_cli.interruption import HANDLED
@@ -130,7 +130,7 @@ def _run_and_judge(task: Task) -> Outcome:
     except SimulationDivergedError as error:
         return replace(base, status="diverged", detail=f"{error}; no log written")
     except OSError as error:
-        return replace(base, detail=f"cannot write the log: {error}")
+        return replace(base, detail=write_failure(error, "the log"))
     if outcome.result.termination == "interrupted" or outcome.log_path is None:
         raise KeyboardInterrupt  # the run was stopped by Ctrl-C: nothing to compare
     judged = _judge(replace(base, candidate=outcome.log_path), task.tolerances)
@@ -249,7 +249,7 @@ def _update(outcome: Outcome) -> Outcome:
             with atomic_output(outcome.baseline) as stream:
                 stream.write(data)
         except OSError as error:
-            return replace(outcome, action="none", status="not_written", detail=f"cannot write the baseline: {error}")
+            return replace(outcome, action="none", status="not_written", detail=write_failure(error, "the baseline"))
     return replace(outcome, action=action)
 
 

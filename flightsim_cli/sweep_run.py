@@ -18,7 +18,7 @@ from typing import Any, TypeVar
 import click
 
 from flightsim_cli import interruption
-from flightsim_cli.atomic_files import atomic_output, folder_problem, output_problem
+from flightsim_cli.atomic_files import atomic_output, folder_problem, output_problem, write_failure
 from flightsim_cli.cli_common import EXIT_FAILED, check_outputs, fail
 from flightsim_cli.file_names import name_problem, one_line, shown_name
 from flightsim_cli.interruption import stopped
@@ -381,7 +381,7 @@ def _write_tables(csv_path: Path, parquet_path: Path, table: SweepTable) -> None
         write_csv(csv_path, table)
         write_parquet(parquet_path, arrow)
     except OSError as error:
-        fail(f"cannot write the sweep's table: {error}", EXIT_FAILED)
+        fail(write_failure(error, "the sweep's table"), EXIT_FAILED)
 
 
 def _figure(path: Path, plan: SweepPlan, runs: SweepRuns, table: SweepTable, outcome: str) -> None:
@@ -396,7 +396,7 @@ def _figure(path: Path, plan: SweepPlan, runs: SweepRuns, table: SweepTable, out
     try:
         sweep_figure(path, (outcome, numeric(table.column(outcome))), varied, drawn=bool(plan.draws), title=title)
     except OSError as error:
-        fail(f"cannot write the figure: {error}", EXIT_FAILED)
+        fail(write_failure(error, "the figure", path), EXIT_FAILED)
 
 
 def _write_run(runs: SweepRuns, run: int, run_dir: Path, limits: Limits) -> Path | str | None:
@@ -420,7 +420,7 @@ def _write_run(runs: SweepRuns, run: int, run_dir: Path, limits: Limits) -> Path
     except InputFileError as error:  # checked before (_own_file_problems): its preset changed since
         fail(f"run {run} cannot be flown from a file of its own: {one_line(str(error))}")
     except OSError as error:
-        fail(f"{scenario_path}: cannot write it or its log: {error}", EXIT_FAILED)
+        fail(f"run {run}: {write_failure(error, 'its scenario file or log', scenario_path)}", EXIT_FAILED)
     return outcome.log_path
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import errno
 import json
 import os
 import signal
@@ -91,6 +92,14 @@ def test_plot_format_option(tmp_path: Path, fmt: str) -> None:
     assert [p.name for p in tmp_path.iterdir()] == [f"level.{fmt}"]
 
 
+def test_plot_to_a_format_it_cannot_write_names_the_file_once_before_reading_the_log(tmp_path: Path) -> None:
+    target = tmp_path / "p.jpg"
+    result = invoke("plot", tmp_path / "missing.mcap", "-o", target)  # the suffix is checked first
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr == f"error: {target}: cannot write a figure as '.jpg'; use one of .png, .svg, .pdf\n"
+    assert list(tmp_path.iterdir()) == []
+
+
 def test_bad_scenario_exit_2_with_file_line_field(write_scenario: WriteScenario, tmp_path: Path) -> None:
     path = write_scenario(MINIMAL_SCENARIO.replace("mass: 1000 kg", "mass: -1 kg"))
     result = invoke("run", path, "-o", tmp_path / "out")
@@ -134,26 +143,52 @@ def test_diverging_run_exit_1_keeps_earlier_outputs(write_scenario: WriteScenari
     assert {p.name: p.read_bytes() for p in out.iterdir()} == before
 
 
-def test_unwritable_output_folder_is_one_line_naming_the_destination(tmp_path: Path) -> None:
+def test_an_output_folder_under_a_file_is_refused_before_the_run(tmp_path: Path) -> None:
     (tmp_path / "a-file").write_text("not a folder")
     out = tmp_path / "a-file" / "out"
     result = invoke("run", SCENARIOS / "level.yaml", "-o", out)
-    assert result.exit_code == 1, describe(result)
+    assert result.exit_code == 2, describe(result)
     assert result.stderr.strip().splitlines() == [
-        f"error: {SCENARIOS / 'level.yaml'}: cannot write outputs: [Errno 20] Not a directory: '{out / 'level.mcap'}'"
+        f"error: {out / 'level.mcap'}: is inside {tmp_path / 'a-file'}, which is not a folder"
     ]
+    assert "scenario" not in result.stdout  # refused before flying: no summary
 
 
-def test_unwritable_summary_and_figure_are_one_line_errors(tmp_path: Path) -> None:
+def test_a_summary_or_figure_whose_folder_is_a_file_is_refused_before_any_work(tmp_path: Path) -> None:
     blocker = tmp_path / "a-file"
     blocker.write_text("not a folder")
     result = invoke("run", SCENARIOS / "level.yaml", "-o", tmp_path / "out", "-q", "--summary-json", blocker / "s.json")
-    assert result.exit_code == 1, describe(result)
-    assert result.stderr == f"error: cannot write the summary: [Errno 20] Not a directory: '{blocker}'\n"
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr == f"error: {blocker / 's.json'}: cannot be written: its folder {blocker} is not a folder\n"
+    assert not (tmp_path / "out").exists()
+    assert invoke("run", SCENARIOS / "level.yaml", "-o", tmp_path / "out", "-q", "--no-plot").exit_code == 0
     result = invoke("plot", tmp_path / "out" / "level.mcap", "-o", blocker / "level.png")
-    assert result.exit_code == 1, describe(result)
-    assert result.stderr == f"error: cannot write the figure: [Errno 20] Not a directory: '{blocker}'\n"
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr == f"error: {blocker / 'level.png'}: cannot be written: its folder {blocker} is not a folder\n"
     assert blocker.read_text() == "not a folder"
+
+
+def test_an_output_that_fails_when_written_is_one_line_with_the_systems_reason_exit_1(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from flightsim_cli import summary
+
+    def denied(path: Path, _summaries: object) -> None:
+        raise PermissionError(errno.EACCES, os.strerror(errno.EACCES), str(path))
+
+    monkeypatch.setattr(summary, "write_summary_json", denied)
+    target = tmp_path / "s.json"
+    result = invoke("run", SCENARIOS / "level.yaml", "-o", tmp_path / "o", "-q", "--no-plot", "--summary-json", target)
+    assert result.exit_code == 1, describe(result)
+    assert result.stderr == f"error: cannot write the summary {target}: Permission denied\n"  # no [Errno 13]
+
+
+def test_a_file_name_too_long_for_the_system_is_refused_before_any_work(tmp_path: Path) -> None:
+    long_name = tmp_path / ("a" * 256 + ".json")
+    result = invoke("run", SCENARIOS / "level.yaml", "-o", tmp_path / "out", "--summary-json", long_name)
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr == f"error: {long_name}: its file name is too long for this system\n"
+    assert not (tmp_path / "out").exists()
 
 
 def test_check_command(write_scenario: WriteScenario) -> None:

@@ -366,7 +366,7 @@ def test_bad_input_is_one_line_exit_2_and_writes_nothing(
     ("make_output", "message"),
     [
         (lambda tmp: tmp, "is a folder; give a file name"),
-        (lambda tmp: _text_file(tmp / "file") / "export.csv", "Not a directory"),
+        (lambda tmp: _text_file(tmp / "file") / "export.csv", "is not a folder"),
         (lambda _tmp: BASELINE, "is an input of this command"),
     ],
     ids=["folder", "under a file", "the log"],

@@ -8,7 +8,9 @@ options around logs: a --start-time outside the years 1 to 9999 in UTC, a tolera
 from __future__ import annotations
 
 import io
+import math
 import struct
+import warnings
 import zlib
 from pathlib import Path
 
@@ -125,3 +127,90 @@ def test_a_log_whose_chunks_declare_more_than_the_memory_limit_is_refused_before
     limit = "its chunks hold 600 MB decompressed, more than the limit 500 MB (--max-memory)"
     assert result.stderr == f"error: {tmp_path / 'bomb.mcap'}: {limit}\n"
     assert not (tmp_path / "bomb.csv").exists()
+
+
+def zero_data_crc(data: bytearray) -> None:
+    """Zero the data section's CRC (the DataEnd record's): a reader then checks each chunk's own CRC only."""
+    footer = len(data) - len(mcap_log.MCAP0_MAGIC) - mcap_log._FOOTER_BYTES
+    summary_start = struct.unpack_from("<Q", data, footer + 9)[0] or footer
+    data_end = summary_start - mcap_log._DATA_END_BYTES
+    assert data[data_end] == mcap_log.Opcode.DATA_END
+    struct.pack_into("<I", data, data_end + 9, 0)
+
+
+@pytest.mark.parametrize(("name", "refused"), [(b"zstd", False), (b"zstx", True), (b"ZSTD", True)])
+def test_a_chunk_of_a_compression_mcap_does_not_know_is_refused_not_read_as_none(
+    tmp_path: Path, name: bytes, refused: bool
+) -> None:
+    log = write_trajectory_log(tmp_path / "log.mcap", flat_trajectory([0.0, 1.0, 2.0], altitude_m=[1.0, 2.0, 3.0]))
+    data = bytearray(log.read_bytes())
+    at = chunk_header_at(bytes(data)) + 8 + 4  # past the uncompressed size and CRC: the compression's length
+    assert data[at : at + 8] == struct.pack("<I", 4) + b"zstd"
+    data[at + 4 : at + 8] = name
+    struct.pack_into("<I", data, at - 4, 0)  # the chunk's CRC zeroed, as a hostile file would
+    zero_data_crc(data)
+    (tmp_path / "odd.mcap").write_bytes(bytes(data))
+    assert [n for _, n in mcap_log.chunk_headers(io.BytesIO(bytes(data)))] == [name]
+    result = invoke("export", tmp_path / "odd.mcap", "--to", "csv", "-o", tmp_path / "odd.csv")
+    if refused:  # the mcap package would take its bytes for uncompressed ones and lose every message
+        assert result.exit_code == 2, describe(result)
+        expected = f"corrupt MCAP file: a chunk's compression is {name.decode()!r}, not one of MCAP's"
+        assert result.stderr.startswith(f"error: {tmp_path / 'odd.mcap'}: {expected}"), result.stderr
+        assert not (tmp_path / "odd.csv").exists()
+    else:
+        assert result.exit_code == 0, describe(result)
+        assert (tmp_path / "odd.csv").read_text().count("\n") == 4  # the header and the 3 samples
+
+
+@pytest.mark.parametrize("east_m", [1e300, -1e300])
+def test_a_position_too_far_for_a_latitude_is_refused_by_the_map_formats_without_warnings(
+    tmp_path: Path, east_m: float
+) -> None:
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # its /gps fix is NaN, and numpy's overflow is not printed
+        log = write_trajectory_log(tmp_path / "far.mcap", flat_trajectory([0.0, 1.0, 2.0], east_m=[0.0, 1e6, east_m]))
+    for export_format in ("kml", "acmi"):
+        result = invoke("export", log, "--to", export_format)
+        assert result.exit_code == 2, describe(result)
+        assert result.stderr == (
+            f"error: {log}: the sample at t = 2 s is too far from the origin to have a latitude and longitude "
+            f"(east {east_m:.6g} m, north 0 m, up 0 m)\n"
+        )
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["far.mcap"]
+    assert invoke("export", log, "--to", "csv").exit_code == 0  # the tables keep it as it is
+
+
+@pytest.mark.parametrize(("altitude_m", "drawn"), [(1e300, True), (1.1e300, False), (1.7e308, False)])
+def test_values_matplotlib_cannot_scale_an_axis_to_are_refused_before_the_figure_is_written(
+    tmp_path: Path, altitude_m: float, drawn: bool
+) -> None:
+    trajectory = flat_trajectory([0.0, 1.0, 2.0], altitude_m=[0.0, 1.0, altitude_m])
+    log = write_trajectory_log(tmp_path / "tall.mcap", trajectory)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no RuntimeWarning of numpy or matplotlib either
+        result = invoke("plot", log, "-o", tmp_path / "tall.png")
+    if drawn:  # just inside DRAWABLE_MAX
+        assert result.exit_code == 0, describe(result)
+        assert (tmp_path / "tall.png").read_bytes().startswith(b"\x89PNG")
+        return
+    assert result.exit_code == 1, describe(result)  # an output not written
+    assert result.stderr == (
+        f"error: cannot write the figure {tmp_path / 'tall.png'}: 'altitude' would reach {altitude_m:.3g}, "
+        "beyond +-1e+300, which matplotlib cannot scale an axis to\n"
+    )
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["tall.mcap"]
+    result = invoke("compare", log, log, "--plot", tmp_path / "c.png")
+    assert result.exit_code == 1, describe(result)
+    assert "cannot write the figure" in result.stderr
+    assert "would reach" in result.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["tall.mcap"]
+
+
+def test_the_rms_of_differences_whose_squares_overflow_is_their_rms_not_inf() -> None:
+    from flightsim_cli.compare import root_mean_square
+
+    assert root_mean_square(np.array([3e200, 4e200])) == pytest.approx(math.sqrt(12.5) * 1e200, rel=1e-15)
+    ordinary = np.array([0.1, 0.25, 3.0])
+    assert root_mean_square(ordinary) == float(np.sqrt(np.mean(np.square(ordinary))))  # the plain formula's bits
+    assert root_mean_square(np.array([1.0, np.inf])) == math.inf
+    assert math.isnan(root_mean_square(np.array([1.0, np.nan])))

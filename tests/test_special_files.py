@@ -228,14 +228,14 @@ ROWS = [
     Row("plot-link-fifo-pdf", plot_args, "special/f.pdf", "link-fifo", 0, written=b"%PDF-"),
     Row("plot-block", plot_args, "special/f.png", "block", 2, ("is a block device",)),
     # flightsim compare --json, --junit, --plot
-    Row("compare-json-dev-full", compare_args("--json"), "", "dev-full", 1, ("/dev/full: cannot be written", ENOSPC)),
+    Row("compare-json-dev-full", compare_args("--json"), "", "dev-full", 1, ("cannot write /dev/full", ENOSPC)),
     Row("compare-json-socket", compare_args("--json"), "special/c.json", "socket", 2, ("is a socket",)),
     Row("compare-junit-fifo", compare_args("--junit"), "special/c.xml", "fifo", 0, written=b"<?xml"),
     Row("compare-junit-link-full", compare_args("--junit"), "special/c.xml", "link-full", 1, (ENOSPC,)),
     Row("compare-plot-link-null", compare_args("--plot"), "special/c.png", "link-null", 2, ("not a regular file",)),
     Row("compare-plot-fifo", compare_args("--plot"), "special/c.png", "fifo", 2, ("second figure beside it",)),
     # flightsim regress: --json, --junit, the new logs in -o, the baselines
-    Row("regress-json-dev-full", regress_args("--json", "{target}"), "", "dev-full", 1, ("cannot be written", ENOSPC)),
+    Row("regress-json-dev-full", regress_args("--json", "{target}"), "", "dev-full", 1, ("cannot write", ENOSPC)),
     Row("regress-junit-fifo", regress_args("--junit", "{target}"), "special/r.xml", "fifo", 0, written=b"<?xml"),
     Row("regress-junit-block", regress_args("--junit", "{target}"), "special/r.xml", "block", 2, ("block device",)),
     Row("regress-log-link-null", regress_args(), "out/a.mcap", "link-null", 2, ("reads each new log back",)),

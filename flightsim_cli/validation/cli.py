@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING
 import click
 
 from flightsim_cli import interruption
+from flightsim_cli.atomic_files import write_failure
 from flightsim_cli.cli_common import (
     EXIT_FAILED,
     bad_input,
@@ -115,7 +116,7 @@ def write_outputs(
             write_results_json(json_file, suite)
             written.append(json_file)
     except OSError as error:
-        fail(f"cannot write {error.filename or 'an output'}: {error.strerror or error}", EXIT_FAILED)
+        fail(write_failure(error, "" if error.filename else "an output"), EXIT_FAILED)
     except ValueError as error:
         fail(f"cannot write the outputs: {error}", EXIT_FAILED)
     return written
