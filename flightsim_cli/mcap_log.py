@@ -60,9 +60,7 @@ import zstandard
 from google.protobuf import descriptor_pb2
 from mcap.exceptions import McapError
 from mcap.opcode import Opcode
-from mcap.reader import SeekingReader
 from mcap.records import Attachment, Channel, Message, Metadata
-from mcap.stream_reader import StreamReader
 from mcap.writer import MCAP0_MAGIC
 
 from flightsim_cli import __version__
@@ -723,6 +721,8 @@ def declared_chunk_bytes(stream: IO[bytes]) -> int:
 
 def _read_indexed(data: bytes) -> _Contents | None:
     """The log through its summary and indexes; None when it has none to use."""
+    from mcap.reader import SeekingReader  # noqa: PLC0415 - the readers are imported by the commands that read
+
     reader = SeekingReader(io.BytesIO(data), validate_crcs=True)
     summary = reader.get_summary()
     if summary is None or not summary.channels or not summary.chunk_indexes or summary.statistics is None:
@@ -741,6 +741,8 @@ def _read_indexed(data: bytes) -> _Contents | None:
 
 def _read_stream(data: bytes) -> _Contents:
     """The log read from start to end (no summary), CRCs checked."""
+    from mcap.stream_reader import StreamReader  # noqa: PLC0415 - as _read_indexed's
+
     channels: dict[int, Channel] = {}
     events: list[tuple[int, bytes]] = []
     state_messages = 0
@@ -860,6 +862,8 @@ def logged_sample_count(path: Path) -> int | None:
     """
     if not Path(path).is_file():
         return None
+    from mcap.reader import SeekingReader  # noqa: PLC0415 - as _read_indexed's
+
     try:
         with Path(path).open("rb") as stream:
             summary = SeekingReader(stream, validate_crcs=False).get_summary()

@@ -111,12 +111,8 @@ def timestamp_field(field_number: int, times_ns: np.ndarray) -> tuple[np.ndarray
         varints(nanoseconds),
     ]
     content, lengths = join_ragged(parts)  # under 128 bytes: its length is one varint byte
-    field = [
-        (constant(len(seconds), key(field_number, WIRE_LEN)), np.ones(len(seconds), dtype=np.int64)),
-        (lengths.astype(np.uint8)[:, None], np.ones(len(seconds), dtype=np.int64)),
-        (content, lengths),
-    ]
-    return join_ragged(field)
+    head = np.hstack([constant(len(seconds), key(field_number, WIRE_LEN)), lengths.astype(np.uint8)[:, None]])
+    return np.hstack([head, content]), head.shape[1] + lengths  # the head's width is the same in every row
 
 
 def join_ragged(parts: Sequence[tuple[np.ndarray, np.ndarray]]) -> tuple[np.ndarray, np.ndarray]:
