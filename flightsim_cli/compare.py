@@ -309,11 +309,15 @@ def compare_field(
 
 
 def root_mean_square(values: np.ndarray) -> float:
-    """sqrt(mean(values^2)); for values whose squares overflow (beyond 1e154), the same scaled by the largest."""
-    with np.errstate(over="ignore"):
+    """sqrt(mean(values^2)); the same scaled by the largest where the squares overflow or underflow.
+
+    Beyond about 1e154 the squares overflow to inf, below about 1e-162 they underflow to 0: the plain formula
+    would report an RMS of inf or 0 for differences that are neither.
+    """
+    with np.errstate(over="ignore", under="ignore"):
         rms = float(np.sqrt(np.mean(np.square(values))))
-    if math.isinf(rms) and np.isfinite(values).all():
-        scale = float(np.max(np.abs(values)))
+    scale = float(np.max(np.abs(values))) if len(values) else 0.0
+    if (math.isinf(rms) or rms == 0.0) and math.isfinite(scale) and scale > 0.0:
         rms = scale * float(np.sqrt(np.mean(np.square(values / scale))))
     return rms
 
@@ -321,7 +325,8 @@ def root_mean_square(values: np.ndarray) -> float:
 def _ratio(numerator: np.ndarray, denominator: np.ndarray) -> np.ndarray:
     """``numerator / denominator`` (both >= 0), with x / 0 infinite for x > 0 and 0 / 0 = 0."""
     out = np.where(numerator > 0.0, np.inf, 0.0)
-    np.divide(numerator, denominator, out=out, where=denominator > 0.0)
+    with np.errstate(over="ignore"):  # 1 / 1e-320 is infinite, as it should be
+        np.divide(numerator, denominator, out=out, where=denominator > 0.0)
     return out
 
 

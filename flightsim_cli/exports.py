@@ -40,7 +40,6 @@ from __future__ import annotations
 
 import csv
 import heapq
-import re
 import xml.etree.ElementTree as ET
 from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass
@@ -61,6 +60,7 @@ from flightsim_cli.mcap_log import (
     log_origin,
     sample_times_ns,
 )
+from flightsim_cli.xml_text import xml_safe
 
 KML_NAMESPACE = "http://www.opengis.net/kml/2.2"
 GX_NAMESPACE = "http://www.google.com/kml/ext/2.2"
@@ -273,13 +273,8 @@ def _kml(tag: str) -> str:
 
 def _child(parent: ET.Element, tag: str, text: str | None = None, **attributes: str) -> ET.Element:
     element = ET.SubElement(parent, _kml(tag), attributes)
-    element.text = None if text is None else _XML_FORBIDDEN.sub(lambda m: repr(m.group())[1:-1], text)
+    element.text = None if text is None else xml_safe(text)
     return element
-
-
-# Characters XML 1.0 does not allow in a document (ElementTree writes them, and the file is then no XML): a
-# control character in a log's scenario name is written as Python writes it, \x01.
-_XML_FORBIDDEN = re.compile("[\x00-\x08\x0b\x0c\x0e-\x1f\ufffe\uffff]")
 
 
 def _positions(track: Track) -> tuple[list[float], list[float], list[float]]:
@@ -357,5 +352,8 @@ def _transform_formatter() -> Callable[[tuple[float, ...]], str]:
 
 
 def acmi_text(text: str) -> str:
-    r"""``text`` as an ACMI text property: commas escaped (``\,``), each line end escaped by a backslash."""
-    return text.replace(",", "\\,").replace("\r\n", "\n").replace("\n", "\\\n")
+    r"""``text`` as an ACMI text property: commas escaped (``\,``), each line end escaped by a backslash.
+
+    Control characters (a NUL, an ESC) are written as Python writes them (:func:`~flightsim_cli.xml_text.xml_safe`).
+    """
+    return xml_safe(text).replace(",", "\\,").replace("\r\n", "\n").replace("\n", "\\\n")

@@ -29,6 +29,7 @@ from typing import Literal
 from xml.etree import ElementTree as ET
 
 from flightsim_cli.atomic_files import atomic_output
+from flightsim_cli.xml_text import xml_safe
 
 Verdict = Literal["passed", "failure", "error"]
 
@@ -105,6 +106,9 @@ def junit_xml(suites: Sequence[JunitSuite], name: str) -> bytes:
     _counts(root, tests, sum(s.count("failure") for s in suites), sum(s.count("error") for s in suites))
     root.set("time", _seconds(sum(s.time_s for s in suites)))
     root.extend(suite_element(suite) for suite in suites)
+    for element in root.iter():  # a control character in an event's text would make the file no XML
+        element.text = None if element.text is None else xml_safe(element.text)
+        element.attrib = {name: xml_safe(value) for name, value in element.attrib.items()}
     ET.indent(root)
     return ET.tostring(root, encoding="utf-8", xml_declaration=True) + b"\n"
 

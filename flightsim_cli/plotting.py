@@ -22,6 +22,7 @@ import contextlib
 import errno
 import math
 import threading
+import warnings
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -68,7 +69,10 @@ _STYLE: dict[str, object] = {
     "grid.alpha": 0.6,
     "lines.linewidth": _LINE_WIDTH_PT,
     "axes.formatter.useoffset": False,  # 1000.2 m reads as 1000.2, not "+1e3" and 0.2
+    "text.parse_math": False,  # a $ in a scenario's name or a file name is a $, not TeX (nor an error)
 }
+# A character none of the fonts has (CJK, emoji) is drawn as a box; matplotlib's warning for each is not shown.
+_MISSING_GLYPH = r"Glyph \d+ .* missing from font"
 _STYLE_LOCK = threading.Lock()
 
 _COLUMN_UNITS: dict[str, str] = {name: unit for name, unit, _ in COLUMNS}
@@ -330,7 +334,8 @@ def _render(path: Path, build: Callable[[], Figure]) -> None:
     Raises :class:`FigureError`, before anything is written, for data it cannot draw (:func:`_check_drawable`).
     """
     fmt = figure_format(path)
-    with _figure_style():
+    with _figure_style(), warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message=_MISSING_GLYPH, category=UserWarning)
         with np.errstate(all="ignore"):  # an overflow to inf is not drawn, or refused just below
             figure = build()
         _check_drawable(path, figure)
@@ -751,15 +756,39 @@ def sweep_figure(
             figure.colorbar(points, ax=axes[0], label=name)
             axes[0].set_xlabel(x_name)
             axes[0].set_ylabel(y_name)
-        figure.subplots_adjust(left=0.08, right=0.97, bottom=0.14, top=0.84, wspace=0.3)
+        if not np.isfinite(y).any():  # every run diverged, or the outcome has no value (no ground contact)
+            axes[0].text(0.5, 0.5, f"no run has a value of {name}", transform=axes[0].transAxes, ha="center")
+        width_in = figure.get_size_inches()[0]
+        figure.subplots_adjust(left=_LEFT_IN / width_in, right=0.97, bottom=0.14, top=0.84, wspace=0.3)
         return figure
 
     _render(path, build)
 
 
+def histogram_range(values: np.ndarray, bins: int) -> tuple[float, float] | None:
+    """The range of a histogram of ``values`` (finite) in ``bins`` bins; None for numpy's, from the values.
+
+    Unless they are too close together for ``bins`` bins of finite width, such as equal values of 1e17: numpy
+    widens equal values to value +- 0.5, which is no width at all beyond about 1e16. The range is then the
+    values' centre +- 1e-9 of it (at least +- 0.5), in which every value lies.
+    """
+    if not len(values):
+        return None
+    low, high = float(np.min(values)), float(np.max(values))
+    if high - low > 8 * bins * float(np.spacing(max(abs(low), abs(high)))):
+        return None
+    centre = 0.5 * low + 0.5 * high
+    half = max(0.5, 1e-9 * abs(centre), high - centre, centre - low)
+    return centre - half, centre + half
+
+
 def _sweep_histogram(axis: Axes, name: str, values: np.ndarray) -> None:
     finite = values[np.isfinite(values)]
-    axis.hist(finite, bins=max(5, min(50, int(math.sqrt(max(len(finite), 1))))))
+    bins = max(5, min(50, int(math.sqrt(max(len(finite), 1)))))
+    span = histogram_range(finite, bins)
+    axis.hist(finite, bins=bins, range=span)
+    if span is not None:  # ticks a few units apart at 1e17: an offset, or their labels would run into each other
+        axis.ticklabel_format(axis="x", useOffset=True)
     axis.set_xlabel(name)
     axis.set_ylabel("runs")
     if len(finite):

@@ -337,7 +337,33 @@ def arrow_table(table: SweepTable) -> Any:
     """
     import pyarrow as pa  # noqa: PLC0415 - pyarrow is large: only a sweep that writes a table loads it
 
-    return pa.table({name: _arrow_array(pa, table.column(name)) for name in table.columns})
+    declared = {"run": pa.int64(), **{name: _FIGURE_TYPES[name](pa) for name in FIGURES}}
+    return pa.table(
+        {
+            name: _declared_array(pa, declared[name], table.column(name))
+            if name in declared
+            else _arrow_array(pa, table.column(name))
+            for name in table.columns
+        }
+    )
+
+
+# The Arrow type of each figure, by its type in RunSummary: the same whatever the values (a sweep in which no
+# run touches the ground, or every run diverges, still has ground_contact_time_s and steps as numbers).
+_ARROW_TYPES: dict[str, Callable[[Any], Any]] = {
+    "str": lambda pa: pa.string(),
+    "int": lambda pa: pa.int64(),
+    "float": lambda pa: pa.float64(),
+    "float | None": lambda pa: pa.float64(),
+}
+_FIGURE_TYPES = {name: _ARROW_TYPES[str(RunSummary.__dataclass_fields__[name].type)] for name in FIGURES}
+
+
+def _declared_array(pa: Any, arrow_type: Any, values: list[Any]) -> Any:
+    """``values`` (None for an empty figure) as an array of ``arrow_type``: a figure's, or the run number's."""
+    if arrow_type == pa.float64():
+        values = [None if v is None else float(v) for v in values]
+    return pa.array(values, type=arrow_type)
 
 
 def write_parquet(path: Path, arrow: Any) -> None:

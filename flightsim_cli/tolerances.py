@@ -133,8 +133,12 @@ class Tolerance:
     rel_tol: float = 0.0
 
     def allowed(self, baseline: np.ndarray) -> np.ndarray:
-        """The largest passing ``|candidate - baseline|`` at each baseline value: ``abs + rel * |baseline|``."""
-        return self.abs_tol + self.rel_tol * np.abs(baseline)
+        """The largest passing ``|candidate - baseline|`` at each baseline value: ``abs + rel * |baseline|``.
+
+        Infinite where that overflows (``rel`` 1e308 of a baseline of 10): every difference passes there.
+        """
+        with np.errstate(over="ignore"):
+            return self.abs_tol + self.rel_tol * np.abs(baseline)
 
     def describe(self, unit: str) -> str:
         """``0.01 m + 1e-06·|baseline|``, or ``0.001 deg`` without a relative part."""

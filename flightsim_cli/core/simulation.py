@@ -502,7 +502,7 @@ def build_trajectory(dynamics: Dynamics, inputs: InputSamples, time_s: np.ndarra
         "velocity_east_mps": velocity[0],
         "velocity_north_mps": velocity[1],
         "velocity_up_mps": velocity[2],
-        "speed_mps": np.sqrt(ground_speed**2 + velocity[2] ** 2),
+        "speed_mps": np.hypot(ground_speed, velocity[2]),  # no overflow of the squares (a 1e155 m/s wind)
         "ground_speed_mps": ground_speed,
         "airspeed_mps": d.airspeed_mps,
         "pitch_rad": inputs.pitch_rad,

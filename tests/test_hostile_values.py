@@ -1,0 +1,179 @@
+"""Extreme but finite values and odd text flowing into figures, tables and reports (a fuzzing from outside).
+
+Each was a traceback, a multi-line warning or a broken file: a ``$`` in a name (matplotlib read it as TeX),
+characters the font lacks, equal outcomes of 1e17 in a sweep's histogram, a wind of 1e155 m/s (the speed's
+squares overflowed), tolerances of 1e-320 and 1e308, control characters in event texts (JUnit that was not
+XML, ACMI with raw NULs), a sweep's Parquet types that followed its values, an RMS that underflowed to 0.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import textwrap
+import warnings
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import numpy as np
+import pyarrow.parquet as pq
+import pytest
+from conftest import MINIMAL_SCENARIO, describe, flat_trajectory, invoke, write_trajectory_log
+
+from flightsim_cli import plotting
+from flightsim_cli.compare import root_mean_square
+from flightsim_cli.core.trajectory import Event
+from flightsim_cli.mcap_log import read_log
+from flightsim_cli.xml_text import xml_safe
+
+
+def scenario(folder: Path, name: str, extra: str = "") -> Path:
+    """MINIMAL_SCENARIO (1 s) named ``name``, with ``extra`` YAML appended."""
+    quoted = json.dumps(name, ensure_ascii=False)  # YAML reads a JSON string; \ud83d would be a lone surrogate
+    text = MINIMAL_SCENARIO.replace("name: minimal", f"name: {quoted}").replace("duration: 10 s", "duration: 1 s")
+    path = folder / "scenario.yaml"
+    path.write_text(text + textwrap.dedent(extra), encoding="utf-8")
+    return path
+
+
+def quietly(*args: str | Path) -> object:
+    """``invoke`` with every warning an error: a command must print none (numpy's, matplotlib's)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        return invoke(*args)
+
+
+# --- text in figures ---
+
+
+def test_a_dollar_in_a_name_or_description_is_drawn_as_the_text_it_is(tmp_path: Path) -> None:
+    path = scenario(tmp_path, "a$^$b", extra='description: "x $\\\\frac{1}{0$ y"\n')
+    result = quietly("run", path, "-o", tmp_path / "out", "-q", "--plot-format", "svg")
+    assert result.exit_code == 0, describe(result)  # was matplotlib's TeX parser's traceback
+    drawn = (tmp_path / "out" / "a$^$b.svg").read_text(encoding="utf-8")  # SVG text stays text
+    assert "a$^$b: " in drawn
+    assert "x $\\frac{1}{0$ y" in drawn
+    log = tmp_path / "out" / "a$^$b.mcap"
+    assert quietly("plot", log, "-o", tmp_path / "x$^$y.png").exit_code == 0
+    assert (tmp_path / "x$^$y.png").read_bytes().startswith(b"\x89PNG")
+
+
+def test_characters_the_font_lacks_are_drawn_without_a_warning_each(tmp_path: Path) -> None:
+    path = scenario(tmp_path, "Überflug ✈ 東京 🚀")
+    result = quietly("run", path, "-o", tmp_path / "out", "-q")
+    assert result.exit_code == 0, describe(result)
+    assert result.stderr == ""
+    assert (tmp_path / "out" / "Überflug ✈ 東京 🚀.png").read_bytes().startswith(b"\x89PNG")
+
+
+# --- numbers near the ends of the floats ---
+
+
+def test_a_wind_of_1e155_gives_a_finite_speed_not_an_overflow(tmp_path: Path) -> None:
+    path = scenario(tmp_path, "gale", extra="world: {wind: {east: 1e155 m/s}}\n")
+    summary = tmp_path / "summary.json"
+    result = quietly("run", path, "-o", tmp_path / "out", "-q", "--no-plot", "--summary-json", summary)
+    assert result.exit_code == 0, describe(result)  # was a warning, then a traceback writing inf into JSON
+    final = json.loads(summary.read_text(encoding="utf-8"))["runs"][0]["final_speed_mps"]
+    trajectory = read_log(tmp_path / "out" / "gale.mcap").trajectory
+    ground = np.hypot(trajectory["velocity_east_mps"], trajectory["velocity_north_mps"])
+    assert final == pytest.approx(1e155, rel=1e-12)  # the ground speed is the wind's
+    assert trajectory["speed_mps"] == pytest.approx(np.hypot(ground, trajectory["velocity_up_mps"]), rel=1e-15)
+
+
+@pytest.mark.parametrize(("values", "degenerate"), [([1e17, 1e17, 1e17], True), ([1e140], True), ([0.0, 1.0], False)])
+def test_a_histogram_of_values_too_close_for_its_bins_gets_a_range_that_holds_them(
+    values: list[float], degenerate: bool
+) -> None:
+    data = np.array(values)
+    span = plotting.histogram_range(data, 5)
+    assert (span is not None) == degenerate
+    if span is not None:
+        counts, edges = np.histogram(data, bins=5, range=span)
+        assert counts.sum() == len(values)
+        assert np.all(np.diff(edges) > 0)  # five bins of finite width
+
+
+def test_the_histogram_range_band_is_just_its_bins_spacings() -> None:
+    value = 1e17
+    ulp = float(np.spacing(value))
+    bins = 5
+    inside = np.array([value, value + 8 * bins * ulp])  # just inside the degenerate band: ours
+    outside = np.array([value, value + 8 * bins * ulp + 16 * ulp])  # just outside: numpy's
+    assert plotting.histogram_range(inside, bins) is not None
+    assert plotting.histogram_range(outside, bins) is None
+    with pytest.raises(ValueError, match="Too many bins"):  # what numpy does with equal values of 1e17
+        np.histogram(np.array([value, value]), bins=bins)
+
+
+def test_a_monte_carlo_sweep_of_equal_outcomes_at_1e17_draws_its_histogram(tmp_path: Path) -> None:
+    base = MINIMAL_SCENARIO.replace("altitude: 1000 m", "altitude: 1e17 m").replace("duration: 10 s", "duration: 1 s")
+    (tmp_path / "base.yaml").write_text(base, encoding="utf-8")
+    sweep = tmp_path / "high.yaml"
+    sweep.write_text("scenario: base.yaml\nsamples: 3\nseed: 1\nvary: {aircraft.name: {choice: [a, b]}}\n")
+    result = quietly("sweep", sweep, "-o", tmp_path / "out", "-q")
+    assert result.exit_code == 0, describe(result)  # was numpy's "Too many bins for data range"
+    assert (tmp_path / "out" / "high.png").read_bytes().startswith(b"\x89PNG")
+
+
+@pytest.mark.parametrize("tolerance", ["speed_mps=0,1e-320", "altitude_m=0,1e308"])
+def test_extreme_tolerances_give_their_verdict_without_numpy_warnings(tmp_path: Path, tolerance: str) -> None:
+    base = write_trajectory_log(tmp_path / "a.mcap", flat_trajectory([0.0, 1.0], altitude_m=[10.0, 10.0]))
+    other = write_trajectory_log(tmp_path / "b.mcap", flat_trajectory([0.0, 1.0], altitude_m=[10.0, 11.0]))
+    result = quietly("compare", base, other, "-t", tolerance)
+    passes = tolerance.startswith("altitude_m")  # 1e308 of 10 m is infinite: the 1 m passes; speed is equal
+    assert result.exit_code == (0 if passes else 1), describe(result)
+
+
+def test_the_rms_of_differences_whose_squares_underflow_is_their_rms_not_0() -> None:
+    assert root_mean_square(np.array([3e-200, 4e-200])) == pytest.approx(math.sqrt(12.5) * 1e-200, rel=1e-15)
+    assert root_mean_square(np.zeros(3)) == 0.0
+
+
+# --- control characters in reports and exports ---
+
+CONTROL = "a\x01b\x1b[31mred\x00z"
+
+
+def test_control_characters_in_event_texts_leave_junit_xml_and_acmi_text(tmp_path: Path) -> None:
+    events = (Event(0.5, "control", CONTROL),)
+    base = write_trajectory_log(tmp_path / "a.mcap", flat_trajectory([0.0, 1.0], events, altitude_m=[1.0, 2.0]))
+    other = write_trajectory_log(tmp_path / "b.mcap", flat_trajectory([0.0, 1.0], altitude_m=[1.0, 2.0]))
+    result = invoke("compare", base, other, "--junit", tmp_path / "r.xml")
+    assert result.exit_code == 1, describe(result)  # the events differ
+    report = ET.parse(tmp_path / "r.xml").getroot()  # XML: was "not well-formed (invalid token)"
+    assert any(xml_safe(CONTROL) in (element.get("message") or "") for element in report.iter())
+    assert invoke("export", base, "--to", "acmi").exit_code == 0
+    acmi = (tmp_path / "a.acmi").read_text(encoding="utf-8")
+    assert "\x00" not in acmi
+    assert "\x1b" not in acmi
+    assert xml_safe(CONTROL) in acmi
+
+
+def test_xml_safe_writes_only_what_xml_forbids_as_escapes() -> None:
+    assert xml_safe("tab\tline\ncr\r ok é 東") == "tab\tline\ncr\r ok é 東"
+    assert xml_safe("\x00\x08\x0b\x1f\ufffe") == "\\x00\\x08\\x0b\\x1f\\ufffe"
+
+
+# --- a sweep's table ---
+
+
+def test_a_sweep_tables_parquet_types_are_its_figures_whatever_their_values(tmp_path: Path) -> None:
+    (tmp_path / "base.yaml").write_text(MINIMAL_SCENARIO.replace("duration: 10 s", "duration: 1 s"), encoding="utf-8")
+    sweep = tmp_path / "s.yaml"
+    sweep.write_text("scenario: base.yaml\nvary: {aircraft.mass: [900 kg, 1000 kg]}\n", encoding="utf-8")
+    result = invoke("sweep", sweep, "-o", tmp_path / "out", "-q", "--no-plot")
+    assert result.exit_code == 0, describe(result)
+    schema = pq.read_schema(tmp_path / "out" / "s.parquet")
+    types = {name: str(schema.field(name).type) for name in schema.names}
+    assert types["ground_contact_time_s"] == "double"  # no run touched the ground: all null, still a number
+    assert types["steps"] == "int64"
+    assert types["run"] == "int64"
+    assert types["termination"] == "string"
+    assert types["final_altitude_m"] == "double"
+
+
+def test_an_outcome_no_run_has_is_said_on_the_figure(tmp_path: Path) -> None:
+    path = tmp_path / "empty.svg"
+    plotting.sweep_figure(path, ("ground_contact_time_s", [math.nan] * 3), [], drawn=True, title="t")
+    assert "no run has a value of ground_contact_time_s" in path.read_text(encoding="utf-8")
