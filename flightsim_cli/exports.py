@@ -192,6 +192,12 @@ def flight_track(log: Path, flight: LoggedFlight, start: datetime) -> Track:
         ) from error
     latitude, longitude, _ = geodetic_position(east, north, altitude, origin)
     off_map = ~(np.isfinite(latitude) & np.isfinite(longitude))
+    origin_fix = geodetic_position(np.zeros(1), np.zeros(1), np.zeros(1), origin)
+    if off_map.any() and not (np.isfinite(origin_fix[0]).all() and np.isfinite(origin_fix[1]).all()):
+        raise ExportError(
+            f"{log}: its world origin (altitude {origin[2]:.6g} m) is too far from the ellipsoid to have a "
+            "latitude and longitude, which a map export needs"
+        )
     if off_map.any():
         first = int(np.argmax(off_map))
         raise ExportError(

@@ -1141,8 +1141,8 @@ def _read_key_command(item: Section, action: str, time_s: float, held: set[str],
 def _read_outputs(section: Section, dt_s: float) -> Outputs:
     section.check_keys(OUTPUTS)
     rate = read(section, OUTPUTS, "log_rate")
-    if math.isfinite(rate) and math.isfinite(dt_s) and rate * dt_s > 1.0 + 1e-9:
-        section.error("log_rate", f"must be at most 1/dt = {1.0 / dt_s:g} Hz, got {rate:g} Hz")
+    if math.isfinite(rate) and math.isfinite(dt_s) and rate * dt_s > 1.0 + 1e-9:  # .12g: the digits that differ
+        section.error("log_rate", f"must be at most 1/dt = {1.0 / dt_s:.12g} Hz, got {rate:.12g} Hz")
     return Outputs(
         log=read(section, OUTPUTS, "log"),
         plot=read(section, OUTPUTS, "plot"),

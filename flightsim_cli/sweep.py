@@ -37,7 +37,7 @@ from flightsim_cli.runner import flown_summary
 from flightsim_cli.scenario import Scenario, scenario_from_document
 from flightsim_cli.summary import RunSummary
 from flightsim_cli.sweep_file import SweepPlan, SweepRuns, run_errors
-from flightsim_cli.yaml_source import ConfigError, InputFileError
+from flightsim_cli.yaml_source import ConfigError, Document, InputFileError
 
 CHUNK_RUNS = 64  # runs flown between two progress reports (and kept whole when interrupted)
 DASK_CHUNK_RUNS = 512  # runs of one Dask task: each task costs the scheduler and the workers some ms of CPU, and
@@ -133,11 +133,13 @@ def build_chunk(runs: SweepRuns, chunk: range, limits: Limits, *, keep: bool = T
     scenarios: list[Scenario | None] = []
     failures: list[tuple[int, tuple[ConfigError, ...]]] = []
     steps = 0
+    base: frozenset[ConfigError] | None = None  # the base scenario's own problems, found at the first failure
     for run in chunk:
         try:
             scenario = scenario_from_document(runs.document(run), limits, plot=False, logged=False)
         except InputFileError as error:
-            failures.append((run, tuple(run_errors(runs, run, error))))
+            base = base_problems(runs, limits) if base is None else base
+            failures.append((run, tuple(run_errors(runs, run, error, base))))
             scenarios.append(None)
         else:
             refused = jsbsim_refusal(runs, scenario)
@@ -183,16 +185,28 @@ def chunk_report(built: BuiltChunk) -> ChunkReport:
     return built.report
 
 
+def base_problems(runs: SweepRuns, limits: Limits) -> frozenset[ConfigError]:
+    """The problems of the sweep's base scenario as it is written (none if it is valid by itself)."""
+    base = runs.plan.base
+    try:  # a copy: the loader adds its problems to the document's list
+        scenario_from_document(Document(base.path, base.text, base.data, base.lines), limits, plot=False, logged=False)
+    except InputFileError as error:
+        return frozenset(error.errors)
+    return frozenset()
+
+
 def raise_failures(runs: SweepRuns, reports: Sequence[ChunkReport]) -> None:
     """Raise :class:`InputFileError` if a run failed.
 
     The error holds the problems of the first :data:`MAX_REPORTED_RUNS` failing runs (in run order), then a
-    line counting the others.
+    line counting the others; a problem of the base scenario itself (every run's) is given once.
     """
     failures = [failure for report in reports for failure in report.failures]
     if not failures:
         return
-    problems = [problem for _, run_problems in failures[:MAX_REPORTED_RUNS] for problem in run_problems]
+    problems = list(
+        dict.fromkeys(problem for _, run_problems in failures[:MAX_REPORTED_RUNS] for problem in run_problems)
+    )
     if len(failures) > MAX_REPORTED_RUNS:
         more = f"{len(failures) - MAX_REPORTED_RUNS} more of the {len(runs.inserted)} runs fail too"
         problems.append(ConfigError(str(runs.plan.path), 1, "vary", more))

@@ -468,14 +468,21 @@ def _shown(value: Any) -> str:
     return repr(value) if isinstance(value, str) else f"{value:.6g}" if isinstance(value, float) else str(value)
 
 
-def run_errors(runs: SweepRuns, run: int, error: InputFileError) -> Iterator[ConfigError]:
+def run_errors(
+    runs: SweepRuns, run: int, error: InputFileError, base: frozenset[ConfigError] = frozenset()
+) -> Iterator[ConfigError]:
     """The problems of run ``run``'s scenario as problems of the sweep file, at the ``vary`` entry to blame.
 
-    An error at a varied field (or inside it) is that entry's; any other is put at the first entry, since
-    it is the combination that fails. Each says the run, its values and the base file's own message.
+    An error at a varied field (or inside it) is that entry's; a problem of ``base`` (the base scenario's
+    own, as it is written) stays the base file's, since no varied value causes it; any other is put at the
+    first entry, since it is the combination that fails. Each says the run, its values and the base file's
+    own message.
     """
     plan = runs.plan
     for problem in error.errors:
+        if problem in base and not any(problem.field.startswith(v.written) for v in plan.variations):
+            yield problem
+            continue
         blamed = next((v for v in plan.variations if problem.field.startswith(v.written)), plan.variations[0])
         yield ConfigError(
             str(plan.path),

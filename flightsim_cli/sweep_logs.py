@@ -102,6 +102,21 @@ def chosen_runs(items: Sequence[LogItem], table: SweepTable) -> list[int]:
     return runs
 
 
+def unmatched(items: Sequence[LogItem], table: SweepTable) -> list[str]:
+    """Why each pick of ``items`` chooses no run of ``table`` (a phrase after the pick), for a note to the user.
+
+    Not an error: ``termination=diverged`` choosing nothing is good news.
+    """
+    notes = []
+    for item in items:
+        if isinstance(item, Pick) and not picked(item, table):
+            if item.kind == "equals":
+                notes.append(f"{item.text!r}: no run has {item.column} = {item.value}")
+            else:
+                notes.append(f"{item.text!r}: no run has a number in {item.column}")
+    return notes
+
+
 def picked(pick: Pick, table: SweepTable) -> list[int]:
     """The runs of ``table`` that ``pick`` chooses (none if no run has a number in its column)."""
     pairs = list(zip(table.column("run"), table.column(pick.column), strict=True))

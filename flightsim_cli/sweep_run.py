@@ -45,7 +45,7 @@ from flightsim_cli.sweep import (
     write_parquet,
 )
 from flightsim_cli.sweep_file import SweepPlan, SweepRuns, expand, load_sweep
-from flightsim_cli.sweep_logs import LogItem, LogsError, chosen_runs, numbered_runs, parse_logs
+from flightsim_cli.sweep_logs import LogItem, LogsError, chosen_runs, numbered_runs, parse_logs, unmatched
 from flightsim_cli.yaml_source import InputFileError, parse_document
 
 _ENDINGS = {"duration": "flew the duration", "ground_contact": "reached the ground", "diverged": "diverged"}
@@ -102,6 +102,8 @@ def run_sweep(
     if not no_plot:
         _figure(paths["figure"], plan, runs, table, outcome)
     chosen = _chosen(sweep_file, logs, items, table, limits, paths["csv"])
+    for note in [] if quiet else unmatched(items, table):
+        click.echo(f"note: {sweep_file}: --logs {note}, so it writes no log", err=True)
     _check_chosen(sweep_file, logs, runs, [k for k in chosen if k not in logged], run_dir, limits, paths["csv"])
     written = {k: _write_run(runs, k, run_dir, limits) for k in chosen}
     if not quiet:

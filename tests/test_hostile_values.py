@@ -177,3 +177,59 @@ def test_an_outcome_no_run_has_is_said_on_the_figure(tmp_path: Path) -> None:
     path = tmp_path / "empty.svg"
     plotting.sweep_figure(path, ("ground_contact_time_s", [math.nan] * 3), [], drawn=True, title="t")
     assert "no run has a value of ground_contact_time_s" in path.read_text(encoding="utf-8")
+
+
+# --- messages that named the wrong thing, or nothing ---
+
+BASE = MINIMAL_SCENARIO.replace("duration: 10 s", "duration: 1 s")
+
+
+def test_a_logs_pick_that_chooses_no_run_says_so_and_is_not_an_error(tmp_path: Path) -> None:
+    (tmp_path / "base.yaml").write_text(BASE, encoding="utf-8")
+    sweep = tmp_path / "s.yaml"
+    sweep.write_text("scenario: base.yaml\nvary: {aircraft.mass: [900 kg, 1000 kg]}\n", encoding="utf-8")
+    result = invoke("sweep", sweep, "-o", tmp_path / "out", "--no-plot", "--logs", "min:ground_contact_time_s,0")
+    assert result.exit_code == 0, describe(result)  # no run touched the ground: nothing to log, which is no error
+    assert result.stderr == (
+        f"note: {sweep}: --logs 'min:ground_contact_time_s': no run has a number in ground_contact_time_s, "
+        "so it writes no log\n"
+    )
+    assert sorted(p.name for p in (tmp_path / "out" / "s-runs").iterdir()) == ["s-0.mcap", "s-0.yaml"]
+    quiet = invoke("sweep", sweep, "-o", tmp_path / "out", "--no-plot", "-q", "--logs", "termination=diverged")
+    assert quiet.exit_code == 0, describe(quiet)
+    assert quiet.stderr == ""  # -q: errors only
+
+
+def test_a_sweep_whose_base_is_invalid_by_itself_names_the_base_line_once(tmp_path: Path) -> None:
+    late = "controls:\n  script:\n    - {at: 5 s, thrust: 100 N}\n"
+    (tmp_path / "base.yaml").write_text(BASE + late, encoding="utf-8")
+    sweep = tmp_path / "s.yaml"
+    sweep.write_text("scenario: base.yaml\nvary: {aircraft.mass: [900 kg, 1000 kg]}\n", encoding="utf-8")
+    result = invoke("sweep", sweep, "-o", tmp_path / "out")
+    assert result.exit_code == 2, describe(result)
+    line = BASE.count("\n") + 3  # the script's command
+    expected = f"{tmp_path / 'base.yaml'}:{line}: controls.script[0].at: is after the end of the run (1 s)"
+    assert result.stderr.splitlines() == [expected]  # as `check base.yaml` says it, not at the vary entry twice
+    assert invoke("check", tmp_path / "base.yaml").stderr.splitlines() == [expected]
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_log_rate_just_past_1_over_dt_shows_the_digits_that_differ(tmp_path: Path) -> None:
+    path = scenario(tmp_path, "rate", extra="outputs: {log_rate: 100.0001 Hz}\n")
+    result = invoke("check", path)
+    assert result.exit_code == 2, describe(result)
+    assert "outputs.log_rate: must be at most 1/dt = 100 Hz, got 100.0001 Hz" in result.stderr
+
+
+def test_a_map_export_of_a_log_whose_origin_has_no_latitude_blames_the_origin(tmp_path: Path) -> None:
+    from flightsim_cli.mcap_log import write_log
+
+    log = tmp_path / "far.mcap"
+    write_log(log, flat_trajectory([0.0, 1.0]), origin_latitude_deg=0.0, origin_longitude_deg=0.0,
+              origin_altitude_m=1e200, metadata={})  # fmt: skip
+    result = invoke("export", log, "--to", "kml")
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr == (
+        f"error: {log}: its world origin (altitude 1e+200 m) is too far from the ellipsoid to have a latitude and "
+        "longitude, which a map export needs\n"
+    )
