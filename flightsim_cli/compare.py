@@ -30,6 +30,7 @@ from typing import Any
 import numpy as np
 
 from flightsim_cli.core.trajectory import Event, Trajectory
+from flightsim_cli.file_names import one_line
 from flightsim_cli.junit_report import JunitCase
 from flightsim_cli.tolerances import FIELDS, TIME_FIELD, Field, Tolerance, Tolerances
 
@@ -514,7 +515,7 @@ def describe_events(comparison: Comparison) -> list[str]:
     if not comparison.event_differences:
         within = comparison.span.time_tolerance.describe("s")
         return [f"same: {comparison.events_compared} events, times within {within}"]
-    return [f"DIFFER: {d.describe()}" for d in comparison.event_differences]
+    return [f"DIFFER: {one_line(d.describe())}" for d in comparison.event_differences]  # a log's text: no ESC
 
 
 def describe_final(comparison: Comparison) -> str:

@@ -10,6 +10,7 @@ from __future__ import annotations
 import difflib
 import functools
 import importlib.util
+import json
 import math
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -311,7 +312,7 @@ def scenario_from_document(
     model_name, model_options = _read_model(root, model)
     world_section = root.section("world")
     world, origin = _read_world(world_section)
-    aircraft, jsbsim_name = _read_aircraft(root, document, model_name, dict(model_options).get("aerodynamics", ""))
+    aircraft, jsbsim_name = _read_aircraft_once(root, document, model_name, dict(model_options).get("aerodynamics", ""))
     if model_name == "jsbsim":
         _check_jsbsim_aircraft(root, jsbsim_name)
     initial_section = root.section("initial", required=True)
@@ -608,6 +609,50 @@ def _read_turbulence(section: Section, initial: InitialState, duration_s: float)
     return DrydenTurbulence(parameters, initial.heading_rad, duration_s, step, seed)
 
 
+MAX_AIRCRAFT_READS = 64  # aircraft kept read (a few kilobytes each): a sweep's runs share one, or a few
+_AIRCRAFT_READS: dict[tuple[str, str, str, str, tuple[str, int, int] | None], tuple[Aircraft, str]] = {}
+
+
+def _read_aircraft_once(root: Section, document: Document, model_name: str, aerodynamics: str) -> tuple[Aircraft, str]:
+    """:func:`_read_aircraft`, kept for the next scenario whose aircraft is written the same way.
+
+    A sweep's runs that vary no aircraft field share their aircraft section and preset: reading it again for
+    each run took half a run's build. The key is the section's data as JSON, the model, the folder presets
+    are looked up in and the preset file's path, size and time of change, so an edited preset is read
+    again; a read that reports a problem is not kept (its messages name the lines of its file).
+    """
+    key = _aircraft_key(root, document, model_name, aerodynamics)
+    if key is not None and key in _AIRCRAFT_READS:
+        return _AIRCRAFT_READS[key]
+    problems = len(document.errors)
+    read_once = _read_aircraft(root, document, model_name, aerodynamics)
+    if key is not None and len(document.errors) == problems:
+        if len(_AIRCRAFT_READS) >= MAX_AIRCRAFT_READS:
+            _AIRCRAFT_READS.pop(next(iter(_AIRCRAFT_READS)))  # the oldest
+        _AIRCRAFT_READS[key] = read_once
+    return read_once
+
+
+def _aircraft_key(
+    root: Section, document: Document, model_name: str, aerodynamics: str
+) -> tuple[str, str, str, str, tuple[str, int, int] | None] | None:
+    """What :func:`_read_aircraft`'s result depends on, or None if it cannot be told (not kept then)."""
+    value = root.data.get("aircraft")
+    try:
+        written = json.dumps(value, sort_keys=True)  # 1000 and 1000.0, true and "true" stay apart
+    except (TypeError, ValueError):  # a YAML date, a key that is not text
+        return None
+    name = value if isinstance(value, str) else value.get("preset") if isinstance(value, dict) else None
+    preset = None
+    if name is not None:
+        found = _found_preset(name, document.path) if isinstance(name, str) else None
+        if found is None:
+            return None
+        status = found.stat()
+        preset = (str(found), status.st_mtime_ns, status.st_size)
+    return written, model_name, aerodynamics, str(document.path.parent), preset
+
+
 def _read_aircraft(root: Section, document: Document, model_name: str, aerodynamics: str) -> tuple[Aircraft, str]:
     """The aircraft mapping, or a preset name, or a mapping that starts from a preset and overrides fields.
 
@@ -821,11 +866,9 @@ def load_aircraft_preset(path: Path) -> tuple[Aircraft, str]:
 def _load_preset(section: Section, scenario_path: Path) -> Section | None:
     """The preset file's root section; its name is looked up beside the scenario, then in the shipped set."""
     name = section.string("preset")
-    candidates = [scenario_path.parent / PRESET_FOLDER / f"{name}.yaml", SHIPPED_PRESETS / f"{name}.yaml"]
-    if name.endswith((".yaml", ".yml")):
-        candidates.insert(0, scenario_path.parent / name)
-    found = next((path for path in candidates if path.is_file()), None)
+    found = _found_preset(name, scenario_path)
     if found is None:
+        candidates = _preset_candidates(name, scenario_path)
         available = sorted({p.stem for folder in {c.parent for c in candidates} for p in folder.glob("*.yaml")})
         hint = f"; available: {', '.join(available)}" if available else ""
         section.error("preset", f"no aircraft preset {name!r} (looked in {PRESET_FOLDER}/ beside the scenario){hint}")
@@ -840,6 +883,19 @@ def _load_preset(section: Section, scenario_path: Path) -> Section | None:
     # Problems inside the preset are reported against the preset file but raised with the scenario's.
     preset.errors = section.document.errors
     return root
+
+
+def _preset_candidates(name: str, scenario_path: Path) -> list[Path]:
+    """Where preset ``name`` is looked for, in order: a file beside the scenario, its presets folder, ours."""
+    candidates = [scenario_path.parent / PRESET_FOLDER / f"{name}.yaml", SHIPPED_PRESETS / f"{name}.yaml"]
+    if name.endswith((".yaml", ".yml")):
+        candidates.insert(0, scenario_path.parent / name)
+    return candidates
+
+
+def _found_preset(name: str, scenario_path: Path) -> Path | None:
+    """The file of preset ``name`` for the scenario at ``scenario_path`` (:func:`_preset_candidates`), or None."""
+    return next((path for path in _preset_candidates(name, scenario_path) if path.is_file()), None)
 
 
 def _preset_document(path: Path) -> Document:

@@ -135,12 +135,14 @@ def test_the_rms_of_differences_whose_squares_underflow_is_their_rms_not_0() -> 
 CONTROL = "a\x01b\x1b[31mred\x00z"
 
 
-def test_control_characters_in_event_texts_leave_junit_xml_and_acmi_text(tmp_path: Path) -> None:
+def test_control_characters_in_event_texts_leave_the_terminal_junit_xml_and_acmi_text(tmp_path: Path) -> None:
     events = (Event(0.5, "control", CONTROL),)
     base = write_trajectory_log(tmp_path / "a.mcap", flat_trajectory([0.0, 1.0], events, altitude_m=[1.0, 2.0]))
     other = write_trajectory_log(tmp_path / "b.mcap", flat_trajectory([0.0, 1.0], altitude_m=[1.0, 2.0]))
     result = invoke("compare", base, other, "--junit", tmp_path / "r.xml")
     assert result.exit_code == 1, describe(result)  # the events differ
+    assert "\x1b" not in result.stdout  # a log's text cannot drive the terminal
+    assert "(a\\x01b\\x1b[31mred\\x00z)" in result.stdout
     report = ET.parse(tmp_path / "r.xml").getroot()  # XML: was "not well-formed (invalid token)"
     assert any(xml_safe(CONTROL) in (element.get("message") or "") for element in report.iter())
     assert invoke("export", base, "--to", "acmi").exit_code == 0

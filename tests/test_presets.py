@@ -23,6 +23,7 @@ from flightsim_cli.core.point_mass_model import PointMassModel, trim
 from flightsim_cli.scenario import load_scenario
 from flightsim_cli.validation.calibration_report import preset_yaml
 from flightsim_cli.validation.jsbsim_calibration import AircraftCalibration
+from flightsim_cli.yaml_source import InputFileError
 from tests.conftest import SCENARIOS
 
 PRESETS = sorted(p.stem for p in (SCENARIOS / "aircraft").glob("*.yaml"))
@@ -118,3 +119,42 @@ def test_the_point_mass_turn_takes_up_the_turns_trim() -> None:
     pitch = scenario.initial.pitch_rad + 3.0 * at_five["SetPitchRate"].rate_radps  # type: ignore[attr-defined]
     assert pitch == pytest.approx(turn.pitch_rad, rel=1e-8)
     assert at_five["RampThrust"].target_n == pytest.approx(turn.thrust_n, rel=1e-8)  # type: ignore[attr-defined]
+
+
+# --- an aircraft read once for the scenarios that write it the same way (a sweep's runs) ---
+
+PRESET = "name: little\nmass: {mass}\nwing_area: 16 m^2\nlift_coefficient: 0.4\ndrag_coefficient: 0.04\n" + (
+    "frontal_area: 16 m^2\n"
+)
+SCENARIO = "name: s\nduration: 1 s\ndt: 0.01 s\naircraft: little\ninitial: {altitude: 1000 m, speed: 50 m/s}\n"
+
+
+def test_an_aircraft_written_the_same_way_is_read_once(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    from flightsim_cli import scenario as scenario_module
+
+    (tmp_path / "aircraft").mkdir()
+    (tmp_path / "aircraft" / "little.yaml").write_text(PRESET.format(mass="901 kg"), encoding="utf-8")
+    (tmp_path / "s.yaml").write_text(SCENARIO, encoding="utf-8")
+    reads = []
+    read = scenario_module._read_aircraft
+    monkeypatch.setattr(scenario_module, "_read_aircraft", lambda *args: reads.append(args) or read(*args))
+    monkeypatch.setattr(scenario_module, "_AIRCRAFT_READS", {})
+    masses = [load_scenario(tmp_path / "s.yaml").aircraft.mass_kg for _ in range(3)]
+    assert masses == [901.0] * 3
+    assert len(reads) == 1
+    (tmp_path / "aircraft" / "little.yaml").write_text(PRESET.format(mass="9020 kg"), encoding="utf-8")  # edited
+    assert load_scenario(tmp_path / "s.yaml").aircraft.mass_kg == 9020.0
+    assert len(reads) == 2
+    overridden = SCENARIO.replace("aircraft: little", "aircraft: {preset: little, mass: 800 kg}")
+    (tmp_path / "s.yaml").write_text(overridden, encoding="utf-8")
+    assert load_scenario(tmp_path / "s.yaml").aircraft.mass_kg == 800.0  # another section: read, not the kept one
+    assert len(reads) == 3
+
+
+def test_an_aircraft_read_with_a_problem_is_not_kept(tmp_path: Path) -> None:
+    (tmp_path / "aircraft").mkdir()
+    (tmp_path / "aircraft" / "little.yaml").write_text(PRESET.format(mass="-1 kg"), encoding="utf-8")
+    (tmp_path / "s.yaml").write_text(SCENARIO, encoding="utf-8")
+    for _ in range(2):  # the same message each time, naming the preset's line
+        with pytest.raises(InputFileError, match=r"little\.yaml:2: mass: must be greater than 0 kg"):
+            load_scenario(tmp_path / "s.yaml")
