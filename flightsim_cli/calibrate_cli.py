@@ -35,6 +35,21 @@ def _quantity(text: str, kind: Kind, option: str, *, zero: bool = False) -> floa
     return value
 
 
+MIN_TABLE_SPEED_STEP_KT = 1.0  # kt: a finer thrust table is thousands of trims for nothing (0.001 kt: hours)
+
+
+def _table_speed_step(text: str | None) -> float | None:
+    """``--table-speed-step`` in m/s (None: the default); exit 2 below :data:`MIN_TABLE_SPEED_STEP_KT`."""
+    from flightsim_cli.core.conversions import KT_TO_MPS  # here: --help imports no core module
+
+    if not text:
+        return None
+    step = _quantity(text, "speed", "--table-speed-step")
+    if step < MIN_TABLE_SPEED_STEP_KT * KT_TO_MPS:
+        fail(f"--table-speed-step: must be at least {MIN_TABLE_SPEED_STEP_KT:g} kt, got {text!r}")
+    return step
+
+
 def _quantities(texts: tuple[str, ...], kind: Kind, option: str, *, zero: bool = False) -> tuple[float, ...]:
     return tuple(_quantity(text, kind, option, zero=zero) for text in texts)
 
@@ -107,7 +122,7 @@ def _envelope(aircraft: str, options: Options) -> Envelope:
     table_altitudes = _quantities(options.table_altitude, "length", "--table-altitude", zero=True)
     if table_altitudes and len(set(table_altitudes)) < 2:
         fail("--table-altitude: the table needs at least two altitudes")
-    step = options.table_speed_step
+    step = _table_speed_step(options.table_speed_step)
     return replace(
         default,
         altitudes_m=altitudes or default.altitudes_m,
@@ -117,7 +132,7 @@ def _envelope(aircraft: str, options: Options) -> Envelope:
         reference=_reference(default.reference, options),
         settings={**default.settings, **_settings(options.settings)},  # the defaults' too, unless set again
         table_altitudes_m=tuple(sorted(set(table_altitudes))) or default.table_altitudes_m,
-        table_speed_step_mps=_quantity(step, "speed", "--table-speed-step") if step else default.table_speed_step_mps,
+        table_speed_step_mps=step or default.table_speed_step_mps,
     )
 
 

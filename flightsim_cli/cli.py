@@ -15,6 +15,7 @@ at their top; ``check`` reads YAML with libyaml and its units from pint's cached
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import importlib
 import json
@@ -149,6 +150,23 @@ class LazyGroup(click.Group):
     def list_commands(self, ctx: click.Context) -> list[str]:
         """Every command name, the lazy ones included."""
         return sorted({*super().list_commands(ctx), *self.lazy_commands})
+
+    def main(self, *args: Any, **kwargs: Any) -> Any:
+        """The ``main`` of click; a standard output that cannot be written (``> /dev/full``) is one line, exit 1.
+
+        click itself handles only a closed pipe. Such an error names no file (every output file's does), and
+        the standard output is then pointed at ``os.devnull``, so that the interpreter's last flush of it at
+        exit fails no more.
+        """
+        try:
+            return super().main(*args, **kwargs)
+        except OSError as error:
+            if error.filename is not None:
+                raise
+            with contextlib.suppress(OSError, ValueError):
+                os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+            click.echo(f"error: cannot write to the standard output: {error.strerror or error}", err=True)
+            raise SystemExit(EXIT_FAILED) from None
 
     def invoke(self, ctx: click.Context) -> Any:
         """Run the command; SIGTERM stops it as Ctrl-C does, with one line and exit 130 or 143 (interruption)."""

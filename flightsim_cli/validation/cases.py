@@ -95,6 +95,7 @@ MAX_ALTITUDE_M = 100_000.0 * FT_TO_M  # above any aircraft JSBSim ships that the
 GRID_ENUMERATION = 100  # a grid of at most this many times --max-cases combinations is counted less grid_exclude
 MIN_WINDOW_S = 1.0  # s: a slope or a circle needs some samples
 MAX_LATITUDE_DEG = 89.0  # deg: the local east-north frame degenerates at the poles
+MAX_LONGITUDE_DEG = 360.0  # deg: east of Greenwich, 0 to 360 or -180 to 180; beyond is no place JSBSim flies
 MIN_BANK_DEG, MAX_BANK_DEG = 5.0, 75.0  # deg: a level turn that is a turn, and that an aircraft can hold
 DEFAULT_REGRESSION_RELATIVE = 1e-4  # 0.01 %, when a case gives no regression default (runs are bit-identical)
 
@@ -467,12 +468,14 @@ def _frozen(tables: dict[str, dict[str, Tolerance]]) -> Mapping[str, Mapping[str
 
 def _suggest(value: str, options: list[str]) -> str:
     close = difflib.get_close_matches(value, options, n=1, cutoff=0.6)
+    if not options:
+        return ""
     return f"; did you mean '{close[0]}'?" if close else f"; expected one of: {', '.join(options)}"
 
 
 def _aircraft(root: Section, available: list[str]) -> str:
     name = root.string("aircraft")
-    if name and name not in available:
+    if name not in available and (name or root.has("aircraft")):  # '' is no aircraft either
         root.error("aircraft", f"JSBSim has no aircraft {name!r}{_suggest(name, available)}")
     return name
 
@@ -496,7 +499,7 @@ def _start(section: Section) -> Start:
     stations = _stations(section, loading)
     heading = section.quantity("heading", "angle", 0.0)
     latitude = _degrees(section, "latitude", limit=MAX_LATITUDE_DEG)
-    longitude = _degrees(section, "longitude", limit=math.inf)
+    longitude = _degrees(section, "longitude", limit=MAX_LONGITUDE_DEG)
     return Start(
         altitude_m=altitude,
         airspeed_mps=airspeed,
@@ -534,7 +537,9 @@ def _degrees(section: Section, key: str, *, limit: float) -> float:
     """An angle field returned in degrees (JSBSim's ``ic/lat-geod-deg`` etc.), within +-``limit`` deg."""
     radians = section.quantity(key, "angle", 0.0)
     degrees = radians / DEG_TO_RAD
-    if math.isfinite(degrees) and abs(degrees) > limit:
+    if math.isfinite(radians) and not math.isfinite(degrees):  # 1e307 (a number is radians): inf in degrees
+        section.error(key, f"must be within +-{limit:g} deg, got {radians:g} rad")
+    elif math.isfinite(degrees) and abs(degrees) > limit:
         section.error(key, f"must be within +-{limit:g} deg, got {degrees:g} deg")
     return degrees
 

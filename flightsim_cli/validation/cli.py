@@ -21,6 +21,7 @@ from flightsim_cli.atomic_files import write_failure
 from flightsim_cli.cli_common import (
     EXIT_FAILED,
     bad_input,
+    check_distinct,
     check_distinct_names,
     check_outputs,
     fail,
@@ -93,6 +94,32 @@ def check_output_paths(report: Path | None, files: list[Path | None]) -> None:
             parent = parent.parent
         if parent.exists() and not parent.is_dir():
             fail(f"{path}: {parent} is not a folder")
+
+
+def check_distinct_outputs(
+    cases: list[Case], mode: Mode, paths: list[Path], report: Path | None, files: list[Path | None], *, update: bool
+) -> None:
+    """Exit 2 before flying anything if an output is an input or another output (as ``regress`` refuses them).
+
+    The inputs are the case files and, unless ``update`` rewrites them, their reference files; the outputs
+    are ``files``, the report's files in ``report`` (its ``report.md``, each case's figures and logs) and,
+    with ``update``, the reference files, checked as any output is (a folder, a path inside a file).
+    """
+    from flightsim_cli.validation.report import REPORT_NAME, case_files, log_name
+    from flightsim_cli.validation.runner import reference_path
+
+    references = list(dict.fromkeys(reference_path(case, mode) for case in cases))
+    written: list[Path | None] = list(files)
+    if report is not None:
+        written.append(report / REPORT_NAME)
+        for case in cases:
+            written.extend(report / name for name in case_files(case).values())
+            written.extend(report / log_name(case, flight) for flight in case.flights)
+    if update:
+        check_outputs(references)
+        written.extend(references)
+    check_distinct(written, [*paths, *([] if update else references)])
+    check_outputs(written)
 
 
 def write_outputs(
@@ -197,6 +224,7 @@ def validate(
     check_output_paths(report, [junit, json_file, table])
     loaded = load_cases(paths, limits)
     mode: Mode = "replay" if replay else "prediction"
+    check_distinct_outputs(loaded, mode, paths, report, [junit, json_file, table], update=update_reference)
     references = committed_references(loaded, mode, update=update_reference)
     click.echo(f"mode: {MODE_TEXT[mode]}\n")
 
@@ -212,6 +240,8 @@ def validate(
     except KeyboardInterrupt:
         done = f"{len(shown)} of {len(loaded)} cases"
         fail(f"{stopped()} after {done}; no reference, report or other output written", interruption.exit_code())
+    except OSError as error:  # --update-reference's files (a full disk): each is written whole or not at all
+        fail(write_failure(error, "the reference results"), EXIT_FAILED)
     for path in suite.references_written:
         click.echo(f"reference written: {path}")
     started = time.perf_counter()

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import json
 import math
+import stat
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -24,6 +25,7 @@ from flightsim_cli.units import si_unit
 from flightsim_cli.validation.figures import FIGURES
 
 REFERENCE_FORMAT = "flightsim validation reference 2"
+MAX_REFERENCE_BYTES = 4_000_000  # as an input YAML file; the shipped references are a few kilobytes each
 
 
 class ReferenceError(Exception):
@@ -50,15 +52,24 @@ def read_references(path: Path) -> dict[str, Reference] | None:
     Raises :class:`ReferenceError` when the file is unusable.
     """
     try:
-        text = path.read_text(encoding="utf-8")
+        if not stat.S_ISREG(path.stat().st_mode):  # opening a FIFO would wait for a writer; /dev/zero never ends
+            raise ReferenceError(f"{path}: is not a regular file (a device, a FIFO, a folder): a reference is a file")
+        with path.open("rb") as stream:
+            data_bytes = stream.read(MAX_REFERENCE_BYTES + 1)
     except FileNotFoundError:
         return None
-    except (OSError, UnicodeDecodeError) as error:
-        raise ReferenceError(f"{path}: cannot read the reference results: {error}") from None
+    except OSError as error:
+        raise ReferenceError(f"{path}: cannot read the reference results: {error.strerror or error}") from None
+    if len(data_bytes) > MAX_REFERENCE_BYTES:
+        raise ReferenceError(f"{path}: is larger than {MAX_REFERENCE_BYTES // 1_000_000} MB: not a reference file")
     try:
-        data = json.loads(text)
+        data = json.loads(data_bytes.decode("utf-8"))
+    except UnicodeDecodeError as error:
+        raise ReferenceError(f"{path}: cannot read the reference results: not UTF-8 ({error.reason})") from None
     except json.JSONDecodeError as error:
         raise ReferenceError(f"{path}:{error.lineno}: not valid JSON ({error.msg})") from None
+    except RecursionError:
+        raise ReferenceError(f"{path}: JSON nested too deep to read: not a reference file") from None
     if not isinstance(data, dict) or data.get("format") != REFERENCE_FORMAT:
         raise ReferenceError(f"{path}: not a reference file (its format is not {REFERENCE_FORMAT!r})")
     cases = data.get("cases")

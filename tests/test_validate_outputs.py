@@ -1,0 +1,178 @@
+"""``validate``'s outputs and inputs under hostile paths and files (a fuzzing from outside found each).
+
+``--json``, ``--junit``, ``--table`` or ``--update-reference`` aimed at a case or reference file replaced it;
+two outputs on one path kept one; a reference that is ``/dev/zero`` took 24 GB, a FIFO hung, one nested
+100,000 deep was a traceback; a start latitude of 1e307 rad and any longitude were flown; ``aircraft: ''`` was
+exit 1; every command was a traceback with its standard output on ``/dev/full``; ``calibrate`` with a thrust
+table step of 0.001 kt ran for hours. All are refused before anything flies (exit 2), or one line.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from conftest import describe, invoke
+
+REPO = Path(__file__).resolve().parents[1]
+CASE = REPO / "validation" / "cases" / "c172p-turn-30.yaml"
+REFERENCE = REPO / "validation" / "reference" / "c172p-turn-30.json"
+
+
+def copied_case(folder: Path, reference: str = "c172p-turn-30.json") -> Path:
+    """The shipped 30-degree turn case in ``folder``, its reference beside it (or at ``reference``)."""
+    shutil.copy(REFERENCE, folder / "c172p-turn-30.json")
+    shipped = "reference: ../reference/c172p-turn-30.json"
+    text = CASE.read_text(encoding="utf-8").replace(shipped, f"reference: {reference}")
+    path = folder / "c172p-turn-30.yaml"
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+def unchanged(folder: Path) -> dict[str, bytes]:
+    return {p.name: p.read_bytes() for p in sorted(folder.iterdir()) if p.is_file()}
+
+
+@pytest.mark.parametrize(
+    ("options", "message"),
+    [
+        (["--json", "{case}"], "{case}: is an input of this command: writing it would replace it"),
+        (["--junit", "{reference}"], "{reference}: is an input of this command: writing it would replace it"),
+        (["--table", "{case}"], "{case}: is an input of this command"),
+        (["--json", "{dir}/r.out", "--junit", "{dir}/r.out"], "{dir}/r.out: is given for two outputs"),
+        (["--report", "{dir}/rr", "--json", "{dir}/rr/report.md"], "{dir}/rr/report.md: is given for two outputs"),
+    ],
+    ids=["json-over-case", "junit-over-reference", "table-over-case", "two-on-one", "json-over-report"],
+)
+def test_an_output_on_an_input_or_on_another_output_is_refused_before_flying(
+    tmp_path: Path, options: list[str], message: str
+) -> None:
+    case = copied_case(tmp_path)
+    names = {"case": case, "reference": tmp_path / "c172p-turn-30.json", "dir": tmp_path}
+    before = unchanged(tmp_path)
+    result = invoke("validate", "-q", case, *(option.format(**names) for option in options))
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr.startswith("error: " + message.format(**names)), result.stderr
+    assert "mode:" not in result.stdout  # nothing flew
+    assert unchanged(tmp_path) == before
+
+
+@pytest.mark.parametrize(
+    ("reference", "message"),
+    [
+        ("c172p-turn-30.yaml", "c172p-turn-30.yaml: is an input of this command"),  # the case file itself
+        ("adir", "adir: is a folder; give a file name"),
+        ("afile/x.json", "afile/x.json: cannot be written: its folder {dir}/afile is not a folder"),
+    ],
+    ids=["the-case-itself", "a-folder", "inside-a-file"],
+)
+def test_update_reference_to_a_path_it_cannot_write_is_refused_before_flying(
+    tmp_path: Path, reference: str, message: str
+) -> None:
+    (tmp_path / "adir").mkdir()
+    (tmp_path / "afile").write_text("a file", encoding="utf-8")
+    case = copied_case(tmp_path, reference)
+    before = unchanged(tmp_path)
+    result = invoke("validate", "-q", case, "--update-reference")
+    assert result.exit_code == 2, describe(result)
+    assert message.format(dir=tmp_path) in result.stderr
+    assert "mode:" not in result.stdout
+    assert unchanged(tmp_path) == before
+
+
+def test_update_reference_that_fails_to_write_is_one_line_exit_1(tmp_path: Path) -> None:
+    case = copied_case(tmp_path, "/dev/full")
+    result = invoke("validate", "-q", case, "--update-reference")  # flies the case (a second or two)
+    assert result.exit_code == 1, describe(result)
+    assert result.stderr == "error: cannot write the reference results /dev/full: No space left on device\n"
+
+
+@pytest.mark.parametrize("kind", ["device", "fifo", "deep"])
+def test_a_reference_that_is_not_a_file_of_json_is_one_line_before_flying(tmp_path: Path, kind: str) -> None:
+    if kind == "device":
+        reference = "/dev/zero"  # was read until 24 GB
+        expected = "/dev/zero: is not a regular file (a device, a FIFO, a folder): a reference is a file"
+    elif kind == "fifo":
+        os.mkfifo(tmp_path / "fifo")  # was a hang: opening it waits for a writer
+        reference = "fifo"
+        expected = "fifo: is not a regular file"
+    else:
+        (tmp_path / "deep.json").write_text("[" * 100_000, encoding="utf-8")  # was a RecursionError
+        reference = "deep.json"
+        expected = "deep.json: JSON nested too deep to read: not a reference file"
+    case = copied_case(tmp_path, reference)
+    result = invoke("validate", "-q", case)
+    assert result.exit_code == 2, describe(result)
+    assert expected in result.stderr
+    assert result.stderr.count("\n") == 1
+
+
+def test_a_reference_larger_than_the_input_limit_is_refused(tmp_path: Path) -> None:
+    from flightsim_cli.validation.reference import MAX_REFERENCE_BYTES, ReferenceError, read_references
+
+    (tmp_path / "big.json").write_text(" " * MAX_REFERENCE_BYTES + "{}", encoding="utf-8")  # just past it
+    with pytest.raises(ReferenceError, match="is larger than 4 MB"):
+        read_references(tmp_path / "big.json")
+    (tmp_path / "fits.json").write_text(" " * (MAX_REFERENCE_BYTES - 2) + "{}", encoding="utf-8")  # just inside
+    with pytest.raises(ReferenceError, match="not a reference file \\(its format"):  # read, and judged
+        read_references(tmp_path / "fits.json")
+
+
+@pytest.mark.parametrize(
+    ("line", "message"),
+    [
+        ("  latitude: 1e307", "start.latitude: must be within +-89 deg, got 1e+307 rad"),  # inf in degrees
+        ("  longitude: 1e20 deg", "start.longitude: must be within +-360 deg, got 1e+20 deg"),
+        ("  longitude: 360.1 deg", "start.longitude: must be within +-360 deg, got 360.1 deg"),
+    ],
+)
+def test_a_start_position_off_the_earth_is_refused_at_its_line(tmp_path: Path, line: str, message: str) -> None:
+    case = copied_case(tmp_path)
+    case.write_text(case.read_text(encoding="utf-8").replace("start:\n", f"start:\n{line}\n"), encoding="utf-8")
+    result = invoke("validate", "-q", case)
+    assert result.exit_code == 2, describe(result)
+    assert f"{case}:7: {message}" in result.stderr
+
+
+def test_a_longitude_of_360_deg_is_a_place(tmp_path: Path) -> None:
+    from flightsim_cli.validation.cases import load_case
+
+    case = copied_case(tmp_path)
+    case.write_text(case.read_text(encoding="utf-8").replace("start:\n", "start:\n  longitude: 360 deg\n"))
+    assert load_case(case, models=["paper", "paper_gamma", "point_mass"], aircraft=["c172p"]).start.longitude_deg == 360
+
+
+def test_an_empty_aircraft_name_is_bad_input_at_its_line(tmp_path: Path) -> None:
+    case = copied_case(tmp_path)
+    case.write_text(case.read_text(encoding="utf-8").replace("aircraft: c172p", 'aircraft: ""'), encoding="utf-8")
+    result = invoke("validate", "-q", case)
+    assert result.exit_code == 2, describe(result)
+    assert f"{case}:5: aircraft: JSBSim has no aircraft ''" in result.stderr
+
+
+@pytest.mark.parametrize("args", [["--help"], ["--version"], ["layout"], ["schema"], ["check", "-h"]])
+def test_a_standard_output_that_cannot_be_written_is_one_line_exit_1(args: list[str]) -> None:
+    with Path("/dev/full").open("w") as full:
+        done = subprocess.run(
+            [sys.executable, "-m", "flightsim_cli", *args], stdout=full, stderr=subprocess.PIPE, text=True, check=False
+        )
+    assert done.returncode == 1
+    assert done.stderr == "error: cannot write to the standard output: No space left on device\n"
+
+
+@pytest.mark.parametrize(("step", "refused"), [("0.99 kt", True), ("1 kt", False), ("0.001 kt", True)])
+def test_a_thrust_table_step_below_1_kt_is_refused(step: str, refused: bool) -> None:
+    from click.exceptions import Exit
+
+    from flightsim_cli.calibrate_cli import _table_speed_step
+    from flightsim_cli.core.conversions import KT_TO_MPS
+
+    if refused:
+        with pytest.raises((SystemExit, Exit)):
+            _table_speed_step(step)
+    else:
+        assert _table_speed_step(step) == pytest.approx(KT_TO_MPS)
