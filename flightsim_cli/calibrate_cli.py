@@ -141,7 +141,7 @@ def _envelope(aircraft: str, options: Options) -> Envelope:
 @click.option(
     "-o",
     "--output",
-    type=click.Path(dir_okay=False, path_type=Path),
+    type=click.Path(path_type=Path),
     default=None,
     help="Write the aircraft preset YAML here (e.g. scenarios/aircraft/c172p.yaml); default: print only.",
 )

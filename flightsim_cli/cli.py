@@ -250,7 +250,7 @@ def _model_name(_ctx: click.Context, _param: click.Parameter, value: str | None)
 )
 @click.option(
     "--summary-json",
-    type=click.Path(dir_okay=False, path_type=Path),
+    type=click.Path(path_type=Path),
     default=None,
     help="Also write the summary figures of every run to this JSON file.",
 )
@@ -401,7 +401,7 @@ def schema(name: str) -> None:
 @click.option(
     "-o",
     "--output",
-    type=click.Path(dir_okay=False, path_type=Path),
+    type=click.Path(path_type=Path),
     default=None,
     help="Figure file (default: the log's name with .png); the suffix picks png, svg or pdf.",
 )

@@ -35,8 +35,8 @@ EXIT_FAILED = 1
 EXIT_BAD_INPUT = 2
 EXIT_INTERRUPTED = 130  # 128 + SIGINT (SIGTERM's 143: flightsim_cli.interruption)
 
-InputFile = click.Path(exists=False, dir_okay=False, path_type=Path)
-FolderPath = click.Path(file_okay=False, path_type=Path)  # a folder argument or option (existing or not)
+InputFile = click.Path(exists=False, path_type=Path)  # a folder is refused by the reader, in one line with the rest
+FolderPath = click.Path(path_type=Path)  # a folder argument or option (existing or not); a file is refused in one line
 
 
 def output_dir_option(what: str, default: Path = Path("out")) -> Callable[[F], F]:

@@ -43,7 +43,7 @@ if TYPE_CHECKING:  # the commands import these when they run (numpy, mcap): flig
 
 PLOTTED_FIELDS = 4  # difference panels in the --plot figure
 
-OutputFile = click.Path(dir_okay=False, path_type=Path)
+OutputFile = click.Path(path_type=Path)  # a folder is refused by check_outputs, in one line
 F = TypeVar("F", bound=Callable[..., Any])
 
 
@@ -370,6 +370,8 @@ def regress(
     tolerances = build_tolerances(tolerance_file, tolerance_options)
     scenarios = _load_scenarios(scenario_dir, limits)
     check_jsbsim_runs(scenarios)
+    if baselines.exists() and not baselines.is_dir():
+        fail(f"{baselines}: is not a folder: --baselines names the folder of the baseline logs")
     if not update and not baselines.is_dir():
         fail(f"{baselines}: no such folder of baselines (create them with --update)")
     if output_dir.resolve() == baselines.resolve():
@@ -410,7 +412,7 @@ def _load_scenarios(folder: Path, limits: Limits) -> list[Scenario]:
     from flightsim_cli.regress import scenario_files
 
     if not folder.is_dir():
-        fail(f"{folder}: no such folder of scenarios")
+        fail(f"{folder}: {'is not a folder' if folder.exists() else 'no such folder'} of scenarios")
     paths = scenario_files(folder)
     if not paths:
         fail(f"{folder}: no scenario files (*.yaml) in it")

@@ -279,3 +279,25 @@ def test_ctrl_c_keeps_a_finished_partial_log_and_the_earlier_good_one(
     assert partial.events[-1].kind == "interrupted"
     assert 0.0 < partial.trajectory.time_s[-1] < 900000.0
     assert sorted(p.name for p in out.iterdir()) == ["minimal.mcap", "minimal.partial.mcap", "minimal.png"]
+
+
+@pytest.mark.parametrize(
+    ("args", "line"),
+    [
+        (["check", "{s}/climb.yaml", "{s}", "{s}/level.yaml"], "{s}: is a directory, not a file"),
+        (["plot", "{s}"], "error: {s}: is a directory, not a log file"),
+        (["export", "{s}", "--to", "csv"], "error: {s}: is a directory, not a log file"),
+        (["sweep", "{s}"], "{s}: is a directory, not a file"),
+        (["plot", "{s}/baselines/level.mcap", "-o", "{s}"], "error: {s}: is a folder; give a file name"),
+        (["calibrate", "c172p", "-o", "{s}"], "error: {s}: is a folder; give a file name"),
+        (["regress", "{s}", "--baselines", "{s}/baselines", "-o", "{r}"], "error: {r}/climb.mcap: cannot be written: "
+         "its folder {r} is not a folder"),
+        (["regress", "{r}", "--baselines", "{s}/baselines"], "error: {r}: is not a folder of scenarios"),
+    ],
+    ids=["check", "plot", "export", "sweep", "plot-o", "calibrate-o", "regress-o", "regress-dir"],
+)  # fmt: skip
+def test_a_folder_for_a_file_or_a_file_for_a_folder_is_one_line_not_a_usage_dump(args: list[str], line: str) -> None:
+    names = {"s": SCENARIOS, "r": SCENARIOS.parent / "README.md"}
+    result = invoke(*(arg.format(**names) for arg in args))
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr.splitlines() == [line.format(**names)]  # click's "Usage: ..." was four lines

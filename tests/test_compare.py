@@ -1092,10 +1092,10 @@ def _flip(data: bytes, index: int) -> bytes:
     return bytes(damaged)
 
 
-def test_a_directory_is_refused_by_the_argument_check(shipped_logs: dict[str, Path], tmp_path: Path) -> None:
+def test_a_directory_is_refused_by_the_reader_in_one_line(shipped_logs: dict[str, Path], tmp_path: Path) -> None:
     result = invoke("compare", shipped_logs["climb"], tmp_path)
     assert result.exit_code == 2, describe(result)
-    assert f"Invalid value for 'CANDIDATE': File '{tmp_path}' is a directory." in result.stderr
+    assert result.stderr == f"error: {tmp_path}: is a directory, not a log file\n"
 
 
 def test_both_logs_bad_both_reported(tmp_path: Path) -> None:
