@@ -176,3 +176,24 @@ def test_a_thrust_table_step_below_1_kt_is_refused(step: str, refused: bool) -> 
             _table_speed_step(step)
     else:
         assert _table_speed_step(step) == pytest.approx(KT_TO_MPS)
+
+
+def test_a_grid_whose_every_point_is_excluded_is_refused_at_its_line(tmp_path: Path) -> None:
+    shipped = (REPO / "validation" / "cases" / "c172p-climbs.yaml").read_text(encoding="utf-8")
+    text = shipped.replace("reference: ../reference/", "reference: ") + "grid_exclude:\n  - {start.weight: 2000 lb}\n"
+    text += "  - {start.weight: 2400 lb}\n"
+    case = tmp_path / "c172p-climbs.yaml"
+    case.write_text(text, encoding="utf-8")
+    result = invoke("validate", "-q", case)
+    assert result.exit_code == 2, describe(result)  # was exit 0: "0 case(s)"
+    grid_line = text.splitlines().index("grid:") + 1
+    assert f"{case}:{grid_line}: grid: grid_exclude excludes every one of its 6 points" in result.stderr
+
+
+def test_a_reference_of_the_other_mode_is_refused(tmp_path: Path) -> None:
+    replay = REPO / "validation" / "reference" / "replay" / "c172p-turn-30.json"
+    shutil.copy(replay, tmp_path / "replayed.json")
+    case = copied_case(tmp_path, "replayed.json")  # a prediction run given the replay's references
+    result = invoke("validate", "-q", case)
+    assert result.exit_code == 2, describe(result)
+    assert "replayed.json: holds the results of mode 'replay', not of 'prediction'" in result.stderr

@@ -313,6 +313,8 @@ def _grid_points(
         count = len(points)
         detail = f" ({combinations} combinations less grid_exclude)" if count < combinations else detail
     message = cases_message("the grid holds", count, limits, detail)
+    if message is None and count == 0:
+        message = f"grid_exclude excludes every one of its {combinations} points: no case is left to run"
     if message is None:
         return points
     root.error("grid", message)

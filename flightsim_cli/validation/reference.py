@@ -46,10 +46,11 @@ def json_number(value: float) -> float | None:
     return float(value) if math.isfinite(value) else None
 
 
-def read_references(path: Path) -> dict[str, Reference] | None:
+def read_references(path: Path, mode: str | None = None) -> dict[str, Reference] | None:
     """The references of every case in the file at ``path`` (by case name); None when there is no file.
 
-    Raises :class:`ReferenceError` when the file is unusable.
+    Raises :class:`ReferenceError` when the file is unusable, or holds the results of another ``mode`` than
+    the one given (a replay's references are no prediction's).
     """
     try:
         if not stat.S_ISREG(path.stat().st_mode):  # opening a FIFO would wait for a writer; /dev/zero never ends
@@ -72,6 +73,8 @@ def read_references(path: Path) -> dict[str, Reference] | None:
         raise ReferenceError(f"{path}: JSON nested too deep to read: not a reference file") from None
     if not isinstance(data, dict) or data.get("format") != REFERENCE_FORMAT:
         raise ReferenceError(f"{path}: not a reference file (its format is not {REFERENCE_FORMAT!r})")
+    if mode is not None and data.get("mode") != mode:
+        raise ReferenceError(f"{path}: holds the results of mode {data.get('mode')!r}, not of {mode!r}")
     cases = data.get("cases")
     if not isinstance(cases, dict):
         raise ReferenceError(f"{path}: 'cases' must map each case to its flights")

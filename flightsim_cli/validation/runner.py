@@ -514,7 +514,7 @@ def load_references(cases: Sequence[Case], mode: Mode) -> list[Reference | None]
     for case in cases:
         path = reference_path(case, mode)
         if path not in files:
-            files[path] = read_references(path)
+            files[path] = read_references(path, mode)
         found = files[path]
         references.append(None if found is None else found.get(case.name))
     return references
