@@ -92,8 +92,14 @@ class Outcome:
 
 
 def scenario_files(folder: Path) -> list[Path]:
-    """The scenario files of ``folder``: every ``*.yaml`` and ``*.yml`` directly in it, sorted by name."""
-    return sorted(p for p in folder.iterdir() if p.suffix in (".yaml", ".yml") and p.is_file())
+    """The scenario files of ``folder``: every ``*.yaml`` and ``*.yml`` directly in it, sorted by name.
+
+    A folder or a dangling link of that name is kept, for the loader to refuse in one line, rather than
+    silently not compared (a scenario a CI run would then never test). A FIFO or a device is passed over: read,
+    it would wait for a writer (a file given by name may be one, as ``<(...)`` is).
+    """
+    entries = (p for p in folder.iterdir() if p.suffix in (".yaml", ".yml"))
+    return sorted(p for p in entries if p.is_file() or p.is_dir() or not p.exists())
 
 
 def baseline_path(baselines: Path, scenario: Scenario) -> Path:

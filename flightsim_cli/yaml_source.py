@@ -115,8 +115,12 @@ def load_document(path: Path) -> Document:
         raise InputFileError([ConfigError(str(path), 0, "", "no such file")]) from None
     except IsADirectoryError:
         raise InputFileError([ConfigError(str(path), 0, "", "is a directory, not a file")]) from None
-    except (OSError, UnicodeDecodeError) as error:
-        raise InputFileError([ConfigError(str(path), 0, "", f"cannot read: {error}")]) from None
+    except UnicodeDecodeError as error:  # at the line of the first byte that is not UTF-8
+        line = error.object[: error.start].count(b"\n") + 1
+        message = f"is not UTF-8 text: byte 0x{error.object[error.start]:02x} ({error.reason})"
+        raise InputFileError([ConfigError(str(path), line, "", message)]) from None
+    except OSError as error:
+        raise InputFileError([ConfigError(str(path), 0, "", f"cannot read: {error.strerror or error}")]) from None
     if text is None:
         message = f"is larger than {MAX_FILE_BYTES // 1_000_000} MB, the most flightsim reads from an input file"
         raise InputFileError([ConfigError(str(path), 0, "", message)])

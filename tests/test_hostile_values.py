@@ -235,3 +235,11 @@ def test_a_map_export_of_a_log_whose_origin_has_no_latitude_blames_the_origin(tm
         f"error: {log}: its world origin (altitude 1e+200 m) is too far from the ellipsoid to have a latitude and "
         "longitude, which a map export needs\n"
     )
+
+
+def test_a_file_that_is_not_utf8_is_refused_at_the_line_of_its_first_bad_byte(tmp_path: Path) -> None:
+    path = tmp_path / "latin1.yaml"
+    path.write_bytes(b"name: x\nduration: 1 s\ndescription: caf\xe9\n")
+    result = invoke("check", path)
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr == f"{path}:3: is not UTF-8 text: byte 0xe9 (invalid continuation byte)\n"

@@ -509,3 +509,19 @@ def test_logs_within_tolerance_say_which_values_differ_and_by_how_much() -> None
         "values within tolerance (altitude_m by up to 2e-09, thrust_n by up to 1e-06, lift_n by up to 1e-06, "
         "and 2 more columns)"
     )
+
+
+def test_a_scenario_name_that_is_no_file_is_refused_not_silently_skipped(tmp_path: Path) -> None:
+    folder = tmp_path / "scenarios"
+    folder.mkdir()
+    (folder / "level.yaml").write_text((SCENARIOS / "level.yaml").read_text(encoding="utf-8"), encoding="utf-8")
+    (folder / "dir.yaml").mkdir()
+    (folder / "dangling.yaml").symlink_to(tmp_path / "nowhere.yaml")
+    os.mkfifo(folder / "fifo.yaml")  # passed over: reading it would wait for a writer
+    result = invoke("regress", folder, "--baselines", SCENARIOS / "baselines", "-o", tmp_path / "out")
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr.splitlines() == [
+        f"{folder / 'dangling.yaml'}: no such file",
+        f"{folder / 'dir.yaml'}: is a directory, not a file",
+    ]
+    assert not (tmp_path / "out").exists()
