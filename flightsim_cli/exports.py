@@ -192,13 +192,13 @@ def flight_track(log: Path, flight: LoggedFlight, start: datetime) -> Track:
         ) from error
     latitude, longitude, _ = geodetic_position(east, north, altitude, origin)
     off_map = ~(np.isfinite(latitude) & np.isfinite(longitude))
-    origin_fix = geodetic_position(np.zeros(1), np.zeros(1), np.zeros(1), origin)
-    if off_map.any() and not (np.isfinite(origin_fix[0]).all() and np.isfinite(origin_fix[1]).all()):
-        raise ExportError(
-            f"{log}: its world origin (altitude {origin[2]:.6g} m) is too far from the ellipsoid to have a "
-            "latitude and longitude, which a map export needs"
-        )
     if off_map.any():
+        at_origin = geodetic_position(np.zeros(1), np.zeros(1), np.zeros(1), origin)
+        if not (np.isfinite(at_origin[0]).all() and np.isfinite(at_origin[1]).all()):
+            raise ExportError(
+                f"{log}: its world origin (altitude {origin[2]:.6g} m) is too far from the ellipsoid to have a "
+                "latitude and longitude, which a map export needs"
+            )
         first = int(np.argmax(off_map))
         raise ExportError(
             f"{log}: the sample at t = {times_ns[first] / NS_PER_S:.9g} s is too far from the origin to have a "

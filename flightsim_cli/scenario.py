@@ -610,23 +610,23 @@ def _read_turbulence(section: Section, initial: InitialState, duration_s: float)
 
 
 MAX_AIRCRAFT_READS = 64  # aircraft kept read (a few kilobytes each): a sweep's runs share one, or a few
-_AIRCRAFT_READS: dict[tuple[str, str, str, str, tuple[str, int, int] | None], tuple[Aircraft, str]] = {}
+_AIRCRAFT_READS: dict[tuple[str, str, str, tuple[str, int, int] | None], tuple[Aircraft, str]] = {}
 
 
 def _read_aircraft_once(root: Section, document: Document, model_name: str, aerodynamics: str) -> tuple[Aircraft, str]:
     """:func:`_read_aircraft`, kept for the next scenario whose aircraft is written the same way.
 
     A sweep's runs that vary no aircraft field share their aircraft section and preset: reading it again for
-    each run took half a run's build. The key is the section's data as JSON, the model, the folder presets
-    are looked up in and the preset file's path, size and time of change, so an edited preset is read
-    again; a read that reports a problem is not kept (its messages name the lines of its file).
+    each run took half a run's build. The key is the section's data as JSON, the model, and the preset file
+    found (where the scenario's folder leads), by path, size and time of change, so an edited preset is read
+    again; a read in a document with any problem is not kept (its messages name the lines of its file, and
+    the engine's table is built only in a document without one).
     """
     key = _aircraft_key(root, document, model_name, aerodynamics)
     if key is not None and key in _AIRCRAFT_READS:
         return _AIRCRAFT_READS[key]
-    problems = len(document.errors)
     read_once = _read_aircraft(root, document, model_name, aerodynamics)
-    if key is not None and len(document.errors) == problems:
+    if key is not None and not document.errors:  # with problems before it, the engine table is not built
         if len(_AIRCRAFT_READS) >= MAX_AIRCRAFT_READS:
             _AIRCRAFT_READS.pop(next(iter(_AIRCRAFT_READS)))  # the oldest
         _AIRCRAFT_READS[key] = read_once
@@ -635,7 +635,7 @@ def _read_aircraft_once(root: Section, document: Document, model_name: str, aero
 
 def _aircraft_key(
     root: Section, document: Document, model_name: str, aerodynamics: str
-) -> tuple[str, str, str, str, tuple[str, int, int] | None] | None:
+) -> tuple[str, str, str, tuple[str, int, int] | None] | None:
     """What :func:`_read_aircraft`'s result depends on, or None if it cannot be told (not kept then)."""
     value = root.data.get("aircraft")
     try:
@@ -650,7 +650,7 @@ def _aircraft_key(
             return None
         status = found.stat()
         preset = (str(found), status.st_mtime_ns, status.st_size)
-    return written, model_name, aerodynamics, str(document.path.parent), preset
+    return written, model_name, aerodynamics, preset
 
 
 def _read_aircraft(root: Section, document: Document, model_name: str, aerodynamics: str) -> tuple[Aircraft, str]:

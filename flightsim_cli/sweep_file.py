@@ -480,10 +480,11 @@ def run_errors(
     """
     plan = runs.plan
     for problem in error.errors:
-        if problem in base and not any(problem.field.startswith(v.written) for v in plan.variations):
+        varied = next((v for v in plan.variations if problem.field.startswith(v.written)), None)
+        if varied is None and problem in base:
             yield problem
             continue
-        blamed = next((v for v in plan.variations if problem.field.startswith(v.written)), plan.variations[0])
+        blamed = varied or plan.variations[0]
         yield ConfigError(
             str(plan.path),
             blamed.line,

@@ -158,3 +158,17 @@ def test_an_aircraft_read_with_a_problem_is_not_kept(tmp_path: Path) -> None:
     for _ in range(2):  # the same message each time, naming the preset's line
         with pytest.raises(InputFileError, match=r"little\.yaml:2: mass: must be greater than 0 kg"):
             load_scenario(tmp_path / "s.yaml")
+
+
+def test_an_aircraft_read_in_a_document_with_another_problem_is_not_kept(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from flightsim_cli import scenario as scenario_module
+
+    monkeypatch.setattr(scenario_module, "_AIRCRAFT_READS", {})
+    good = "name: s\nduration: 1 s\ndt: 0.01 s\naircraft: c172p\ninitial: {altitude: 1000 m, speed: 50 m/s}\n"
+    (tmp_path / "bad.yaml").write_text(good.replace("duration: 1 s", "duration: -1 s"), encoding="utf-8")
+    (tmp_path / "good.yaml").write_text(good, encoding="utf-8")
+    with pytest.raises(InputFileError, match="duration"):  # its engine table is not built: the file has a problem
+        load_scenario(tmp_path / "bad.yaml")
+    assert load_scenario(tmp_path / "good.yaml").aircraft.engine is not None  # read again, with its engine

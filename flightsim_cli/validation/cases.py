@@ -469,9 +469,9 @@ def _frozen(tables: dict[str, dict[str, Tolerance]]) -> Mapping[str, Mapping[str
 
 
 def _suggest(value: str, options: list[str]) -> str:
-    close = difflib.get_close_matches(value, options, n=1, cutoff=0.6)
     if not options:
         return ""
+    close = difflib.get_close_matches(value, options, n=1, cutoff=0.6)
     return f"; did you mean '{close[0]}'?" if close else f"; expected one of: {', '.join(options)}"
 
 

@@ -85,15 +85,7 @@ def check_output_paths(report: Path | None, files: list[Path | None]) -> None:
     """Exit 2 before flying anything if an output cannot be written where it is asked for."""
     if report is not None and report.exists() and not report.is_dir():
         fail(f"--report {report}: exists and is not a folder")
-    check_outputs(files)
-    for path in files:
-        if path is None:
-            continue
-        parent = path.parent
-        while not parent.exists() and parent != parent.parent:
-            parent = parent.parent
-        if parent.exists() and not parent.is_dir():
-            fail(f"{path}: {parent} is not a folder")
+    check_outputs(files)  # a path inside a file too (atomic_files.output_problem)
 
 
 def check_distinct_outputs(
@@ -109,17 +101,16 @@ def check_distinct_outputs(
     from flightsim_cli.validation.runner import reference_path
 
     references = list(dict.fromkeys(reference_path(case, mode) for case in cases))
-    written: list[Path | None] = list(files)
+    more: list[Path] = []  # the outputs check_output_paths has not checked yet
     if report is not None:
-        written.append(report / REPORT_NAME)
+        more.append(report / REPORT_NAME)
         for case in cases:
-            written.extend(report / name for name in case_files(case).values())
-            written.extend(report / log_name(case, flight) for flight in case.flights)
+            more.extend(report / name for name in case_files(case).values())
+            more.extend(report / log_name(case, flight) for flight in case.flights)
     if update:
-        check_outputs(references)
-        written.extend(references)
-    check_distinct(written, [*paths, *([] if update else references)])
-    check_outputs(written)
+        more.extend(references)
+    check_outputs(more)
+    check_distinct([*files, *more], [*paths, *([] if update else references)])
 
 
 def write_outputs(
