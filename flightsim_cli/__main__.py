@@ -1,5 +1,5 @@
 """``python -m flightsim_cli`` is the ``flightsim`` command."""
 
-from flightsim_cli.cli import main
+from flightsim_cli.cli import command_line
 
-main()
+command_line()

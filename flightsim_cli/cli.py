@@ -52,6 +52,7 @@ from flightsim_cli.limits import (
     too_much,
 )
 from flightsim_cli.output_schemas import SCHEMA_NAMES
+from flightsim_cli.process_exit import end_process, exit_status
 
 if TYPE_CHECKING:
     from flightsim_cli.runner import RunOutcome
@@ -209,6 +210,16 @@ def main() -> None:
     Foxglove) and a report figure, and print a summary.
     """
     one_blas_thread()
+
+
+def command_line() -> None:
+    """The ``flightsim`` program: :func:`main` (click's standalone mode), then :func:`~process_exit.end_process`."""
+    status = 0
+    try:
+        main()
+    except SystemExit as done:
+        status = exit_status(done.code)
+    end_process(status)
 
 
 BLAS_THREAD_VARIABLES = ("OPENBLAS_NUM_THREADS", "GOTO_NUM_THREADS", "OMP_NUM_THREADS")  # what OpenBLAS reads

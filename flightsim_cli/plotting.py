@@ -27,18 +27,21 @@ from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-import matplotlib.style
 import numpy as np
-from matplotlib.axes import Axes
-from matplotlib.backends.backend_agg import FigureCanvasAgg
-from matplotlib.collections import LineCollection
-from matplotlib.figure import Figure
-from matplotlib.lines import Line2D
-from matplotlib.patches import Rectangle
 
 from flightsim_cli.atomic_files import atomic_output
+from flightsim_cli.core.collector import paused_collector
 from flightsim_cli.core.conversions import RAD_TO_DEG
 from flightsim_cli.core.trajectory import COLUMNS, Event, Trajectory
+
+with paused_collector():  # matplotlib's import makes long-lived objects only (see the collector's module)
+    import matplotlib.style
+    from matplotlib.axes import Axes
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.collections import LineCollection
+    from matplotlib.figure import Figure
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Rectangle
 
 Flight = tuple[str, Trajectory]  # a display name and its trajectory
 
@@ -61,6 +64,7 @@ _STYLE: dict[str, object] = {
     "font.size": 9.0,
     "axes.titlesize": 10.0,
     "axes.titleweight": "bold",
+    "axes.titley": 1.0,
     "axes.labelsize": 9.0,
     "legend.fontsize": 8.0,
     "legend.framealpha": 0.85,

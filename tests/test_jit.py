@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -49,3 +50,21 @@ def test_outside_the_atmosphere_the_compiled_loop_gives_nan_too() -> None:
     state = StandardAtmosphere().state(np.array([90000.0, -6000.0]))
     assert np.isnan(state.density_kgpm3).all()
     assert all(math.isnan(v) for v in state_scalar(90000.0))
+
+
+class _Context:
+    def __init__(self) -> None:
+        self.refreshed = 0
+
+    def refresh(self) -> None:
+        self.refreshed += 1
+
+
+def test_the_compilers_set_up_refreshes_both_contexts_of_numbas_cpu_target() -> None:
+    target = SimpleNamespace(typing_context=_Context(), target_context=_Context())
+    jit._set_up_compiler(SimpleNamespace(core=SimpleNamespace(registry=SimpleNamespace(cpu_target=target))))
+    assert (target.typing_context.refreshed, target.target_context.refreshed) == (1, 1)
+
+
+def test_a_numba_without_that_target_is_left_to_set_itself_up() -> None:
+    jit._set_up_compiler(SimpleNamespace())  # nothing to call, nothing raised

@@ -31,6 +31,8 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any, TypeVar
 
+from flightsim_cli.core.collector import paused_collector
+
 F = TypeVar("F", bound=Callable[..., Any])
 
 _KERNELS: list[Callable[..., Any]] = []
@@ -105,17 +107,38 @@ def _import_numba() -> Any:
 
 
 def _prepare() -> Any:
-    """Import numba, point its cache at :func:`cache_folder` and register every kernel (once)."""
-    numba = _import_numba()
-    from numba.extending import register_jitable  # noqa: PLC0415
+    """Import numba, point its cache at :func:`cache_folder` and register every kernel (once).
 
-    if not _READY:
+    Done with the cyclic garbage collector paused (:func:`~flightsim_cli.core.collector.paused_collector`).
+    """
+    if _READY:
+        return _import_numba()
+    with paused_collector():
+        numba = _import_numba()
+        from numba.extending import register_jitable  # noqa: PLC0415
+
         folder = cache_folder()
         numba.config.CACHE_DIR = str(folder) if folder is not None else ""
         for function in _KERNELS:
             register_jitable(inline="always" if function in _INLINED else "never")(function)
+        _set_up_compiler(numba)
         _READY.append(folder is not None)
     return numba
+
+
+def _set_up_compiler(numba: Any) -> None:
+    """Do now numba's own first-use set-up of its CPU target: its typing and lowering registries.
+
+    numba does it on the first call of a compiled function (even one loaded from the cache): it imports some
+    fifty modules of its own and installs their registries. Done here, it is done with the collector paused.
+    The call is numba's ``refresh`` of its CPU target's contexts, what its dispatcher calls itself; a numba
+    without them does the set-up on the first call, as before.
+    """
+    target = getattr(getattr(getattr(numba, "core", None), "registry", None), "cpu_target", None)
+    for context in ("typing_context", "target_context"):
+        refresh = getattr(getattr(target, context, None), "refresh", None)
+        if callable(refresh):
+            refresh()
 
 
 def compiled(function: F) -> F:

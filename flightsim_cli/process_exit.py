@@ -1,0 +1,55 @@
+"""The end of a ``flightsim`` process: its exit status, without the interpreter's teardown when that is safe.
+
+When a command is done, every output is written and closed (:mod:`flightsim_cli.atomic_files`) and only the
+interpreter's finalization is left: freeing every module and object one by one, numba's and LLVM's included.
+For a command that flew a flight that is about 0.2 s of CPU, a fifth of a logged ten-minute run, for nothing a
+user can see. So the process ends with ``os._exit`` once the standard streams are flushed (the precedent is
+Instagram's "Dismissing Python Garbage Collection at Instagram", 2017, which ends its workers the same way).
+
+It does so only where nothing else can still be running: no thread but the main one (a Dask client's, a
+thread pool's) and no child process. Otherwise, or if flushing a standard stream fails, the process ends as
+usual through ``SystemExit``, with the interpreter's own handling of that failure. ``atexit`` handlers do
+not run on the fast path: no flightsim command relies on one (its temporary folders are context managers).
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import threading
+from typing import NoReturn
+
+
+def exit_status(code: object) -> int:
+    """The status a ``SystemExit(code)`` ends the process with: None is 0, an int itself, anything else 1.
+
+    As the interpreter does, anything else is printed to the standard error first (``sys.exit("message")``).
+    """
+    if code is None:
+        return 0
+    if isinstance(code, int):
+        return code
+    print(code, file=sys.stderr)
+    return 1
+
+
+def alone() -> bool:
+    """Whether only this process's main thread runs: no other thread, no child process it started."""
+    if threading.active_count() > 1:
+        return False
+    processes = sys.modules.get("multiprocessing")
+    return processes is None or not processes.active_children()
+
+
+def end_process(status: int) -> NoReturn:
+    """End the process with ``status``: ``os._exit`` after flushing the standard streams, when :func:`alone`."""
+    if alone():
+        try:
+            for stream in (sys.stdout, sys.stderr):
+                if stream is not None:
+                    stream.flush()
+        except (OSError, ValueError):
+            pass  # the interpreter's own exit reports or handles it
+        else:
+            os._exit(status)
+    raise SystemExit(status)

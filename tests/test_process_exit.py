@@ -1,0 +1,73 @@
+"""flightsim_cli/process_exit.py: a command's process ends with its status, skipping teardown only when alone."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from flightsim_cli.process_exit import exit_status
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def python(code: str, *args: str) -> subprocess.CompletedProcess[str]:
+    """``code`` run by this Python in a fresh process, in the repository (its output captured)."""
+    return subprocess.run(
+        [sys.executable, "-c", code, *args], capture_output=True, text=True, cwd=REPO, check=False, timeout=300
+    )
+
+
+@pytest.mark.parametrize(("code", "status"), [(None, 0), (0, 0), (2, 2), (130, 130)])
+def test_the_exit_status_of_a_number_or_none_is_the_interpreters(code: int | None, status: int) -> None:
+    assert exit_status(code) == status
+
+
+def test_the_exit_status_of_a_message_is_one_and_the_message_is_printed(capsys: pytest.CaptureFixture[str]) -> None:
+    assert exit_status("stopped: no fuel") == 1
+    assert capsys.readouterr().err == "stopped: no fuel\n"
+
+
+ENDS = """
+import atexit, sys, threading, time
+from flightsim_cli.process_exit import alone, end_process
+atexit.register(print, "atexit ran")
+if sys.argv[1] == "thread":
+    threading.Thread(target=threading.Event().wait, daemon=True).start()
+if sys.argv[1] == "child":
+    import multiprocessing
+    child = multiprocessing.get_context("spawn").Process(target=time.sleep, args=(600,), daemon=True)
+    child.start()
+sys.stdout.write(f"alone {alone()}, no newline")
+sys.stderr.write("and on stderr")
+end_process(3)
+"""
+
+
+def test_a_process_alone_ends_at_once_with_its_streams_flushed() -> None:
+    """No thread, no child: the status is kept, buffered output is out, and no atexit handler runs."""
+    ended = python(ENDS, "alone")
+    assert (ended.returncode, ended.stdout, ended.stderr) == (3, "alone True, no newline", "and on stderr")
+
+
+@pytest.mark.parametrize("other", ["thread", "child"])
+def test_a_process_with_a_thread_or_a_child_ends_as_usual(other: str) -> None:
+    """The interpreter's own exit: atexit handlers run (a child is stopped, a thread left), the status kept."""
+    ended = python(ENDS, other)
+    assert ended.returncode == 3
+    assert ended.stdout == "alone False, no newlineatexit ran\n"
+
+
+def test_the_command_keeps_its_exit_status_and_its_output(tmp_path: Path) -> None:
+    """``python -m flightsim_cli`` (the program's own entry): bad input is 2 with its line, output is whole."""
+    missing = python("from flightsim_cli.cli import command_line; command_line()", "check", str(tmp_path / "x.yaml"))
+    assert missing.returncode == 2
+    assert missing.stderr == f"{tmp_path / 'x.yaml'}: no such file\n"
+    schema = subprocess.run(
+        [sys.executable, "-m", "flightsim_cli", "schema"], capture_output=True, text=True, check=False, timeout=300
+    )
+    assert schema.returncode == 0
+    assert json.loads(schema.stdout)["title"]
