@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING
 import click
 
 from flightsim_cli.atomic_files import atomic_output, write_failure
-from flightsim_cli.cli_common import EXIT_FAILED, check_outputs, fail
+from flightsim_cli.cli_common import EXIT_FAILED, OutputFile, check_outputs, fail
 from flightsim_cli.units import Kind, UnitError, parse_quantity
 
 if TYPE_CHECKING:
@@ -141,7 +141,7 @@ def _envelope(aircraft: str, options: Options) -> Envelope:
 @click.option(
     "-o",
     "--output",
-    type=click.Path(path_type=Path),
+    type=OutputFile,
     default=None,
     help="Write the aircraft preset YAML here (e.g. scenarios/aircraft/c172p.yaml); default: print only.",
 )

@@ -33,6 +33,7 @@ from flightsim_cli.atomic_files import write_failure
 from flightsim_cli.cli_common import (
     EXIT_FAILED,
     InputFile,
+    OutputFile,
     check_distinct,
     check_outputs,
     fail,
@@ -261,7 +262,7 @@ def _model_name(_ctx: click.Context, _param: click.Parameter, value: str | None)
 )
 @click.option(
     "--summary-json",
-    type=click.Path(path_type=Path),
+    type=OutputFile,
     default=None,
     help="Also write the summary figures of every run to this JSON file.",
 )
@@ -412,7 +413,7 @@ def schema(name: str) -> None:
 @click.option(
     "-o",
     "--output",
-    type=click.Path(path_type=Path),
+    type=OutputFile,
     default=None,
     help="Figure file (default: the log's name with .png); the suffix picks png, svg or pdf.",
 )

@@ -35,8 +35,28 @@ EXIT_FAILED = 1
 EXIT_BAD_INPUT = 2
 EXIT_INTERRUPTED = 130  # 128 + SIGINT (SIGTERM's 143: flightsim_cli.interruption)
 
-InputFile = click.Path(exists=False, path_type=Path)  # a folder is refused by the reader, in one line with the rest
-FolderPath = click.Path(path_type=Path)  # a folder argument or option (existing or not); a file is refused in one line
+
+class PathParameter(click.Path):
+    """A path argument or option, given to the command as a :class:`~pathlib.Path`; an empty one is refused.
+
+    click makes ``Path("")`` of an empty value, which is ``.``: ``-o ""`` wrote into the current folder, and
+    ``plot ""`` read a folder named ``.``. An empty value names nothing, so it is bad input (click's usage
+    error, exit 2), whatever the option; the current folder is ``.``.
+    """
+
+    def __init__(self) -> None:
+        super().__init__(path_type=Path)
+
+    def convert(self, value: Any, param: click.Parameter | None, ctx: click.Context | None) -> Any:
+        """``value`` as a Path, unless it is empty."""
+        if isinstance(value, str | bytes) and not value:
+            self.fail("an empty path names no file or folder (the current folder is '.')", param, ctx)
+        return super().convert(value, param, ctx)
+
+
+InputFile = PathParameter()  # a file argument or option; a folder is refused by the reader, in one line with the rest
+FolderPath = PathParameter()  # a folder argument or option (existing or not); a file is refused in one line
+OutputFile = PathParameter()  # a file written; a folder is refused by check_outputs, in one line
 
 
 def output_dir_option(what: str, default: Path = Path("out")) -> Callable[[F], F]:

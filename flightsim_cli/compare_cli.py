@@ -23,6 +23,7 @@ from flightsim_cli.cli_common import (
     EXIT_FAILED,
     FolderPath,
     InputFile,
+    OutputFile,
     bad_input,
     check_distinct,
     check_outputs,
@@ -43,7 +44,6 @@ if TYPE_CHECKING:  # the commands import these when they run (numpy, mcap): flig
 
 PLOTTED_FIELDS = 4  # difference panels in the --plot figure
 
-OutputFile = click.Path(path_type=Path)  # a folder is refused by check_outputs, in one line
 F = TypeVar("F", bound=Callable[..., Any])
 
 
@@ -409,13 +409,16 @@ def _load_scenarios(folder: Path, limits: Limits) -> list[Scenario]:
 
     Each within ``limits``, its log read back and compared (no figure is drawn).
     """
-    from flightsim_cli.regress import scenario_files
+    from flightsim_cli.regress import scenario_files, special_file_problem
 
     if not folder.is_dir():
         fail(f"{folder}: {'is not a folder' if folder.exists() else 'no such folder'} of scenarios")
     paths = scenario_files(folder)
     if not paths:
         fail(f"{folder}: no scenario files (*.yaml) in it")
+    special = [problem for problem in map(special_file_problem, paths) if problem is not None]
+    if special:
+        bad_input(special)
     # as flightsim run: all problems at once; two scenarios of one name refused
     return load_all(tuple(paths), limits, plot=False, compared=True)
 

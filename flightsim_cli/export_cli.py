@@ -19,7 +19,15 @@ from typing import Any
 import click
 
 from flightsim_cli.atomic_files import write_failure
-from flightsim_cli.cli_common import EXIT_FAILED, InputFile, check_distinct, check_outputs, fail, limit_options
+from flightsim_cli.cli_common import (
+    EXIT_FAILED,
+    InputFile,
+    OutputFile,
+    check_distinct,
+    check_outputs,
+    fail,
+    limit_options,
+)
 from flightsim_cli.limits import PARQUET_BYTES, Limits
 
 SUFFIXES = {"csv": ".csv", "parquet": ".parquet", "kml": ".kml", "acmi": ".acmi"}  # format -> the default suffix
@@ -61,7 +69,7 @@ class UtcTime(click.ParamType):
 @click.option(
     "-o",
     "--output",
-    type=click.Path(path_type=Path),  # a folder is refused by check_outputs, in one line
+    type=OutputFile,
     default=None,
     help="The file to write (default: beside the log, its name with the format's suffix: .csv .parquet .kml .acmi).",
 )

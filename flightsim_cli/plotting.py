@@ -749,6 +749,8 @@ def sweep_figure(
                 axis.scatter(x, y, s=6, alpha=0.5)
                 axis.set_xlabel(field)
                 axis.set_ylabel(name)
+                # outcomes a few units in the last place apart: an offset, not labels that reach the next panel
+                axis.ticklabel_format(axis="y", useOffset=True)
         elif len(varied) == 1:
             field, x = varied[0]
             axes[0].plot(x, y, marker="o")

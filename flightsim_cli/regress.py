@@ -24,6 +24,7 @@ import math
 import multiprocessing
 import os
 import signal
+import stat
 import time
 from collections.abc import Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor
@@ -94,12 +95,28 @@ class Outcome:
 def scenario_files(folder: Path) -> list[Path]:
     """The scenario files of ``folder``: every ``*.yaml`` and ``*.yml`` directly in it, sorted by name.
 
-    A folder or a dangling link of that name is kept, for the loader to refuse in one line, rather than
-    silently not compared (a scenario a CI run would then never test). A FIFO or a device is passed over: read,
-    it would wait for a writer (a file given by name may be one, as ``<(...)`` is).
+    Whatever the entry is: a folder, a dangling link, a FIFO of that name is kept, to be refused in one line
+    (:func:`special_file_problem`, the loader), rather than silently not compared (a scenario a CI run would
+    then never test).
     """
-    entries = (p for p in folder.iterdir() if p.suffix in (".yaml", ".yml"))
-    return sorted(p for p in entries if p.is_file() or p.is_dir() or not p.exists())
+    return sorted(p for p in folder.iterdir() if p.suffix in (".yaml", ".yml"))
+
+
+def special_file_problem(path: Path) -> str | None:
+    """Why ``path`` of a scenario folder is not read: a FIFO, socket or device (reading it could wait forever).
+
+    None for a file, a folder or a missing file (the loader says what those are). It is not opened. A FIFO
+    given by name is read (as ``<(...)`` is): only a folder's entries are refused.
+    """
+    try:
+        mode = path.stat().st_mode
+    except OSError:
+        return None
+    kinds = ((stat.S_ISFIFO, "a FIFO"), (stat.S_ISSOCK, "a socket"), (stat.S_ISCHR, "a character device"))
+    for test, kind in (*kinds, (stat.S_ISBLK, "a block device")):
+        if test(mode):
+            return f"{path}: is {kind}, not a scenario file: regress reads the regular files of its folder"
+    return None
 
 
 def baseline_path(baselines: Path, scenario: Scenario) -> Path:

@@ -105,8 +105,10 @@ def sweep_memory(plan: SweepPlan, *, figure: bool, keep: bool) -> tuple[float, s
     """
     fixed = SWEEP_BASE_BYTES + (FIGURE_BYTES if figure else 0)
     kept = kept_bytes(plan) if keep else 0
-    parts = f"{plan.run_count:,} runs at {format_bytes(SWEEP_RUN_BYTES)}" + (
-        f" and their scenarios kept, {format_bytes(kept)}" if kept else ""
+    parts = (
+        f"{format_bytes(fixed)} for the process{' and its figure' if figure else ''}, "
+        f"then {plan.run_count:,} runs at {format_bytes(SWEEP_RUN_BYTES)}"
+        + (f" and their scenarios kept, {format_bytes(kept)}" if kept else "")
     )
     return fixed + plan.run_count * SWEEP_RUN_BYTES + kept, parts
 

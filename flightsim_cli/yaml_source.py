@@ -83,6 +83,7 @@ class Document:
     data: Any
     lines: dict[FieldPath, int] = field(default_factory=dict)
     errors: list[ConfigError] = field(default_factory=list)
+    names: dict[FieldPath, str] = field(default_factory=dict)  # a field reported by another name (a grid's value)
 
     def line(self, path: FieldPath) -> int:
         """The line of ``path``, or of its nearest enclosing field that has one."""
@@ -91,8 +92,9 @@ class Document:
         return self.lines.get(path, 1)
 
     def error(self, path: FieldPath, message: str) -> None:
-        """Record a problem at ``path``."""
-        self.errors.append(ConfigError(str(self.path), self.line(path), format_path(path), message))
+        """Record a problem at ``path`` (named as :attr:`names` says, else by its path)."""
+        name = self.names.get(path) or format_path(path)
+        self.errors.append(ConfigError(str(self.path), self.line(path), name, message))
 
     def raise_if_errors(self) -> None:
         """Raise :class:`InputFileError` if any problem was recorded."""

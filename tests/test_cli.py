@@ -301,3 +301,45 @@ def test_a_folder_for_a_file_or_a_file_for_a_folder_is_one_line_not_a_usage_dump
     result = invoke(*(arg.format(**names) for arg in args))
     assert result.exit_code == 2, describe(result)
     assert result.stderr.splitlines() == [line.format(**names)]  # click's "Usage: ..." was four lines
+
+
+EMPTY_PATHS = {
+    "run": ["run", "{s}/climb.yaml", "-o", ""],
+    "run-summary-json": ["run", "{s}/climb.yaml", "--summary-json", ""],
+    "check": ["check", ""],
+    "plot": ["plot", ""],
+    "plot-o": ["plot", "{s}/baselines/level.mcap", "-o", ""],
+    "calibrate-o": ["calibrate", "c172p", "-o", ""],
+    "validate": ["validate", ""],
+    "validate-report": ["validate", "--report", ""],
+    "validate-json": ["validate", "--json", ""],
+    "validate-junit": ["validate", "--junit", ""],
+    "validate-table": ["validate", "--table", ""],
+    "compare": ["compare", "", "{s}/baselines/level.mcap"],
+    "compare-json": ["compare", "{s}/baselines/level.mcap", "{s}/baselines/level.mcap", "--json", ""],
+    "compare-junit": ["compare", "{s}/baselines/level.mcap", "{s}/baselines/level.mcap", "--junit", ""],
+    "compare-plot": ["compare", "{s}/baselines/level.mcap", "{s}/baselines/level.mcap", "--plot", ""],
+    "compare-tolerances": ["compare", "{s}/baselines/level.mcap", "{s}/baselines/level.mcap", "--tolerances", ""],
+    "regress": ["regress", ""],
+    "regress-baselines": ["regress", "{s}", "--baselines", ""],
+    "regress-o": ["regress", "{s}", "-o", ""],
+    "regress-json": ["regress", "{s}", "--json", ""],
+    "export": ["export", "", "--to", "csv"],
+    "export-o": ["export", "{s}/baselines/level.mcap", "-o", ""],
+    "sweep": ["sweep", ""],
+    "sweep-o": ["sweep", "{s}/sweeps/climb-dispersion.yaml", "-o", ""],
+}
+
+
+@pytest.mark.parametrize("args", EMPTY_PATHS.values(), ids=EMPTY_PATHS.keys())
+def test_an_empty_path_is_bad_input_not_the_current_folder(
+    args: list[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """click made ``Path("")``, which is ``.``: ``run -o ""`` wrote into the current folder, ``plot ""`` crashed."""
+    monkeypatch.chdir(tmp_path)
+    result = invoke(*(arg.format(s=SCENARIOS) for arg in args))
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr.splitlines()[-1].endswith(
+        ": an empty path names no file or folder (the current folder is '.')"
+    ), describe(result)
+    assert list(tmp_path.iterdir()) == []

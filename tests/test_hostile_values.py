@@ -13,12 +13,14 @@ import math
 import textwrap
 import warnings
 import xml.etree.ElementTree as ET
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 import pyarrow.parquet as pq
 import pytest
 from conftest import MINIMAL_SCENARIO, describe, flat_trajectory, invoke, write_trajectory_log
+from matplotlib.figure import Figure
 
 from flightsim_cli import plotting
 from flightsim_cli.compare import root_mean_square
@@ -179,6 +181,35 @@ def test_an_outcome_no_run_has_is_said_on_the_figure(tmp_path: Path) -> None:
     path = tmp_path / "empty.svg"
     plotting.sweep_figure(path, ("ground_contact_time_s", [math.nan] * 3), [], drawn=True, title="t")
     assert "no run has a value of ground_contact_time_s" in path.read_text(encoding="utf-8")
+
+
+@pytest.mark.parametrize(
+    ("spread", "offset"), [(50 * np.spacing(1000.0), True), (40.0, False)], ids=["ulps-apart", "ordinary"]
+)
+def test_a_sweeps_scatter_labels_stay_off_the_panel_to_their_left(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, spread: float, offset: bool
+) -> None:
+    """Outcomes a few units in the last place apart got tick labels as long as 999.99999999925; now an offset.
+
+    An ordinary spread keeps its plain labels (matplotlib uses an offset only where it saves four digits).
+    """
+    figures = []
+    render = plotting._render
+
+    def kept(path: Path, build: Callable[[], Figure]) -> None:
+        render(path, lambda: figures.append(build()) or figures[-1])
+
+    monkeypatch.setattr(plotting, "_render", kept)
+    outcome = 1000.0 + np.linspace(0.0, spread, 50)
+    varied = [("a", np.linspace(0.0, 1.0, 50)), ("b", np.linspace(5.0, 6.0, 50))]
+    plotting.sweep_figure(tmp_path / "s.png", ("final_altitude_m", outcome), varied, drawn=True, title="t")
+    figure = figures[0]
+    renderer = figure.canvas.get_renderer()
+    for left, axis in zip(figure.axes, figure.axes[1:], strict=False):
+        labels = [label.get_window_extent(renderer) for label in axis.get_yticklabels() if label.get_text()]
+        assert labels
+        assert min(box.x0 for box in labels) > left.get_window_extent(renderer).x1
+        assert bool(axis.yaxis.get_major_formatter().get_offset()) is offset
 
 
 # --- messages that named the wrong thing, or nothing ---

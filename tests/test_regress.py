@@ -24,6 +24,7 @@ import pytest
 from click.testing import Result
 
 from flightsim_cli.mcap_log import read_log
+from flightsim_cli.regress import special_file_problem
 from flightsim_cli.tolerances import FIELDS
 from tests.conftest import (
     DOCUMENTED_LIMITS,
@@ -517,7 +518,6 @@ def test_a_scenario_name_that_is_no_file_is_refused_not_silently_skipped(tmp_pat
     (folder / "level.yaml").write_text((SCENARIOS / "level.yaml").read_text(encoding="utf-8"), encoding="utf-8")
     (folder / "dir.yaml").mkdir()
     (folder / "dangling.yaml").symlink_to(tmp_path / "nowhere.yaml")
-    os.mkfifo(folder / "fifo.yaml")  # passed over: reading it would wait for a writer
     result = invoke("regress", folder, "--baselines", SCENARIOS / "baselines", "-o", tmp_path / "out")
     assert result.exit_code == 2, describe(result)
     assert result.stderr.splitlines() == [
@@ -525,3 +525,28 @@ def test_a_scenario_name_that_is_no_file_is_refused_not_silently_skipped(tmp_pat
         f"{folder / 'dir.yaml'}: is a directory, not a file",
     ]
     assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="this platform has no mkfifo")
+def test_a_fifo_in_the_scenario_folder_is_refused_without_being_read(tmp_path: Path) -> None:
+    """Read, a FIFO would wait for a writer; passed over, a CI run would never test what it was meant to hold."""
+    folder = tmp_path / "scenarios"
+    folder.mkdir()
+    (folder / "level.yaml").write_text((SCENARIOS / "level.yaml").read_text(encoding="utf-8"), encoding="utf-8")
+    os.mkfifo(folder / "fifo.yaml")
+    result = invoke("regress", folder, "--baselines", SCENARIOS / "baselines", "-o", tmp_path / "out")
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr.splitlines() == [
+        f"{folder / 'fifo.yaml'}: is a FIFO, not a scenario file: regress reads the regular files of its folder"
+    ]
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_device_in_the_scenario_folder_is_named_for_what_it_is(tmp_path: Path) -> None:
+    link = tmp_path / "null.yaml"
+    link.symlink_to(os.devnull)
+    assert special_file_problem(link) == (
+        f"{link}: is a character device, not a scenario file: regress reads the regular files of its folder"
+    )
+    for ordinary in (SCENARIOS / "level.yaml", SCENARIOS, tmp_path / "missing.yaml"):
+        assert special_file_problem(ordinary) is None

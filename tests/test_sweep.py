@@ -657,7 +657,8 @@ def test_a_sweep_whose_memory_is_past_the_limit_is_refused_before_its_runs_are_e
     refused = invoke("sweep", path, "-o", tmp_path / "out", *plot, "--max-memory", str(fixed + table - 1))
     assert refused.exit_code == 2, describe(refused)
     assert refused.stderr.startswith(f"error: {path}: the sweep would need about ")
-    assert refused.stderr.endswith("(--max-memory): 70 runs at 3 kB\n")
+    process = f"{limits.format_bytes(fixed)} for the process{' and its figure' if figure else ''}"
+    assert refused.stderr.endswith(f"(--max-memory): {process}, then 70 runs at 3 kB\n")
     assert len(expanded) == 1  # not expanded again
     assert not (tmp_path / "out").exists()
 

@@ -78,7 +78,16 @@ def test_every_shipped_case_loads() -> None:
 
 def test_a_bad_grid_value_is_reported_once_at_its_line(tmp_path: Path) -> None:
     text = GOOD + "grid:\n  start.altitude: [1000 ft, -5 ft]\n  start.weight: [2000 lb, 2400 lb]\n"
-    assert problems(tmp_path, text) == ["13: start.altitude: must be greater than 0 m, got '-5 ft'"]
+    assert problems(tmp_path, text) == ["13: grid.start.altitude[1]: must be greater than 0 m, got '-5 ft'"]
+
+
+def test_a_grid_names_its_own_bad_value_and_a_field_keeps_its_name(tmp_path: Path) -> None:
+    """The grid's value is named by its place in the grid; a bad field the grid does not vary, by its path."""
+    text = GOOD.replace("throttle: 1.0", "throttle: 2.0") + "grid:\n  start.weight: [2000 lb, 2400 lb, 9 m]\n"
+    assert problems(tmp_path, text) == [
+        "8: manoeuvre.throttle: must be from 0 to 1 (JSBSim's normalised command), got 2",
+        "13: grid.start.weight[2]: '9 m' is not a mass (expected a unit convertible to kg, e.g. '2400 lb')",
+    ]
 
 
 def test_a_case_is_read_in_si(tmp_path: Path) -> None:

@@ -375,11 +375,17 @@ def _case_at(
     models: Sequence[str],
     aircraft: Sequence[str],
 ) -> Case:
-    """The case at one grid point: the file's fields with the point's values put in (and their lines)."""
+    """The case at one grid point: the file's fields with the point's values put in (and their lines).
+
+    A problem with a value of the point is reported at its line as the grid's, ``grid.start.altitude[1]``.
+    """
     data = copy.deepcopy(document.data)
     data.pop("grid", None)
     lines = dict(document.lines)
-    for (key, _), (_, value, line) in zip(grid, point, strict=True):
+    names: dict[tuple[str, ...], str] = {}
+    for (key, values), entry in zip(grid, point, strict=True):
+        _, value, line = entry
+        index = next(i for i, candidate in enumerate(values) if candidate is entry)
         target = data
         parts = key.split(".")
         for part in parts[:-1]:
@@ -389,7 +395,8 @@ def _case_at(
                 target.pop(other, None)  # a grid of one airspeed kind replaces the other
         target[parts[-1]] = value
         lines[tuple(parts)] = line
-    view = Document(document.path, document.text, data, lines, document.errors)
+        names[tuple(parts)] = f"grid.{key}[{index}]"
+    view = Document(document.path, document.text, data, lines, document.errors, names)
     name = document.path.stem
     if point:
         name += (

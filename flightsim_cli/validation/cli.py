@@ -20,6 +20,9 @@ from flightsim_cli import interruption
 from flightsim_cli.atomic_files import write_failure
 from flightsim_cli.cli_common import (
     EXIT_FAILED,
+    FolderPath,
+    InputFile,
+    OutputFile,
     bad_input,
     check_distinct,
     check_distinct_names,
@@ -141,18 +144,18 @@ def write_outputs(
 
 
 @click.command(context_settings={"help_option_names": ["-h", "--help"]})
-@click.argument("cases", nargs=-1, type=click.Path(path_type=Path))
+@click.argument("cases", nargs=-1, type=InputFile)
 @click.option(
     "--report",
     "report",
-    type=click.Path(path_type=Path),
+    type=FolderPath,
     default=None,
     metavar="DIR",
     help="Write a Markdown report, overlay and difference figures and every flight's MCAP log into this folder.",
 )
 @click.option(
     "--junit",
-    type=click.Path(path_type=Path),
+    type=OutputFile,
     default=None,
     metavar="FILE",
     help="Write JUnit XML: a testsuite per case, a testcase per check (also on bad input: one error).",
@@ -160,14 +163,14 @@ def write_outputs(
 @click.option(
     "--json",
     "json_file",
-    type=click.Path(path_type=Path),
+    type=OutputFile,
     default=None,
     metavar="FILE",
     help="Write every figure as JSON.",
 )
 @click.option(
     "--table",
-    type=click.Path(path_type=Path),
+    type=OutputFile,
     default=None,
     metavar="FILE",
     help="Write the fidelity summary (per case file, model and limited figure: the largest error) as Markdown.",
