@@ -508,19 +508,22 @@ class _McapLog:
         log_state, log_tf, log_gps, log_event = (
             self.channels[topic].base.log for topic in (STATE_TOPIC, TF_TOPIC, GPS_TOPIC, EVENTS_TOPIC)
         )
-        next_event = 0
-        times = iter(times_ns.tolist())
+        pending = iter([*events, (math.inf, b"")])  # ends with an event never due
+        event_ns, event = next(pending)
+        start = 0
         for states, transforms, fixes in blocks:
-            for state, transform, fix in zip(states, transforms, fixes, strict=True):
-                time_ns = next(times)
-                while next_event < len(events) and events[next_event][0] <= time_ns:
-                    log_event(events[next_event][1], events[next_event][0])
-                    next_event += 1
+            block_ns = times_ns[start : start + len(states)].tolist()
+            start += len(states)
+            for state, transform, fix, time_ns in zip(states, transforms, fixes, block_ns, strict=True):
+                while event_ns <= time_ns:
+                    log_event(event, event_ns)
+                    event_ns, event = next(pending)
                 log_state(state, time_ns)
                 log_tf(transform, time_ns)
                 log_gps(fix, time_ns)
-        for time_ns, data in events[next_event:]:
-            log_event(data, time_ns)
+        while event_ns != math.inf:
+            log_event(event, event_ns)
+            event_ns, event = next(pending)
 
 
 class _Forward:

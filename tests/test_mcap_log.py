@@ -40,7 +40,7 @@ from flightsim_cli.core.simulation import simulate
 from flightsim_cli.core.trajectory import COLUMN_NAMES, COLUMNS, Event, Trajectory
 from flightsim_cli.core.vehicle import Aircraft, InitialState, World
 from flightsim_cli.mcap_log import STATE_TOPIC, TRAJECTORY_ATTACHMENT, LogError, LoggedFlight, read_log, write_log
-from tests.conftest import foxglove_check, foxglove_decode
+from tests.conftest import flat_trajectory, foxglove_check, foxglove_decode, write_trajectory_log
 
 ORIGIN = {"origin_latitude_deg": 64.0, "origin_longitude_deg": -21.9, "origin_altitude_m": 30.0}
 SCENARIO_NAME = "manoeuvres.yaml"
@@ -861,3 +861,26 @@ def test_log_error_is_an_exception_with_file_and_message() -> None:
     assert isinstance(error, Exception)
     assert str(error) == "a/b.mcap: not an MCAP file"
     assert (error.path, error.message) == (Path("a/b.mcap"), "not an MCAP file")
+
+
+def test_each_event_comes_just_before_the_first_sample_at_or_after_it(tmp_path: Path) -> None:
+    """In the file's order (not only by log time): before the first sample, between two, at one, after the last.
+
+    The samples span two of the writer's blocks, and an event falls on the first sample of the second.
+    """
+    times = np.arange(mcap_log.BLOCK_SAMPLES + 10) * 0.01
+    at_edge = times[mcap_log.BLOCK_SAMPLES]
+    events = [(0.0, "start"), (0.015, "control"), (at_edge, "control"), (0.03, "control"), (times[-1] + 1, "end")]
+    trajectory = flat_trajectory(times, [Event(t, kind, "text") for t, kind in events])
+    path = write_trajectory_log(tmp_path / "e.mcap", trajectory)
+    with path.open("rb") as stream:
+        messages = make_reader(stream).iter_messages(log_time_order=False)
+        order = [(m.log_time, channel.topic) for _, channel, m in messages if channel.topic != "/tf"]
+    pending = sorted(_expected_ns(t) for t, _ in events)
+    expected = []
+    for sample_ns in (_expected_ns(t) for t in times):
+        while pending and pending[0] <= sample_ns:
+            expected.append((pending.pop(0), "/events"))
+        expected += [(sample_ns, STATE_TOPIC), (sample_ns, "/gps")]
+    expected += [(event_ns, "/events") for event_ns in pending]
+    assert order == expected
