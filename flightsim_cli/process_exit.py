@@ -8,12 +8,15 @@ Instagram's "Dismissing Python Garbage Collection at Instagram", 2017, which end
 
 It does so only where nothing else can still be running: no thread but the main one (a Dask client's, a
 thread pool's) and no child process. Otherwise, or if flushing a standard stream fails, the process ends as
-usual through ``SystemExit``, with the interpreter's own handling of that failure. ``atexit`` handlers do
-not run on the fast path: no flightsim command relies on one (its temporary folders are context managers).
+usual through ``SystemExit``, with the interpreter's own handling of that failure. The ``atexit`` handlers
+run first, as at any exit: a library's clean-up is kept (matplotlib removes the temporary configuration folder
+it makes where the user's cannot be written), only the teardown after them is skipped. An interpreter without
+CPython's ``atexit._run_exitfuncs`` ends as usual.
 """
 
 from __future__ import annotations
 
+import atexit
 import os
 import sys
 import threading
@@ -42,8 +45,13 @@ def alone() -> bool:
 
 
 def end_process(status: int) -> NoReturn:
-    """End the process with ``status``: ``os._exit`` after flushing the standard streams, when :func:`alone`."""
-    if alone():
+    """End the process with ``status``: its atexit handlers, then ``os._exit`` after flushing the standard streams.
+
+    That when :func:`alone`; otherwise (or without ``atexit._run_exitfuncs``) through ``SystemExit``.
+    """
+    run_exit_handlers = getattr(atexit, "_run_exitfuncs", None)
+    if alone() and callable(run_exit_handlers):
+        run_exit_handlers()  # each one's exception is printed by it, as at any exit
         try:
             for stream in (sys.stdout, sys.stderr):
                 if stream is not None:

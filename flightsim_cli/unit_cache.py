@@ -27,6 +27,8 @@ import json
 import os
 from pathlib import Path
 
+from flightsim_cli.core.jit import user_cache_home
+
 MAX_ENTRIES = 2048  # answers kept (the shipped files and the README use about 30 units, each asked as a few kinds)
 UNITS_SOURCE = Path(__file__).resolve().with_name("units.py")
 CACHE_SOURCE = Path(__file__).resolve()
@@ -49,13 +51,13 @@ def cache_file() -> Path | None:
         digest = hashlib.sha256(UNITS_SOURCE.read_bytes() + b"\0" + CACHE_SOURCE.read_bytes())
         for name in PINT_DEFINITIONS:
             digest.update(b"\0" + (package / name).read_bytes())
-        base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+        base = user_cache_home()
     except (OSError, RuntimeError):  # RuntimeError: no home folder
         return None
     if not any(name.endswith(".dist-info") for name in versions):
         return None  # pint's version is not known, so neither is whether the answers are still its answers
     digest.update("\0".join(versions).encode())
-    return Path(base) / "flightsim" / f"units-{digest.hexdigest()[:16]}.json"
+    return base / "flightsim" / f"units-{digest.hexdigest()[:16]}.json"
 
 
 @functools.lru_cache(maxsize=1)

@@ -81,7 +81,11 @@ def _registry() -> Any:
     import pint  # noqa: PLC0415 - lazily: only files with unit strings pay for importing pint
 
     # pint caches its parsed unit definitions in the user's cache folder: 0.02 s instead of 0.15 s a start.
-    registry = pint.UnitRegistry(autoconvert_offset_to_baseunit=True, cache_folder=":auto:")
+    # Where that folder cannot be made (XDG_CACHE_HOME a file, a read-only home), pint parses them each time.
+    try:
+        registry = pint.UnitRegistry(autoconvert_offset_to_baseunit=True, cache_folder=":auto:")
+    except OSError:
+        registry = pint.UnitRegistry(autoconvert_offset_to_baseunit=True, cache_folder=None)
     for definition in AVIATION_UNITS:
         registry.define(definition)
     return registry

@@ -68,3 +68,12 @@ def test_the_compilers_set_up_refreshes_both_contexts_of_numbas_cpu_target() -> 
 
 def test_a_numba_without_that_target_is_left_to_set_itself_up() -> None:
     jit._set_up_compiler(SimpleNamespace())  # nothing to call, nothing raised
+
+
+@pytest.mark.parametrize(("value", "absolute"), [("", False), ("relative/cache", False), ("/srv/cache", True)])
+def test_the_users_cache_home_ignores_a_relative_xdg_cache_home(
+    value: str, absolute: bool, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The XDG Base Directory Specification: a relative path is invalid, and ignored (it was the current folder)."""
+    monkeypatch.setenv("XDG_CACHE_HOME", value)
+    assert jit.user_cache_home() == (Path(value) if absolute else Path.home() / ".cache")

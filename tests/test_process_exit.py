@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
 
+from flightsim_cli.core.jit import user_cache_home
 from flightsim_cli.process_exit import exit_status
 
 REPO = Path(__file__).resolve().parents[1]
@@ -34,6 +36,14 @@ def test_the_exit_status_of_a_message_is_one_and_the_message_is_printed(capsys: 
 ENDS = """
 import atexit, sys, threading, time
 from flightsim_cli.process_exit import alone, end_process
+
+
+class TornDown:
+    def __del__(self):
+        print("torn down")
+
+
+kept = TornDown()  # freed by the interpreter's teardown of this module, which the fast path skips
 atexit.register(print, "atexit ran")
 if sys.argv[1] == "thread":
     threading.Thread(target=threading.Event().wait, daemon=True).start()
@@ -41,24 +51,24 @@ if sys.argv[1] == "child":
     import multiprocessing
     child = multiprocessing.get_context("spawn").Process(target=time.sleep, args=(600,), daemon=True)
     child.start()
-sys.stdout.write(f"alone {alone()}, no newline")
+sys.stdout.write(f"alone {alone()}, no newline ")
 sys.stderr.write("and on stderr")
 end_process(3)
 """
 
 
-def test_a_process_alone_ends_at_once_with_its_streams_flushed() -> None:
-    """No thread, no child: the status is kept, buffered output is out, and no atexit handler runs."""
+def test_a_process_alone_runs_its_atexit_handlers_and_skips_the_teardown() -> None:
+    """No thread, no child: the status kept, buffered output out, atexit handlers run, no teardown."""
     ended = python(ENDS, "alone")
-    assert (ended.returncode, ended.stdout, ended.stderr) == (3, "alone True, no newline", "and on stderr")
+    assert (ended.returncode, ended.stdout, ended.stderr) == (3, "alone True, no newline atexit ran\n", "and on stderr")
 
 
 @pytest.mark.parametrize("other", ["thread", "child"])
 def test_a_process_with_a_thread_or_a_child_ends_as_usual(other: str) -> None:
-    """The interpreter's own exit: atexit handlers run (a child is stopped, a thread left), the status kept."""
+    """The interpreter's own exit, its teardown included (a child is stopped, a thread left), the status kept."""
     ended = python(ENDS, other)
     assert ended.returncode == 3
-    assert ended.stdout == "alone False, no newlineatexit ran\n"
+    assert ended.stdout == "alone False, no newline atexit ran\ntorn down\n"
 
 
 def test_the_command_keeps_its_exit_status_and_its_output(tmp_path: Path) -> None:
@@ -71,3 +81,24 @@ def test_the_command_keeps_its_exit_status_and_its_output(tmp_path: Path) -> Non
     )
     assert schema.returncode == 0
     assert json.loads(schema.stdout)["title"]
+
+
+def test_a_librarys_atexit_clean_up_still_runs(tmp_path: Path) -> None:
+    """matplotlib, with no configuration folder it can write, makes a temporary one and removes it at exit."""
+    home = tmp_path / "home-is-a-file"
+    home.write_text("", encoding="utf-8")
+    temporary = tmp_path / "tmp"
+    temporary.mkdir()
+    environment = {
+        **{k: v for k, v in os.environ.items() if k not in ("MPLCONFIGDIR", "XDG_CONFIG_HOME")},
+        "HOME": str(home),
+        "XDG_CACHE_HOME": str(user_cache_home()),  # numba's cached loops, as in every other test
+        "TMPDIR": str(temporary),
+    }
+    command = [sys.executable, "-m", "flightsim_cli", "run", str(REPO / "scenarios" / "level.yaml")]
+    command += ["-o", str(tmp_path / "out"), "-q"]
+    ran = subprocess.run(command, env=environment, capture_output=True, text=True, timeout=300, check=False)
+    assert ran.returncode == 0, ran.stderr
+    assert "Matplotlib created a temporary cache directory" in ran.stderr  # the case this test is about
+    assert sorted(p.name for p in (tmp_path / "out").iterdir()) == ["level.mcap", "level.png"]
+    assert list(temporary.iterdir()) == []

@@ -4,6 +4,9 @@ when the file is damaged or cannot be written."""
 from __future__ import annotations
 
 import json
+import os
+import subprocess
+import sys
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -14,6 +17,8 @@ from flightsim_cli.quantity_syntax import QuantitySyntaxError, parse_quantity_te
 from flightsim_cli.sweep_file import quantity_kind
 from flightsim_cli.units import SI_UNITS, UnitError, parse_quantity
 from flightsim_cli.yaml_source import load_document
+
+SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 
 REPO = Path(__file__).resolve().parents[1]
 TARGETS = sorted({unit for unit, _, _ in SI_UNITS.values()} | {"degree"})  # every unit flightsim converts to
@@ -203,3 +208,20 @@ def test_the_file_is_named_after_what_its_answers_depend_on(tmp_path: Path, monk
         assert second != first
     finally:
         unit_cache.cache_file.cache_clear()
+
+
+def test_units_are_read_where_the_cache_folder_cannot_be_made(tmp_path: Path) -> None:
+    """pint's own cache folder under a file: pint parses its definitions each time, and the units still read."""
+    blocker = tmp_path / "a-file"
+    blocker.write_text("", encoding="utf-8")
+    environment = {**os.environ, "XDG_CACHE_HOME": str(blocker)}
+    checked = subprocess.run(
+        [sys.executable, "-m", "flightsim_cli", "check", str(SCENARIOS / "level.yaml")],
+        env=environment,
+        capture_output=True,
+        text=True,
+        timeout=300,
+        check=False,
+    )
+    assert checked.returncode == 0, checked.stderr  # every unit was "not defined in the unit registry"
+    assert checked.stderr == ""

@@ -61,11 +61,21 @@ def inlined_kernel(function: F) -> F:
     return kernel(function)
 
 
+def user_cache_home() -> Path:
+    """The user's cache folder: ``$XDG_CACHE_HOME``, or ``~/.cache`` where that is unset, empty or relative.
+
+    A relative ``XDG_CACHE_HOME`` is ignored, as the XDG Base Directory Specification says (it would put the
+    caches in whatever folder a command runs in). Raises RuntimeError where there is no home folder.
+    """
+    base = Path(os.environ.get("XDG_CACHE_HOME", ""))
+    return base if base.is_absolute() else Path.home() / ".cache"
+
+
 def cache_folder() -> Path | None:
     """Where the compiled loops are cached (created if needed), or None if no such folder can be written."""
     import numba  # noqa: PLC0415 - numba is imported only when a flight is flown
 
-    base = os.environ.get("NUMBA_CACHE_DIR") or os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    base = os.environ.get("NUMBA_CACHE_DIR") or str(user_cache_home())
     digest = hashlib.sha256()
     for path in sorted(CORE.glob("*.py")):
         digest.update(path.name.encode() + b"\0" + path.read_bytes() + b"\0")
