@@ -41,6 +41,8 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import IO, Any, Literal
 
+from flightsim_cli.process import CLOSED_AT_START
+
 TEMPORARY_SUFFIX = ".partial"
 DEFAULT_NAME_MAX = 255  # bytes in a file name: ext4, XFS, APFS, NTFS (UTF-16 units); where pathconf cannot tell
 _PID_DIGITS = 10  # the most a process id takes in a temporary's name (Linux's pid_max is 4194304)
@@ -322,6 +324,9 @@ def _to_stream(path: Path) -> Iterator[IO[bytes]]:
     descriptor = _standard_stream(path.stat())
     if descriptor is None:  # it was changed since it was looked at
         raise RefusedOutputError(errno.EINVAL, "changed while it was being opened; not written", str(path))
+    if descriptor in CLOSED_AT_START:  # /dev/null stands in for it (flightsim_cli.process)
+        name = "output" if descriptor == 1 else "error"
+        raise OSError(errno.EBADF, f"the standard {name} is closed", str(path))
     for printed in (sys.stdout, sys.stderr, sys.__stdout__, sys.__stderr__):
         with contextlib.suppress(AttributeError, OSError, ValueError):
             printed.flush()  # type: ignore[union-attr]

@@ -53,7 +53,7 @@ from flightsim_cli.limits import (
     too_much,
 )
 from flightsim_cli.output_schemas import SCHEMA_NAMES
-from flightsim_cli.process_exit import end_process, exit_status
+from flightsim_cli.process import end_process, exit_status, reserve_standard_descriptors
 
 if TYPE_CHECKING:
     from flightsim_cli.runner import RunOutcome
@@ -214,7 +214,11 @@ def main() -> None:
 
 
 def command_line() -> None:
-    """The ``flightsim`` program: :func:`main` (click's standalone mode), then :func:`~process_exit.end_process`."""
+    """The ``flightsim`` program: :func:`main` (click's standalone mode), then :func:`~process.end_process`.
+
+    First :func:`~flightsim_cli.process.reserve_standard_descriptors`.
+    """
+    reserve_standard_descriptors()
     status = 0
     try:
         main()

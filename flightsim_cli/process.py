@@ -1,4 +1,10 @@
-"""The end of a ``flightsim`` process: its exit status, without the interpreter's teardown when that is safe.
+"""A ``flightsim`` process's edges: its standard descriptors at its start, its end without the teardown.
+
+A process started with a standard descriptor closed (``>&-``, ``2>&-``, a daemon's ``0<&-``) has
+:func:`reserve_standard_descriptors` put ``/dev/null`` there first: otherwise the first file the command
+opens would get that number, and ``/dev/stdout`` (``/proc/self/fd/1``) would name it, or, dangling, be taken
+for a link to replace. A closed standard output is then an output that cannot be written: writing to it
+fails (``EBADF``), one line and exit 1 as for ``/dev/full``.
 
 When a command is done, every output is written and closed (:mod:`flightsim_cli.atomic_files`) and only the
 interpreter's finalization is left: freeing every module and object one by one, numba's and LLVM's included.
@@ -17,10 +23,46 @@ CPython's ``atexit._run_exitfuncs`` ends as usual.
 from __future__ import annotations
 
 import atexit
+import errno
+import io
 import os
 import sys
 import threading
 from typing import NoReturn
+
+STANDARD_DESCRIPTORS = (0, 1, 2)
+CLOSED_AT_START: set[int] = set()  # the standard descriptors the process was started without (now /dev/null)
+
+
+class ClosedOutput(io.TextIOBase):
+    """The standard output of a process started with it closed: every write fails, as it would on the descriptor."""
+
+    def writable(self) -> bool:
+        """Writable, so that a write is tried and fails."""
+        return True
+
+    def write(self, text: str) -> int:  # noqa: ARG002 - it fails whatever the text
+        """Fail with ``EBADF``, naming no file (so it is reported as the standard output)."""
+        raise OSError(errno.EBADF, "the standard output is closed")
+
+
+def reserve_standard_descriptors() -> None:
+    """Put ``/dev/null`` on each standard descriptor the process was started without; a closed output fails.
+
+    ``sys.stdout`` of a process without descriptor 1 is None (Python's choice), and click then prints nothing,
+    silently: it becomes a :class:`ClosedOutput`.
+    """
+    for descriptor in STANDARD_DESCRIPTORS:
+        try:
+            os.fstat(descriptor)
+        except OSError:
+            null = os.open(os.devnull, os.O_RDONLY if descriptor == 0 else os.O_WRONLY)
+            if null != descriptor:
+                os.dup2(null, descriptor)
+                os.close(null)
+            CLOSED_AT_START.add(descriptor)
+            if descriptor == 1:
+                sys.stdout = ClosedOutput()
 
 
 def exit_status(code: object) -> int:

@@ -1,4 +1,4 @@
-"""flightsim_cli/process_exit.py: a command's process ends with its status, skipping teardown only when alone."""
+"""flightsim_cli/process.py: a command's process ends with its status, skipping teardown only when alone."""
 
 from __future__ import annotations
 
@@ -11,7 +11,8 @@ from pathlib import Path
 import pytest
 
 from flightsim_cli.core.jit import user_cache_home
-from flightsim_cli.process_exit import exit_status
+from flightsim_cli.mcap_log import read_log
+from flightsim_cli.process import exit_status
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -35,7 +36,7 @@ def test_the_exit_status_of_a_message_is_one_and_the_message_is_printed(capsys: 
 
 ENDS = """
 import atexit, sys, threading, time
-from flightsim_cli.process_exit import alone, end_process
+from flightsim_cli.process import alone, end_process
 
 
 class TornDown:
@@ -102,3 +103,35 @@ def test_a_librarys_atexit_clean_up_still_runs(tmp_path: Path) -> None:
     assert "Matplotlib created a temporary cache directory" in ran.stderr  # the case this test is about
     assert sorted(p.name for p in (tmp_path / "out").iterdir()) == ["level.mcap", "level.png"]
     assert list(temporary.iterdir()) == []
+
+
+def closed(descriptor: int, *args: str | Path) -> subprocess.CompletedProcess[str]:
+    """``python -m flightsim_cli ARGS`` started with ``descriptor`` closed (as ``>&-`` or ``2>&-`` does)."""
+    command = ["sh", "-c", f'exec "$@" {descriptor}>&-', "sh", sys.executable, "-m", "flightsim_cli"]
+    return subprocess.run([*command, *map(str, args)], capture_output=True, text=True, check=False, timeout=300)
+
+
+def test_a_closed_standard_output_is_an_output_that_cannot_be_written() -> None:
+    """It was exit 0 with the whole schema lost, without a word."""
+    schema = closed(1, "schema")
+    assert (schema.returncode, schema.stderr) == (1, "error: cannot write to the standard output: the standard "
+                                                     "output is closed\n")  # fmt: skip
+
+
+def test_a_link_to_a_closed_standard_output_is_not_replaced(tmp_path: Path) -> None:
+    """/dev/stdout is a link to /proc/self/fd/1: dangling with it closed, it was replaced by a regular file."""
+    link = tmp_path / "stdout"
+    link.symlink_to("/proc/self/fd/1")
+    out = tmp_path / "out"
+    ran = closed(1, "run", REPO / "scenarios" / "level.yaml", "-o", out, "-q", "--no-plot", "--summary-json", link)
+    assert ran.returncode == 1, ran.stderr
+    assert ran.stderr == f"error: cannot write the summary {link}: the standard output is closed\n"
+    assert link.is_symlink()
+    assert link.readlink() == Path("/proc/self/fd/1")
+    assert sorted(p.name for p in out.iterdir()) == ["level.mcap"]  # the log, complete, in its own file
+    assert read_log(out / "level.mcap").trajectory.time_s[-1] == 120.0
+
+
+def test_with_the_standard_error_closed_bad_input_still_exits_2(tmp_path: Path) -> None:
+    assert closed(2, "check", tmp_path / "missing.yaml").returncode == 2
+    assert closed(2, "check", REPO / "scenarios" / "level.yaml").returncode == 0
