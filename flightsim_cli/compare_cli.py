@@ -32,6 +32,7 @@ from flightsim_cli.cli_common import (
     limit_options,
     output_dir_option,
 )
+from flightsim_cli.file_names import one_line
 from flightsim_cli.interruption import stopped
 from flightsim_cli.limits import Limits
 
@@ -243,8 +244,8 @@ def _describe_log(path: Path, flight: LoggedFlight) -> str:
     """``PATH (scenario climb, 1201 samples, 0 to 60 s)``."""
     scenario = flight.metadata.get("flightsim", {}).get("scenario")
     time = flight.trajectory.time_s
-    named = f"scenario {scenario}, " if scenario else ""
-    return f"{path} ({named}{len(time)} samples, {time[0]:.6g} to {time[-1]:.6g} s)"
+    named = f"scenario {one_line(scenario)}, " if scenario else ""
+    return f"{one_line(str(path))} ({named}{len(time)} samples, {time[0]:.6g} to {time[-1]:.6g} s)"
 
 
 def plotted_fields(comparison: Comparison, count: int = PLOTTED_FIELDS) -> list[str]:

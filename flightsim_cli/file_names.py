@@ -107,6 +107,23 @@ def same_file_key(name: str) -> str:
     return unicodedata.normalize("NFC", name).casefold()
 
 
+def utf8_text(text: str) -> str:
+    r"""``text`` as UTF-8 can hold it: a byte of a file name that is not UTF-8 written as ``\xff``.
+
+    Python reads such a byte of a name as a lone surrogate (``surrogateescape``), which no UTF-8 file can hold:
+    an MCAP string, an XML report. Other text is returned as it is.
+    """
+    try:
+        text.encode("utf-8")
+    except UnicodeEncodeError:
+        try:
+            raw = text.encode("utf-8", "surrogateescape")
+        except UnicodeEncodeError:  # a surrogate that came from no byte: written as Python's escape of it
+            return text.encode("utf-8", "backslashreplace").decode("utf-8")
+        return raw.decode("utf-8", "backslashreplace")
+    return text
+
+
 def one_line(text: str) -> str:
     r"""``text`` with every character that is not printable (a newline, a tab, a control) escaped as Python writes it.
 

@@ -68,6 +68,7 @@ from flightsim_cli import foxglove_schemas as fox
 from flightsim_cli import protobuf_rows as pb
 from flightsim_cli.atomic_files import atomic_output
 from flightsim_cli.core.trajectory import COLUMNS, Event, Trajectory
+from flightsim_cli.file_names import utf8_text
 from flightsim_cli.limits import format_bytes
 
 STATE_TOPIC = "/aircraft/state"
@@ -226,7 +227,7 @@ def write_log(
     columns = _trajectory_attachment(record)
     with atomic_output(path) as stream, _McapLog(stream) as log:
         if attachment_name is not None and attachment_text is not None:
-            log.attach(attachment_name, ATTACHMENT_MEDIA_TYPE, attachment_text.encode("utf-8"))
+            log.attach(utf8_text(attachment_name), ATTACHMENT_MEDIA_TYPE, attachment_text.encode("utf-8"))
         log.attach(TRAJECTORY_ATTACHMENT, TRAJECTORY_MEDIA_TYPE, columns)
         log.writer.write_metadata(METADATA_NAME, metadata_record)
         log.add_samples(times_ns, _sample_messages(trajectory, logged, times_ns, origin), events)

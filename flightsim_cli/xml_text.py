@@ -9,9 +9,14 @@ from __future__ import annotations
 
 import re
 
+from flightsim_cli.file_names import utf8_text
+
 XML_FORBIDDEN = re.compile("[\x00-\x08\x0b\x0c\x0e-\x1f\ufffe\uffff]")
 
 
 def xml_safe(text: str) -> str:
-    r"""``text`` with each character XML 1.0 forbids written as Python's escape of it (``\x01``, ``\ufffe``)."""
-    return XML_FORBIDDEN.sub(lambda match: repr(match.group())[1:-1], text)
+    r"""``text`` with each character XML 1.0 forbids written as Python's escape of it (``\x01``, ``\ufffe``).
+
+    A byte of a file name that is not UTF-8 is written as ``\xff`` (:func:`~flightsim_cli.file_names.utf8_text`).
+    """
+    return XML_FORBIDDEN.sub(lambda match: repr(match.group())[1:-1], utf8_text(text))

@@ -10,6 +10,9 @@ from __future__ import annotations
 
 import json
 import math
+import os
+import subprocess
+import sys
 import textwrap
 import warnings
 import xml.etree.ElementTree as ET
@@ -25,6 +28,7 @@ from matplotlib.figure import Figure
 from flightsim_cli import plotting
 from flightsim_cli.compare import root_mean_square
 from flightsim_cli.core.trajectory import Event
+from flightsim_cli.file_names import utf8_text
 from flightsim_cli.mcap_log import read_log
 from flightsim_cli.xml_text import xml_safe
 
@@ -152,6 +156,39 @@ def test_control_characters_in_event_texts_leave_the_terminal_junit_xml_and_acmi
     assert "\x00" not in acmi
     assert "\x1b" not in acmi
     assert xml_safe(CONTROL) in acmi
+
+
+@pytest.mark.parametrize(
+    ("text", "written"),
+    [("Überflug 東.yaml", "Überflug 東.yaml"), ("bad\udcff.yaml", "bad\\xff.yaml"), ("lone\ud800", "lone\\ud800")],
+    ids=["utf-8", "a-byte-not-utf-8", "a-lone-surrogate"],
+)
+def test_utf8_text_writes_a_file_names_byte_that_is_not_utf8_as_an_escape(text: str, written: str) -> None:
+    assert utf8_text(text) == written
+    written.encode("utf-8")  # raises if it is not UTF-8
+
+
+NOT_UTF8 = os.fsdecode(b"bad\xff")  # a file name of a byte that is not UTF-8, as Python reads it
+
+
+def test_a_scenario_file_named_with_a_byte_not_utf8_runs_and_is_attached(tmp_path: Path) -> None:
+    """Its log's attachment name was a traceback (MCAP strings are UTF-8); now the byte is written as an escape."""
+    path = scenario(tmp_path, "x")
+    named = path.with_name(f"{NOT_UTF8}.yaml")
+    path.rename(named)
+    result = invoke("run", named, "-o", tmp_path / "out", "-q")
+    assert result.exit_code == 0, describe(result)
+    assert "bad\\xff.yaml" in read_log(tmp_path / "out" / "x.mcap").attachments
+
+
+def test_a_junit_report_of_paths_with_a_byte_not_utf8_is_xml(tmp_path: Path) -> None:
+    folder = tmp_path / NOT_UTF8
+    log = write_trajectory_log(folder / "a.mcap", flat_trajectory([0.0, 1.0]))
+    command = [sys.executable, "-m", "flightsim_cli", "compare", log, log, "--junit", folder / "j.xml"]
+    compared = subprocess.run(command, capture_output=True, check=False, timeout=300)  # the program's own streams
+    assert compared.returncode == 0, compared.stderr
+    values = [element.get("value") for element in ET.parse(folder / "j.xml").iter("property")]
+    assert f"{tmp_path}/bad\\xff/a.mcap" in values
 
 
 def test_xml_safe_writes_only_what_xml_forbids_as_escapes() -> None:
