@@ -96,6 +96,18 @@ def _standard_stream(status: os.stat_result) -> int | None:
     return None
 
 
+def is_standard_output(path: Path) -> bool:
+    """Whether ``path`` is this process's standard output (``/dev/stdout``, or the file it is redirected to).
+
+    A command that writes its one output there says where it wrote on the standard error instead, so that the
+    stream holds the output alone (``export -o /dev/stdout > t.parquet``).
+    """
+    try:
+        return _standard_stream(path.stat()) == 1
+    except OSError:
+        return False
+
+
 def output_problem(path: Path) -> str | None:
     """Why ``path`` cannot be written (a phrase after the path), or None: its kind, its name, or its folder.
 

@@ -18,7 +18,7 @@ from typing import Any
 
 import click
 
-from flightsim_cli.atomic_files import write_failure
+from flightsim_cli.atomic_files import is_standard_output, write_failure
 from flightsim_cli.cli_common import (
     EXIT_FAILED,
     InputFile,
@@ -103,7 +103,7 @@ def export(log: Path, export_format: str | None, output: Path | None, start_time
         fail(str(error))
     except OSError as error:
         fail(write_failure(error, "", target), EXIT_FAILED)
-    click.echo(f"{chosen}: {target}")
+    click.echo(f"{chosen}: {target}", err=is_standard_output(target))
 
 
 def _chosen_format(export_format: str | None, output: Path | None) -> str:

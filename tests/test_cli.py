@@ -343,3 +343,17 @@ def test_an_empty_path_is_bad_input_not_the_current_folder(
         ": an empty path names no file or folder (the current folder is '.')"
     ), describe(result)
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_figure_plotted_to_the_standard_output_is_the_figure_alone(tmp_path: Path) -> None:
+    """Its "figure: PATH" line went after the PNG, into the same stream."""
+    through = tmp_path / "through.png"
+    with through.open("wb") as stream:
+        command = [sys.executable, "-m", "flightsim_cli", "plot", SCENARIOS / "baselines" / "level.mcap", "-o"]
+        plotted = subprocess.run(
+            [*command, "/dev/stdout"], stdout=stream, stderr=subprocess.PIPE, text=True, check=False, timeout=300
+        )
+    assert plotted.returncode == 0, plotted.stderr
+    assert plotted.stderr == "figure: /dev/stdout\n"
+    assert invoke("plot", SCENARIOS / "baselines" / "level.mcap", "-o", tmp_path / "direct.png").exit_code == 0
+    assert through.read_bytes() == (tmp_path / "direct.png").read_bytes()

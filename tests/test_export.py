@@ -12,6 +12,8 @@ import csv
 import errno
 import json
 import math
+import subprocess
+import sys
 import xml.etree.ElementTree as ET
 from collections.abc import Iterator
 from dataclasses import dataclass, field
@@ -440,3 +442,18 @@ def test_a_parquet_export_counts_pyarrow_in_its_memory_estimate(tmp_path: Path) 
     within = invoke("export", BASELINE, "--to", "parquet", "-o", tmp_path / "t.parquet", "--max-memory",
                     f"{int(csv_need + PARQUET_BYTES)}B")  # fmt: skip
     assert within.exit_code == 0, describe(within)
+
+
+@pytest.mark.parametrize("fmt", ["csv", "parquet", "kml", "acmi"])
+def test_an_export_to_the_standard_output_holds_the_export_alone(tmp_path: Path, fmt: str) -> None:
+    """Its "FORMAT: PATH" line went after the data, into the same stream: Parquet unreadable, KML not XML."""
+    log = SCENARIOS / "baselines" / "level.mcap"
+    through = tmp_path / f"through.{fmt}"
+    with through.open("wb") as stream:
+        command = [sys.executable, "-m", "flightsim_cli", "export", log, "--to", fmt, "-o", "/dev/stdout"]
+        exported = subprocess.run(command, stdout=stream, stderr=subprocess.PIPE, text=True, check=False, timeout=300)
+    assert exported.returncode == 0, exported.stderr
+    assert exported.stderr == f"{fmt}: /dev/stdout\n"
+    direct = tmp_path / f"direct.{fmt}"
+    assert invoke("export", log, "--to", fmt, "-o", direct).exit_code == 0
+    assert through.read_bytes() == direct.read_bytes()
