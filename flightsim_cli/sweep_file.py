@@ -361,6 +361,10 @@ def _uniform(data: Any, path: FieldPath) -> tuple[Any, ...]:
         )
     if not low < high:
         raise _SpecError(None, f"uniform needs low < high, got {_shown(pair[0])} and {_shown(pair[1])}")
+    if not math.isfinite(high - low):  # numpy's generator draws low + (high - low) u
+        raise _SpecError(
+            None, f"uniform's range from {_shown(pair[0])} to {_shown(pair[1])} is wider than the largest float"
+        )
     return low, high
 
 

@@ -357,6 +357,12 @@ BAD_SWEEPS = [
     ("a value of the wrong kind", "vary:\n  initial.speed: [45 m/s, 50 kg]\n", 3, "'50 kg' is not a speed"),
     ("uniform across kinds", "samples: 2\nvary:\n  aircraft.mass: {uniform: [1 kg, 2 m]}\n", 4, "one kind of quantity"),
     ("uniform reversed", "samples: 2\nvary:\n  aircraft.mass: {uniform: [2 kg, 1 kg]}\n", 4, "needs low < high"),
+    (
+        "uniform wider than the largest float",
+        "samples: 2\nvary:\n  initial.thrust: {uniform: [-1e308 N, 1e308 N]}\n",
+        4,
+        "uniform's range from '-1e308 N' to '1e308 N' is wider than the largest float",
+    ),
     ("normal without sd", "samples: 2\nvary:\n  aircraft.mass: {normal: {mean: 1 kg}}\n", 4, "normal takes {mean"),
     ("a negative sd", "samples: 2\nvary:\n  aircraft.mass: {normal: {mean: 1 kg, sd: -1 kg}}\n", 4, "not be negative"),
     ("integers of floats", "samples: 2\nvary:\n  dt: {integers: [1, 2.5]}\n", 4, "whole numbers"),
@@ -877,3 +883,10 @@ def test_a_pick_chooses_from_numbers_and_text_as_the_table_holds_them() -> None:
     assert chosen_runs(parse_logs("max:final_altitude_m", columns, numeric, 5), table) == [1]  # NaN and None passed
     assert chosen_runs(parse_logs("final_altitude_m=", columns, numeric, 5), table) == [0]  # an empty figure
     assert chosen_runs(parse_logs("termination=landed", columns, numeric, 5), table) == []
+
+
+def test_a_uniform_range_just_within_the_largest_float_is_drawn(tmp_path: Path) -> None:
+    """[-8e307, 8e307] spans 1.6e308, within the largest float (1.8e308): drawn, not refused."""
+    path = write_sweep(tmp_path, "samples: 2\nseed: 1\nvary:\n  initial.thrust: {uniform: [-8e307 N, 8e307 N]}\n")
+    runs = expand(load_sweep(path))
+    assert all(-8e307 <= value <= 8e307 for value in runs.columns[0])
