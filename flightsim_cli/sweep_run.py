@@ -8,6 +8,7 @@ number or by figure: :mod:`flightsim_cli.sweep_logs`).
 
 from __future__ import annotations
 
+import os
 import signal
 import sys
 from collections.abc import Callable, Iterator
@@ -51,6 +52,7 @@ from flightsim_cli.yaml_source import InputFileError, parse_document
 _ENDINGS = {"duration": "flew the duration", "ground_contact": "reached the ground", "diverged": "diverged"}
 PARTIAL = ".partial"  # an interrupted sweep's tables: NAME.partial.csv, NAME.partial.parquet
 SCHEDULER_TIMEOUT_S = 10  # s: how long to wait for a --scheduler to answer
+WORKERS_PER_CPU = 4  # -j: the most local workers for each usable CPU (max_local_workers)
 T = TypeVar("T")
 OUTCOMES = tuple(f for f in FIGURES if f not in ("termination", "model"))  # what --outcome may plot
 
@@ -69,6 +71,11 @@ def run_sweep(
     """``flightsim sweep``: build and check every run, fly them, write the tables, the figure and the logs."""
     if outcome not in OUTCOMES:
         fail(f"{sweep_file}: --outcome {outcome!r}: not a figure of a run; one of {', '.join(OUTCOMES)}")
+    if scheduler is None and jobs > (most := max_local_workers()):
+        fail(
+            f"-j {jobs}: a local cluster has at most {most} workers here, {WORKERS_PER_CPU} for each of this "
+            "machine's usable CPUs (each worker is a process that loads flightsim and numba)"
+        )
     plan = _load(sweep_file, limits)
     keep = _memory_plan(plan, limits, figure=not no_plot)
     runs = expand(plan)
@@ -111,6 +118,16 @@ def run_sweep(
     diverged = [f"run {k} {problem}" for k, problem in written.items() if isinstance(problem, str)]
     if diverged:
         fail(f"{sweep_file}: no log of {'; '.join(diverged)}", EXIT_FAILED)
+
+
+def max_local_workers() -> int:
+    """The most worker processes ``-j`` starts: :data:`WORKERS_PER_CPU` for each CPU this process may use.
+
+    Flights keep a CPU busy, so more workers than CPUs only share them; far more (``-j 1000000``) was a
+    process growing by 20 MB a second while it started them, until the system stopped it.
+    """
+    usable = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+    return WORKERS_PER_CPU * max(1, usable or 1)
 
 
 def _built_on_dask(

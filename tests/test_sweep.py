@@ -6,6 +6,7 @@ import contextlib
 import csv
 import json
 import math
+import os
 import socket
 import textwrap
 import threading
@@ -890,3 +891,19 @@ def test_a_uniform_range_just_within_the_largest_float_is_drawn(tmp_path: Path) 
     path = write_sweep(tmp_path, "samples: 2\nseed: 1\nvary:\n  initial.thrust: {uniform: [-8e307 N, 8e307 N]}\n")
     runs = expand(load_sweep(path))
     assert all(-8e307 <= value <= 8e307 for value in runs.columns[0])
+
+
+def test_a_local_cluster_of_more_workers_than_the_machine_allows_is_refused_before_any_work(tmp_path: Path) -> None:
+    """-j 1000000 was a process growing by 20 MB a second while it started workers; -j 1e20 ran out of memory."""
+    path = write_sweep(tmp_path, "vary:\n  aircraft.mass: [900 kg, 1000 kg]\n")
+    most = sweep_run.max_local_workers()
+    usable = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
+    assert most == sweep_run.WORKERS_PER_CPU * usable
+    for jobs in (most + 1, 10**20):
+        refused = invoke("sweep", path, "-o", tmp_path / "out", "-j", str(jobs))
+        assert refused.exit_code == 2, describe(refused)
+        assert refused.stderr == (
+            f"error: -j {jobs}: a local cluster has at most {most} workers here, {sweep_run.WORKERS_PER_CPU} for "
+            "each of this machine's usable CPUs (each worker is a process that loads flightsim and numba)\n"
+        )
+        assert not (tmp_path / "out").exists()
