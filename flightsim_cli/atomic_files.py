@@ -54,6 +54,41 @@ class RefusedOutputError(OSError):
     """A destination flightsim does not write: a folder, a block device, a socket (``strerror`` says which)."""
 
 
+class OutputsInterrupted(KeyboardInterrupt):
+    """Ctrl-C (or SIGTERM) while a command wrote its outputs one after the other, each atomically.
+
+    ``written`` are this run's files already, ``unwritten`` the rest, not written: each keeps the file it had,
+    if any. :meth:`describe` says so, so that the message names what was replaced.
+    """
+
+    def __init__(self, written: list[Path], unwritten: list[Path]) -> None:
+        super().__init__()
+        self.written, self.unwritten = written, unwritten
+
+    def describe(self) -> str:
+        """``out/a.mcap is this run's; out/a.png was not written (an earlier file there is kept)``."""
+        if not self.written:
+            return "no output was replaced (an earlier file is kept)"
+        done = " and ".join(str(path) for path in self.written)
+        done += f" {'is' if len(self.written) == 1 else 'are'} this run's"
+        if not self.unwritten:
+            return done
+        left = " and ".join(str(path) for path in self.unwritten)
+        return f"{done}; {left} {'was' if len(self.unwritten) == 1 else 'were'} not written (an earlier file is kept)"
+
+
+@contextlib.contextmanager
+def outputs_in_turn(paths: list[Path]) -> Iterator[list[Path]]:
+    """The list to append each of ``paths`` to once it is written; an interruption is :class:`OutputsInterrupted`."""
+    written: list[Path] = []
+    try:
+        yield written
+    except KeyboardInterrupt as interruption:
+        if isinstance(interruption, OutputsInterrupted):
+            raise
+        raise OutputsInterrupted(written, [path for path in paths if path not in written]) from None
+
+
 # --- what a destination is ---------------------------------------------------------------------------------
 
 

@@ -29,7 +29,7 @@ from typing import TYPE_CHECKING, Any, ClassVar
 import click
 
 from flightsim_cli import interruption
-from flightsim_cli.atomic_files import is_standard_output, write_failure
+from flightsim_cli.atomic_files import OutputsInterrupted, is_standard_output, write_failure
 from flightsim_cli.cli_common import (
     EXIT_FAILED,
     InputFile,
@@ -345,19 +345,15 @@ def check_jsbsim_runs(scenarios: list[Scenario]) -> None:
 
 def _run_one(scenario: Scenario, output_dir: Path, *, log: bool, plot: bool) -> RunOutcome:
     from flightsim_cli.core.simulation import SimulationDivergedError
-    from flightsim_cli.runner import output_paths, run_scenario
+    from flightsim_cli.runner import run_scenario
 
     try:
         with progress_reporter(scenario) as progress:
             return run_scenario(scenario, output_dir, log=log, plot=plot, progress=progress)
     except SimulationDivergedError as error:
         fail(f"{scenario.path}: {error}; no output written", EXIT_FAILED)
-    except KeyboardInterrupt:
-        log_path, _ = output_paths(scenario, output_dir, partial=False)
-        fail(
-            f"{scenario.path}: {stopped()} while writing outputs; {log_path.parent} keeps its earlier files",
-            interruption.exit_code(),
-        )
+    except OutputsInterrupted as stop:
+        fail(f"{scenario.path}: {stopped()} while writing outputs: {stop.describe()}", interruption.exit_code())
     except OSError as error:
         fail(f"{scenario.path}: {write_failure(error, '')}", EXIT_FAILED)
 

@@ -9,7 +9,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
-from flightsim_cli.atomic_files import remove_stale_temporaries
+from flightsim_cli.atomic_files import outputs_in_turn, remove_stale_temporaries
 from flightsim_cli.core.channels import InputChannels
 from flightsim_cli.core.controls import (
     Command,
@@ -182,8 +182,19 @@ def write_outputs(
     """
     partial = result.termination == "interrupted"
     log_path, figure_path = output_paths(scenario, output_dir, partial=partial)
-    written_log = written_figure = None
-    if log and scenario.outputs.log:
+    logged, plotted = log and scenario.outputs.log, plot and scenario.outputs.plot and not partial
+    with outputs_in_turn([path for path, asked in ((log_path, logged), (figure_path, plotted)) if asked]) as written:
+        return _write_in_turn(
+            scenario, result, (log_path if logged else None, figure_path if plotted else None), written
+        )
+
+
+def _write_in_turn(
+    scenario: Scenario, result: SimulationResult, paths: tuple[Path | None, Path | None], written: list[Path]
+) -> tuple[Path | None, Path | None]:
+    """The log and the figure at ``paths`` (None: not asked for), each appended to ``written`` once written."""
+    log_path, figure_path = paths
+    if log_path is not None:
         from flightsim_cli.mcap_log import write_log  # noqa: PLC0415 - mcap is only needed when writing logs
 
         write_log(
@@ -196,13 +207,13 @@ def write_outputs(
             attachment_name=scenario.path.name,
             attachment_text=scenario.text,
         )
-        written_log = log_path
-    if plot and scenario.outputs.plot and not partial:
+        written.append(log_path)
+    if figure_path is not None:
         from flightsim_cli.plotting import report_figure  # noqa: PLC0415 - matplotlib is slow to import
 
         report_figure(result.trajectory, figure_path, title=figure_title(scenario), subtitle=scenario.description)
-        written_figure = figure_path
-    return written_log, written_figure
+        written.append(figure_path)
+    return log_path, figure_path
 
 
 def figure_title(scenario: Scenario) -> str:

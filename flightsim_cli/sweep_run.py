@@ -19,7 +19,14 @@ from typing import Any, TypeVar
 import click
 
 from flightsim_cli import interruption
-from flightsim_cli.atomic_files import atomic_output, folder_problem, output_problem, write_failure
+from flightsim_cli.atomic_files import (
+    OutputsInterrupted,
+    atomic_output,
+    folder_problem,
+    output_problem,
+    outputs_in_turn,
+    write_failure,
+)
 from flightsim_cli.cli_common import EXIT_FAILED, check_outputs, fail
 from flightsim_cli.file_names import name_problem, one_line, shown_name
 from flightsim_cli.interruption import stopped
@@ -105,9 +112,7 @@ def run_sweep(
             f"{output_dir / (plan.name + PARTIAL)}.csv and .parquet keep the finished ones",
             interruption.exit_code(),
         )
-    _write_tables(paths["csv"], paths["parquet"], table)
-    if not no_plot:
-        _figure(paths["figure"], plan, runs, table, outcome)
+    _write_outputs(sweep_file, paths, no_plot, table, lambda: _figure(paths["figure"], plan, runs, table, outcome))
     chosen = _chosen(sweep_file, logs, items, table, limits, paths["csv"])
     for note in [] if quiet else unmatched(items, table):
         click.echo(f"note: {sweep_file}: --logs {note}, so it writes no log", err=True)
@@ -393,12 +398,31 @@ def _progress(total: int) -> object:
     return lambda done: bar.update(done - bar.pos)
 
 
-def _write_tables(csv_path: Path, parquet_path: Path, table: SweepTable) -> None:
+def _write_outputs(
+    sweep_file: Path, paths: dict[str, Path], no_plot: bool, table: SweepTable, figure: Callable[[], None]
+) -> None:
+    """The tables, then (unless ``no_plot``) the ``figure``; an interruption says which are this sweep's already."""
+    names = ["csv", "parquet", *([] if no_plot else ["figure"])]
+    try:
+        with outputs_in_turn([paths[name] for name in names]) as written:
+            _write_tables(paths["csv"], paths["parquet"], table, written)
+            if not no_plot:
+                figure()
+                written.append(paths["figure"])
+    except OutputsInterrupted as stop:
+        fail(f"{sweep_file}: {stopped()} while writing outputs: {stop.describe()}", interruption.exit_code())
+
+
+def _write_tables(csv_path: Path, parquet_path: Path, table: SweepTable, written: list[Path] | None = None) -> None:
+    """The table as CSV, then Parquet; each path appended to ``written`` once written."""
     arrow = arrow_table(table)  # before either file is replaced
+    done = [] if written is None else written
     try:
         csv_path.parent.mkdir(parents=True, exist_ok=True)
         write_csv(csv_path, table)
+        done.append(csv_path)
         write_parquet(parquet_path, arrow)
+        done.append(parquet_path)
     except OSError as error:
         fail(write_failure(error, "the sweep's table"), EXIT_FAILED)
 

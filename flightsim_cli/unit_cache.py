@@ -27,8 +27,6 @@ import json
 import os
 from pathlib import Path
 
-from flightsim_cli.core.jit import user_cache_home
-
 MAX_ENTRIES = 2048  # answers kept (the shipped files and the README use about 30 units, each asked as a few kinds)
 UNITS_SOURCE = Path(__file__).resolve().with_name("units.py")
 CACHE_SOURCE = Path(__file__).resolve()
@@ -42,6 +40,8 @@ Factor = float | None  # pint's factor, or None: the units do not convert to tha
 @functools.lru_cache(maxsize=1)
 def cache_file() -> Path | None:
     """The cache file for this flightsim and this pint, or None where pint or the user's cache folder is unknown."""
+    from flightsim_cli.core.jit import user_cache_home  # noqa: PLC0415 - `flightsim --help` imports no core module
+
     spec = importlib.util.find_spec("pint")  # finds pint without importing it
     if spec is None or not spec.submodule_search_locations:
         return None
