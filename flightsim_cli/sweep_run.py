@@ -12,7 +12,7 @@ import os
 import signal
 import sys
 from collections.abc import Callable, Iterator
-from contextlib import contextmanager
+from contextlib import contextmanager, suppress
 from pathlib import Path
 from typing import Any, TypeVar
 
@@ -176,10 +176,50 @@ def dask_client(jobs: int, scheduler: str | None) -> Iterator[Any]:
             yield client
         return
     quiet_workers = {"distributed.nanny.pre-spawn-environ.DASK_LOGGING__DISTRIBUTED": "error"}  # their log, too
-    with _interrupts_ignored(), dask.config.set(quiet_workers):  # SIGINT ignored by the workers, for good
+    with _silent_when_stopped(), _interrupts_ignored(), dask.config.set(quiet_workers):  # the workers ignore SIGINT
         cluster = LocalCluster(n_workers=jobs, threads_per_worker=1, processes=True, dashboard_address=None)
-    with cluster, Client(cluster) as client:
+    with cluster, Client(cluster) as client, _silent_when_stopped():
         yield client
+
+
+DASK_LOGGERS = ("distributed", "tornado", "asyncio")  # what Dask and its event loop log through
+
+
+@contextmanager
+def _silent_when_stopped() -> Iterator[None]:
+    """Dask's loggers silenced once the block is left by an exception (Ctrl-C, SIGTERM), before the cluster closes.
+
+    Closing a cluster whose tasks were cancelled, or that was still starting, makes Dask and its event loop log
+    errors and "Task exception was never retrieved" tracebacks by the dozen: what they say of the tasks this
+    command cancelled is not the user's concern, and the command's own line says what happened. A cluster
+    stopped while starting is closed here, so that Dask's own closing of it at exit does not fail noisily.
+    """
+    try:
+        yield
+    except BaseException:
+        import logging  # noqa: PLC0415 - as dask_client's
+
+        from distributed.deploy.spec import SpecCluster  # noqa: PLC0415 - first: importing Dask sets its log levels
+
+        for name in DASK_LOGGERS:
+            logging.getLogger(name).setLevel(logging.CRITICAL + 1)
+        _close_unclosed_clusters(SpecCluster)
+        raise
+
+
+def _close_unclosed_clusters(spec_cluster: Any) -> None:
+    """Close every local cluster not closed yet (its workers stop), quietly: what Dask's atexit would try.
+
+    One stopped while its workers were starting cannot be closed (Dask asserts they have started): it is closed
+    as far as it goes, and left out of Dask's atexit, which would fail the same way with a traceback. Its worker
+    processes are daemonic: they are stopped when this process ends. ``spec_cluster``: Dask's ``SpecCluster``.
+    """
+    for cluster in list(spec_cluster._instances):
+        if str(getattr(cluster, "status", "")) == "Status.closed":
+            continue
+        with suppress(Exception):
+            cluster.close(timeout=10)
+        cluster.shutdown_on_close = False  # closed as far as it can be: Dask's atexit would raise on it
 
 
 @contextmanager

@@ -5,11 +5,13 @@ from __future__ import annotations
 import contextlib
 import csv
 import json
+import logging
 import math
 import os
 import socket
 import textwrap
 import threading
+from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
@@ -907,3 +909,25 @@ def test_a_local_cluster_of_more_workers_than_the_machine_allows_is_refused_befo
             "each of this machine's usable CPUs (each worker is a process that loads flightsim and numba)\n"
         )
         assert not (tmp_path / "out").exists()
+
+
+@pytest.fixture
+def dask_logger_levels() -> Iterator[None]:
+    """Dask's loggers' levels as they were after the test."""
+    levels = {name: logging.getLogger(name).level for name in sweep_run.DASK_LOGGERS}
+    yield
+    for name, level in levels.items():
+        logging.getLogger(name).setLevel(level)
+
+
+@pytest.mark.usefixtures("dask_logger_levels")
+def test_dasks_loggers_are_silenced_once_a_sweep_on_it_is_stopped() -> None:
+    """Closing a cluster whose tasks were cancelled printed Dask's tracebacks by the dozen after the one line."""
+    before = {name: logging.getLogger(name).level for name in sweep_run.DASK_LOGGERS}
+    with sweep_run._silent_when_stopped():
+        pass
+    assert {name: logging.getLogger(name).level for name in sweep_run.DASK_LOGGERS} == before
+    with pytest.raises(KeyboardInterrupt), sweep_run._silent_when_stopped():
+        raise KeyboardInterrupt
+    for name in sweep_run.DASK_LOGGERS:
+        assert not logging.getLogger(name).isEnabledFor(logging.CRITICAL)
