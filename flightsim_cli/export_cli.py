@@ -12,6 +12,7 @@ created, as every output's is. Either way the earlier file at the output is kept
 
 from __future__ import annotations
 
+import re
 from datetime import datetime, timezone
 from pathlib import Path
 from typing import Any
@@ -35,6 +36,9 @@ FORMATS = tuple(SUFFIXES)
 START = "1970-01-01T00:00:00Z"  # the log's time 0 by default: MCAP's log time 0 (the Unix epoch), Foxglove's too
 
 
+_SECONDS_FRACTION = re.compile(r"[Tt ]\d\d:?\d\d:?\d\d[.,](?P<digits>\d+)")  # Python reads 6 digits, cuts the rest
+
+
 class UtcTime(click.ParamType):
     """A moment in ISO 8601: ``2024-06-01T12:00:00Z``, or with an offset (``+02:00``); without one, UTC."""
 
@@ -45,6 +49,9 @@ class UtcTime(click.ParamType):
         if isinstance(value, datetime):
             return value
         text = str(value).strip()
+        fraction = _SECONDS_FRACTION.search(text)
+        if fraction is not None and fraction["digits"][6:].strip("0"):
+            self.fail(f"{value!r}: a start time is kept to the microsecond (6 decimals of a second)", param, ctx)
         try:  # Python 3.10's fromisoformat does not read "Z"
             moment = datetime.fromisoformat(text[:-1] + "+00:00" if text[-1:] in ("Z", "z") else text)
         except ValueError:

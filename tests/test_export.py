@@ -457,3 +457,20 @@ def test_an_export_to_the_standard_output_holds_the_export_alone(tmp_path: Path,
     direct = tmp_path / f"direct.{fmt}"
     assert invoke("export", log, "--to", fmt, "-o", direct).exit_code == 0
     assert through.read_bytes() == direct.read_bytes()
+
+
+@pytest.mark.parametrize(
+    ("start", "kept"),
+    [("2024-06-01T12:00:00.123456Z", True), ("2024-06-01T12:00:00.123456000Z", True),
+     ("2024-06-01T12:00:00.1234561Z", False), ("2024-06-01 12:00:00,123456789+02:00", False)],
+)  # fmt: skip
+def test_a_start_time_finer_than_a_microsecond_is_refused_not_cut(tmp_path: Path, start: str, kept: bool) -> None:
+    """Python reads six decimals of a second and dropped the rest without a word."""
+    result = invoke("export", SCENARIOS / "baselines" / "level.mcap", "-o", tmp_path / "a.kml", "--start-time", start)
+    if kept:
+        assert result.exit_code == 0, describe(result)
+        assert "<when>2024-06-01T12:00:00.123456Z</when>" in (tmp_path / "a.kml").read_text(encoding="utf-8")
+    else:
+        assert result.exit_code == 2, describe(result)
+        assert "a start time is kept to the microsecond (6 decimals of a second)" in result.stderr
+        assert not (tmp_path / "a.kml").exists()
