@@ -23,6 +23,7 @@ CPython's ``atexit._run_exitfuncs`` ends as usual.
 from __future__ import annotations
 
 import atexit
+import contextlib
 import errno
 import io
 import os
@@ -95,11 +96,30 @@ def end_process(status: int) -> NoReturn:
     if alone() and callable(run_exit_handlers):
         run_exit_handlers()  # each one's exception is printed by it, as at any exit
         try:
-            for stream in (sys.stdout, sys.stderr):
-                if stream is not None:
-                    stream.flush()
-        except (OSError, ValueError):
-            pass  # the interpreter's own exit reports or handles it
-        else:
-            os._exit(status)
+            if sys.stdout is not None:
+                sys.stdout.flush()
+        except OSError as error:  # what was printed last could not be written
+            os._exit(_unwritten_output(error, status))
+        with contextlib.suppress(OSError, ValueError):
+            if sys.stderr is not None:
+                sys.stderr.flush()
+        os._exit(status)
     raise SystemExit(status)
+
+
+def _unwritten_output(error: OSError, status: int) -> int:
+    """The status of a process whose last output could not be written, after saying why.
+
+    As click does for what it cannot print: a pipe its reader closed (``| head``) is said nothing of, and the
+    status stays; another failure (``ENOSPC``) is one line on the standard error and status 1 (or the command's
+    own failure's). The standard output is pointed at ``/dev/null``, so that nothing tries to write it again.
+    """
+    with contextlib.suppress(OSError):
+        os.dup2(os.open(os.devnull, os.O_WRONLY), 1)
+    if error.errno == errno.EPIPE:
+        return status
+    if sys.stderr is not None:
+        with contextlib.suppress(OSError, ValueError):
+            sys.stderr.write(f"error: cannot write to the standard output: {error.strerror or error}\n")
+            sys.stderr.flush()
+    return status or 1

@@ -135,3 +135,38 @@ def test_a_link_to_a_closed_standard_output_is_not_replaced(tmp_path: Path) -> N
 def test_with_the_standard_error_closed_bad_input_still_exits_2(tmp_path: Path) -> None:
     assert closed(2, "check", tmp_path / "missing.yaml").returncode == 2
     assert closed(2, "check", REPO / "scenarios" / "level.yaml").returncode == 0
+
+
+BUFFERED = {k: v for k, v in os.environ.items() if k != "PYTHONUNBUFFERED"}  # the output waits for a flush
+LAST_WORDS = """
+import sys
+from flightsim_cli.process import end_process
+sys.stdout.write("x" * 100)  # buffered: written by end_process's flush
+end_process(int(sys.argv[1]))
+"""
+
+
+@pytest.mark.skipif(not Path("/dev/full").exists(), reason="this platform has no /dev/full")
+@pytest.mark.parametrize(("status", "ended"), [(0, 1), (2, 2)])
+def test_a_last_output_that_cannot_be_written_is_one_line_and_a_failure(status: int, ended: int) -> None:
+    with Path("/dev/full").open("w") as full:
+        done = subprocess.run(
+            [sys.executable, "-c", LAST_WORDS, str(status)], stdout=full, stderr=subprocess.PIPE, text=True,
+            cwd=REPO, check=False, timeout=300, env=BUFFERED,
+        )  # fmt: skip
+    assert (done.returncode, done.stderr) == (ended, "error: cannot write to the standard output: No space left on "
+                                                     "device\n")  # fmt: skip
+
+
+def test_a_pipe_closed_by_its_reader_ends_the_process_quietly_with_its_status() -> None:
+    """As click does (and ``| head`` wants): nothing said, the status kept."""
+    reader, writer = os.pipe()
+    os.close(reader)  # the reader is gone before anything is written
+    try:
+        done = subprocess.run(
+            [sys.executable, "-c", LAST_WORDS, "0"], stdout=writer, stderr=subprocess.PIPE, text=True,
+            cwd=REPO, check=False, timeout=300, env=BUFFERED,
+        )  # fmt: skip
+    finally:
+        os.close(writer)
+    assert (done.returncode, done.stderr) == (0, "")
