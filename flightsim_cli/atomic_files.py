@@ -66,7 +66,7 @@ class OutputsInterrupted(KeyboardInterrupt):
         self.written, self.unwritten = written, unwritten
 
     def describe(self) -> str:
-        """``out/a.mcap is this run's; out/a.png was not written (an earlier file there is kept)``."""
+        """``out/a.mcap is this run's; out/a.png was not written (an earlier file is kept)``."""
         if not self.written:
             return "no output was replaced (an earlier file is kept)"
         done = " and ".join(str(path) for path in self.written)

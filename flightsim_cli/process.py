@@ -13,8 +13,9 @@ user can see. So the process ends with ``os._exit`` once the standard streams ar
 Instagram's "Dismissing Python Garbage Collection at Instagram", 2017, which ends its workers the same way).
 
 It does so only where nothing else can still be running: no thread but the main one (a Dask client's, a
-thread pool's) and no child process. Otherwise, or if flushing a standard stream fails, the process ends as
-usual through ``SystemExit``, with the interpreter's own handling of that failure. The ``atexit`` handlers
+thread pool's) and no child process; otherwise the process ends as usual through ``SystemExit``. A standard
+output that cannot take what is left to flush is reported as click reports what it cannot print (a closed pipe
+quietly, another failure in one line with status 1). The ``atexit`` handlers
 run first, as at any exit: a library's clean-up is kept (matplotlib removes the temporary configuration folder
 it makes where the user's cannot be written), only the teardown after them is skipped. An interpreter without
 CPython's ``atexit._run_exitfuncs`` ends as usual.

@@ -178,7 +178,8 @@ def write_outputs(
 ) -> tuple[Path | None, Path | None]:
     """Write the log and the figure that the scenario (and the command line) ask for.
 
-    An interrupted run writes only its log, as a complete file named ``NAME.partial.mcap``.
+    An interrupted run writes only its log, as a complete file named ``NAME.partial.mcap``. An interruption
+    while they are written is :class:`~flightsim_cli.atomic_files.OutputsInterrupted`, which says which is new.
     """
     partial = result.termination == "interrupted"
     log_path, figure_path = output_paths(scenario, output_dir, partial=partial)
