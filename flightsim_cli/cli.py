@@ -15,7 +15,6 @@ at their top; ``check`` reads YAML with libyaml and its units from pint's cached
 
 from __future__ import annotations
 
-import contextlib
 import functools
 import importlib
 import json
@@ -53,7 +52,7 @@ from flightsim_cli.limits import (
     too_much,
 )
 from flightsim_cli.output_schemas import SCHEMA_NAMES
-from flightsim_cli.process import end_process, exit_status, reserve_standard_descriptors
+from flightsim_cli.process import end_process, exit_status, reserve_standard_descriptors, unwritten_output
 
 if TYPE_CHECKING:
     from flightsim_cli.runner import RunOutcome
@@ -156,19 +155,15 @@ class LazyGroup(click.Group):
     def main(self, *args: Any, **kwargs: Any) -> Any:
         """The ``main`` of click; a standard output that cannot be written (``> /dev/full``) is one line, exit 1.
 
-        click itself handles only a closed pipe. Such an error names no file (every output file's does), and
-        the standard output is then pointed at ``os.devnull``, so that the interpreter's last flush of it at
-        exit fails no more.
+        click itself handles only a closed pipe. Such an error names no file (every output file's does):
+        :func:`~flightsim_cli.process.unwritten_output` says so.
         """
         try:
             return super().main(*args, **kwargs)
         except OSError as error:
             if error.filename is not None:
                 raise
-            with contextlib.suppress(OSError, ValueError):
-                os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-            click.echo(f"error: cannot write to the standard output: {error.strerror or error}", err=True)
-            raise SystemExit(EXIT_FAILED) from None
+            raise SystemExit(unwritten_output(error, EXIT_FAILED)) from None
 
     def invoke(self, ctx: click.Context) -> Any:
         """Run the command; SIGTERM stops it as Ctrl-C does, with one line and exit 130 or 143 (interruption)."""

@@ -100,7 +100,7 @@ def end_process(status: int) -> NoReturn:
             if sys.stdout is not None:
                 sys.stdout.flush()
         except OSError as error:  # what was printed last could not be written
-            os._exit(_unwritten_output(error, status))
+            os._exit(unwritten_output(error, status))
         with contextlib.suppress(OSError, ValueError):
             if sys.stderr is not None:
                 sys.stderr.flush()
@@ -108,12 +108,14 @@ def end_process(status: int) -> NoReturn:
     raise SystemExit(status)
 
 
-def _unwritten_output(error: OSError, status: int) -> int:
-    """The status of a process whose last output could not be written, after saying why.
+def unwritten_output(error: OSError, status: int) -> int:
+    """The status of a process whose standard output could not be written, after saying why.
 
     As click does for what it cannot print: a pipe its reader closed (``| head``) is said nothing of, and the
-    status stays; another failure (``ENOSPC``) is one line on the standard error and status 1 (or the command's
-    own failure's). The standard output is pointed at ``/dev/null``, so that nothing tries to write it again.
+    status stays; another failure (``ENOSPC``, ``> /dev/full``) is one line on the standard error and status
+    1 (or the command's own failure's). The standard output is pointed at ``/dev/null``, so that nothing
+    tries to write it again (the interpreter's last flush included). For a write that fails while a command
+    runs (the group's ``main``) and for the last flush at the process's end.
     """
     with contextlib.suppress(OSError):
         os.dup2(os.open(os.devnull, os.O_WRONLY), 1)
