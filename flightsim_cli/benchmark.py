@@ -78,6 +78,7 @@ MIB = 2**20
 SWEEP_RUNS = 10_000  # flights of each model's sweep (issue 11's targets)
 SWEEP_S = 60.0  # s: each of them
 PAIR_RUNS = 1_000  # flights of each of two sweeps run at once: what two processes at once cost here
+TINY_RUNS = 2  # flights of the sweep that measures what -j 2 costs whatever the work (dask_fixed_cost)
 SWEEP_THRUST_SPREAD = 0.01  # the sweep draws the initial thrust uniformly within 1% of the trim's
 
 JSBSIM_AIRCRAFT = "c172p"
@@ -456,11 +457,12 @@ def start_rows(bench: Bench) -> list[str]:
     return [f"What a flight's process pays before its first step, its cache written (best of {bench.runs}): {parts}."]
 
 
-def math_floor_note(repeats: int) -> str:
+def math_floor_note(repeats: int, jsbsim_steps_per_s: float) -> str:
     """The CPU per RK4 step (ns) of the point-mass model's library calls alone: the 1976 atmosphere and atan2.
 
     Each of the step's four evaluations calls both once; a compiled loop of just those calls (at the
-    benchmark flight's height, 914.4 m, and a small angle) bounds the model's speed, whatever the rest costs.
+    benchmark flight's height, 914.4 m, and a small angle) bounds the model's speed, whatever the rest costs;
+    the bound is given against ``jsbsim_steps_per_s`` too, as the integration rows are.
     """
     import numba  # noqa: PLC0415
 
@@ -487,7 +489,8 @@ def math_floor_note(repeats: int) -> str:
     per_step_ns = 4 * best_cpu(repeats, run) / n * 1e9
     return (
         f"The point-mass model's floor: its step's four calls of the 1976 atmosphere and of atan2 alone cost "
-        f"{per_step_ns:.0f} ns of CPU per RK4 step in a compiled loop, {1e9 / per_step_ns:,.0f} steps/s at most."
+        f"{per_step_ns:.0f} ns of CPU per RK4 step in a compiled loop, {1e9 / per_step_ns:,.0f} steps/s at most "
+        f"({1e9 / per_step_ns / jsbsim_steps_per_s:.1f}x JSBSim's)."
     )
 
 
@@ -670,6 +673,7 @@ def sweep_rows(bench: Bench, jsbsim_steps_per_s: float, speeds: dict[str, float]
     alone = bench.costs(small[0]).best_s
     slowdown = min(sum(run.cpu_s for run in pair(bench, *small)) / 2 for _ in range(bench.runs)) / alone
     usable = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+    fixed = dask_fixed_cost(bench)
     cpu = ", ".join(f"{model} {cost.cpu_s:.1f} s" for model, cost in serial.items())
     run_steps = round(SWEEP_S / DT_S)
     per_run = ", ".join(
@@ -683,9 +687,25 @@ def sweep_rows(bench: Bench, jsbsim_steps_per_s: float, speeds: dict[str, float]
         f"the runs): {per_run}. -j 2: wall time on this machine's {usable} usable CPUs, whatever else runs on "
         f"them (the target is for 2 idle cores). Two serial sweeps of {PAIR_RUNS:,} paper-model flights started "
         f"together each took {slowdown:.2f}x the CPU of one alone (best of {bench.runs}), so on this machine "
-        f"`-j 2` can be at most {2 / slowdown:.2f}x faster than serial, before Dask's own costs."
+        f"`-j 2` can be at most {2 / slowdown:.2f}x faster than serial, before Dask's own costs. {fixed}"
     )
     return rows, notes
+
+
+def dask_fixed_cost(bench: Bench) -> str:
+    """What ``-j 2`` costs whatever the sweep: the wall time of a sweep of :data:`TINY_RUNS` runs, serial and on Dask.
+
+    The difference is the local cluster's start, its workers' own (each imports Dask, flightsim and numba and
+    loads the compiled loops) and its close, best of ``bench.runs``.
+    """
+    tiny = sweep_file(bench.folder, "paper", TINY_RUNS)
+    serial = bench.costs(bench.flightsim("sweep", tiny, "-q", "--no-plot", "-o", "tiny")).runs
+    on_dask = bench.costs(bench.flightsim("sweep", tiny, "-q", "--no-plot", "-o", "tiny", "-j", "2")).runs
+    serial_s, dask_s = (min(run.wall_s for run in runs) for runs in (serial, on_dask))
+    return (
+        f"Dask's fixed cost: a sweep of {TINY_RUNS} flights took {dask_s:.2f} s of wall time with `-j 2`, "
+        f"{serial_s:.2f} s serial (best of {bench.runs})."
+    )
 
 
 def long_rows(bench: Bench) -> tuple[list[Row], list[str]]:
@@ -727,7 +747,7 @@ def measure(repeats: int, runs: int) -> Report:
         ]
         start = start_rows(bench)
         stage_times = stages(logged, bench.folder / "stages")
-        floor = math_floor_note(repeats)
+        floor = math_floor_note(repeats, jsbsim)
     rows = {row.target: row for row in [*integration, *(row for part_rows, _ in parts for row in part_rows)]}
     where = ", ".join(f"{name} {seconds:.2f} s" for name, seconds in stage_times.items())
     notes = [note, *(n for _, part_notes in parts for n in part_notes)]

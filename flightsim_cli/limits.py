@@ -32,11 +32,11 @@ MAX_STEPS = 100_000_000  # integration steps of one flight: 11.6 days of flight 
 #   case.
 MAX_MEMORY_BYTES = 500 * MB  # estimated peak memory of one command (one flight, one regress worker, one
 #   comparison, one validation call): the 500 MB a run must stay within, the estimates erring high (a 10-minute
-#   flight logged at 100 Hz with its figure: 467 MB estimated, 273 MB measured).
-MAX_COMMANDS = 10_000  # commands of one scenario's script: 4.3 s to read (0.2 ms of YAML, 0.2 ms of units each)
-MAX_CASES = 1_000  # validation cases of one call (a grid's every point): about 25 minutes at 1.5 s a case
-MAX_RUNS = 100_000  # runs of one sweep: every run's scenario is built and checked before the first flies
-#   (about 2 ms each), and the table holds a row each
+#   flight logged at 100 Hz with its figure: 417 MB estimated, 262 MB measured).
+MAX_COMMANDS = 10_000  # commands of one scenario's script: each costs its YAML and its units to read
+MAX_CASES = 1_000  # validation cases of one call (a grid's every point): each flies JSBSim and our models
+MAX_RUNS = 100_000  # runs of one sweep: every run's scenario is built and checked before the first flies,
+#   and the table holds a row each
 MAX_LOGS = 100  # runs of one sweep given a log of their own by --logs: each is a flightsim run of its scenario
 #   (a 60-s flight at 20 Hz: a 0.2 MB log and about 0.3 s), so that min:/COLUMN=VALUE cannot write thousands
 
@@ -53,7 +53,8 @@ SAMPLE_BYTES = 1_000  # per logged sample of a scripted flight, at the peak: wri
 CONTROLLED_SAMPLE_BYTES = 2_000  # per logged sample under holds or a throttle, their inputs kept, at the peak
 #   while the log is written (measured 1.8 kB: 316 MB for 60,001 samples held in turbulence)
 FIGURE_SAMPLE_BYTES = 120  # per sample drawn in the report figure (measured 104)
-LOG_SAMPLE_BYTES = 600  # per sample in the MCAP log on disk, zstd JSON: 147 B steady, 550 B in turbulence
+LOG_SAMPLE_BYTES = 600  # per sample in the MCAP log on disk, at most (measured in log format 1, zstd JSON: 147 B
+#   steady, 550 B in turbulence; format 2 is smaller: 166 B steady)
 GUST_SAMPLE_BYTES = 300  # per sample of a turbulence series while it is generated (measured 280: 2.8 GB for 1e7)
 COMMAND_BYTES = 4_500  # per script command while the scenario is read (measured 4.1 kB)
 KEPT_RUN_BYTES = 4_000  # a sweep's run, its scenario built and kept until it flies (measured 3.1 kB, 3 commands)
@@ -75,7 +76,7 @@ CASE_FLIGHT_STEP_BYTES = 1_000  # per step of each flight of the case flying: JS
 KEPT_FLIGHT_STEP_BYTES = 80  # per step of each flight of a case judged: kept at the report's 20 Hz (measured 37 B)
 JSBSIM_DT_S = 1.0 / 120.0  # s: JSBSim's default step, which the validation flights keep; ours fly at the same
 INPUT_BASE_BYTES = 256 * 1024  # a scenario file is read only if at most this, plus COMMAND_TEXT_BYTES per command
-COMMAND_TEXT_BYTES = 100  # bytes: a generous line of YAML for a script command; YAML reads about 0.2 MB/s here
+COMMAND_TEXT_BYTES = 100  # bytes: a generous line of YAML for a script command
 
 OPTION_NAMES = {  # the option that changes each limit
     "max_steps": "--max-steps",
@@ -249,8 +250,9 @@ def read_memory_bytes(samples: Sequence[float], *, figure: bool = False, extra_b
     """The estimated peak memory (bytes) of reading logs of ``samples`` samples each, one after the other.
 
     The largest is read at the peak (:data:`READ_SAMPLE_BYTES`) while the others are held as arrays (a
-    trajectory's columns, :data:`HELD_SAMPLE_BYTES`). Two logs of 60,001 samples: 164 MB (measured 129 MB
-    for ``compare``). ``extra_bytes``: what the command needs besides (an export's library).
+    trajectory's columns, :data:`HELD_SAMPLE_BYTES`). Two logs of 60,001 samples: 164 MB (``make bench``
+    prints ``compare``'s measured peak on two such logs). ``extra_bytes``: what the command needs besides (an
+    export's library).
     """
     if not samples:
         return BASE_BYTES + extra_bytes

@@ -371,7 +371,7 @@ def scenario_from_document(
 
 
 def _check_file_size(path: Path, limits: Limits) -> None:
-    """Refuse a file too large to be a scenario within ``limits`` before reading it (YAML reads 0.2 MB/s)."""
+    """Refuse a file too large to be a scenario within ``limits`` before reading it (YAML is slow to read)."""
     try:
         size = path.stat().st_size
     except OSError:

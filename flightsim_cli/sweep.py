@@ -40,8 +40,8 @@ from flightsim_cli.sweep_file import SweepPlan, SweepRuns, run_errors
 from flightsim_cli.yaml_source import ConfigError, Document, InputFileError
 
 CHUNK_RUNS = 64  # runs flown between two progress reports (and kept whole when interrupted)
-DASK_CHUNK_RUNS = 512  # runs of one Dask task: each task costs the scheduler and the workers some ms of CPU, and
-#   a 10,000-run sweep on two local workers took 13.6 s wall in chunks of 64 and 11.6 s in chunks of 500
+DASK_CHUNK_RUNS = 512  # runs of one Dask task: each task costs the scheduler and the workers some ms of CPU (when
+#   measured, a 10,000-run sweep on two local workers was a sixth faster in chunks of 500 than in chunks of 64)
 FIGURES = tuple(name for name in RunSummary.__dataclass_fields__ if name not in ("scenario", "wall_time_s"))
 DIVERGED = "diverged"
 MAX_REPORTED_RUNS = 3  # failing runs whose problems are listed; the others are counted

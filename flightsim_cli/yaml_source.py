@@ -31,7 +31,7 @@ T = TypeVar("T")
 MAX_ALIASES = 100  # aliases (*name) in one file; SnakeYAML allows 50 for collections by default
 MAX_NODES = 100_000  # values (scalars, lists, mappings) after expanding every alias: 10x the 737 preset's 9330
 MAX_DEPTH = 50  # lists and mappings inside each other (the shipped files need 6); SnakeYAML's default is 50
-MAX_FILE_BYTES = 4_000_000  # 40x the largest shipped file (the 737 preset, 0.1 MB); pure-Python PyYAML: ~2 MB/s
+MAX_FILE_BYTES = 4_000_000  # 40x the largest shipped file (the 737 preset, 0.1 MB), read by pure-Python PyYAML too
 
 
 @dataclass(frozen=True)
