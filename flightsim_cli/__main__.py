@@ -1,5 +1,5 @@
 """``python -m flightsim_cli`` is the ``flightsim`` command."""
 
-from flightsim_cli.cli import command_line
+from flightsim_cli.process import program
 
-command_line()
+program()

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 import time
+import unicodedata
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -209,6 +210,8 @@ def calibrate(
     from flightsim_cli.validation.jsbsim_flight import JsbsimError, aircraft_names
 
     check_outputs([output])
+    if name is not None and (problem := _name_problem(name)) is not None:
+        fail(f"--name {name!r}: {problem}")
     known = aircraft_names()
     if aircraft not in known:
         fail(f"no JSBSim aircraft {aircraft!r}; JSBSim ships: {', '.join(known)}")
@@ -244,3 +247,12 @@ def calibrate(
         except OSError as error:
             fail(write_failure(error, "the preset", output), EXIT_FAILED)
         click.echo(f"preset: {output}")
+
+
+def _name_problem(name: str) -> str | None:
+    """Why ``name`` cannot be a preset's aircraft name (empty, or a control character such as a newline), or None."""
+    if not name.strip():
+        return "is empty"
+    if any(unicodedata.category(c).startswith("C") for c in name):
+        return "holds a control character (a newline, a tab): an aircraft's name is one line of text"
+    return None

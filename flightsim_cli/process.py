@@ -12,6 +12,10 @@ For a command that flew a flight that is about 0.2 s of CPU, a fifth of a logged
 user can see. So the process ends with ``os._exit`` once the standard streams are flushed (the precedent is
 Instagram's "Dismissing Python Garbage Collection at Instagram", 2017, which ends its workers the same way).
 
+The program itself is :func:`program`: a Ctrl-C while its modules are still being imported (before a
+command's own handling of it is in place) is the same line and status as one during a command, not a
+traceback.
+
 It does so only where nothing else can still be running: no thread but the main one (a Dask client's, a
 thread pool's) and no child process; otherwise the process ends as usual through ``SystemExit``. A standard
 output that cannot take what is left to flush is reported as click reports what it cannot print (a closed pipe
@@ -46,6 +50,24 @@ class ClosedOutput(io.TextIOBase):
     def write(self, text: str) -> int:  # noqa: ARG002 - it fails whatever the text
         """Fail with ``EBADF``, naming no file (so it is reported as the standard output)."""
         raise OSError(errno.EBADF, "the standard output is closed")
+
+
+def program() -> None:
+    """The ``flightsim`` program (its console script and ``python -m flightsim_cli``).
+
+    Imports the commands, then runs :func:`flightsim_cli.cli.command_line`. Interrupted while importing (a
+    Ctrl-C in the first fraction of a second, nothing written yet), it says so in one line and ends with
+    status 130, as a command interrupted later does.
+    """
+    try:
+        from flightsim_cli.cli import command_line  # noqa: PLC0415 - the point: a Ctrl-C here is caught
+    except KeyboardInterrupt:
+        from flightsim_cli import interruption  # noqa: PLC0415 - the signal module only
+
+        with contextlib.suppress(OSError):  # a closed standard error: the status still says it
+            os.write(2, f"error: {interruption.stopped()}\n".encode())
+        os._exit(interruption.exit_code())
+    command_line()
 
 
 def reserve_standard_descriptors() -> None:

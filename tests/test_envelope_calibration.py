@@ -308,10 +308,13 @@ def test_the_c172p_preset_round_trips(c172p_calibration: AircraftCalibration, tm
 SMALL = ("--altitude", "3000 ft", "--weight", "1880 lb", "--speed", "80 kt", "--speed", "90 kt", "--speed", "100 kt")
 
 
+NAME = 'Small: [x "q" *a'  # not plain YAML: was a traceback once the trims were done
+
+
 def test_flightsim_calibrate_prints_the_fit_and_writes_a_preset(tmp_path: Path) -> None:
     out = tmp_path / "aircraft" / "small.yaml"
     out.parent.mkdir()
-    result = invoke("calibrate", "c172p", *SMALL, "--table-speed-step", "20 kt", "--name", "Small", "-o", out)
+    result = invoke("calibrate", "c172p", *SMALL, "--table-speed-step", "20 kt", "--name", NAME, "-o", out)
     assert result.exit_code == 0, describe(result)
     for text in (
         "3000 ft, 1880 lb: 3 trims",
@@ -329,7 +332,7 @@ def test_flightsim_calibrate_prints_the_fit_and_writes_a_preset(tmp_path: Path) 
         preset.replace("\n#   ", " ")
     )
     loaded = load_scenario(write_preset(tmp_path, preset, "small")).aircraft
-    assert loaded.name == "Small"
+    assert loaded.name == NAME
     assert loaded.engine is not None
     assert loaded.engine.airspeed_mps[1] == pytest.approx(20 * KT_TO_MPS)
 
@@ -338,6 +341,8 @@ def test_flightsim_calibrate_prints_the_fit_and_writes_a_preset(tmp_path: Path) 
     ("args", "code", "message"),
     [
         (("c172x-nope",), 2, "error: no JSBSim aircraft 'c172x-nope'; JSBSim ships: "),
+        (("c172p", "--name", "a\nb"), 2, "error: --name 'a\\nb': holds a control character (a newline, a tab)"),
+        (("c172p", "--name", " "), 2, "error: --name ' ': is empty"),
         (("f16",), 2, "error: f16 has no default envelope: give --altitude, --weight and --speed"),
         (
             ("c172p", "--speed", "80 kg", "--speed", "90 kt", "--speed", "1 kt"),

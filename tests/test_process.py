@@ -6,6 +6,7 @@ import json
 import os
 import subprocess
 import sys
+from importlib.metadata import entry_points
 from pathlib import Path
 
 import pytest
@@ -170,3 +171,32 @@ def test_a_pipe_closed_by_its_reader_ends_the_process_quietly_with_its_status() 
     finally:
         os.close(writer)
     assert (done.returncode, done.stderr) == (0, "")
+
+
+INTERRUPTED_IMPORT = """
+import sys
+
+class CtrlC:  # a Ctrl-C that arrives while the program imports click, its first library
+    def find_spec(self, name, path=None, target=None):
+        if name == "click":
+            raise KeyboardInterrupt
+        return None
+
+sys.meta_path.insert(0, CtrlC())
+from flightsim_cli.process import program
+program()
+"""
+
+
+def test_a_ctrl_c_while_the_program_imports_is_one_line_and_130() -> None:
+    """A Ctrl-C before a command's own handling is in place was a traceback from the middle of an import."""
+    stopped = python(INTERRUPTED_IMPORT, "check", "scenarios/climb.yaml")
+    assert stopped.returncode == 130
+    assert stopped.stderr == "error: interrupted\n"
+    assert stopped.stdout == ""
+
+
+def test_the_console_script_is_the_program() -> None:
+    """The installed ``flightsim`` script runs :func:`program`, the entry that catches it."""
+    (script,) = entry_points(group="console_scripts", name="flightsim")
+    assert script.value == "flightsim_cli.process:program"

@@ -197,3 +197,46 @@ def test_a_reference_of_the_other_mode_is_refused(tmp_path: Path) -> None:
     result = invoke("validate", "-q", case)
     assert result.exit_code == 2, describe(result)
     assert "replayed.json: holds the results of mode 'replay', not of 'prediction'" in result.stderr
+
+
+def test_two_case_files_naming_one_reference_file_are_refused_before_flying(tmp_path: Path) -> None:
+    case = copied_case(tmp_path)
+    other = tmp_path / "other.yaml"
+    other.write_text(case.read_text(encoding="utf-8"), encoding="utf-8")  # the same reference: line
+    before = unchanged(tmp_path)
+    for options in ([], ["--update-reference"]):
+        result = invoke("validate", "-q", case, other, *options)
+        assert result.exit_code == 2, describe(result)
+        reference = tmp_path / "c172p-turn-30.json"
+        assert (
+            result.stderr
+            == f"error: {other}: its reference file {reference} is also {case}'s: give each case file its own\n"
+        )
+        assert "mode:" not in result.stdout
+    assert unchanged(tmp_path) == before
+
+
+def test_update_reference_over_another_case_files_references_is_refused_before_flying(tmp_path: Path) -> None:
+    case = copied_case(tmp_path)  # its reference holds the cases of case file c172p-turn-30
+    renamed = tmp_path / "mine.yaml"
+    case.rename(renamed)
+    before = unchanged(tmp_path)
+    result = invoke("validate", "-q", renamed, "--update-reference")
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr == (
+        f"error: {renamed}: --update-reference would replace {tmp_path / 'c172p-turn-30.json'}, which holds the "
+        "references of case file 'c172p-turn-30': give mine.yaml a reference file of its own\n"
+    )
+    assert unchanged(tmp_path) == before
+
+
+def test_update_reference_leaves_out_a_case_that_ended_in_error(tmp_path: Path) -> None:
+    from types import SimpleNamespace
+
+    from flightsim_cli.validation.runner import write_references
+
+    case = SimpleNamespace(path=tmp_path / "c.yaml", name="c", reference_path=tmp_path / "c.json")
+    flights = (SimpleNamespace(name="jsbsim", figures={}, parameters={}),)
+    unsettled = SimpleNamespace(case=case, status="error", parameters=object(), flights=flights)
+    assert write_references([unsettled], "prediction") == []  # its figures are no reference
+    assert not (tmp_path / "c.json").exists()

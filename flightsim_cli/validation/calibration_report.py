@@ -282,7 +282,11 @@ def _comment(lines: Iterable[str], indent: str = "") -> list[str]:
 
 def _scalar(text: str) -> str:
     """``text`` as a YAML scalar: plain where YAML reads it back as this string, else double-quoted."""
-    return text if yaml.safe_load(f"x: {text}") == {"x": text} else json.dumps(text)
+    try:
+        plain = yaml.safe_load(f"x: {text}") == {"x": text}
+    except yaml.YAMLError:  # '[x', 'a: b', '"q': not plain YAML
+        plain = False
+    return text if plain else json.dumps(text)
 
 
 def _numbers(values: Iterable[float]) -> str:

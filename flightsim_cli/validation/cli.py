@@ -104,6 +104,7 @@ def check_distinct_outputs(
     from flightsim_cli.validation.runner import reference_path
 
     references = list(dict.fromkeys(reference_path(case, mode) for case in cases))
+    check_own_references(cases, mode, update=update)
     more: list[Path] = []  # the outputs check_output_paths has not checked yet
     if report is not None:
         more.append(report / REPORT_NAME)
@@ -114,6 +115,33 @@ def check_distinct_outputs(
         more.extend(references)
     check_outputs(more)
     check_distinct([*files, *more], [*paths, *([] if update else references)])
+
+
+def check_own_references(cases: list[Case], mode: Mode, *, update: bool) -> None:
+    """Exit 2 before flying anything if a reference file is another case file's too.
+
+    A reference file holds one case file's cases: two case files of the call naming one file would read each
+    other's cases (or, with ``update``, write one over the other), and ``update`` would drop the references of
+    the case file that the file already holds.
+    """
+    from flightsim_cli.validation.reference import stored_case_file
+    from flightsim_cli.validation.runner import reference_path
+
+    owners: dict[Path, tuple[Path, Path]] = {}  # a reference file's resolved path: it as given, its case file
+    for case in cases:
+        path = reference_path(case, mode)
+        _, owner = owners.setdefault(path.resolve(), (path, case.path))
+        if owner.resolve() != case.path.resolve():
+            fail(f"{case.path}: its reference file {path} is also {owner}'s: give each case file its own")
+    if not update:
+        return
+    for path, case_file in owners.values():
+        stored = stored_case_file(path)
+        if stored is not None and stored != case_file.stem:
+            fail(
+                f"{case_file}: --update-reference would replace {path}, which holds the references of case file "
+                f"{stored!r}: give {case_file.name} a reference file of its own"
+            )
 
 
 def write_outputs(

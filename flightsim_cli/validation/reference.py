@@ -52,6 +52,34 @@ def read_references(path: Path, mode: str | None = None) -> dict[str, Reference]
     Raises :class:`ReferenceError` when the file is unusable, or holds the results of another ``mode`` than
     the one given (a replay's references are no prediction's).
     """
+    data = _reference_data(path)
+    if data is None:
+        return None
+    if mode is not None and data.get("mode") != mode:
+        raise ReferenceError(f"{path}: holds the results of mode {data.get('mode')!r}, not of {mode!r}")
+    cases = data.get("cases")
+    if not isinstance(cases, dict):
+        raise ReferenceError(f"{path}: 'cases' must map each case to its flights")
+    version = str(data.get("jsbsim_version", "unknown"))
+    return {name: Reference(path, _flights(path, name, case), version) for name, case in cases.items()}
+
+
+def stored_case_file(path: Path) -> str | None:
+    """The case file (its name without ``.yaml``) whose references the file at ``path`` holds.
+
+    None when there is no such file, when it is not a reference file, or when it names none: what
+    ``--update-reference`` may replace without losing another case file's references.
+    """
+    try:
+        data = _reference_data(path)
+    except ReferenceError:
+        return None
+    owner = None if data is None else data.get("case_file")
+    return owner if isinstance(owner, str) else None
+
+
+def _reference_data(path: Path) -> dict[str, Any] | None:
+    """The JSON object of the reference file at ``path`` (None when there is none); :class:`ReferenceError` else."""
     try:
         if not stat.S_ISREG(path.stat().st_mode):  # opening a FIFO would wait for a writer; /dev/zero never ends
             raise ReferenceError(f"{path}: is not a regular file (a device, a FIFO, a folder): a reference is a file")
@@ -73,13 +101,7 @@ def read_references(path: Path, mode: str | None = None) -> dict[str, Reference]
         raise ReferenceError(f"{path}: JSON nested too deep to read: not a reference file") from None
     if not isinstance(data, dict) or data.get("format") != REFERENCE_FORMAT:
         raise ReferenceError(f"{path}: not a reference file (its format is not {REFERENCE_FORMAT!r})")
-    if mode is not None and data.get("mode") != mode:
-        raise ReferenceError(f"{path}: holds the results of mode {data.get('mode')!r}, not of {mode!r}")
-    cases = data.get("cases")
-    if not isinstance(cases, dict):
-        raise ReferenceError(f"{path}: 'cases' must map each case to its flights")
-    version = str(data.get("jsbsim_version", "unknown"))
-    return {name: Reference(path, _flights(path, name, case), version) for name, case in cases.items()}
+    return data
 
 
 def _flights(path: Path, case: str, data: Any) -> dict[str, dict[str, float]]:

@@ -399,11 +399,15 @@ def case_reference(result: CaseResult) -> CaseReference:
 
 
 def write_references(results: Sequence[CaseResult], mode: Mode) -> list[Path]:
-    """Write the reference file of every case file run (all its compared cases), one per file and mode."""
+    """Write the reference file of every case file run (all its compared cases), one per file and mode.
+
+    A case that ended in error (JSBSim failed, a model's flight failed, JSBSim's autopilot did not settle) is
+    left out: its figures are no reference.
+    """
     by_path: dict[Path, dict[str, CaseReference]] = {}
     files: dict[Path, str] = {}
     for result in results:
-        if result.parameters is None or not result.flights:
+        if result.status == "error" or result.parameters is None or not result.flights:
             continue
         path = reference_path(result.case, mode)
         by_path.setdefault(path, {})[result.case.name] = case_reference(result)
