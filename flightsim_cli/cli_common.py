@@ -216,16 +216,16 @@ def check_distinct(outputs: Iterable[Path | None], inputs: Iterable[Path | None]
         if path is None:
             continue
         for source in sources:
-            if _same_file(path, source):
+            if same_file(path, source):
                 which = "" if str(path) == str(source) else f" ({source})"
                 fail(f"{path}: is an input of this command{which}: writing it would replace it; give another path")
         for other in written:
-            if _same_file(path, other):
+            if same_file(path, other):
                 fail(f"{path}: is given for two outputs: the second would replace the first; give each its own")
         written.append(path)
 
 
-def _same_file(a: Path, b: Path) -> bool:
+def same_file(a: Path, b: Path) -> bool:
     """Whether ``a`` and ``b`` name one file: the same existing file, or the same absolute path."""
     try:
         if a.exists() and b.exists():

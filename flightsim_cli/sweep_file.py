@@ -31,6 +31,7 @@ import numpy as np
 
 from flightsim_cli.file_names import name_problem, shown_name
 from flightsim_cli.quantity_syntax import QuantitySyntaxError, parse_quantity_text
+from flightsim_cli.summary import RunSummary
 from flightsim_cli.units import SI_UNITS, UnitError, describe_value, parse_degrees, parse_quantity, si_unit
 from flightsim_cli.yaml_source import ConfigError, Document, FieldPath, InputFileError, Section, load_document
 
@@ -157,7 +158,7 @@ def load_sweep(path: Path) -> SweepPlan:
     root = document.root("sweep")
     root.check_keys(SWEEP_KEYS)
     name = root.string("name") if root.has("name") else path.stem
-    if name and (problem := name_problem(name)) is not None:  # the file's own name too: it names the outputs
+    if (problem := name_problem(name)) is not None:  # the file's own name too: it names the outputs
         where = "name" if root.has("name") else None
         named = "" if root.has("name") else " (the sweep file's name, as no name: is given)"
         root.error(where, f"{shown_name(name)}{named} {problem}")
@@ -219,15 +220,31 @@ def _read_variations(root: Section, base: Document) -> list[Variation]:
         if field_path in seen:
             root.document.error(key_path, f"the same field as {seen[field_path]!r}")
             continue
+        if (around := _overlapping(field_path, seen)) is not None:
+            root.document.error(key_path, f"overlaps {around!r}: one is inside the other, and one would undo the other")
+            continue
         seen[field_path] = str(written)
         problem = _path_problem(base.data, field_path)
         if problem is not None:
             root.document.error(key_path, f"{problem} in {base.path.name}")
             continue
+        if str(written) in RunSummary.__dataclass_fields__:  # `model`: the table has that figure's column
+            instead = f": vary model.name (model a mapping in {base.path.name})" if written == "model" else ""
+            root.document.error(key_path, f"its column would have the name of the table's figure {written!r}{instead}")
+            continue
         variation = _read_spec(Section(root.document, key_path, spec), str(written), field_path, line)
         if variation is not None:
             variations.append(variation)
     return variations
+
+
+def _overlapping(path: FieldPath, seen: dict[FieldPath, str]) -> str | None:
+    """The path written before that ``path`` lies inside, or that lies inside ``path``, as written; or None."""
+    for other, written in seen.items():
+        shorter = min(len(other), len(path))
+        if other[:shorter] == path[:shorter]:
+            return written
+    return None
 
 
 def _path_problem(data: Any, path: FieldPath) -> str | None:

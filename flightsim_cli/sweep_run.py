@@ -27,7 +27,7 @@ from flightsim_cli.atomic_files import (
     outputs_in_turn,
     write_failure,
 )
-from flightsim_cli.cli_common import EXIT_FAILED, check_outputs, fail
+from flightsim_cli.cli_common import EXIT_FAILED, check_distinct, check_outputs, fail, same_file
 from flightsim_cli.file_names import name_problem, one_line, shown_name
 from flightsim_cli.interruption import stopped
 from flightsim_cli.limits import OPTION_NAMES, Limits, format_bytes, too_much
@@ -92,7 +92,9 @@ def run_sweep(
     paths = _outputs(output_dir, plan.name)
     run_dir = output_dir / f"{plan.name}-runs"
     _check_folder(output_dir)
-    check_outputs([paths["csv"], paths["parquet"], *([] if no_plot else [paths["figure"]])])
+    tables = [paths["csv"], paths["parquet"], *([] if no_plot else [paths["figure"]])]
+    check_outputs(tables)
+    check_distinct(tables, _inputs(plan))
     for problem in _run_file_problems(runs, logged, run_dir):
         fail(f"{sweep_file}: --logs {logs!r}: {problem}")
     progress = _progress(plan.run_count) if not quiet else None
@@ -101,10 +103,14 @@ def run_sweep(
         _check_logged(plan, runs, (logs, logged), run_dir, limits)
         table, interrupted = fly_all(runs, built_chunks, progress)
     else:
-        with dask_client(jobs, scheduler) as client:
-            future_plan, built = _checked(plan, runs, limits, lambda: _built_on_dask(runs, limits, client, keep))
-            _check_logged(plan, runs, (logs, logged), run_dir, limits)
-            table, interrupted = fly_on_dask(runs, future_plan, built, client, progress)
+        try:
+            with dask_client(jobs, scheduler) as client:
+                future_plan, built = _checked(plan, runs, limits, lambda: _built_on_dask(runs, limits, client, keep))
+                _check_logged(plan, runs, (logs, logged), run_dir, limits)
+                table, interrupted = fly_on_dask(runs, future_plan, built, client, progress)
+        except Exception as error:  # a cluster with no workers, or that lost one: one line, no traceback
+            reason = f"{type(error).__name__}: {one_line(str(error))}" if str(error) else type(error).__name__
+            fail(f"{sweep_file}: the Dask cluster failed, no output written: {reason}", EXIT_FAILED)
     if interrupted:
         _write_tables(output_dir / f"{plan.name}{PARTIAL}.csv", output_dir / f"{plan.name}{PARTIAL}.parquet", table)
         fail(
@@ -170,7 +176,8 @@ def dask_client(jobs: int, scheduler: str | None) -> Iterator[Any]:
     import dask  # noqa: PLC0415 - Dask only for a sweep that asks for it
     from distributed import Client, LocalCluster  # noqa: PLC0415
 
-    logging.getLogger("distributed").setLevel(logging.ERROR)
+    for name in ["distributed", *(n for n in logging.root.manager.loggerDict if n.startswith("distributed."))]:
+        logging.getLogger(name).setLevel(logging.ERROR)  # Dask's config gives some their own level (the client's)
     if scheduler is not None:
         with _scheduler_client(scheduler, Client) as client:
             yield client
@@ -385,6 +392,18 @@ def _run_file_problems(runs: SweepRuns, logged: list[int], run_dir: Path) -> Ite
             continue
         files = (run_dir / f"{name}.yaml", run_dir / f"{name}.mcap", run_dir / f"{name}{PARTIAL_SUFFIX}.mcap")
         yield from (f"{file}: {problem}" for file in files if (problem := output_problem(file)) is not None)
+        for file in files:
+            yield from (
+                f"{file}: is an input of this command{'' if str(source) == str(file) else f' ({source})'}: "
+                "writing it would replace it; give another -o"
+                for source in _inputs(runs.plan)
+                if same_file(file, source)
+            )
+
+
+def _inputs(plan: SweepPlan) -> list[Path]:
+    """The files a sweep reads that none of its outputs may replace: the sweep file and its base scenario."""
+    return [plan.path, plan.base.path]
 
 
 def _own_file_problems(runs: SweepRuns, logged: list[int], run_dir: Path, limits: Limits) -> Iterator[str]:

@@ -400,6 +400,25 @@ BAD_SWEEPS = [
         " m' is not a time (expected a unit convertible to s",
     ),
     (
+        "a section, then a field inside it",  # was a traceback
+        "vary:\n  initial: [{altitude: 1 m}]\n  initial.speed: [1 m/s]\n",
+        4,
+        "vary.initial.speed: overlaps 'initial': one is inside the other, and one would undo the other",
+    ),
+    (
+        "a field, then the section around it",  # undid the field silently, its column kept
+        "vary:\n  initial.speed: [1 m/s]\n  initial: [{altitude: 1 m}]\n",
+        4,
+        "vary.initial: overlaps 'initial.speed'",
+    ),
+    (
+        "the model, whose column is the table's figure",  # the CSV had two model columns, the Parquet one
+        "vary:\n  model: [paper, point-mass]\n",
+        3,
+        "vary.model: its column would have the name of the table's figure 'model': vary model.name",
+    ),
+    ("an empty name", "name: ''\nvary:\n  aircraft.mass: [1 kg]\n", 2, "name: '' must not be empty"),  # wrote .csv
+    (
         "a mass drawn negative",
         "samples: 20\nvary:\n  aircraft.mass: {normal: {mean: 10 kg, sd: 100 kg}}\n",
         4,
@@ -461,6 +480,31 @@ def flights_forbidden(monkeypatch: pytest.MonkeyPatch) -> None:
         raise AssertionError("a run flew")
 
     monkeypatch.setattr(sweep_module, "fly", never)
+
+
+@pytest.mark.parametrize(
+    ("sweep_name", "base", "options", "replaced"),
+    [
+        ("x.csv", "base.yaml", [], "{dir}/x.csv"),  # the table over the sweep file
+        ("x.yaml", "x-runs/x-0.yaml", ["--logs", "0"], "{dir}/x-runs/x-0.yaml"),  # run 0's file over the base
+        ("x.yaml", "base.yaml", ["--logs", "max:final_altitude_m"], "{dir}/x-runs/x-0.yaml"),  # over the sweep file
+    ],
+    ids=["table-over-sweep-file", "run-file-over-base", "chosen-run-file-over-sweep-file"],
+)
+def test_an_output_over_the_sweeps_own_input_is_refused(
+    tmp_path: Path, sweep_name: str, base: str, options: list[str], replaced: str
+) -> None:
+    """Each was replaced, exit 0: a table named as the sweep file, a run's scenario file over the base or the sweep."""
+    (tmp_path / "x-runs").mkdir()
+    (tmp_path / base).write_text(CLIMB, encoding="utf-8")
+    sweep = tmp_path / (sweep_name if "x-runs" in base or options == [] else "x-runs/x-0.yaml")
+    grid = "vary:\n  controls.script[1].at: [11 s, 12 s]\n"  # run 0 climbs longest: max:final_altitude_m
+    sweep.write_text(f"name: x\nscenario: {'../' if sweep.parent.name == 'x-runs' else ''}{base}\n{grid}", "utf-8")
+    inputs = {path: path.read_bytes() for path in tmp_path.rglob("*") if path.is_file()}
+    result = invoke("sweep", sweep, "-o", tmp_path, "--no-plot", "-q", *options)
+    assert result.exit_code == 2, describe(result)
+    assert f"{replaced.format(dir=tmp_path)}: is an input of this command" in result.stderr, result.stderr
+    assert all(path.read_bytes() == text for path, text in inputs.items())
 
 
 @pytest.mark.parametrize(
@@ -931,3 +975,28 @@ def test_dasks_loggers_are_silenced_once_a_sweep_on_it_is_stopped() -> None:
         raise KeyboardInterrupt
     for name in sweep_run.DASK_LOGGERS:
         assert not logging.getLogger(name).isEnabledFor(logging.CRITICAL)
+
+
+@pytest.mark.parametrize(
+    "failure",
+    [TimeoutError("No valid workers found"), RuntimeError("fly_built-1 cancelled for reason: unknown.")],
+    ids=["no workers", "a worker lost"],
+)
+def test_a_dask_cluster_that_fails_is_one_line_exit_1_and_writes_nothing(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, failure: Exception
+) -> None:
+    """A scheduler with no workers blamed the standard output (its TimeoutError is an OSError); a lost worker
+    was a traceback of Dask's. Both are what the cluster gives, raised here where the sweep meets it."""
+
+    @contextlib.contextmanager
+    def failing(_jobs: int, _scheduler: str | None) -> Iterator[None]:
+        raise failure
+        yield
+
+    monkeypatch.setattr(sweep_run, "dask_client", failing)
+    path = write_sweep(tmp_path, "vary:\n  aircraft.mass: [800 kg, 900 kg]\n")
+    result = invoke("sweep", path, "-o", tmp_path / "out", "--scheduler", "tcp://127.0.0.1:8786", "-q")
+    assert result.exit_code == 1, describe(result)
+    expected = f"error: {path}: the Dask cluster failed, no output written: {type(failure).__name__}: {failure}\n"
+    assert result.stderr == expected
+    assert not (tmp_path / "out").exists()
