@@ -302,9 +302,12 @@ def run(
     check_distinct([summary_json, *outputs], [s.path for s in loaded])
     check_jsbsim_runs(loaded)
     summaries: list[RunSummary] = []  # a run's trajectory is let go once it is written and printed
-    interrupted = False
+    interrupted, diverged = False, 0
     for scenario in loaded:
         outcome = _run_one(scenario, output_dir, log=not no_log, plot=not no_plot)
+        if outcome is None:  # it diverged, and said so: the others fly
+            diverged += 1
+            continue
         summaries.append(outcome.summary)
         if not quiet:
             _print_outcome(outcome)
@@ -319,6 +322,10 @@ def run(
             fail(write_failure(error, "the summary", summary_json), EXIT_FAILED)
     if interrupted:
         raise SystemExit(interruption.exit_code())
+    if diverged:
+        if len(loaded) > 1:
+            fail(f"{diverged} of the {len(loaded)} runs diverged (above); the others flew", EXIT_FAILED)
+        raise SystemExit(EXIT_FAILED)
 
 
 def check_jsbsim_runs(scenarios: list[Scenario]) -> None:
@@ -338,7 +345,8 @@ def check_jsbsim_runs(scenarios: list[Scenario]) -> None:
             fail(f"{scenario.path}: model jsbsim: {error}; no output written")
 
 
-def _run_one(scenario: Scenario, output_dir: Path, *, log: bool, plot: bool) -> RunOutcome:
+def _run_one(scenario: Scenario, output_dir: Path, *, log: bool, plot: bool) -> RunOutcome | None:
+    """Fly ``scenario`` and write its outputs; None (the error said) if its simulation diverged."""
     from flightsim_cli.core.simulation import SimulationDivergedError
     from flightsim_cli.runner import run_scenario
 
@@ -346,7 +354,8 @@ def _run_one(scenario: Scenario, output_dir: Path, *, log: bool, plot: bool) -> 
         with progress_reporter(scenario) as progress:
             return run_scenario(scenario, output_dir, log=log, plot=plot, progress=progress)
     except SimulationDivergedError as error:
-        fail(f"{scenario.path}: {error}; no output written", EXIT_FAILED)
+        click.echo(f"error: {one_line(f'{scenario.path}: {error}; no output written')}", err=True)
+        return None
     except OutputsInterrupted as stop:
         fail(f"{scenario.path}: {stopped()} while writing outputs: {stop.describe()}", interruption.exit_code())
     except OSError as error:

@@ -143,6 +143,25 @@ def test_diverging_run_exit_1_keeps_earlier_outputs(write_scenario: WriteScenari
     assert {p.name: p.read_bytes() for p in out.iterdir()} == before
 
 
+def test_a_diverging_run_among_others_is_named_and_the_others_fly(
+    write_scenario: WriteScenario, tmp_path: Path
+) -> None:
+    """The runs after a diverging one were never flown, unsaid, and --summary-json was not written."""
+    first = write_scenario(MINIMAL_SCENARIO.replace("name: minimal", "name: first"), name="first")
+    diverging = write_scenario(MINIMAL_SCENARIO.replace("speed: 50 m/s", "speed: 50 m/s\n  thrust: 1e300 N"))
+    last = write_scenario(MINIMAL_SCENARIO.replace("name: minimal", "name: last"), name="last")
+    out, summary = tmp_path / "out", tmp_path / "summary.json"
+    result = invoke("run", first, diverging, last, "-o", out, "-q", "--no-plot", "--summary-json", summary)
+    assert result.exit_code == 1, describe(result)
+    lines = result.stderr.splitlines()
+    assert len(lines) == 2, result.stderr
+    assert lines[0].startswith(f"error: {diverging}: the simulation diverged at t = ")
+    assert lines[0].endswith("; no output written")
+    assert lines[1] == "error: 1 of the 3 runs diverged (above); the others flew"
+    assert sorted(p.name for p in out.iterdir()) == ["first.mcap", "last.mcap"]
+    assert [run["scenario"] for run in json.loads(summary.read_text(encoding="utf-8"))["runs"]] == ["first", "last"]
+
+
 def test_an_output_folder_under_a_file_is_refused_before_the_run(tmp_path: Path) -> None:
     (tmp_path / "a-file").write_text("not a folder")
     out = tmp_path / "a-file" / "out"
