@@ -299,17 +299,21 @@ def _construct(loader: yaml.constructor.SafeConstructor, node: yaml.Node, path: 
         document.error(path, f"invalid YAML: could not determine a constructor for the tag {node.tag!r}")
         return None
     if isinstance(node, yaml.MappingNode):
-        loader.flatten_mapping(node)
+        own = {id(key_node) for key_node, _ in node.value}  # the keys written here, not merged in by <<
+        loader.flatten_mapping(node)  # the merged pairs first, so that a key written here overrides them
         mapping: dict[Any, Any] = {}
+        written: set[str] = set()
         for key_node, value_node in node.value:
             key = _scalar(loader, key_node, path, document)
             if not isinstance(key, str):
                 key = str(key)
             child = (*path, key)
-            if key in mapping:
+            if id(key_node) in own and key in written:
                 document.lines[child] = key_node.start_mark.line + 1
                 document.error(child, "duplicate key (it is already given above)")
                 continue
+            if id(key_node) in own:
+                written.add(key)
             document.lines[child] = key_node.start_mark.line + 1
             mapping[key] = _construct(loader, value_node, child, document)
         return mapping

@@ -367,6 +367,12 @@ BAD_SCENARIOS: list[tuple[str, str, str]] = [
     ),
     ("duplicate key", MINIMAL_SCENARIO + "duration: 5 s\n", "13: duration: duplicate key (it is already given above)"),
     (
+        "duplicate key beside a merge key",
+        MINIMAL_SCENARIO
+        + "controls:\n  script:\n    - &c {at: 1 s, thrust: 900 N}\n    - {<<: *c, at: 2 s, at: 3 s}\n",
+        "16: controls.script[1].at: duplicate key (it is already given above)",
+    ),
+    (
         "unknown preset",
         MINIMAL_SCENARIO.replace("aircraft:\n  mass: 1000 kg", "aircraft: cessna\nxaircraft:\n  mass: 1000 kg"),
         "4: aircraft.preset: no aircraft preset 'cessna' (looked in aircraft/ beside the scenario); available: "
@@ -575,3 +581,10 @@ def test_a_log_rate_below_one_per_run_logs_the_first_and_last_samples(write_scen
     scenario = load_scenario(write_scenario(MINIMAL_SCENARIO + "outputs: {log_rate: 1e-320 Hz}\n"))
     assert scenario.log_every_steps == 1000  # the run's 1000 steps (1 / (rate dt) would overflow)
     assert scenario.estimate().samples == 2
+
+
+def test_a_key_written_beside_a_merge_key_overrides_the_merged_one(write_scenario: WriteScenario) -> None:
+    """YAML's merge key: ``{<<: *c, at: 2 s}`` is the anchored mapping with its own ``at`` (was a duplicate key)."""
+    script = "controls:\n  script:\n    - &c {at: 1 s, thrust: 900 N}\n    - {<<: *c, at: 2 s}\n"
+    commands = load_scenario(write_scenario(MINIMAL_SCENARIO + script)).commands
+    assert commands == (SetThrust(1.0, 900.0), SetThrust(2.0, 900.0))
