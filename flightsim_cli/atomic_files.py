@@ -37,7 +37,7 @@ import secrets
 import socket
 import stat
 import sys
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import IO, Any, Literal
 
@@ -69,12 +69,21 @@ class OutputsInterrupted(KeyboardInterrupt):
         """``out/a.mcap is this run's; out/a.png was not written (an earlier file is kept)``."""
         if not self.written:
             return "no output was replaced (an earlier file is kept)"
-        done = " and ".join(str(path) for path in self.written)
-        done += f" {'is' if len(self.written) == 1 else 'are'} this run's"
-        if not self.unwritten:
-            return done
-        left = " and ".join(str(path) for path in self.unwritten)
-        return f"{done}; {left} {'was' if len(self.unwritten) == 1 else 'were'} not written (an earlier file is kept)"
+        return "; ".join(part for part in (this_runs(self.written), not_written(self.unwritten)) if part)
+
+
+def this_runs(paths: Sequence[Path]) -> str:
+    """``a and b are this run's`` (empty for no path): outputs written before an interruption."""
+    return f"{' and '.join(map(str, paths))} {'is' if len(paths) == 1 else 'are'} this run's" if paths else ""
+
+
+def not_written(paths: Sequence[Path]) -> str:
+    """``a was not written (an earlier file is kept)`` (empty for no path): outputs an interruption left."""
+    if not paths:
+        return ""
+    return (
+        f"{' and '.join(map(str, paths))} {'was' if len(paths) == 1 else 'were'} not written (an earlier file is kept)"
+    )
 
 
 @contextlib.contextmanager

@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING, Any, TypeVar
 import click
 
 from flightsim_cli import interruption
-from flightsim_cli.atomic_files import atomic_output, write_failure
+from flightsim_cli.atomic_files import OutputsInterrupted, atomic_output, outputs_in_turn, write_failure
 from flightsim_cli.cli import RUN_LIMITS, check_jsbsim_runs, check_logs_fit, load_all
 from flightsim_cli.cli_common import (
     EXIT_FAILED,
@@ -203,24 +203,30 @@ def compare(
     click.echo(f"rule       a field passes where {TOLERANCE_RULE} at every compared time")
     click.echo()
     click.echo(format_table(comparison))
-    if json_path is not None:
-        data = {
-            "format": FORMATS["compare"],
-            "baseline": str(baseline),
-            "candidate": str(candidate),
-            **comparison_dict(comparison),
-        }
-        _write_text(json_path, _json_text(data))
-        click.echo(f"json       {json_path}")
-    if junit_path is not None:
-        properties = {"baseline": str(baseline), "candidate": str(candidate), "rule": TOLERANCE_RULE}
-        cases = junit_cases(comparison, f"compare.{candidate.stem}")
-        suite = JunitSuite(candidate.stem, cases, elapsed_s, properties)
-        _write_text(junit_path, junit_xml([suite], "flightsim compare"))
-        click.echo(f"junit      {junit_path}")
-    if plot_path is not None:
-        for figure in _plot(plot_path, base, other, comparison, title=f"{candidate} against {baseline}"):
-            click.echo(f"figure     {figure}")
+    outputs = [json_path, junit_path, *([] if plot_path is None else [plot_path, difference_path(plot_path)])]
+    try:
+        with outputs_in_turn([path for path in outputs if path is not None]) as written:
+            if json_path is not None:
+                data = {
+                    "format": FORMATS["compare"],
+                    "baseline": str(baseline),
+                    "candidate": str(candidate),
+                    **comparison_dict(comparison),
+                }
+                _write_text(json_path, _json_text(data))
+                written.append(json_path)
+                click.echo(f"json       {json_path}")
+            if junit_path is not None:
+                properties = {"baseline": str(baseline), "candidate": str(candidate), "rule": TOLERANCE_RULE}
+                cases = junit_cases(comparison, f"compare.{candidate.stem}")
+                suite = JunitSuite(candidate.stem, cases, elapsed_s, properties)
+                _write_text(junit_path, junit_xml([suite], "flightsim compare"))
+                written.append(junit_path)
+                click.echo(f"junit      {junit_path}")
+            if plot_path is not None:
+                _plot(plot_path, base, other, comparison, title=f"{candidate} against {baseline}", written=written)
+    except OutputsInterrupted as stop:
+        fail(f"{stopped()} while writing outputs: {stop.describe()}", interruption.exit_code())
     if not comparison.passed:
         raise SystemExit(EXIT_FAILED)
 
@@ -272,9 +278,9 @@ def _label(role: str, flight: LoggedFlight) -> str:
 
 
 def _plot(
-    plot_path: Path, base: LoggedFlight, other: LoggedFlight, comparison: Comparison, *, title: str
-) -> list[Path]:
-    """The overlay figure into ``plot_path`` and the difference figure beside it; returns both paths."""
+    plot_path: Path, base: LoggedFlight, other: LoggedFlight, comparison: Comparison, *, title: str, written: list[Path]
+) -> None:
+    """The overlay figure into ``plot_path`` and the difference figure beside it, each appended to ``written``."""
     from flightsim_cli.plotting import difference_figure, overlay_figure  # slow import
     from flightsim_cli.tolerances import field_named
 
@@ -283,10 +289,13 @@ def _plot(
     differences = difference_path(plot_path)
     try:
         overlay_figure(flights, plot_path, title=title)
+        written.append(plot_path)
+        click.echo(f"figure     {plot_path}")
         difference_figure(flights[0], flights[1:], differences, title=f"{title}: differences", fields=columns)
+        written.append(differences)
+        click.echo(f"figure     {differences}")
     except OSError as error:
         fail(write_failure(error, "the figure", plot_path), EXIT_FAILED)
-    return [plot_path, differences]
 
 
 # --- regress ---

@@ -25,6 +25,7 @@ from flightsim_cli.atomic_files import (
     folder_problem,
     output_problem,
     outputs_in_turn,
+    this_runs,
     write_failure,
 )
 from flightsim_cli.cli_common import EXIT_FAILED, check_distinct, check_outputs, fail, same_file
@@ -123,7 +124,7 @@ def run_sweep(
     for note in [] if quiet else unmatched(items, table):
         click.echo(f"note: {sweep_file}: --logs {note}, so it writes no log", err=True)
     _check_chosen(sweep_file, logs, runs, [k for k in chosen if k not in logged], run_dir, limits, paths["csv"])
-    written = {k: _write_run(runs, k, run_dir, limits) for k in chosen}
+    written = _write_runs(sweep_file, runs, chosen, run_dir, limits, [paths[n] for n in _table_names(no_plot)])
     if not quiet:
         _report(plan, table, paths, no_plot, [log for log in written.values() if isinstance(log, Path)])
     diverged = [f"run {k} {problem}" for k, problem in written.items() if isinstance(problem, str)]
@@ -457,11 +458,36 @@ def _progress(total: int) -> object:
     return lambda done: bar.update(done - bar.pos)
 
 
+def _table_names(no_plot: bool) -> list[str]:
+    """The keys of :func:`_outputs` that a sweep writes before its runs' logs."""
+    return ["csv", "parquet", *([] if no_plot else ["figure"])]
+
+
+def _write_runs(
+    sweep_file: Path, runs: SweepRuns, chosen: list[int], run_dir: Path, limits: Limits, tables: list[Path]
+) -> dict[int, Path | str | None]:
+    """:func:`_write_run` of each chosen run, in turn; an interruption says which runs' files are this sweep's."""
+    written: dict[int, Path | str | None] = {}
+    try:
+        for run in chosen:
+            written[run] = _write_run(runs, run, run_dir, limits)
+    except KeyboardInterrupt:
+        parts = [this_runs(tables)]
+        if written:
+            parts.append(f"so are the files of run {', '.join(map(str, written))} in {run_dir}")
+        stopped_at, *rest = chosen[len(written) :]
+        parts.append(f"run {stopped_at}'s scenario file and log may be this sweep's or earlier ones")
+        if rest:
+            parts.append(f"run {', '.join(map(str, rest))} not written (earlier files are kept)")
+        fail(f"{sweep_file}: {stopped()} while writing the logs: {'; '.join(parts)}", interruption.exit_code())
+    return written
+
+
 def _write_outputs(
     sweep_file: Path, paths: dict[str, Path], no_plot: bool, table: SweepTable, figure: Callable[[], None]
 ) -> None:
     """The tables, then (unless ``no_plot``) the ``figure``; an interruption says which are this sweep's already."""
-    names = ["csv", "parquet", *([] if no_plot else ["figure"])]
+    names = _table_names(no_plot)
     try:
         with outputs_in_turn([paths[name] for name in names]) as written:
             _write_tables(paths["csv"], paths["parquet"], table, written)
@@ -517,6 +543,8 @@ def _write_run(runs: SweepRuns, run: int, run_dir: Path, limits: Limits) -> Path
         with atomic_output(scenario_path, "w") as stream:  # an earlier file there is replaced only when complete
             stream.write(run_document_text(runs, run, name))
         outcome = run_scenario(load_scenario(scenario_path, limits, plot=False), run_dir, plot=False)
+        if outcome.result.termination == "interrupted":  # its partial log written, as flightsim run writes it
+            raise KeyboardInterrupt
     except SimulationDivergedError as error:
         return f"({scenario_path}): {error}"
     except InputFileError as error:  # checked before (_own_file_problems): its preset changed since

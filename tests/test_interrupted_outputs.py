@@ -66,3 +66,50 @@ def test_a_sweep_stopped_at_its_figure_says_its_tables_are_new(tmp_path: Path, m
 )
 def test_what_an_interruption_between_outputs_left(written: list[Path], unwritten: list[Path], said: str) -> None:
     assert OutputsInterrupted(written, unwritten).describe() == said
+
+
+def test_a_compare_stopped_at_its_figure_says_its_reports_are_new(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """It said only "terminated" where its JSON and JUnit reports were new and its figures the earlier run's."""
+    path = tmp_path / "s.yaml"
+    path.write_text(MINIMAL_SCENARIO, encoding="utf-8")
+    assert invoke("run", path, "-o", tmp_path, "-q", "--no-plot").exit_code == 0
+    log = next(tmp_path.glob("*.mcap"))
+    reports = [tmp_path / "c.json", tmp_path / "c.xml"]
+    monkeypatch.setattr(plotting, "overlay_figure", interrupt)
+    stopped = invoke("compare", log, log, "--json", reports[0], "--junit", reports[1], "--plot", tmp_path / "c.png")
+    assert stopped.exit_code == 130, describe(stopped)
+    figures = f"{tmp_path / 'c.png'} and {tmp_path / 'c-difference.png'}"
+    assert stopped.stderr == (
+        f"error: interrupted while writing outputs: {reports[0]} and {reports[1]} are this run's; {figures} were "
+        "not written (an earlier file is kept)\n"
+    )
+    assert all(report.exists() for report in reports)
+    assert not (tmp_path / "c.png").exists()
+
+
+def test_a_sweep_stopped_while_writing_its_logs_says_which_runs_are_new(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """It said only "interrupted" where some runs' files were new, one half written and the rest the earlier."""
+    (tmp_path / "base.yaml").write_text(MINIMAL_SCENARIO.replace("duration: 10 s", "duration: 1 s"), encoding="utf-8")
+    sweep = tmp_path / "s.yaml"
+    sweep.write_text("scenario: base.yaml\nvary: {aircraft.mass: [900 kg, 950 kg, 1000 kg]}\n", encoding="utf-8")
+    flown = sweep_run.run_scenario
+
+    def second_interrupted(scenario: object, *args: object, **kwargs: object) -> object:
+        if str(getattr(scenario, "name", "")).endswith("-1"):
+            raise KeyboardInterrupt
+        return flown(scenario, *args, **kwargs)
+
+    monkeypatch.setattr(sweep_run, "run_scenario", second_interrupted)
+    out = tmp_path / "out"
+    stopped = invoke("sweep", sweep, "-o", out, "--no-plot", "-q", "--logs", "0,1,2")
+    assert stopped.exit_code == 130, describe(stopped)
+    assert stopped.stderr == (
+        f"error: {sweep}: interrupted while writing the logs: {out / 's.csv'} and {out / 's.parquet'} are this "
+        f"run's; so are the files of run 0 in {out / 's-runs'}; run 1's scenario file and log may be this sweep's "
+        "or earlier ones; run 2 not written (earlier files are kept)\n"
+    )
+    assert sorted(p.name for p in (out / "s-runs").iterdir()) == ["s-0.mcap", "s-0.yaml", "s-1.yaml"]

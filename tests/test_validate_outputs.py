@@ -240,3 +240,26 @@ def test_update_reference_leaves_out_a_case_that_ended_in_error(tmp_path: Path) 
     unsettled = SimpleNamespace(case=case, status="error", parameters=object(), flights=flights)
     assert write_references([unsettled], "prediction") == []  # its figures are no reference
     assert not (tmp_path / "c.json").exists()
+
+
+def test_validate_stopped_while_writing_its_report_says_what_the_folder_holds(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """It said only "terminated" where the report folder held this run's figures beside earlier logs."""
+    from flightsim_cli.validation import report as report_module
+
+    def interrupted(*_args: object) -> None:
+        raise KeyboardInterrupt
+
+    case = copied_case(tmp_path)
+    monkeypatch.setattr(report_module, "write_logs", interrupted)  # the figures are written, then the logs
+    folder, results = tmp_path / "rep", tmp_path / "r.json"
+    result = invoke("validate", "-q", case, "--report", folder, "--json", results)  # flies the case
+    assert result.exit_code == 130, describe(result)
+    assert result.stderr == (
+        f"error: interrupted while writing outputs: {folder} may hold some of this run's figures and logs beside "
+        f"earlier ones (report.md is not this run's); {results} was not written (an earlier file is kept)\n"
+    )
+    assert list(folder.glob("*.png"))
+    assert not (folder / "report.md").exists()
+    assert not results.exists()

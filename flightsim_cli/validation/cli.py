@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING
 import click
 
 from flightsim_cli import interruption
-from flightsim_cli.atomic_files import write_failure
+from flightsim_cli.atomic_files import OutputsInterrupted, not_written, outputs_in_turn, this_runs, write_failure
 from flightsim_cli.cli_common import (
     EXIT_FAILED,
     FolderPath,
@@ -149,26 +149,49 @@ def write_outputs(
 ) -> list[Path]:
     """Write the report, the JUnit XML, the JSON and the table asked for; exit 1 with one line if one cannot be."""
     from flightsim_cli.junit_report import write_junit
-    from flightsim_cli.validation.report import junit_suites, write_fidelity_table, write_report, write_results_json
+    from flightsim_cli.validation.report import (
+        REPORT_NAME,
+        junit_suites,
+        write_fidelity_table,
+        write_report,
+        write_results_json,
+    )
 
-    written = []
+    report_file = None if report is None else report / REPORT_NAME
     try:
-        if table is not None:
-            write_fidelity_table(table, suite)
-            written.append(table)
-        if report is not None:
-            written.append(write_report(report, suite))
-        if junit is not None:
-            write_junit(junit, junit_suites(suite), "flightsim validate")
-            written.append(junit)
-        if json_file is not None:
-            write_results_json(json_file, suite)
-            written.append(json_file)
+        with outputs_in_turn([p for p in (table, report_file, junit, json_file) if p is not None]) as written:
+            if table is not None:
+                write_fidelity_table(table, suite)
+                written.append(table)
+            if report is not None:
+                written.append(write_report(report, suite))
+            if junit is not None:
+                write_junit(junit, junit_suites(suite), "flightsim validate")
+                written.append(junit)
+            if json_file is not None:
+                write_results_json(json_file, suite)
+                written.append(json_file)
+    except OutputsInterrupted as stop:
+        fail(f"{stopped()} while writing outputs: {_interrupted_outputs(stop, report)}", interruption.exit_code())
     except OSError as error:
         fail(write_failure(error, "" if error.filename else "an output"), EXIT_FAILED)
     except ValueError as error:
         fail(f"cannot write the outputs: {error}", EXIT_FAILED)
     return written
+
+
+def _interrupted_outputs(stop: OutputsInterrupted, report: Path | None) -> str:
+    """What an interruption between the outputs left; a report stopped while written is partly this run's."""
+    from flightsim_cli.validation.report import REPORT_NAME
+
+    report_file = None if report is None else report / REPORT_NAME
+    if report_file not in stop.unwritten:
+        return stop.describe()
+    partly = (
+        f"{report} may hold some of this run's figures and logs beside earlier ones ({REPORT_NAME} is not this run's)"
+    )
+    others = not_written([path for path in stop.unwritten if path != report_file])
+    return "; ".join(part for part in (partly, this_runs(stop.written), others) if part)
 
 
 @click.command(context_settings={"help_option_names": ["-h", "--help"]})
