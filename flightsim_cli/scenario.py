@@ -1197,6 +1197,8 @@ def _read_key_command(item: Section, action: str, time_s: float, held: set[str],
 def _read_outputs(section: Section, dt_s: float) -> Outputs:
     section.check_keys(OUTPUTS)
     rate = read(section, OUTPUTS, "log_rate")
+    if not section.has("log_rate") and math.isfinite(dt_s) and dt_s > 0.0 and rate * dt_s > 1.0:
+        rate = 1.0 / dt_s  # the default 20 Hz, or every step where dt is longer than 0.05 s
     if math.isfinite(rate) and math.isfinite(dt_s) and rate * dt_s > 1.0 + 1e-9:  # .12g: the digits that differ
         section.error("log_rate", f"must be at most 1/dt = {1.0 / dt_s:.12g} Hz, got {rate:.12g} Hz")
     return Outputs(

@@ -479,7 +479,13 @@ OUTPUTS = _specs(
     FieldSpec("log", "boolean", "write the MCAP log", True),
     FieldSpec("plot", "boolean", "write the report figure", True),
     FieldSpec("plot_format", "choice", "format of the report figure", "png", choices=PLOT_FORMATS),
-    FieldSpec("log_rate", "frequency", "samples per second in the log (at most 1/dt)", 20.0, exclusive_minimum=0.0),
+    FieldSpec(
+        "log_rate",
+        "frequency",
+        "samples per second in the log (at most 1/dt; by default 20 Hz, or 1/dt where dt is longer than 0.05 s)",
+        20.0,
+        exclusive_minimum=0.0,
+    ),
 )
 INITIAL_SPEEDS = ("speed", "calibrated_airspeed", "mach")  # initial's ways of giving the speed: exactly one
 FLIGHT_LEVEL_FIELDS = ("initial.altitude", "hold.pitch.altitude")  # heights that may be flight levels (FL100)

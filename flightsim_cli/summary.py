@@ -94,23 +94,35 @@ def summary_of(
     )
 
 
+LONGEST_FIXED = 1e15  # the summary writes numbers beyond this in magnitude with an exponent
+
+
 def format_table(summary: RunSummary) -> str:
     """The summary as an aligned two-column table, SI first with aviation units beside."""
     rows = [
         ("scenario", summary.scenario),
         ("model", summary.model),
         ("stopped by", _termination_text(summary)),
-        ("simulated time", f"{summary.simulated_time_s:.2f} s"),
+        ("simulated time", f"{_fixed(summary.simulated_time_s, 2)} s"),
         ("steps", f"{summary.steps}"),
-        ("wall time", f"{summary.wall_time_s:.3f} s"),
-        ("final altitude", f"{summary.final_altitude_m:.1f} m ({summary.final_altitude_m / FT_TO_M:.0f} ft)"),
-        ("final speed", f"{summary.final_speed_mps:.2f} m/s ({summary.final_speed_mps / KT_TO_MPS:.1f} kt)"),
+        ("wall time", f"{_fixed(summary.wall_time_s, 3)} s"),
+        (
+            "final altitude",
+            f"{_fixed(summary.final_altitude_m, 1)} m ({_fixed(summary.final_altitude_m / FT_TO_M, 0)} ft)",
+        ),
+        (
+            "final speed",
+            f"{_fixed(summary.final_speed_mps, 2)} m/s ({_fixed(summary.final_speed_mps / KT_TO_MPS, 1)} kt)",
+        ),
         (
             "final airspeed V",
-            f"{summary.final_airspeed_mps:.2f} m/s ({summary.final_airspeed_mps / KT_TO_MPS:.1f} kt)",
+            f"{_fixed(summary.final_airspeed_mps, 2)} m/s ({_fixed(summary.final_airspeed_mps / KT_TO_MPS, 1)} kt)",
         ),
-        ("final pitch, bank", f"{summary.final_pitch_deg:.2f} deg, {summary.final_bank_deg:.2f} deg"),
-        ("final heading, track", f"{summary.final_heading_deg:.2f} deg, {summary.final_track_deg:.2f} deg"),
+        ("final pitch, bank", f"{_fixed(summary.final_pitch_deg, 2)} deg, {_fixed(summary.final_bank_deg, 2)} deg"),
+        (
+            "final heading, track",
+            f"{_fixed(summary.final_heading_deg, 2)} deg, {_fixed(summary.final_track_deg, 2)} deg",
+        ),
         ("max climb rate", _climb_text(summary.max_climb_rate_mps)),
         ("min climb rate", _climb_text(summary.min_climb_rate_mps)),
     ]
@@ -118,8 +130,16 @@ def format_table(summary: RunSummary) -> str:
     return "\n".join(f"  {label:<{width}}  {value}" for label, value in rows)
 
 
+def _fixed(value: float, decimals: int) -> str:
+    """``value`` with ``decimals`` decimals, or past :data:`LONGEST_FIXED` six digits and an exponent.
+
+    A diverging flight's 1e200 m/s was a line of two hundred digits.
+    """
+    return f"{value:.{decimals}f}" if abs(value) < LONGEST_FIXED else f"{value:.6g}"
+
+
 def _climb_text(rate_mps: float) -> str:
-    return f"{rate_mps:.2f} m/s ({rate_mps / FPM_TO_MPS:.0f} ft/min)"
+    return f"{_fixed(rate_mps, 2)} m/s ({_fixed(rate_mps / FPM_TO_MPS, 0)} ft/min)"
 
 
 def _termination_text(summary: RunSummary) -> str:

@@ -311,3 +311,28 @@ def test_a_file_that_is_not_utf8_is_refused_at_the_line_of_its_first_bad_byte(tm
     result = invoke("check", path)
     assert result.exit_code == 2, describe(result)
     assert result.stderr == f"{path}:3: is not UTF-8 text: byte 0xe9 (invalid continuation byte)\n"
+
+
+@pytest.mark.parametrize(
+    ("speed_mps", "shown"),
+    [(999_999_999_999_999.0, "999999999999999.00 m/s"), (1e15, "1e+15 m/s"), (1e200, "1e+200 m/s")],
+    ids=["just inside", "at the line", "a diverging flight's"],
+)
+def test_the_summary_writes_huge_figures_with_an_exponent(speed_mps: float, shown: str) -> None:
+    """1e200 m/s was printed as two hundred digits."""
+    from flightsim_cli.summary import RunSummary, format_table
+
+    figures = dict.fromkeys(RunSummary.__dataclass_fields__, 0.0)
+    summary = RunSummary(
+        **{
+            **figures,
+            "scenario": "s",
+            "model": "paper",
+            "termination": "duration",
+            "steps": 1,
+            "final_speed_mps": speed_mps,
+            "ground_contact_time_s": None,
+        }
+    )
+    line = next(row for row in format_table(summary).splitlines() if "final speed" in row)
+    assert line.split()[2:4] == shown.split(), line

@@ -588,3 +588,23 @@ def test_a_key_written_beside_a_merge_key_overrides_the_merged_one(write_scenari
     script = "controls:\n  script:\n    - &c {at: 1 s, thrust: 900 N}\n    - {<<: *c, at: 2 s}\n"
     commands = load_scenario(write_scenario(MINIMAL_SCENARIO + script)).commands
     assert commands == (SetThrust(1.0, 900.0), SetThrust(2.0, 900.0))
+
+
+@pytest.mark.parametrize(
+    ("dt", "outputs", "rate_hz"),
+    [("0.01 s", "", 20.0), ("0.05 s", "", 20.0), ("0.1 s", "", 10.0), ("0.1 s", "outputs: {log_rate: 5 Hz}\n", 5.0)],
+    ids=["fine dt", "dt at 1/20 s", "coarse dt: every step", "written"],
+)
+def test_the_default_log_rate_is_20_hz_or_every_step(
+    write_scenario: WriteScenario, dt: str, outputs: str, rate_hz: float
+) -> None:
+    """dt 0.1 s with no outputs section was refused for the default 20 Hz, a field the user never wrote."""
+    scenario = load_scenario(write_scenario(MINIMAL_SCENARIO.replace("dt: 0.01 s", f"dt: {dt}") + outputs))
+    assert scenario.outputs.log_rate_hz == pytest.approx(rate_hz, rel=1e-15)
+    assert scenario.log_every_steps == round(1.0 / (rate_hz * scenario.dt_s))
+
+
+def test_a_log_rate_written_above_1_over_dt_is_still_refused(write_scenario: WriteScenario) -> None:
+    path = write_scenario(MINIMAL_SCENARIO.replace("dt: 0.01 s", "dt: 0.1 s") + "outputs: {log_rate: 20 Hz}\n")
+    with pytest.raises(InputFileError, match=r"outputs.log_rate: must be at most 1/dt = 10 Hz, got 20 Hz"):
+        load_scenario(path)
