@@ -41,7 +41,7 @@ from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import IO, Any, Literal
 
-from flightsim_cli.process import CLOSED_AT_START
+from flightsim_cli.process import CLOSED_AT_START, discard_standard_output
 
 TEMPORARY_SUFFIX = ".partial"
 DEFAULT_NAME_MAX = 255  # bytes in a file name: ext4, XFS, APFS, NTFS (UTF-16 units); where pathconf cannot tell
@@ -313,8 +313,18 @@ class _Sequential(io.RawIOBase):
         return True
 
     def write(self, data: Any) -> int:
-        """Write some of ``data`` (as ``os.write``); the buffered writer around it writes the rest."""
-        count = os.write(self._descriptor, data)
+        """Write some of ``data`` (as ``os.write``); the buffered writer around it writes the rest.
+
+        On the standard output, a pipe that its reader closed (``| head``) takes the rest quietly: it goes to
+        ``/dev/null`` and the command goes on, as for what it prints (:func:`~flightsim_cli.process.unwritten_output`).
+        """
+        try:
+            count = os.write(self._descriptor, data)
+        except BrokenPipeError:
+            if self._descriptor != 1:
+                raise
+            discard_standard_output()
+            count = len(data)
         self._written += count
         return count
 

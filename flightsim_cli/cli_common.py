@@ -13,7 +13,7 @@ import re
 import time
 from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
-from typing import Any, NoReturn, Protocol, TypeVar, cast
+from typing import Any, Literal, NoReturn, Protocol, TypeVar, cast
 
 import click
 
@@ -36,27 +36,39 @@ EXIT_BAD_INPUT = 2
 EXIT_INTERRUPTED = 130  # 128 + SIGINT (SIGTERM's 143: flightsim_cli.interruption)
 
 
+PathKind = Literal["input", "folder", "output"]
+STANDARD_OUTPUT = Path("/dev/stdout")  # what an output file given as '-' is
+
+
 class PathParameter(click.Path):
     """A path argument or option, given to the command as a :class:`~pathlib.Path`; an empty one is refused.
 
     click makes ``Path("")`` of an empty value, which is ``.``: ``-o ""`` wrote into the current folder, and
     ``plot ""`` read a folder named ``.``. An empty value names nothing, so it is bad input (click's usage
-    error, exit 2), whatever the option; the current folder is ``.``.
+    error, exit 2), whatever the option; the current folder is ``.``. ``-`` is the standard output for an
+    output file (``--json -``), as it is for most tools; for an input or a folder, which cannot be a
+    standard stream, it is a usage error (it made a file or folder named ``-``): ``./-`` names such a file.
     """
 
-    def __init__(self) -> None:
+    def __init__(self, kind: PathKind) -> None:
         super().__init__(path_type=Path)
+        self.kind = kind
 
     def convert(self, value: Any, param: click.Parameter | None, ctx: click.Context | None) -> Any:
-        """``value`` as a Path, unless it is empty."""
+        """``value`` as a Path, unless it is empty; ``-`` as the standard output of an output file."""
         if isinstance(value, str | bytes) and not value:
             self.fail("an empty path names no file or folder (the current folder is '.')", param, ctx)
+        if value in ("-", b"-"):
+            if self.kind == "output":
+                return STANDARD_OUTPUT
+            what = "a folder" if self.kind == "folder" else "a file to read"
+            self.fail(f"'-' (a standard stream) cannot be {what} here; ./- names a file or folder '-'", param, ctx)
         return super().convert(value, param, ctx)
 
 
-InputFile = PathParameter()  # a file argument or option; a folder is refused by the reader, in one line with the rest
-FolderPath = PathParameter()  # a folder argument or option (existing or not); a file is refused in one line
-OutputFile = PathParameter()  # a file written; a folder is refused by check_outputs, in one line
+InputFile = PathParameter("input")  # a file read; a folder is refused by the reader, in one line with the rest
+FolderPath = PathParameter("folder")  # a folder argument or option (existing or not); a file is refused in one line
+OutputFile = PathParameter("output")  # a file written ('-': the standard output); a folder is refused by check_outputs
 
 
 def output_dir_option(what: str, default: Path = Path("out")) -> Callable[[F], F]:

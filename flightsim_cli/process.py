@@ -130,6 +130,12 @@ def end_process(status: int) -> NoReturn:
     raise SystemExit(status)
 
 
+def discard_standard_output() -> None:
+    """Point the standard output (descriptor 1) at ``/dev/null``: nothing more reaches a reader that has gone."""
+    with contextlib.suppress(OSError):
+        os.dup2(os.open(os.devnull, os.O_WRONLY), 1)
+
+
 def unwritten_output(error: OSError, status: int) -> int:
     """The status of a process whose standard output could not be written, after saying why.
 
@@ -139,8 +145,7 @@ def unwritten_output(error: OSError, status: int) -> int:
     tries to write it again (the interpreter's last flush included). For a write that fails while a command
     runs (the group's ``main``) and for the last flush at the process's end.
     """
-    with contextlib.suppress(OSError):
-        os.dup2(os.open(os.devnull, os.O_WRONLY), 1)
+    discard_standard_output()
     if error.errno == errno.EPIPE:
         return status
     if sys.stderr is not None:

@@ -376,3 +376,36 @@ def test_a_figure_plotted_to_the_standard_output_is_the_figure_alone(tmp_path: P
     assert plotted.stderr == "figure: /dev/stdout\n"
     assert invoke("plot", SCENARIOS / "baselines" / "level.mcap", "-o", tmp_path / "direct.png").exit_code == 0
     assert through.read_bytes() == (tmp_path / "direct.png").read_bytes()
+
+
+DASH_PATHS = {  # '-' where a file to read or a folder is wanted: it made a folder or file named '-'
+    "run-o": (["run", "{s}/level.yaml", "-o", "-"], "a folder"),
+    "sweep-o": (["sweep", "{s}/sweeps/climb-dispersion.yaml", "-o", "-"], "a folder"),
+    "validate-report": (["validate", "--report", "-"], "a folder"),
+    "check": (["check", "-"], "a file to read"),
+    "compare": (["compare", "-", "{s}/baselines/level.mcap"], "a file to read"),
+}
+
+
+@pytest.mark.parametrize(("args", "what"), DASH_PATHS.values(), ids=DASH_PATHS.keys())
+def test_a_dash_for_a_folder_or_an_input_is_bad_input(
+    args: list[str], what: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.chdir(tmp_path)
+    result = invoke(*(arg.format(s=SCENARIOS) for arg in args))
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr.splitlines()[-1].endswith(
+        f": '-' (a standard stream) cannot be {what} here; ./- names a file or folder '-'"
+    ), describe(result)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_dash_for_an_output_file_is_the_standard_output(tmp_path: Path) -> None:
+    """``--summary-json -`` wrote a file named '-' in the current folder."""
+    command = ["run", str(SCENARIOS / "level.yaml"), "-o", str(tmp_path), "--no-plot", "-q", "--summary-json", "-"]
+    result = subprocess.run(  # the standard output is the process's own: click's runner does not capture it
+        [sys.executable, "-m", "flightsim_cli", *command], capture_output=True, text=True, check=False, timeout=300
+    )
+    assert (result.returncode, result.stderr) == (0, "")
+    assert json.loads(result.stdout)["runs"][0]["scenario"] == "level"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["level.mcap"]

@@ -200,3 +200,25 @@ def test_the_console_script_is_the_program() -> None:
     """The installed ``flightsim`` script runs :func:`program`, the entry that catches it."""
     (script,) = entry_points(group="console_scripts", name="flightsim")
     assert script.value == "flightsim_cli.process:program"
+
+
+def test_an_output_file_on_a_pipe_its_reader_closed_is_quiet_and_the_command_goes_on(tmp_path: Path) -> None:
+    """``flightsim export LOG -o - | head`` was 'error: cannot write /dev/stdout: Broken pipe', exit 1."""
+    log = REPO / "scenarios" / "baselines" / "level.mcap"
+    reader, writer = os.pipe()
+    os.close(reader)
+    try:
+        done = subprocess.run(
+            [sys.executable, "-m", "flightsim_cli", "export", str(log), "-o", "-", "--to", "csv"],
+            stdout=writer, stderr=subprocess.PIPE, text=True, cwd=REPO, check=False, timeout=300,
+        )  # fmt: skip
+        run = subprocess.run(
+            [sys.executable, "-m", "flightsim_cli", "run", "scenarios/level.yaml", "-o", str(tmp_path), "--no-plot",
+             "--summary-json", "-", "-q"],
+            stdout=writer, stderr=subprocess.PIPE, text=True, cwd=REPO, check=False, timeout=300,
+        )  # fmt: skip
+    finally:
+        os.close(writer)
+    assert (done.returncode, done.stderr) == (0, "csv: /dev/stdout\n")
+    assert (run.returncode, run.stderr) == (0, "")
+    assert (tmp_path / "level.mcap").exists()  # the run's other outputs are written
