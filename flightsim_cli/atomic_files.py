@@ -167,7 +167,7 @@ def output_problem(path: Path) -> str | None:
     if kind != "replace":
         return None
     if (problem := folder_problem(path.parent)) is not None:
-        return f"cannot be written: its folder {path.parent} {problem}" if problem == "is not a folder" else problem
+        return problem if problem.startswith("is inside") else f"cannot be written: its folder {path.parent} {problem}"
     longest = len(os.fsencode(_temporary_prefix(path, "9" * _PID_DIGITS))) + 8 + len(TEMPORARY_SUFFIX)
     limit = _name_max(path.parent)
     if longest > limit:
@@ -199,6 +199,9 @@ def folder_problem(folder: Path) -> str | None:
     """
     existing = folder
     while not existing.exists() and existing != existing.parent:
+        if existing.is_symlink():  # a link to nothing: no folder can be made there
+            where = "is" if existing == folder else f"is inside {existing}, which is"
+            return f"{where} a link to nothing ({existing.readlink()}), not a folder"
         existing = existing.parent
     if existing.is_dir():
         return None

@@ -30,6 +30,7 @@ from typing import Any
 import numpy as np
 
 from flightsim_cli.file_names import name_problem, shown_name
+from flightsim_cli.limits import OPTION_NAMES, too_much
 from flightsim_cli.quantity_syntax import QuantitySyntaxError, parse_quantity_text
 from flightsim_cli.summary import RunSummary
 from flightsim_cli.units import SI_UNITS, UnitError, describe_value, parse_degrees, parse_quantity, si_unit
@@ -152,8 +153,11 @@ def parse_field_path(text: str) -> FieldPath | None:
     return tuple(parts)
 
 
-def load_sweep(path: Path) -> SweepPlan:
-    """Read and check the sweep file ``path`` and its base scenario's YAML; raises :class:`InputFileError`."""
+def load_sweep(path: Path, max_runs: float = math.inf) -> SweepPlan:
+    """Read and check the sweep file ``path`` and its base scenario's YAML; raises :class:`InputFileError`.
+
+    A sweep of more than ``max_runs`` runs is refused at its ``samples`` (or its ``vary``, for a grid).
+    """
     document = load_document(path)
     root = document.root("sweep")
     root.check_keys(SWEEP_KEYS)
@@ -175,7 +179,12 @@ def load_sweep(path: Path) -> SweepPlan:
         root.error("vary", "a distribution is given: say how many draws per grid point with samples: N")
     document.raise_if_errors()
     assert base is not None  # an error was recorded otherwise
-    return SweepPlan(path, name, description, base, samples, seed, tuple(variations))
+    plan = SweepPlan(path, name, description, base, samples, seed, tuple(variations))
+    if plan.run_count > max_runs:
+        what = f"the sweep has {plan.run_count:,} runs"
+        root.error("samples" if samples > 1 else "vary", too_much(what, f"{max_runs:.3g}", OPTION_NAMES["max_runs"]))
+        document.raise_if_errors()
+    return plan
 
 
 def _count(root: Section, key: str, minimum: int) -> int:
@@ -196,10 +205,14 @@ def _base_document(root: Section, sweep_path: Path) -> Document | None:
         if isinstance(root.data.get("scenario"), str):  # else root.string said what it is
             root.error("scenario", "must name the base scenario file, relative to the sweep file, e.g. base.yaml")
         return None
+    base = sweep_path.parent / written
     try:
-        return load_document(sweep_path.parent / written)
+        return load_document(base)
     except InputFileError as error:
-        root.document.errors.extend(error.errors)
+        if all(problem.line == 0 for problem in error.errors):  # the file itself (missing, a folder): at scenario:
+            root.error("scenario", "; ".join(f"{base}: {problem.message}" for problem in error.errors))
+        else:
+            root.document.errors.extend(error.errors)
         return None
 
 

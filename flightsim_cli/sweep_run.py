@@ -320,13 +320,10 @@ def _refuse_steps(plan: SweepPlan, total_steps: float, limits: Limits) -> None:
 
 def _load(path: Path, limits: Limits) -> SweepPlan:
     try:
-        plan = load_sweep(path)
+        return load_sweep(path, limits.max_runs)
     except InputFileError as error:
         click.echo(str(error), err=True)
         raise SystemExit(2) from None
-    if plan.run_count > limits.max_runs:
-        fail(f"{path}: {too_much(f'the sweep has {plan.run_count:,} runs', f'{limits.max_runs:.3g}', '--max-runs')}")
-    return plan
 
 
 def _memory_plan(plan: SweepPlan, limits: Limits, *, figure: bool) -> bool:

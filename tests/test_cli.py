@@ -162,6 +162,24 @@ def test_a_diverging_run_among_others_is_named_and_the_others_fly(
     assert [run["scenario"] for run in json.loads(summary.read_text(encoding="utf-8"))["runs"]] == ["first", "last"]
 
 
+@pytest.mark.parametrize("command", ["run", "sweep"])
+def test_an_output_folder_that_is_a_link_to_nothing_is_refused_before_the_run(tmp_path: Path, command: str) -> None:
+    """A dangling link as -o was 'cannot write the sweep's table dangl: File exists', exit 1, after flying."""
+    out = tmp_path / "dangl"
+    out.symlink_to(tmp_path / "nowhere")
+    given = SCENARIOS / ("level.yaml" if command == "run" else "sweeps/climb-dispersion.yaml")
+    result = invoke(command, given, "-o", out, "-q")
+    assert result.exit_code == 2, describe(result)
+    problem = f"a link to nothing ({tmp_path / 'nowhere'}), not a folder"
+    said = (
+        f"{out / 'level.mcap'}: cannot be written: its folder {out} is {problem}"
+        if command == "run"
+        else f"{out}: is {problem}"
+    )
+    assert result.stderr == f"error: {said}\n"
+    assert not (tmp_path / "nowhere").exists()
+
+
 def test_an_output_folder_under_a_file_is_refused_before_the_run(tmp_path: Path) -> None:
     (tmp_path / "a-file").write_text("not a folder")
     out = tmp_path / "a-file" / "out"

@@ -585,7 +585,7 @@ def test_a_missing_base_scenario_is_named(tmp_path: Path) -> None:
     path.write_text("scenario: nowhere.yaml\nvary:\n  aircraft.mass: [1 kg]\n", encoding="utf-8")
     result = invoke("sweep", path, "-o", tmp_path / "out")
     assert result.exit_code == 2, describe(result)
-    assert result.stderr == f"{tmp_path / 'nowhere.yaml'}: no such file\n"
+    assert result.stderr == f"{path}:1: scenario: {tmp_path / 'nowhere.yaml'}: no such file\n"  # at its line
 
 
 @pytest.mark.parametrize("jobs", [[], ["-j", "2"]], ids=["serial", "dask"])
@@ -635,7 +635,6 @@ def test_a_sweep_past_the_step_limit_is_refused_before_its_runs_are_built(
 @pytest.mark.parametrize(
     ("args", "message"),
     [
-        (["--max-runs", "5"], "the sweep has 6 runs, more than the limit 5 (--max-runs)"),
         (
             ["--max-steps", "1e4"],
             "its 6 runs would take 1.2e+04 integration steps, more than the limit 1e+04 (--max-steps)",
@@ -651,6 +650,23 @@ def test_work_and_options_are_checked_before_anything_flies(tmp_path: Path, args
     assert result.exit_code == 2, describe(result)
     assert result.stderr.startswith(f"error: {path}: {message}")
     assert len(result.stderr.splitlines()) == 1
+    assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize(
+    ("sweep", "line"),
+    [
+        ("vary:\n  aircraft.mass: [800 kg, 810 kg, 820 kg, 830 kg, 840 kg, 850 kg]\n", "2: vary"),
+        ("samples: 6\nvary:\n  aircraft.mass: {uniform: [800 kg, 900 kg]}\n", "2: samples"),
+    ],
+    ids=["a grid", "draws"],
+)
+def test_a_sweep_past_max_runs_is_refused_at_its_line(tmp_path: Path, sweep: str, line: str) -> None:
+    """It named the sweep file alone, without the line of the samples or the grid to blame."""
+    path = write_sweep(tmp_path, sweep)
+    result = invoke("sweep", path, "-o", tmp_path / "out", "--max-runs", "5")
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr == f"{path}:{line}: the sweep has 6 runs, more than the limit 5 (--max-runs)\n"
     assert not (tmp_path / "out").exists()
 
 
