@@ -11,6 +11,7 @@ from __future__ import annotations
 import os
 import signal
 import sys
+import tempfile
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager, suppress
 from pathlib import Path
@@ -169,8 +170,9 @@ def _checked(plan: SweepPlan, runs: SweepRuns, limits: Limits, build: Callable[[
 def dask_client(jobs: int, scheduler: str | None) -> Iterator[Any]:
     """A Dask client: of the cluster at ``scheduler``, or of a local cluster of ``jobs`` worker processes.
 
-    Dask's own log lines (cluster start and stop) are kept off the terminal; a scheduler that cannot be
-    reached is one line and exit 2.
+    Dask's own log lines are kept off the terminal (the cluster's start and stop, and what its scheduler says of
+    workers lost when a signal reaches the whole process group): what fails is the sweep's own line. A
+    scheduler that cannot be reached is one line and exit 2.
     """
     import logging  # noqa: PLC0415
 
@@ -178,16 +180,18 @@ def dask_client(jobs: int, scheduler: str | None) -> Iterator[Any]:
     from distributed import Client, LocalCluster  # noqa: PLC0415
 
     for name in ["distributed", *(n for n in logging.root.manager.loggerDict if n.startswith("distributed."))]:
-        logging.getLogger(name).setLevel(logging.ERROR)  # Dask's config gives some their own level (the client's)
+        logging.getLogger(name).setLevel(logging.CRITICAL + 1)  # some have a level of their own (the client's)
     if scheduler is not None:
         with _scheduler_client(scheduler, Client) as client:
             yield client
         return
     quiet_workers = {"distributed.nanny.pre-spawn-environ.DASK_LOGGING__DISTRIBUTED": "error"}  # their log, too
-    with _silent_when_stopped(), _interrupts_ignored(), dask.config.set(quiet_workers):  # the workers ignore SIGINT
-        cluster = LocalCluster(n_workers=jobs, threads_per_worker=1, processes=True, dashboard_address=None)
-    with cluster, Client(cluster) as client, _silent_when_stopped():
-        yield client
+    with tempfile.TemporaryDirectory(prefix="flightsim-dask-") as scratch:  # the workers' space, removed after
+        settings = {**quiet_workers, "temporary-directory": scratch}  # not a dask-scratch-space left in TMPDIR
+        with _silent_when_stopped(), _interrupts_ignored(), dask.config.set(settings):  # the workers ignore SIGINT
+            cluster = LocalCluster(n_workers=jobs, threads_per_worker=1, processes=True, dashboard_address=None)
+        with cluster, Client(cluster) as client, _silent_when_stopped():
+            yield client
 
 
 DASK_LOGGERS = ("distributed", "tornado", "asyncio")  # what Dask and its event loop log through

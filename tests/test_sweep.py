@@ -9,6 +9,7 @@ import logging
 import math
 import os
 import socket
+import tempfile
 import textwrap
 import threading
 from collections.abc import Iterator
@@ -746,8 +747,12 @@ def test_a_local_dask_cluster_gives_the_serial_table_to_the_byte(
     serial = invoke("sweep", path, "-o", tmp_path / "serial", "--no-plot")
     assert serial.exit_code == 0, describe(serial)
     monkeypatch.setattr(sweep_module, "DASK_CHUNK_RUNS", 4)  # 18 runs in 5 tasks, finishing in any order
+    scratch = tmp_path / "tmp"
+    scratch.mkdir()
+    monkeypatch.setattr(tempfile, "tempdir", str(scratch))  # TMPDIR: the workers' space goes there
     parallel = invoke("sweep", path, "-o", tmp_path / "dask", "--no-plot", "-j", "2")
     assert parallel.exit_code == 0, describe(parallel)
+    assert list(scratch.iterdir()) == []  # it left dask-scratch-space/global.lock and purge.lock there
     for suffix in ("csv", "parquet"):
         assert (tmp_path / "dask" / f"sweep.{suffix}").read_bytes() == (
             tmp_path / "serial" / f"sweep.{suffix}"
