@@ -57,6 +57,31 @@ def signals_interrupt() -> Iterator[None]:
             signal.signal(signum, handler if handler is not None else signal.SIG_DFL)
 
 
+@contextlib.contextmanager
+def deferred() -> Iterator[None]:
+    """Within: a further SIGINT, SIGTERM or SIGHUP is noted, not raised: the short work of keeping what a stop keeps.
+
+    A second Ctrl-C, pressed while a stopped sweep writes its finished runs, lost them. Outside the main thread
+    it does nothing.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = {signum: signal.getsignal(signum) for signum in HANDLED}
+    for signum, handler in previous.items():
+        if handler is not signal.SIG_IGN:
+            signal.signal(signum, _note)
+    try:
+        yield
+    finally:
+        for signum, handler in previous.items():
+            signal.signal(signum, handler if handler is not None else signal.SIG_DFL)
+
+
+def _note(signum: int, _frame: FrameType | None) -> None:
+    record(signum)
+
+
 def stopping_signal() -> int:
     """The signal that stopped the command: the first one received, SIGINT if none was (a ``KeyboardInterrupt``)."""
     return _received[0] if _received else signal.SIGINT

@@ -114,7 +114,8 @@ def run_sweep(
             reason = f"{type(error).__name__}: {one_line(str(error))}" if str(error) else type(error).__name__
             fail(f"{sweep_file}: the Dask cluster failed, no output written: {reason}", EXIT_FAILED)
     if interrupted:
-        _write_tables(output_dir / f"{plan.name}{PARTIAL}.csv", output_dir / f"{plan.name}{PARTIAL}.parquet", table)
+        with interruption.deferred():  # a second Ctrl-C does not lose the finished runs
+            _write_tables(output_dir / f"{plan.name}{PARTIAL}.csv", output_dir / f"{plan.name}{PARTIAL}.parquet", table)
         fail(
             f"{sweep_file}: {stopped()} after {len(table.rows)} of {plan.run_count} runs: "
             f"{output_dir / (plan.name + PARTIAL)}.csv and .parquet keep the finished ones",

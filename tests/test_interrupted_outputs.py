@@ -6,6 +6,8 @@ beside the earlier run's others. The message said the folder kept its earlier fi
 
 from __future__ import annotations
 
+import os
+import signal
 from pathlib import Path
 
 import pytest
@@ -113,3 +115,20 @@ def test_a_sweep_stopped_while_writing_its_logs_says_which_runs_are_new(
         "or earlier ones; run 2 not written (earlier files are kept)\n"
     )
     assert sorted(p.name for p in (out / "s-runs").iterdir()) == ["s-0.mcap", "s-0.yaml", "s-1.yaml"]
+
+
+def test_a_second_ctrl_c_while_a_stopped_sweep_keeps_its_runs_does_not_lose_them(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Three Ctrl-C 30 ms apart: the second stopped the partial tables' writing, and no run was kept."""
+    (tmp_path / "base.yaml").write_text(MINIMAL_SCENARIO.replace("duration: 10 s", "duration: 1 s"), encoding="utf-8")
+    sweep = tmp_path / "s.yaml"
+    sweep.write_text("scenario: base.yaml\nvary: {aircraft.mass: [900 kg, 1000 kg]}\n", encoding="utf-8")
+    flown, written = sweep_run.fly_all, sweep_run.write_csv
+    monkeypatch.setattr(sweep_run, "fly_all", lambda *args: (flown(*args)[0], True))  # the first Ctrl-C
+    monkeypatch.setattr(sweep_run, "write_csv", lambda *args: (os.kill(os.getpid(), signal.SIGINT), written(*args)))
+    stopped = invoke("sweep", sweep, "-o", tmp_path / "out", "-q")
+    assert stopped.exit_code == 130, describe(stopped)
+    assert stopped.stderr.endswith("s.partial.csv and .parquet keep the finished ones\n"), stopped.stderr
+    assert len((tmp_path / "out" / "s.partial.csv").read_text(encoding="utf-8").splitlines()) == 3  # header, 2 runs
+    assert (tmp_path / "out" / "s.partial.parquet").exists()
