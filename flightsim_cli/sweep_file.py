@@ -40,7 +40,7 @@ DISTRIBUTIONS = ("uniform", "normal", "choice", "integers")  # in the order the 
 INT64_MIN, INT64_MAX = -(2**63), 2**63 - 1  # what integers draws (numpy's generator, in int64)
 SWEEP_KEYS = ("name", "description", "scenario", "samples", "seed", "vary")
 MAX_GRID_VALUES = 100_000  # values of one grid axis or choice: beyond any sweep's need, bounds what is read
-_PATH = re.compile(r"(?:^|\.)([A-Za-z_][A-Za-z0-9_]*)|\[(\d+)\]")
+_PATH = re.compile(r"(?:^|\.)([A-Za-z_][A-Za-z0-9_]*)|\[([0-9]+)\]")  # ASCII digits: not [１]
 
 Value = float | int | str | bool
 

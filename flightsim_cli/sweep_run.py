@@ -257,8 +257,17 @@ def _scheduler_client(scheduler: str, client_class: Any) -> Iterator[Any]:
 def _handshake(address: str) -> None:
     """Dask's handshake with ``address``, within :data:`SCHEDULER_TIMEOUT_S` whatever the other end does."""
     import asyncio  # noqa: PLC0415
+    import socket  # noqa: PLC0415
 
     from distributed.comm import connect  # noqa: PLC0415
+    from distributed.comm.addressing import parse_address, parse_host_port  # noqa: PLC0415
+
+    scheme, location = parse_address(address)
+    if scheme in ("tcp", "tls"):  # a port nothing listens on is refused at once: Dask would retry to the timeout
+        try:
+            socket.create_connection(parse_host_port(location), timeout=SCHEDULER_TIMEOUT_S).close()
+        except OSError as error:
+            raise ConnectionError(error.strerror or str(error)) from None
 
     async def shake() -> None:
         comm = await connect(address, timeout=SCHEDULER_TIMEOUT_S)

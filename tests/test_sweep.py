@@ -80,7 +80,7 @@ def test_field_paths_are_read_as_the_scenario_writes_them(text: str, path: tuple
     assert parse_field_path(text) == path
 
 
-@pytest.mark.parametrize("text", ["", "a..b", ".a", "a.", "[0].a", "a[x]", "a b", "a[-1]", "a.0"])
+@pytest.mark.parametrize("text", ["", "a..b", ".a", "a.", "[0].a", "a[x]", "a b", "a[-1]", "a.0", "a[\uff11]"])
 def test_what_is_not_a_field_path(text: str) -> None:
     assert parse_field_path(text) is None
 
@@ -814,8 +814,10 @@ def test_a_scheduler_out_of_reach_is_one_line(tmp_path: Path, monkeypatch: pytes
     path = write_sweep(tmp_path, MC_SWEEP)
     result = invoke("sweep", path, "-o", tmp_path / "out", "--scheduler", "tcp://127.0.0.1:1")
     assert result.exit_code == 2, describe(result)
-    assert result.stderr.startswith("error: --scheduler tcp://127.0.0.1:1: cannot reach the Dask scheduler: ")
-    assert len(result.stderr.splitlines()) == 1
+    # refused at once, as the system says: it was Dask's "no answer in 10 s", after retrying for as long
+    assert (
+        result.stderr == "error: --scheduler tcp://127.0.0.1:1: cannot reach the Dask scheduler: Connection refused\n"
+    )
     assert not (tmp_path / "out").exists()
 
 
