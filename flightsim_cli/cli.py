@@ -390,7 +390,7 @@ def check(scenarios: tuple[Path, ...], limits: Limits) -> None:
         estimate = scenario.estimate()
         click.echo(
             f"{one_line(str(scenario.path))}: ok ({scenario.name}: {scenario.duration_s:g} s at dt "
-            f"{scenario.dt_s:g} s, {len(scenario.commands)} control commands): {int(estimate.steps):,} steps, "
+            f"{scenario.dt_s:g} s, {scenario.script_commands} script commands): {int(estimate.steps):,} steps, "
             f"{int(estimate.samples):,} logged samples, about {format_bytes(estimate.memory_bytes)} of memory"
         )
 

@@ -160,6 +160,7 @@ class Scenario:
     outputs: Outputs
     initial_throttle: float | None = None  # None: the scenario flies by thrust; else by the engine's throttle
     holds: tuple[HoldCommand, ...] = ()
+    script_commands: int = 0  # the entries of controls.script, holds included: what --max-commands counts
     trim: TrimmedFlight | None = None  # the trim of initial.trim, if the scenario asks for one
     jsbsim_aircraft: str = ""  # the JSBSim aircraft of the preset or aircraft.jsbsim ('' when none is named)
 
@@ -362,6 +363,7 @@ def scenario_from_document(
         outputs=outputs,
         initial_throttle=throttle,
         holds=tuple(holds),
+        script_commands=len(script) if isinstance(script := controls.data.get("script"), list) else 0,
         trim=trimmed,
         jsbsim_aircraft=jsbsim_name,
     )

@@ -231,7 +231,7 @@ def test_a_file_name_too_long_for_the_system_is_refused_before_any_work(tmp_path
 def test_check_command(write_scenario: WriteScenario) -> None:
     ok = invoke("check", SCENARIOS / "keyboard.yaml")
     assert ok.exit_code == 0, describe(ok)
-    assert "keyboard.yaml: ok (keyboard: 40 s at dt 0.01 s, 8 control commands)" in ok.stdout
+    assert "keyboard.yaml: ok (keyboard: 40 s at dt 0.01 s, 8 script commands)" in ok.stdout
     bad = invoke("check", write_scenario(MINIMAL_SCENARIO + "controls: {scrpt: []}\n"))
     assert bad.exit_code == 2, describe(bad)
     assert "13: controls.scrpt: unknown field; did you mean 'script'?" in bad.stderr
