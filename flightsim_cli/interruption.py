@@ -17,7 +17,7 @@ from __future__ import annotations
 import contextlib
 import signal
 import threading
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from types import FrameType
 
 HANDLED = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
@@ -42,19 +42,9 @@ def signals_interrupt() -> Iterator[None]:
 
     Outside the main thread (where Python cannot set handlers) it does nothing.
     """
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    previous = {signum: signal.getsignal(signum) for signum in HANDLED}
     _received.clear()
-    for signum, handler in previous.items():
-        if handler is not signal.SIG_IGN:
-            signal.signal(signum, _interrupt)
-    try:
+    with _handled_by(_interrupt):
         yield
-    finally:
-        for signum, handler in previous.items():
-            signal.signal(signum, handler if handler is not None else signal.SIG_DFL)
 
 
 @contextlib.contextmanager
@@ -64,22 +54,29 @@ def deferred() -> Iterator[None]:
     A second Ctrl-C, pressed while a stopped sweep writes its finished runs, lost them. Outside the main thread
     it does nothing.
     """
-    if threading.current_thread() is not threading.main_thread():
+    with _handled_by(_note):
         yield
-        return
-    previous = {signum: signal.getsignal(signum) for signum in HANDLED}
-    for signum, handler in previous.items():
-        if handler is not signal.SIG_IGN:
-            signal.signal(signum, _note)
-    try:
-        yield
-    finally:
-        for signum, handler in previous.items():
-            signal.signal(signum, handler if handler is not None else signal.SIG_DFL)
 
 
 def _note(signum: int, _frame: FrameType | None) -> None:
     record(signum)
+
+
+@contextlib.contextmanager
+def _handled_by(handler: Callable[[int, FrameType | None], None]) -> Iterator[None]:
+    """Within: :data:`HANDLED` signals go to ``handler`` (those ignored stay ignored); then the handlers before."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = {signum: signal.getsignal(signum) for signum in HANDLED}
+    for signum, before in previous.items():
+        if before is not signal.SIG_IGN:
+            signal.signal(signum, handler)
+    try:
+        yield
+    finally:
+        for signum, before in previous.items():
+            signal.signal(signum, before if before is not None else signal.SIG_DFL)
 
 
 def stopping_signal() -> int:

@@ -186,7 +186,7 @@ def dask_client(jobs: int, scheduler: str | None) -> Iterator[Any]:
         with _scheduler_client(scheduler, Client) as client:
             yield client
         return
-    quiet_workers = {"distributed.nanny.pre-spawn-environ.DASK_LOGGING__DISTRIBUTED": "error"}  # their log, too
+    quiet_workers = {"distributed.nanny.pre-spawn-environ.DASK_LOGGING__DISTRIBUTED": "critical"}  # theirs, too
     with tempfile.TemporaryDirectory(prefix="flightsim-dask-") as scratch:  # the workers' space, removed after
         settings = {**quiet_workers, "temporary-directory": scratch}  # not a dask-scratch-space left in TMPDIR
         with _silent_when_stopped(), _interrupts_ignored(), dask.config.set(settings):  # the workers ignore SIGINT
