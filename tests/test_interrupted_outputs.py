@@ -21,6 +21,14 @@ def interrupt(*_args: object, **_kwargs: object) -> None:
     raise KeyboardInterrupt
 
 
+def small_sweep(folder: Path, masses: str) -> Path:
+    """The sweep ``s.yaml`` in ``folder`` of 1-s flights of the minimal scenario, one a mass of ``masses``."""
+    (folder / "base.yaml").write_text(MINIMAL_SCENARIO.replace("duration: 10 s", "duration: 1 s"), encoding="utf-8")
+    sweep = folder / "s.yaml"
+    sweep.write_text(f"scenario: base.yaml\nvary: {{aircraft.mass: [{masses}]}}\n", encoding="utf-8")
+    return sweep
+
+
 def test_a_run_stopped_at_its_figure_says_its_log_is_new_and_its_figure_the_earlier(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
@@ -44,9 +52,7 @@ def test_a_run_stopped_at_its_figure_says_its_log_is_new_and_its_figure_the_earl
 
 
 def test_a_sweep_stopped_at_its_figure_says_its_tables_are_new(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    (tmp_path / "base.yaml").write_text(MINIMAL_SCENARIO.replace("duration: 10 s", "duration: 1 s"), encoding="utf-8")
-    sweep = tmp_path / "s.yaml"
-    sweep.write_text("scenario: base.yaml\nvary: {aircraft.mass: [900 kg, 1000 kg]}\n", encoding="utf-8")
+    sweep = small_sweep(tmp_path, "900 kg, 1000 kg")
     monkeypatch.setattr(sweep_run, "_figure", interrupt)
     stopped = invoke("sweep", sweep, "-o", tmp_path / "out")
     assert stopped.exit_code == 130, describe(stopped)
@@ -95,9 +101,7 @@ def test_a_sweep_stopped_while_writing_its_logs_says_which_runs_are_new(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     """It said only "interrupted" where some runs' files were new, one half written and the rest the earlier."""
-    (tmp_path / "base.yaml").write_text(MINIMAL_SCENARIO.replace("duration: 10 s", "duration: 1 s"), encoding="utf-8")
-    sweep = tmp_path / "s.yaml"
-    sweep.write_text("scenario: base.yaml\nvary: {aircraft.mass: [900 kg, 950 kg, 1000 kg]}\n", encoding="utf-8")
+    sweep = small_sweep(tmp_path, "900 kg, 950 kg, 1000 kg")
     flown = sweep_run.run_scenario
 
     def second_interrupted(scenario: object, *args: object, **kwargs: object) -> object:
@@ -121,9 +125,7 @@ def test_a_second_ctrl_c_while_a_stopped_sweep_keeps_its_runs_does_not_lose_them
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     """Three Ctrl-C 30 ms apart: the second stopped the partial tables' writing, and no run was kept."""
-    (tmp_path / "base.yaml").write_text(MINIMAL_SCENARIO.replace("duration: 10 s", "duration: 1 s"), encoding="utf-8")
-    sweep = tmp_path / "s.yaml"
-    sweep.write_text("scenario: base.yaml\nvary: {aircraft.mass: [900 kg, 1000 kg]}\n", encoding="utf-8")
+    sweep = small_sweep(tmp_path, "900 kg, 1000 kg")
     flown, written = sweep_run.fly_all, sweep_run.write_csv
     monkeypatch.setattr(sweep_run, "fly_all", lambda *args: (flown(*args)[0], True))  # the first Ctrl-C
     monkeypatch.setattr(sweep_run, "write_csv", lambda *args: (os.kill(os.getpid(), signal.SIGINT), written(*args)))
