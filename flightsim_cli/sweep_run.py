@@ -94,7 +94,7 @@ def run_sweep(
     paths = _outputs(output_dir, plan.name)
     run_dir = output_dir / f"{plan.name}-runs"
     _check_folder(output_dir)
-    tables = [paths["csv"], paths["parquet"], *([] if no_plot else [paths["figure"]])]
+    tables = [paths[name] for name in _table_names(no_plot)]
     check_outputs(tables)
     check_distinct(tables, _inputs(plan))
     for problem in _run_file_problems(runs, logged, run_dir):
@@ -126,7 +126,7 @@ def run_sweep(
     for note in [] if quiet else unmatched(items, table):
         click.echo(f"note: {sweep_file}: --logs {note}, so it writes no log", err=True)
     _check_chosen(sweep_file, logs, runs, [k for k in chosen if k not in logged], run_dir, limits, paths["csv"])
-    written = _write_runs(sweep_file, runs, chosen, run_dir, limits, [paths[n] for n in _table_names(no_plot)])
+    written = _write_runs(sweep_file, runs, chosen, run_dir, limits, tables)
     if not quiet:
         _report(plan, table, paths, no_plot, [log for log in written.values() if isinstance(log, Path)])
     diverged = [f"run {k} {problem}" for k, problem in written.items() if isinstance(problem, str)]
