@@ -148,10 +148,31 @@ def junit_on_bad_input(option: str, command: str) -> Callable[[F], F]:
     return decorate
 
 
+JUNIT_MARK = b"<testsuites"  # what the head of a JUnit report holds: an earlier one may be replaced on bad input
+JUNIT_HEAD_BYTES = 4096
+
+
 def _refused(path: Path, problems: Sequence[str]) -> bool:
-    """Whether the report's path is one flightsim does not write, or one that a problem is about."""
+    """Whether the report's path is one flightsim does not write, or one that a problem is about.
+
+    Or a file that is not a JUnit report already: the input that would tell what else the command reads is
+    bad, so the report may not replace a scenario, a log or a case file (the check of outputs against inputs
+    comes after the inputs are read). It says so in a line.
+    """
     shown = one_line(str(path))  # as the problems name it
-    return output_problem(path) is not None or any(shown in problem for problem in problems)
+    if output_problem(path) is not None or any(shown in problem for problem in problems):
+        return True
+    try:
+        if not path.is_file():
+            return False  # new, or a stream (the standard output, a FIFO, a device)
+        with path.open("rb") as stream:
+            head = stream.read(JUNIT_HEAD_BYTES)
+    except OSError:
+        return False  # writing it says what is wrong
+    if JUNIT_MARK in head:
+        return False
+    click.echo(f"error: {shown}: not a JUnit report, so the bad-input report is not written over it", err=True)
+    return True
 
 
 def _write_error_report(path: Path, command: str, problems: Sequence[str], time_s: float) -> None:

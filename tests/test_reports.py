@@ -200,7 +200,7 @@ def error_case(path: Path, command: str) -> tuple[str, str]:
 
 def test_compare_of_a_missing_log_writes_an_error_testcase(logs: dict[str, Path], tmp_path: Path) -> None:
     junit = tmp_path / "report.xml"
-    junit.write_text("an earlier report", encoding="utf-8")
+    junit.write_text("<?xml version='1.0'?>\n<testsuites name='an earlier report'/>\n", encoding="utf-8")
     result = invoke("compare", logs["climb"], tmp_path / "none.mcap", "--junit", junit, "--json", tmp_path / "c.json")
     assert result.exit_code == 2, describe(result)
     line = result.stderr.strip()
@@ -250,6 +250,23 @@ def test_no_report_is_written_where_the_report_path_is_what_was_refused(tmp_path
         assert line.startswith(f"error: {junit}"), line
         assert line.endswith(why), line
     assert afile.read_text(encoding="utf-8") == "x"
+
+
+@pytest.mark.parametrize("over", ["a scenario", "a baseline"])
+def test_a_bad_input_report_is_not_written_over_a_file_that_is_not_a_junit_report(tmp_path: Path, over: str) -> None:
+    """The check of outputs against inputs comes after the inputs are read: with one of them bad, the report
+    replaced the scenario or the baseline given as its path."""
+    folder = tmp_path / "scenarios"
+    scenario(folder, "a", MINIMAL_SCENARIO)
+    baselines = tmp_path / "baselines"
+    assert invoke("regress", folder, "--baselines", baselines, "--update").exit_code == 0
+    scenario(folder, "z", "bogus: [\n")
+    target = folder / "a.yaml" if over == "a scenario" else baselines / "minimal.mcap"
+    before = target.read_bytes()
+    result = invoke("regress", folder, "--baselines", baselines, "--junit", target)
+    assert result.exit_code == 2, describe(result)
+    assert f"error: {target}: not a JUnit report, so the bad-input report is not written over it" in result.stderr
+    assert target.read_bytes() == before
 
 
 def test_a_usage_error_of_click_writes_no_report(logs: dict[str, Path], tmp_path: Path) -> None:

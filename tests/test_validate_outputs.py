@@ -9,6 +9,7 @@ table step of 0.001 kt ran for hours. All are refused before anything flies (exi
 
 from __future__ import annotations
 
+import json
 import os
 import shutil
 import subprocess
@@ -263,3 +264,40 @@ def test_validate_stopped_while_writing_its_report_says_what_the_folder_holds(
     assert list(folder.glob("*.png"))
     assert not (folder / "report.md").exists()
     assert not results.exists()
+
+
+def test_update_reference_over_a_file_that_is_not_a_reference_is_refused_before_flying(tmp_path: Path) -> None:
+    """reference: b.yaml (another case file) was replaced by JSON, exit 0."""
+    case = copied_case(tmp_path, "other.yaml")
+    other = tmp_path / "other.yaml"
+    other.write_text(CASE.read_text(encoding="utf-8"), encoding="utf-8")
+    before = unchanged(tmp_path)
+    result = invoke("validate", "-q", case, "--update-reference")
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr.startswith(
+        f"error: {case}: --update-reference would replace {other}, which is not a reference file ("
+    ), result.stderr
+    assert unchanged(tmp_path) == before
+
+
+def test_update_reference_repairs_a_damaged_json_reference(tmp_path: Path) -> None:
+    case = copied_case(tmp_path, "broken.json")
+    (tmp_path / "broken.json").write_text('{"format": ', encoding="utf-8")
+    assert invoke("validate", "-q", case).exit_code == 2  # unusable: it says --update-reference rewrites it
+    result = invoke("validate", "-q", case, "--update-reference")  # flies the case
+    assert result.exit_code == 0, describe(result)
+    assert json.loads((tmp_path / "broken.json").read_text(encoding="utf-8"))["case_file"] == "c172p-turn-30"
+
+
+def test_validate_on_a_pipe_its_reader_closed_says_nothing_of_reference_results() -> None:
+    """``validate ... | head`` said 'cannot write the reference results: Broken pipe' where none was written."""
+    reader, writer = os.pipe()
+    os.close(reader)
+    try:
+        done = subprocess.run(
+            [sys.executable, "-m", "flightsim_cli", "validate", "-q", str(CASE)],
+            stdout=writer, stderr=subprocess.PIPE, text=True, check=False, timeout=600,
+        )  # fmt: skip
+    finally:
+        os.close(writer)
+    assert done.stderr == ""

@@ -104,7 +104,6 @@ def check_distinct_outputs(
     from flightsim_cli.validation.runner import reference_path
 
     references = list(dict.fromkeys(reference_path(case, mode) for case in cases))
-    check_own_references(cases, mode, update=update)
     more: list[Path] = []  # the outputs check_output_paths has not checked yet
     if report is not None:
         more.append(report / REPORT_NAME)
@@ -115,6 +114,7 @@ def check_distinct_outputs(
         more.extend(references)
     check_outputs(more)
     check_distinct([*files, *more], [*paths, *([] if update else references)])
+    check_own_references(cases, mode, update=update)
 
 
 def check_own_references(cases: list[Case], mode: Mode, *, update: bool) -> None:
@@ -124,7 +124,7 @@ def check_own_references(cases: list[Case], mode: Mode, *, update: bool) -> None
     other's cases (or, with ``update``, write one over the other), and ``update`` would drop the references of
     the case file that the file already holds.
     """
-    from flightsim_cli.validation.reference import stored_case_file
+    from flightsim_cli.validation.reference import replacement_problem
     from flightsim_cli.validation.runner import reference_path
 
     owners: dict[Path, tuple[Path, Path]] = {}  # a reference file's resolved path: it as given, its case file
@@ -136,11 +136,10 @@ def check_own_references(cases: list[Case], mode: Mode, *, update: bool) -> None
     if not update:
         return
     for path, case_file in owners.values():
-        stored = stored_case_file(path)
-        if stored is not None and stored != case_file.stem:
+        if (problem := replacement_problem(path, case_file.stem)) is not None:
             fail(
-                f"{case_file}: --update-reference would replace {path}, which holds the references of case file "
-                f"{stored!r}: give {case_file.name} a reference file of its own"
+                f"{case_file}: --update-reference would replace {path}, {problem}: give {case_file.name} a "
+                "reference file of its own"
             )
 
 
@@ -285,6 +284,8 @@ def validate(
     except KeyboardInterrupt:
         done = f"{len(shown)} of {len(loaded)} cases"
         fail(f"{stopped()} after {done}; no reference, report or other output written", interruption.exit_code())
+    except BrokenPipeError:  # the standard output's reader has gone (| head): said nothing of, as for every command
+        raise
     except OSError as error:  # --update-reference's files (a full disk): each is written whole or not at all
         fail(write_failure(error, "the reference results"), EXIT_FAILED)
     for path in suite.references_written:

@@ -64,18 +64,25 @@ def read_references(path: Path, mode: str | None = None) -> dict[str, Reference]
     return {name: Reference(path, _flights(path, name, case), version) for name, case in cases.items()}
 
 
-def stored_case_file(path: Path) -> str | None:
-    """The case file (its name without ``.yaml``) whose references the file at ``path`` holds.
+def replacement_problem(path: Path, case_file: str) -> str | None:
+    """Why ``--update-reference`` of case file ``case_file`` (its name without ``.yaml``) may not replace ``path``.
 
-    None when there is no such file, when it is not a reference file, or when it names none: what
-    ``--update-reference`` may replace without losing another case file's references.
+    None when there is no file there, when it is a reference file of that case file (or of none named), or a
+    damaged ``.json`` one (what the update repairs): a file that is not a reference file (a case file, a
+    scenario) or holds another case file's references is kept.
     """
+    if not path.is_file():  # none, or a device or a FIFO, written in place (check_outputs refuses a folder)
+        return None
     try:
         data = _reference_data(path)
-    except ReferenceError:
-        return None
+    except ReferenceError as error:
+        if path.suffix.lower() == ".json":
+            return None
+        return f"which is not a reference file ({str(error).removeprefix(f'{path}: ')})"
     owner = None if data is None else data.get("case_file")
-    return owner if isinstance(owner, str) else None
+    if isinstance(owner, str) and owner != case_file:
+        return f"which holds the references of case file {owner!r}"
+    return None
 
 
 def _reference_data(path: Path) -> dict[str, Any] | None:
