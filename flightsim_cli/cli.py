@@ -165,13 +165,31 @@ class LazyGroup(click.Group):
                 raise
             raise SystemExit(unwritten_output(error, EXIT_FAILED)) from None
 
+    def make_context(self, *args: Any, **kwargs: Any) -> click.Context:
+        """The arguments parsed (click's); a Ctrl-C meanwhile is one line and 130 (click said 'Aborted!', 1)."""
+        try:
+            return super().make_context(*args, **kwargs)
+        except KeyboardInterrupt:
+            fail(stopped(), interruption.exit_code())
+
     def invoke(self, ctx: click.Context) -> Any:
-        """Run the command; SIGTERM stops it as Ctrl-C does, with one line and exit 130 or 143 (interruption)."""
+        """Run the command; SIGTERM stops it as Ctrl-C does, with one line and exit 130 or 143 (interruption).
+
+        Also a Ctrl-C that comes out wrapped (a ``RuntimeError`` of an import it stopped), or that a library
+        swallowed ("Exception ignored in ..."), so that the command does not go on, or end 0, as if not stopped.
+        """
         with signals_interrupt():
             try:
-                return super().invoke(ctx)
+                done = super().invoke(ctx)
             except KeyboardInterrupt:
                 fail(stopped(), interruption.exit_code())
+            except Exception as error:
+                if not interruption.caused_by_interrupt(error):
+                    raise
+                fail(stopped(), interruption.exit_code())
+            if interruption.received():
+                fail(stopped(), interruption.exit_code())
+            return done
 
     def get_command(self, ctx: click.Context, cmd_name: str) -> click.Command | None:
         """The command ``cmd_name``, importing its module if it is a lazy one."""

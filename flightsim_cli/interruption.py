@@ -79,6 +79,27 @@ def _handled_by(handler: Callable[[int, FrameType | None], None]) -> Iterator[No
             signal.signal(signum, before if before is not None else signal.SIG_DFL)
 
 
+def received() -> bool:
+    """Whether a signal reached the command since :func:`signals_interrupt` began (raised or noted)."""
+    return bool(_received)
+
+
+def caused_by_interrupt(error: BaseException) -> bool:
+    """Whether ``error`` was raised by or while handling a ``KeyboardInterrupt`` (its causes and contexts).
+
+    Python wraps an exception raised while a class is made (``__set_name__``) in a ``RuntimeError``: a
+    Ctrl-C during an import can come out as one.
+    """
+    seen: set[int] = set()
+    cause: BaseException | None = error
+    while cause is not None and id(cause) not in seen:
+        if isinstance(cause, KeyboardInterrupt):
+            return True
+        seen.add(id(cause))
+        cause = cause.__cause__ or cause.__context__
+    return False
+
+
 def stopping_signal() -> int:
     """The signal that stopped the command: the first one received, SIGINT if none was (a ``KeyboardInterrupt``)."""
     return _received[0] if _received else signal.SIGINT

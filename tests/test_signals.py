@@ -338,3 +338,41 @@ def test_ctrl_c_stops_a_dask_sweep_with_one_line_keeping_its_finished_chunks(tmp
             break
         time.sleep(0.05)
     assert all(gone(pid) for pid in pool)
+
+
+# --- a Ctrl-C that does not come out as a KeyboardInterrupt of the command ---
+
+
+def _wrapped(*_args: object, **_kwargs: object) -> None:
+    try:
+        raise KeyboardInterrupt
+    except KeyboardInterrupt as interrupt:  # as Python wraps what __set_name__ raises while a class is made
+        raise RuntimeError("Error calling __set_name__ on 'Field' instance 'gusts' in 'Wind'") from interrupt
+
+
+def _swallowed(*_args: object, **_kwargs: object) -> list[object]:
+    from flightsim_cli import interruption
+
+    interruption.record(signal.SIGINT)  # what the handler notes before raising, then a library ignores it
+    return []
+
+
+def _while_parsing(*_args: object, **_kwargs: object) -> None:
+    raise KeyboardInterrupt
+
+
+@pytest.mark.parametrize(
+    ("target", "stand_in"),
+    [("flightsim_cli.cli.load_all", _wrapped), ("flightsim_cli.cli.load_all", _swallowed),
+     ("click.Group.make_context", _while_parsing)],
+    ids=["wrapped in a RuntimeError", "swallowed by a library", "while click parses the arguments"],
+)  # fmt: skip
+def test_a_ctrl_c_however_it_comes_out_is_one_line_and_130(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path, target: str, stand_in: object
+) -> None:
+    """A Ctrl-C in the first fraction of a second was a traceback, exit 0, or click's 'Aborted!' and 1."""
+    monkeypatch.setattr(target, stand_in)
+    result = invoke("run", REPO / "scenarios" / "level.yaml", "-o", tmp_path)
+    assert result.exit_code == 130, describe(result)
+    assert result.stderr == "error: interrupted\n"
+    assert list(tmp_path.iterdir()) == []
