@@ -143,8 +143,8 @@ def _standard_stream(status: os.stat_result) -> int | None:
 def is_standard_output(path: Path) -> bool:
     """Whether ``path`` is this process's standard output (``/dev/stdout``, or the file it is redirected to).
 
-    A command that writes its one output there says where it wrote on the standard error instead, so that the
-    stream holds the output alone (``export -o /dev/stdout > t.parquet``).
+    A command with an output there prints what it says on the standard error instead, so that the stream
+    holds the output alone (``export -o /dev/stdout > t.parquet``; :func:`~flightsim_cli.cli_common.check_outputs`).
     """
     try:
         return _standard_stream(path.stat()) == 1

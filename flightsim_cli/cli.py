@@ -28,7 +28,7 @@ from typing import TYPE_CHECKING, Any, ClassVar
 import click
 
 from flightsim_cli import interruption
-from flightsim_cli.atomic_files import OutputsInterrupted, is_standard_output, write_failure
+from flightsim_cli.atomic_files import OutputsInterrupted, write_failure
 from flightsim_cli.cli_common import (
     EXIT_FAILED,
     InputFile,
@@ -463,4 +463,4 @@ def plot(log: Path, output: Path | None, limits: Limits) -> None:
         report_figure(flight.trajectory, target, title=title, subtitle=meta.get("description", ""))
     except OSError as error:
         fail(write_failure(error, "the figure", target), EXIT_FAILED)
-    click.echo(f"figure: {target}", err=is_standard_output(target))
+    click.echo(f"figure: {target}")  # on stderr when the figure is on stdout (check_outputs)

@@ -10,6 +10,7 @@ from __future__ import annotations
 import functools
 import math
 import re
+import sys
 import time
 from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
@@ -17,7 +18,7 @@ from typing import Any, Literal, NoReturn, Protocol, TypeVar, cast
 
 import click
 
-from flightsim_cli.atomic_files import destination_kind, output_problem
+from flightsim_cli.atomic_files import destination_kind, is_standard_output, output_problem
 from flightsim_cli.file_names import one_line, same_file_key
 from flightsim_cli.limits import (
     MAX_CASES,
@@ -226,6 +227,8 @@ def check_outputs(paths: Iterable[Path | None], *, files_only: str = "") -> None
 
     A folder, a block device, a socket, or a name too long for its temporary file. With ``files_only`` (why)
     a character device, a FIFO or a standard stream is refused too: the output must be a file, new or not.
+    An output that is the standard output (``--json -``) holds that output alone: what the command prints
+    goes to the standard error from here on (:func:`print_to_standard_error`).
     """
     for path in paths:
         if path is None:
@@ -235,6 +238,14 @@ def check_outputs(paths: Iterable[Path | None], *, files_only: str = "") -> None
             problem = f"is not a regular file: {files_only}"
         if problem is not None:
             fail(f"{path}: {problem}")
+        if is_standard_output(path):
+            print_to_standard_error()
+
+
+def print_to_standard_error() -> None:
+    """What the command prints (its tables, what it wrote) goes to the standard error: an output is on stdout."""
+    sys.stdout.flush()
+    sys.stdout = sys.stderr
 
 
 def check_distinct(outputs: Iterable[Path | None], inputs: Iterable[Path | None] = ()) -> None:

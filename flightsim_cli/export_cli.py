@@ -19,7 +19,7 @@ from typing import Any
 
 import click
 
-from flightsim_cli.atomic_files import is_standard_output, write_failure
+from flightsim_cli.atomic_files import write_failure
 from flightsim_cli.cli_common import (
     EXIT_FAILED,
     InputFile,
@@ -110,7 +110,7 @@ def export(log: Path, export_format: str | None, output: Path | None, start_time
         fail(str(error))
     except OSError as error:
         fail(write_failure(error, "", target), EXIT_FAILED)
-    click.echo(f"{chosen}: {target}", err=is_standard_output(target))
+    click.echo(f"{chosen}: {target}")  # on stderr when the export is on stdout (check_outputs)
 
 
 def _chosen_format(export_format: str | None, output: Path | None) -> str:

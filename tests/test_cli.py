@@ -418,6 +418,25 @@ def test_a_dash_for_a_folder_or_an_input_is_bad_input(
     assert list(tmp_path.iterdir()) == []
 
 
+@pytest.mark.parametrize(
+    "command",
+    [
+        ["compare", "{s}/baselines/level.mcap", "{s}/baselines/level.mcap", "--json", "-"],
+        ["run", "{s}/level.yaml", "-o", "{o}", "--no-plot", "--summary-json", "-"],
+    ],
+    ids=["compare", "run without -q"],
+)
+def test_an_output_on_the_standard_output_is_alone_there(tmp_path: Path, command: list[str]) -> None:
+    """``compare A B --json -`` put its table before the JSON: what a command prints then goes to stderr."""
+    args = [arg.format(s=SCENARIOS, o=tmp_path) for arg in command]
+    result = subprocess.run(
+        [sys.executable, "-m", "flightsim_cli", *args], capture_output=True, text=True, check=False, timeout=300
+    )
+    assert result.returncode == 0, result.stderr
+    assert json.loads(result.stdout)["format"] >= 1  # the output alone
+    assert result.stderr  # the table or summary, on stderr
+
+
 def test_a_dash_for_an_output_file_is_the_standard_output(tmp_path: Path) -> None:
     """``--summary-json -`` wrote a file named '-' in the current folder."""
     command = ["run", str(SCENARIOS / "level.yaml"), "-o", str(tmp_path), "--no-plot", "-q", "--summary-json", "-"]
