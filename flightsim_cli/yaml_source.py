@@ -299,6 +299,7 @@ def _construct(loader: yaml.constructor.SafeConstructor, node: yaml.Node, path: 
         document.error(path, f"invalid YAML: could not determine a constructor for the tag {node.tag!r}")
         return None
     if isinstance(node, yaml.MappingNode):
+        _check_merges(loader, node, path, document)
         own = {id(key_node) for key_node, _ in node.value}  # the keys written here, not merged in by <<
         loader.flatten_mapping(node)  # the merged pairs first, so that a key written here overrides them
         mapping: dict[Any, Any] = {}
@@ -320,6 +321,37 @@ def _construct(loader: yaml.constructor.SafeConstructor, node: yaml.Node, path: 
     if isinstance(node, yaml.SequenceNode):
         return [_construct(loader, item, (*path, i), document) for i, item in enumerate(node.value)]
     return _scalar(loader, node, path, document)
+
+
+_MERGE_TAG = "tag:yaml.org,2002:merge"
+
+
+def _check_merges(
+    loader: yaml.constructor.SafeConstructor, node: yaml.MappingNode, path: FieldPath, document: Document
+) -> None:
+    """Report a second ``<<`` in one mapping, and a key written twice in a mapping that ``<<`` merges.
+
+    PyYAML keeps the last ``<<`` alone and merges a mapping's pairs without building it, so neither would be
+    seen: the first merge was dropped, and a duplicate inside ``<<: {at: 1 s, at: 2 s}`` was taken as written.
+    """
+    merges = [(key_node, value_node) for key_node, value_node in node.value if key_node.tag == _MERGE_TAG]
+    for key_node, _ in merges[1:]:
+        document.lines[(*path, "<<")] = key_node.start_mark.line + 1
+        document.error((*path, "<<"), "duplicate key (it is already given above)")
+    for _, value_node in merges:
+        sources = value_node.value if isinstance(value_node, yaml.SequenceNode) else [value_node]
+        for source in sources:
+            if not isinstance(source, yaml.MappingNode):
+                continue  # PyYAML says what is wrong with it
+            seen: set[str] = set()
+            for key_node, _ in source.value:
+                if key_node.tag == _MERGE_TAG:
+                    continue  # checked where that mapping is merged into this one
+                key = str(_scalar(loader, key_node, path, document))
+                if key in seen:
+                    document.lines[(*path, key)] = key_node.start_mark.line + 1
+                    document.error((*path, key), "duplicate key (it is already given above)")
+                seen.add(key)
 
 
 # Plain scalars are built by PyYAML's constructor of their tag, called directly: construct_object's bookkeeping

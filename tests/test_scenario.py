@@ -367,6 +367,18 @@ BAD_SCENARIOS: list[tuple[str, str, str]] = [
     ),
     ("duplicate key", MINIMAL_SCENARIO + "duration: 5 s\n", "13: duration: duplicate key (it is already given above)"),
     (
+        "two merge keys in one mapping",  # the first was dropped without a word
+        MINIMAL_SCENARIO
+        + "controls:\n  script:\n    - &a {at: 1 s, thrust: 900 N}\n    - &b {at: 2 s, pitch_rate: 1 deg/s}\n"
+        + "    - <<: *a\n      <<: *b\n      at: 3 s\n",
+        "18: controls.script[2].<<: duplicate key (it is already given above)",
+    ),
+    (
+        "a duplicate key in a mapping merged in",  # taken as written
+        MINIMAL_SCENARIO + "controls:\n  script:\n    - {<<: {at: 1 s, thrust: 900 N, at: 2 s}}\n",
+        "15: controls.script[0].at: duplicate key (it is already given above)",
+    ),
+    (
         "duplicate key beside a merge key",
         MINIMAL_SCENARIO
         + "controls:\n  script:\n    - &c {at: 1 s, thrust: 900 N}\n    - {<<: *c, at: 2 s, at: 3 s}\n",
