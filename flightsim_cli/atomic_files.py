@@ -66,9 +66,9 @@ class OutputsInterrupted(KeyboardInterrupt):
         self.written, self.unwritten = written, unwritten
 
     def describe(self) -> str:
-        """``out/a.mcap is this run's; out/a.png was not written (an earlier file is kept)``."""
+        """``out/a.mcap is this run's; out/a.png was not written (an earlier file, if any, is kept)``."""
         if not self.written:
-            return "no output was replaced (an earlier file is kept)"
+            return "no output was replaced (an earlier file, if any, is kept)"
         return "; ".join(part for part in (this_runs(self.written), not_written(self.unwritten)) if part)
 
 
@@ -78,12 +78,11 @@ def this_runs(paths: Sequence[Path]) -> str:
 
 
 def not_written(paths: Sequence[Path]) -> str:
-    """``a was not written (an earlier file is kept)`` (empty for no path): outputs an interruption left."""
+    """``a was not written (an earlier file, if any, is kept)`` (empty for no path): outputs an interruption left."""
     if not paths:
         return ""
-    return (
-        f"{' and '.join(map(str, paths))} {'was' if len(paths) == 1 else 'were'} not written (an earlier file is kept)"
-    )
+    verb = "was" if len(paths) == 1 else "were"
+    return f"{' and '.join(map(str, paths))} {verb} not written (an earlier file, if any, is kept)"
 
 
 @contextlib.contextmanager

@@ -342,7 +342,8 @@ def run(
         raise SystemExit(interruption.exit_code())
     if diverged:
         if len(loaded) > 1:
-            fail(f"{diverged} of the {len(loaded)} runs diverged (above); the others flew", EXIT_FAILED)
+            others = "none flew" if diverged == len(loaded) else "the others flew"
+            fail(f"{diverged} of the {len(loaded)} runs diverged (above); {others}", EXIT_FAILED)
         raise SystemExit(EXIT_FAILED)
 
 

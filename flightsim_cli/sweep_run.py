@@ -487,9 +487,11 @@ def _write_runs(
         if written:
             parts.append(f"so are the files of run {', '.join(map(str, written))} in {run_dir}")
         stopped_at, *rest = chosen[len(written) :]
-        parts.append(f"run {stopped_at}'s scenario file and log may be this sweep's or earlier ones")
+        partial = run_dir / f"{runs.plan.name}-{stopped_at}{PARTIAL_SUFFIX}.mcap"
+        flown = f" ({partial} may hold its flight up to the interruption)" if partial.exists() else ""
+        parts.append(f"run {stopped_at}'s scenario file and log may be this sweep's or earlier ones{flown}")
         if rest:
-            parts.append(f"run {', '.join(map(str, rest))} not written (earlier files are kept)")
+            parts.append(f"run {', '.join(map(str, rest))} not written (earlier files, if any, are kept)")
         fail(f"{sweep_file}: {stopped()} while writing the logs: {'; '.join(parts)}", interruption.exit_code())
     return written
 

@@ -45,7 +45,7 @@ def test_a_run_stopped_at_its_figure_says_its_log_is_new_and_its_figure_the_earl
     log, figure = out / f"{name}.mcap", out / f"{name}.png"
     assert stopped.stderr == (
         f"error: {path}: interrupted while writing outputs: {log} is this run's; {figure} was not written (an "
-        "earlier file is kept)\n"
+        "earlier file, if any, is kept)\n"
     )
     assert log.read_bytes() != earlier[log.name]
     assert figure.read_bytes() == earlier[figure.name]
@@ -59,7 +59,7 @@ def test_a_sweep_stopped_at_its_figure_says_its_tables_are_new(tmp_path: Path, m
     csv, parquet, png = (tmp_path / "out" / f"s.{suffix}" for suffix in ("csv", "parquet", "png"))
     assert stopped.stderr.endswith(
         f"error: {sweep}: interrupted while writing outputs: {csv} and {parquet} are this run's; {png} was not "
-        "written (an earlier file is kept)\n"
+        "written (an earlier file, if any, is kept)\n"
     )
     assert sorted(p.name for p in (tmp_path / "out").iterdir()) == ["s.csv", "s.parquet"]
 
@@ -67,8 +67,12 @@ def test_a_sweep_stopped_at_its_figure_says_its_tables_are_new(tmp_path: Path, m
 @pytest.mark.parametrize(
     ("written", "unwritten", "said"),
     [
-        ([], [Path("a"), Path("b")], "no output was replaced (an earlier file is kept)"),
-        ([Path("a")], [Path("b"), Path("c")], "a is this run's; b and c were not written (an earlier file is kept)"),
+        ([], [Path("a"), Path("b")], "no output was replaced (an earlier file, if any, is kept)"),
+        (
+            [Path("a")],
+            [Path("b"), Path("c")],
+            "a is this run's; b and c were not written (an earlier file, if any, is kept)",
+        ),
         ([Path("a"), Path("b")], [], "a and b are this run's"),
     ],
 )
@@ -91,7 +95,7 @@ def test_a_compare_stopped_at_its_figure_says_its_reports_are_new(
     figures = f"{tmp_path / 'c.png'} and {tmp_path / 'c-difference.png'}"
     assert stopped.stderr == (
         f"error: interrupted while writing outputs: {reports[0]} and {reports[1]} are this run's; {figures} were "
-        "not written (an earlier file is kept)\n"
+        "not written (an earlier file, if any, is kept)\n"
     )
     assert all(report.exists() for report in reports)
     assert not (tmp_path / "c.png").exists()
@@ -116,7 +120,7 @@ def test_a_sweep_stopped_while_writing_its_logs_says_which_runs_are_new(
     assert stopped.stderr == (
         f"error: {sweep}: interrupted while writing the logs: {out / 's.csv'} and {out / 's.parquet'} are this "
         f"run's; so are the files of run 0 in {out / 's-runs'}; run 1's scenario file and log may be this sweep's "
-        "or earlier ones; run 2 not written (earlier files are kept)\n"
+        "or earlier ones; run 2 not written (earlier files, if any, are kept)\n"
     )
     assert sorted(p.name for p in (out / "s-runs").iterdir()) == ["s-0.mcap", "s-0.yaml", "s-1.yaml"]
 

@@ -259,7 +259,7 @@ def test_validate_stopped_while_writing_its_report_says_what_the_folder_holds(
     assert result.exit_code == 130, describe(result)
     assert result.stderr == (
         f"error: interrupted while writing outputs: {folder} may hold some of this run's figures and logs beside "
-        f"earlier ones (report.md is not this run's); {results} was not written (an earlier file is kept)\n"
+        f"earlier ones (report.md is not this run's); {results} was not written (an earlier file, if any, is kept)\n"
     )
     assert list(folder.glob("*.png"))
     assert not (folder / "report.md").exists()
