@@ -325,21 +325,21 @@ def _flightsim(*args: str | Path, stdout: int | object = subprocess.PIPE) -> sub
 
 @pytest.mark.skipif(not Path("/dev/stdout").exists(), reason="this platform has no /dev/stdout")
 @pytest.mark.parametrize("stream", ["/dev/stdout", "/dev/fd/1", "/proc/self/fd/1"])
-def test_the_summary_to_stdout_follows_the_table_in_a_pipe(tmp_path: Path, stream: str) -> None:
+def test_the_summary_to_stdout_is_alone_in_the_pipe(tmp_path: Path, stream: str) -> None:
+    """The summary is the pipe's only content; the table goes to stderr (it came first, so no JSON reader took it)."""
     _require(Path(stream).exists(), f"this platform has no {stream}")
     scenario = Inputs(tmp_path).scenario()
     before = identity(Path("/dev/stdout"))
     done = _flightsim("run", scenario, "-o", tmp_path / "out", "--no-plot", "--summary-json", stream)
     assert done.returncode == 0, done.stderr
-    table, _, summary = done.stdout.decode().partition("\n{")
-    assert "final altitude" in table
-    assert json.loads("{" + summary)["runs"][0]["scenario"] == "minimal"
+    assert "final altitude" in done.stderr.decode()
+    assert json.loads(done.stdout)["runs"][0]["scenario"] == "minimal"
     assert identity(Path("/dev/stdout")) == before
     assert temporaries(tmp_path) == []
 
 
 @pytest.mark.skipif(not Path("/dev/stdout").exists(), reason="this platform has no /dev/stdout")
-def test_stdout_redirected_to_a_file_is_written_after_the_table_not_replaced(tmp_path: Path) -> None:
+def test_stdout_redirected_to_a_file_is_written_in_it_not_replaced(tmp_path: Path) -> None:
     scenario = Inputs(tmp_path).scenario()
     redirected = tmp_path / "redirected.txt"
     with redirected.open("wb") as stdout:
@@ -347,9 +347,8 @@ def test_stdout_redirected_to_a_file_is_written_after_the_table_not_replaced(tmp
         done = _flightsim("run", scenario, "-o", tmp_path / "out", "--summary-json", "/dev/stdout", stdout=stdout)
     assert done.returncode == 0, done.stderr
     assert redirected.stat().st_ino == inode  # the shell's file is the same file, not a new one renamed over it
-    table, _, summary = redirected.read_text(encoding="utf-8").partition("\n{")
-    assert "final altitude" in table
-    assert json.loads("{" + summary)["runs"][0]["scenario"] == "minimal"
+    assert "final altitude" in done.stderr.decode()  # the table: on stderr, the file holds the summary alone
+    assert json.loads(redirected.read_text(encoding="utf-8"))["runs"][0]["scenario"] == "minimal"
     assert temporaries(tmp_path) == []
 
 
