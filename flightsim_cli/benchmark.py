@@ -457,12 +457,12 @@ def start_rows(bench: Bench) -> list[str]:
     return [f"What a flight's process pays before its first step, its cache written (best of {bench.runs}): {parts}."]
 
 
-def math_floor_note(repeats: int, jsbsim_steps_per_s: float) -> str:
-    """The CPU per RK4 step (ns) of the point-mass model's library calls alone: the 1976 atmosphere and atan2.
+def floor_timer() -> Callable[[], tuple[int, float]]:
+    """One timed loop of the point-mass model's library calls alone, the 1976 atmosphere and atan2: (steps, CPU s).
 
-    Each of the step's four evaluations calls both once; a compiled loop of just those calls (at the
-    benchmark flight's height, 914.4 m, and a small angle) bounds the model's speed, whatever the rest costs;
-    the bound is given against ``jsbsim_steps_per_s`` too, as the integration rows are.
+    Each of an RK4 step's four evaluations calls both once, so the loop's calls over four are the steps they
+    allow at most, whatever the rest of the step costs; a compiled loop of just those calls (at the benchmark
+    flight's height, 914.4 m, and a small angle). It takes turns with JSBSim as the models do.
     """
     import numba  # noqa: PLC0415
 
@@ -478,19 +478,22 @@ def math_floor_note(repeats: int, jsbsim_steps_per_s: float) -> str:
             total += atmosphere(914.4 + i * 1e-9)[2] + math.atan2(0.01 + i * 1e-12, 0.9999)
         return total
 
-    library_calls(10)
-    n = 1_000_000
+    calls = 4_000_000
 
-    def run() -> float:
+    def run() -> tuple[int, float]:
         start = time.process_time()
-        library_calls(n)
-        return time.process_time() - start
+        library_calls(calls)
+        return calls // 4, time.process_time() - start
 
-    per_step_ns = 4 * best_cpu(repeats, run) / n * 1e9
+    return run
+
+
+def math_floor_note(floor_steps_per_s: float, jsbsim_steps_per_s: float) -> str:
+    """The floor's note (:func:`floor_timer`): its CPU per RK4 step and the steps/s it allows, against JSBSim's."""
     return (
         f"The point-mass model's floor: its step's four calls of the 1976 atmosphere and of atan2 alone cost "
-        f"{per_step_ns:.0f} ns of CPU per RK4 step in a compiled loop, {1e9 / per_step_ns:,.0f} steps/s at most "
-        f"({1e9 / per_step_ns / jsbsim_steps_per_s:.1f}x JSBSim's)."
+        f"{1e9 / floor_steps_per_s:.0f} ns of CPU per RK4 step in a compiled loop, {floor_steps_per_s:,.0f} "
+        f"steps/s at most ({floor_steps_per_s / jsbsim_steps_per_s:.1f}x JSBSim's, timed in turn with it)."
     )
 
 
@@ -556,11 +559,18 @@ class Bench:
         return [sys.executable, "-m", "flightsim_cli.benchmark", "--jsbsim-flight", f"{seconds:g}"]
 
 
-def integration_rows(repeats: int, folder: Path) -> tuple[list[Row], str, float, dict[str, float]]:
-    """The integration speed of each model and of JSBSim (steps/s, also returned), in this process."""
-    timers = {"jsbsim": jsbsim_timer(folder), **{model: model_timer(model, folder) for model in SOURCES}}
+def integration_rows(repeats: int, folder: Path) -> tuple[list[Row], list[str], float, dict[str, float]]:
+    """The integration speed of each model and of JSBSim (steps/s, also returned), in this process.
+
+    The notes: how they were timed, and the point-mass model's floor (:func:`floor_timer`), timed in turn too.
+    """
+    timers = {
+        "jsbsim": jsbsim_timer(folder),
+        **{model: model_timer(model, folder) for model in SOURCES},
+        "floor": floor_timer(),
+    }
     speeds = interleaved_speeds(repeats, timers)
-    jsbsim = speeds.pop("jsbsim")
+    jsbsim, floor = speeds.pop("jsbsim"), speeds.pop("floor")
     rows = [
         Row(INTEGRATION[model], ours / jsbsim, f"{ours:,.0f} steps/s", f"{jsbsim:,.0f} steps/s")
         for model, ours in speeds.items()
@@ -570,7 +580,7 @@ def integration_rows(repeats: int, folder: Path) -> tuple[list[Row], str, float,
         f"after a warm-up; JSBSim {SHORT_S * 120:,.0f} steps per repeat (10 minutes at 1/120 s), the same; "
         "JSBSim and the two models take turns, repeat by repeat."
     )
-    return rows, note, jsbsim, speeds
+    return rows, [note, math_floor_note(floor, jsbsim)], jsbsim, speeds
 
 
 def logged_rows(bench: Bench, logged: Path) -> tuple[list[Row], list[str]]:
@@ -737,7 +747,7 @@ def measure(repeats: int, runs: int) -> Report:
     """Measure everything (the module's docstring says what and how) and return the rows and notes."""
     with tempfile.TemporaryDirectory(prefix="flightsim-bench-") as tmp:
         bench = Bench(Path(tmp), runs)
-        integration, note, jsbsim, speeds = integration_rows(repeats, bench.folder)
+        integration, (note, floor), jsbsim, speeds = integration_rows(repeats, bench.folder)
         logged = flight_scenario(bench.folder, "paper", SHORT_S, 1 / DT_S)
         parts = [
             logged_rows(bench, logged),
@@ -747,7 +757,6 @@ def measure(repeats: int, runs: int) -> Report:
         ]
         start = start_rows(bench)
         stage_times = stages(logged, bench.folder / "stages")
-        floor = math_floor_note(repeats, jsbsim)
     rows = {row.target: row for row in [*integration, *(row for part_rows, _ in parts for row in part_rows)]}
     where = ", ".join(f"{name} {seconds:.2f} s" for name, seconds in stage_times.items())
     notes = [note, *(n for _, part_notes in parts for n in part_notes)]
