@@ -16,9 +16,11 @@ from __future__ import annotations
 
 import contextlib
 import signal
+import sys
 import threading
 from collections.abc import Callable, Iterator
 from types import FrameType
+from typing import Any
 
 HANDLED = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
 _NAMES = {signal.SIGINT: "interrupted", signal.SIGTERM: "terminated (SIGTERM)", signal.SIGHUP: "hung up (SIGHUP)"}
@@ -77,6 +79,24 @@ def _handled_by(handler: Callable[[int, FrameType | None], None]) -> Iterator[No
     finally:
         for signum, before in previous.items():
             signal.signal(signum, before if before is not None else signal.SIG_DFL)
+
+
+def quiet_swallowed_interrupts() -> None:
+    """Let a ``KeyboardInterrupt`` that Python cannot raise (in a ctypes callback, a weakref's) pass unsaid.
+
+    Such an interrupt is reported as "Exception ignored in ..." with a traceback, then dropped: a Ctrl-C or a
+    SIGTERM while numba compiles (LLVM calls back into Python) printed one. The signal is noted all the same
+    (:func:`received`), and the command ends as interrupted. Every other unraisable exception is reported as
+    Python reports it. For the ``flightsim`` program and its worker processes, not for a library's caller.
+    """
+    previous = sys.unraisablehook
+
+    def hook(unraisable: Any) -> None:
+        if unraisable.exc_type is not None and issubclass(unraisable.exc_type, KeyboardInterrupt):
+            return
+        previous(unraisable)
+
+    sys.unraisablehook = hook
 
 
 def received() -> bool:

@@ -60,9 +60,12 @@ def program() -> None:
     status 130, as a command interrupted later does.
     """
     try:
+        from flightsim_cli import interruption  # noqa: PLC0415 - the signal module only
+
+        interruption.quiet_swallowed_interrupts()
         from flightsim_cli.cli import command_line  # noqa: PLC0415 - the point: a Ctrl-C here is caught
     except KeyboardInterrupt:
-        from flightsim_cli import interruption  # noqa: PLC0415 - the signal module only
+        from flightsim_cli import interruption  # noqa: PLC0415 - again, if the first import was the one stopped
 
         with contextlib.suppress(OSError):  # a closed standard error: the status still says it
             os.write(2, f"error: {interruption.stopped()}\n".encode())

@@ -37,7 +37,7 @@ import numpy as np
 from flightsim_cli.atomic_files import atomic_output, write_failure
 from flightsim_cli.compare import Comparison, ComparisonError, compare_trajectories, comparison_dict, junit_cases
 from flightsim_cli.core.simulation import SimulationDivergedError
-from flightsim_cli.interruption import HANDLED
+from flightsim_cli.interruption import HANDLED, quiet_swallowed_interrupts
 from flightsim_cli.junit_report import JunitCase, JunitSuite
 from flightsim_cli.mcap_log import LogError, LoggedFlight, read_log
 from flightsim_cli.output_schemas import FORMATS
@@ -311,6 +311,7 @@ def _worker_interrupt(_signum: int, _frame: Any) -> None:
 def _init_worker() -> None:
     for signum in HANDLED:  # SIGTERM too: a kill of the whole process group (a CI timeout) reaches the workers
         signal.signal(signum, _worker_interrupt)
+    quiet_swallowed_interrupts()  # one raised in numba's compile (an LLVM callback) is dropped: said nothing of
 
 
 def _run_in_worker(task: Task) -> Outcome:

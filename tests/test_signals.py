@@ -376,3 +376,35 @@ def test_a_ctrl_c_however_it_comes_out_is_one_line_and_130(
     assert result.exit_code == 130, describe(result)
     assert result.stderr == "error: interrupted\n"
     assert list(tmp_path.iterdir()) == []
+
+
+SWALLOWED = """
+import weakref
+from flightsim_cli.interruption import quiet_swallowed_interrupts
+
+quiet_swallowed_interrupts()
+
+class Held:
+    pass
+
+def raising(error):
+    def callback(_reference):
+        raise error
+    return callback
+
+for error in (KeyboardInterrupt(), ValueError("kept")):  # what Python cannot raise: a weakref's callback
+    held = Held()
+    reference = weakref.ref(held, raising(error))
+    del held
+"""
+
+
+def test_an_interrupt_python_cannot_raise_passes_unsaid_and_other_errors_are_reported() -> None:
+    """A SIGTERM while numba compiled printed "Exception ignored on calling ctypes callback function" and its
+    traceback (LLVM calls back into Python); the signal is noted all the same, and the command ends stopped."""
+    done = subprocess.run(
+        [sys.executable, "-c", SWALLOWED], capture_output=True, text=True, check=False, timeout=120, cwd=REPO
+    )
+    assert done.returncode == 0, done.stderr
+    assert "KeyboardInterrupt" not in done.stderr
+    assert "ValueError: kept" in done.stderr  # every other unraisable exception is reported as Python does
