@@ -35,6 +35,7 @@ from flightsim_cli.cli_common import (
     OutputFile,
     check_distinct,
     check_outputs,
+    error_line,
     fail,
     limit_options,
     load_inputs,
@@ -373,7 +374,7 @@ def _run_one(scenario: Scenario, output_dir: Path, *, log: bool, plot: bool) -> 
         with progress_reporter(scenario) as progress:
             return run_scenario(scenario, output_dir, log=log, plot=plot, progress=progress)
     except SimulationDivergedError as error:
-        click.echo(f"error: {one_line(f'{scenario.path}: {error}; no output written')}", err=True)
+        error_line(f"{scenario.path}: {error}; no output written")
         return None
     except OutputsInterrupted as stop:
         fail(f"{scenario.path}: {stopped()} while writing outputs: {stop.describe()}", interruption.exit_code())

@@ -119,8 +119,13 @@ def fail(message: str, code: int = EXIT_BAD_INPUT) -> NoReturn:
     message = one_line(message)
     if code == EXIT_BAD_INPUT:
         bad_input([message], "error: ")
-    click.echo(f"error: {message}", err=True)
+    error_line(message)
     raise SystemExit(code)
+
+
+def error_line(message: str) -> None:
+    """Print ``error: MESSAGE`` to stderr, kept to one line, and go on (what :func:`fail` prints before it exits)."""
+    click.echo(f"error: {one_line(message)}", err=True)
 
 
 def junit_on_bad_input(option: str, command: str) -> Callable[[F], F]:
@@ -172,7 +177,7 @@ def _refused(path: Path, problems: Sequence[str]) -> bool:
         return False  # writing it says what is wrong
     if JUNIT_MARK in head:
         return False
-    click.echo(f"error: {shown}: not a JUnit report, so the bad-input report is not written over it", err=True)
+    error_line(f"{shown}: not a JUnit report, so the bad-input report is not written over it")
     return True
 
 
@@ -183,7 +188,7 @@ def _write_error_report(path: Path, command: str, problems: Sequence[str], time_
     try:
         write_junit(path, [error_suite(command, problems, time_s)], f"flightsim {command}")
     except OSError as error:
-        click.echo(f"error: {path}: the JUnit report cannot be written: {error.strerror or error}", err=True)
+        error_line(f"{path}: the JUnit report cannot be written: {error.strerror or error}")
 
 
 def load_inputs(paths: Sequence[Path], load: Callable[[Path], Loaded]) -> list[Loaded]:
@@ -259,14 +264,24 @@ def check_distinct(outputs: Iterable[Path | None], inputs: Iterable[Path | None]
     for path in outputs:
         if path is None:
             continue
-        for source in sources:
-            if same_file(path, source):
-                which = "" if str(path) == str(source) else f" ({source})"
-                fail(f"{path}: is an input of this command{which}: writing it would replace it; give another path")
+        if (replaced := input_replaced(path, sources)) is not None:
+            fail(f"{path}: {replaced}; give another path")
         for other in written:
             if same_file(path, other):
                 fail(f"{path}: is given for two outputs: the second would replace the first; give each its own")
         written.append(path)
+
+
+def input_replaced(path: Path, inputs: Iterable[Path]) -> str | None:
+    """``is an input of this command (INPUT): writing it would replace it`` if ``path`` is one of ``inputs``.
+
+    None if it is none of them.
+    """
+    for source in inputs:
+        if same_file(path, source):
+            which = "" if str(path) == str(source) else f" ({source})"
+            return f"is an input of this command{which}: writing it would replace it"
+    return None
 
 
 def same_file(a: Path, b: Path) -> bool:

@@ -12,10 +12,6 @@ For a command that flew a flight that is about 0.2 s of CPU, a fifth of a logged
 user can see. So the process ends with ``os._exit`` once the standard streams are flushed (the precedent is
 Instagram's "Dismissing Python Garbage Collection at Instagram", 2017, which ends its workers the same way).
 
-The program itself is :func:`program`: a Ctrl-C while its modules are still being imported (before a
-command's own handling of it is in place) is the same line and status as one during a command, not a
-traceback.
-
 It does so only where nothing else can still be running: no thread but the main one (a Dask client's, a
 thread pool's) and no child process; otherwise the process ends as usual through ``SystemExit``. A standard
 output that cannot take what is left to flush is reported as click reports what it cannot print (a closed pipe
@@ -23,6 +19,10 @@ quietly, another failure in one line with status 1). The ``atexit`` handlers
 run first, as at any exit: a library's clean-up is kept (matplotlib removes the temporary configuration folder
 it makes where the user's cannot be written), only the teardown after them is skipped. An interpreter without
 CPython's ``atexit._run_exitfuncs`` ends as usual.
+
+The program itself is :func:`program`: a Ctrl-C while its modules are still being imported (before a
+command's own handling of it is in place) is the same line and status as one during a command, not a
+traceback.
 """
 
 from __future__ import annotations
@@ -136,7 +136,9 @@ def end_process(status: int) -> NoReturn:
 def discard_standard_output() -> None:
     """Point the standard output (descriptor 1) at ``/dev/null``: nothing more reaches a reader that has gone."""
     with contextlib.suppress(OSError):
-        os.dup2(os.open(os.devnull, os.O_WRONLY), 1)
+        null = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(null, 1)
+        os.close(null)
 
 
 def unwritten_output(error: OSError, status: int) -> int:

@@ -29,7 +29,7 @@ from flightsim_cli.atomic_files import (
     this_runs,
     write_failure,
 )
-from flightsim_cli.cli_common import EXIT_FAILED, check_distinct, check_outputs, fail, same_file
+from flightsim_cli.cli_common import EXIT_FAILED, check_distinct, check_outputs, fail, input_replaced
 from flightsim_cli.file_names import name_problem, one_line, shown_name
 from flightsim_cli.interruption import stopped
 from flightsim_cli.limits import OPTION_NAMES, Limits, format_bytes, too_much
@@ -405,12 +405,8 @@ def _run_file_problems(runs: SweepRuns, logged: list[int], run_dir: Path) -> Ite
         files = (run_dir / f"{name}.yaml", run_dir / f"{name}.mcap", run_dir / f"{name}{PARTIAL_SUFFIX}.mcap")
         yield from (f"{file}: {problem}" for file in files if (problem := output_problem(file)) is not None)
         for file in files:
-            yield from (
-                f"{file}: is an input of this command{'' if str(source) == str(file) else f' ({source})'}: "
-                "writing it would replace it; give another -o"
-                for source in _inputs(runs.plan)
-                if same_file(file, source)
-            )
+            if (replaced := input_replaced(file, _inputs(runs.plan))) is not None:
+                yield f"{file}: {replaced}; give another -o"
 
 
 def _inputs(plan: SweepPlan) -> list[Path]:

@@ -310,8 +310,7 @@ def _construct(loader: yaml.constructor.SafeConstructor, node: yaml.Node, path: 
                 key = str(key)
             child = (*path, key)
             if id(key_node) in own and key in written:
-                document.lines[child] = key_node.start_mark.line + 1
-                document.error(child, "duplicate key (it is already given above)")
+                _duplicate(document, child, key_node)
                 continue
             if id(key_node) in own:
                 written.add(key)
@@ -336,8 +335,7 @@ def _check_merges(
     """
     merges = [(key_node, value_node) for key_node, value_node in node.value if key_node.tag == _MERGE_TAG]
     for key_node, _ in merges[1:]:
-        document.lines[(*path, "<<")] = key_node.start_mark.line + 1
-        document.error((*path, "<<"), "duplicate key (it is already given above)")
+        _duplicate(document, (*path, "<<"), key_node)
     for _, value_node in merges:
         sources = value_node.value if isinstance(value_node, yaml.SequenceNode) else [value_node]
         for source in sources:
@@ -349,9 +347,14 @@ def _check_merges(
                     continue  # checked where that mapping is merged into this one
                 key = str(_scalar(loader, key_node, path, document))
                 if key in seen:
-                    document.lines[(*path, key)] = key_node.start_mark.line + 1
-                    document.error((*path, key), "duplicate key (it is already given above)")
+                    _duplicate(document, (*path, key), key_node)
                 seen.add(key)
+
+
+def _duplicate(document: Document, field: FieldPath, key_node: yaml.Node) -> None:
+    """Report ``field``'s key, written at ``key_node``, as given twice in one mapping."""
+    document.lines[field] = key_node.start_mark.line + 1
+    document.error(field, "duplicate key (it is already given above)")
 
 
 # Plain scalars are built by PyYAML's constructor of their tag, called directly: construct_object's bookkeeping

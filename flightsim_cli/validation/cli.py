@@ -171,7 +171,8 @@ def write_outputs(
                 write_results_json(json_file, suite)
                 written.append(json_file)
     except OutputsInterrupted as stop:
-        fail(f"{stopped()} while writing outputs: {_interrupted_outputs(stop, report)}", interruption.exit_code())
+        said = _interrupted_outputs(stop, report_file)
+        fail(f"{stopped()} while writing outputs: {said}", interruption.exit_code())
     except OSError as error:
         fail(write_failure(error, "" if error.filename else "an output"), EXIT_FAILED)
     except ValueError as error:
@@ -179,16 +180,17 @@ def write_outputs(
     return written
 
 
-def _interrupted_outputs(stop: OutputsInterrupted, report: Path | None) -> str:
-    """What an interruption between the outputs left; a report stopped while written is partly this run's."""
-    from flightsim_cli.validation.report import REPORT_NAME
+def _interrupted_outputs(stop: OutputsInterrupted, report_file: Path | None) -> str:
+    """What an interruption between the outputs left.
 
-    report_file = None if report is None else report / REPORT_NAME
-    if report_file not in stop.unwritten:
+    A report (``report_file``, in its folder) stopped while it was written is partly this run's.
+    """
+    if report_file is None or report_file not in stop.unwritten:
         return stop.describe()
     partly = (
-        f"{report} may hold some of this run's figures and logs beside earlier ones ({REPORT_NAME} is not this run's)"
+        f"{report_file.parent} may hold some of this run's figures and logs beside earlier ones ({report_file.name} is "
     )
+    partly += "not this run's)"
     others = not_written([path for path in stop.unwritten if path != report_file])
     return "; ".join(part for part in (partly, this_runs(stop.written), others) if part)
 
