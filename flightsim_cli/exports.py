@@ -24,9 +24,11 @@ same log and start time: nothing else goes in.
   :data:`ACMI_DEGREE_DECIMALS` decimals of a degree (1.1 mm of latitude) and :data:`ACMI_METRE_DECIMALS` of a
   metre, angles to :data:`ACMI_ANGLE_DECIMALS` decimals.
 
-Positions on the map (KML and ACMI): latitude and longitude are the log's ``/gps`` fix
-(:func:`~flightsim_cli.mcap_log.geodetic_position` of the logged east, north and altitude from the log's
-origin); the altitude is above mean sea level, the origin's altitude plus the log's ``altitude_m`` (the flat
+Positions on the map (KML and ACMI): latitude and longitude are the log's ``/gps`` fix, computed again as the
+log computed it (:func:`~flightsim_cli.mcap_log.geodetic_position` of the logged east, north and altitude
+from the log's origin). Of a log written on another machine they can differ from its fix in the last bit:
+numpy's vector code for the ellipsoid's trigonometry is not the same on every CPU (AVX-512 or not). The altitude
+is above mean sea level, the origin's altitude plus the log's ``altitude_m`` (the flat
 world's ground is at the origin's altitude), not ``/gps``'s height over the tangent plane, which rises with
 the distance from the origin (2.5 m after 5.6 km): a level flight stays level in Google Earth and Tacview.
 

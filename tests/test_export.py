@@ -69,8 +69,21 @@ def log_values(path: Path) -> LogValues:
 
 
 @pytest.fixture(scope="module")
-def logged() -> LogValues:
-    return log_values(BASELINE)
+def turn_log(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """The shipped turn flown here: its ``/gps`` fixes come from this machine's numpy, as an export's positions do.
+
+    The baseline's were computed where it was written: numpy's vector code for the ellipsoid's trigonometry
+    differs between CPUs (AVX-512 or not) in the last bit, so they can differ from a fix computed here.
+    """
+    folder = tmp_path_factory.mktemp("turn")
+    result = invoke("run", SCENARIOS / "turn.yaml", "-o", folder, "--no-plot", "-q")
+    assert result.exit_code == 0, describe(result)
+    return folder / "turn.mcap"
+
+
+@pytest.fixture(scope="module")
+def logged(turn_log: Path) -> LogValues:
+    return log_values(turn_log)
 
 
 def export(tmp_path: Path, log: Path, export_format: str, *options: str) -> Path:
@@ -93,8 +106,10 @@ def utc_ns(text: str) -> int:
 # --- CSV and Parquet ---------------------------------------------------------------------------------------
 
 
-def test_csv_has_a_row_per_sample_and_the_logs_values_exactly(tmp_path: Path, logged: LogValues) -> None:
-    with export(tmp_path, BASELINE, "csv").open(newline="", encoding="utf-8") as stream:
+def test_csv_has_a_row_per_sample_and_the_logs_values_exactly(
+    tmp_path: Path, turn_log: Path, logged: LogValues
+) -> None:
+    with export(tmp_path, turn_log, "csv").open(newline="", encoding="utf-8") as stream:
         header, *rows = list(csv.reader(stream))
     assert header == list(logged.state)  # the log's field names, units in them, in the log's order
     assert header[:4] == ["time_s", "east_m", "north_m", "altitude_m"]
@@ -104,8 +119,10 @@ def test_csv_has_a_row_per_sample_and_the_logs_values_exactly(tmp_path: Path, lo
         np.testing.assert_array_equal([float(row[index]) for row in rows], logged.state[name], err_msg=name)
 
 
-def test_parquet_has_the_logs_columns_their_units_and_its_values_exactly(tmp_path: Path, logged: LogValues) -> None:
-    table = pq.read_table(export(tmp_path, BASELINE, "parquet"))
+def test_parquet_has_the_logs_columns_their_units_and_its_values_exactly(
+    tmp_path: Path, turn_log: Path, logged: LogValues
+) -> None:
+    table = pq.read_table(export(tmp_path, turn_log, "parquet"))
     assert table.column_names == list(logged.state)
     assert table.num_rows == len(logged.times_ns)
     for column in LOGGED_COLUMNS:
@@ -132,8 +149,10 @@ def test_csv_keeps_non_finite_values(tmp_path: Path) -> None:
 # --- KML ---------------------------------------------------------------------------------------------------
 
 
-def test_kml_track_has_each_samples_time_and_position_at_absolute_altitude(tmp_path: Path, logged: LogValues) -> None:
-    root = ET.parse(export(tmp_path, BASELINE, "kml")).getroot()
+def test_kml_track_has_each_samples_time_and_position_at_absolute_altitude(
+    tmp_path: Path, turn_log: Path, logged: LogValues
+) -> None:
+    root = ET.parse(export(tmp_path, turn_log, "kml")).getroot()
     assert root.tag == f"{KML}kml"
     tracks = root.findall(f".//{GX}Track")
     assert len(tracks) == 1
@@ -147,8 +166,8 @@ def test_kml_track_has_each_samples_time_and_position_at_absolute_altitude(tmp_p
     np.testing.assert_array_equal(coords[:, 2], logged.origin_altitude_m + logged.state["altitude_m"])
 
 
-def test_kml_has_start_and_end_placemarks(tmp_path: Path, logged: LogValues) -> None:
-    root = ET.parse(export(tmp_path, BASELINE, "kml", "--start-time", "2024-06-01T14:00:00+02:00")).getroot()
+def test_kml_has_start_and_end_placemarks(tmp_path: Path, turn_log: Path, logged: LogValues) -> None:
+    root = ET.parse(export(tmp_path, turn_log, "kml", "--start-time", "2024-06-01T14:00:00+02:00")).getroot()
     points = {p.findtext(f"{KML}name"): p for p in root.iter(f"{KML}Placemark") if p.find(f"{KML}Point") is not None}
     assert set(points) == {"start", "end"}
     start_ns = utc_ns("2024-06-01T12:00:00Z")
@@ -256,8 +275,10 @@ def test_a_backslash_in_an_acmi_text_is_doubled_so_it_escapes_nothing(tmp_path: 
     assert acmi.frames
 
 
-def test_acmi_places_the_aircraft_at_every_sample_as_the_log_does(tmp_path: Path, logged: LogValues) -> None:
-    acmi = parse_acmi(export(tmp_path, BASELINE, "acmi"))
+def test_acmi_places_the_aircraft_at_every_sample_as_the_log_does(
+    tmp_path: Path, turn_log: Path, logged: LogValues
+) -> None:
+    acmi = parse_acmi(export(tmp_path, turn_log, "acmi"))
     assert acmi.globals["ReferenceTime"] == "1970-01-01T00:00:00Z"
     placed = list(acmi.object_lines(exports.AIRCRAFT_ID))
     assert len(placed) == len(logged.times_ns)
@@ -277,8 +298,10 @@ def test_acmi_places_the_aircraft_at_every_sample_as_the_log_does(tmp_path: Path
     assert max(float(p["T"].split("|")[3]) for _, p in placed) == pytest.approx(30.0, abs=1e-3)  # a 30 deg bank
 
 
-def test_acmi_has_the_logs_events_in_the_frames_of_their_times(tmp_path: Path, logged: LogValues) -> None:
-    acmi = parse_acmi(export(tmp_path, BASELINE, "acmi"))
+def test_acmi_has_the_logs_events_in_the_frames_of_their_times(
+    tmp_path: Path, turn_log: Path, logged: LogValues
+) -> None:
+    acmi = parse_acmi(export(tmp_path, turn_log, "acmi"))
     found = [
         (round(float(time) * NS_PER_S), line)
         for time, lines in acmi.frames
