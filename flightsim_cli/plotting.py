@@ -42,6 +42,7 @@ with paused_collector():  # matplotlib's import makes long-lived objects only (s
     from matplotlib.figure import Figure
     from matplotlib.lines import Line2D
     from matplotlib.patches import Rectangle
+    from matplotlib.text import Text
     from matplotlib.ticker import ScalarFormatter
 
 Flight = tuple[str, Trajectory]  # a display name and its trajectory
@@ -285,6 +286,9 @@ def _add_axes(figure: Figure, box: _Box, sharex: Axes | None = None) -> Axes:
     return figure.add_axes(rect, sharex=sharex)
 
 
+ELLIPSIS = "\u2026"
+
+
 def header_text(text: str, limit: int) -> str:
     """``text`` as one line of at most ``limit`` characters for a figure's title or subtitle, cut with an ellipsis.
 
@@ -292,22 +296,56 @@ def header_text(text: str, limit: int) -> str:
     megabyte: drawn whole, it took minutes and a gigabyte of memory, and a long one ran off the page anyway.
     """
     line = " ".join(text.split())
-    return line if len(line) <= limit else line[: limit - 1].rstrip() + "\u2026"
+    return line if len(line) <= limit else _cut(line, limit - 1)
+
+
+def _cut(line: str, keep: int) -> str:
+    """The first ``keep`` characters of ``line`` (trailing space dropped) and an ellipsis."""
+    return line[:keep].rstrip() + ELLIPSIS
+
+
+def _fit_width(figure: Figure, text: Text, width_in: float) -> None:
+    """Cut ``text`` (one line, :func:`header_text`'s) further until it is at most ``width_in`` wide as drawn.
+
+    A count of characters is only an average: a title of wide letters (``W``) or of glyphs the font lacks
+    (drawn as boxes) ran off the page within it. The width is measured as the Agg canvas draws the text; the
+    longest cut that fits is found by bisection, so a line that fits costs one measurement.
+    """
+    renderer = figure.canvas.get_renderer()  # type: ignore[attr-defined]  # the Agg canvas of _new_figure
+    font = text.get_fontproperties()
+    room_px = width_in * figure.dpi
+
+    def fits(line: str) -> bool:
+        return renderer.get_text_width_height_descent(line, font, ismath=False)[0] <= room_px
+
+    line = text.get_text()
+    if fits(line):
+        return
+    whole = line.removesuffix(ELLIPSIS)
+    low, high = 0, len(whole) - 1  # the longest kept prefix known to fit, and the longest that may
+    while low < high:
+        middle = (low + high + 1) // 2
+        low, high = (middle, high) if fits(_cut(whole, middle)) else (low, middle - 1)
+    text.set_text(_cut(whole, low))
 
 
 def _new_figure(size_in: tuple[float, float], title: str, subtitle: str = "") -> Figure:
     """An empty figure on the Agg canvas (``size_in``: width and height, inches) with its title and subtitle.
 
-    Each is one line, cut to what the page holds (:func:`header_text`).
+    Each is one line, cut to what the page holds: by its count of characters (:func:`header_text`), then by
+    its measured width (:func:`_fit_width`), within the page's side margins.
     """
     figure = Figure(figsize=size_in)
     FigureCanvasAgg(figure)
     width, height = size_in
+    room_in = width - _LEFT_IN - _RIGHT_IN
     title = header_text(title, round(width * _TITLE_CHARS_PER_IN))
-    figure.suptitle(title, y=1.0 - _TITLE_FROM_TOP_IN / height, va="top", fontsize=13, fontweight="bold")
+    shown = figure.suptitle(title, y=1.0 - _TITLE_FROM_TOP_IN / height, va="top", fontsize=13, fontweight="bold")
+    _fit_width(figure, shown, room_in)
     if subtitle:
-        shown = header_text(subtitle, round(width * _SUBTITLE_CHARS_PER_IN))
-        figure.text(0.5, 1.0 - _SUBTITLE_FROM_TOP_IN / height, shown, ha="center", va="top", fontsize=10)
+        line = header_text(subtitle, round(width * _SUBTITLE_CHARS_PER_IN))
+        below = figure.text(0.5, 1.0 - _SUBTITLE_FROM_TOP_IN / height, line, ha="center", va="top", fontsize=10)
+        _fit_width(figure, below, room_in)
     return figure
 
 

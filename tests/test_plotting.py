@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import warnings
 import xml.etree.ElementTree as ET
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
@@ -379,6 +380,29 @@ def test_a_huge_description_is_drawn_as_one_line_cut_to_the_page(tmp_path: Path,
     assert plotting.header_text("a  b\n c", 10) == "a b c"  # short: whole, on one line
     assert plotting.header_text("x" * 10, 10) == "x" * 10
     assert plotting.header_text("x" * 11, 10) == "x" * 9 + "\u2026"
+
+
+@pytest.mark.parametrize(
+    ("title", "subtitle"),
+    [("W" * 100, "M" * 140), ("\u6f22" * 100, "\u6f22" * 140)],  # wide letters; glyphs the font lacks (boxes)
+)
+def test_a_title_of_wide_characters_is_cut_to_the_pages_width_as_drawn(title: str, subtitle: str) -> None:
+    """Cut by a count of characters (100 for a title), 100 W or CJK boxes still ran off the 12-inch page."""
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message="Glyph .* missing from font", category=UserWarning)
+        figure = plotting._new_figure(plotting._PAGE_IN, title, subtitle)
+        renderer = figure.canvas.get_renderer()
+        boxes = [text.get_window_extent(renderer) for text in figure.texts]
+    assert [text.get_text()[-1] for text in figure.texts] == ["\u2026", "\u2026"]
+    room = figure.bbox.width - (plotting._LEFT_IN + plotting._RIGHT_IN) * figure.dpi  # the page less its margins
+    for box in boxes:  # centred: within the page, as wide as the room allows and no wider
+        assert 0.0 < box.x0 < box.x1 < figure.bbox.width
+        assert 0.9 * room < box.x1 - box.x0 <= room
+
+
+def test_a_title_that_fits_is_drawn_whole() -> None:
+    figure = plotting._new_figure(plotting._PAGE_IN, "climb: paper model, rk4", "Level trim, then 5 deg nose up")
+    assert [text.get_text() for text in figure.texts] == ["climb: paper model, rk4", "Level trim, then 5 deg nose up"]
 
 
 # --- labels and display units ---
