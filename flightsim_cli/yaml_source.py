@@ -216,6 +216,7 @@ class _BoundedComposer(yaml.composer.Composer):
         self.depth = 0
         self.heights: list[int] = [0]  # the tallest child so far of each collection being composed
         self.anchored: dict[int, tuple[int, int]] = {}  # id of an anchored node: its (size, height)
+        self.duplicates: set[int] = set()  # ids of the key nodes reported as duplicates (:func:`_duplicate`)
 
     def compose_node(self, parent: yaml.Node | None, index: Any) -> yaml.Node:
         """Compose one node as PyYAML does, counting it (or, for an alias, what it names) against the limits."""
@@ -323,7 +324,7 @@ def _construct(loader: yaml.constructor.SafeConstructor, node: yaml.Node, path: 
                 key = str(key)
             child = (*path, key)
             if id(key_node) in own and key in written:
-                _duplicate(document, child, key_node)
+                _duplicate(loader, document, child, key_node)
                 continue
             if id(key_node) in own:
                 written.add(key)
@@ -348,7 +349,7 @@ def _check_merges(
     """
     merges = [(key_node, value_node) for key_node, value_node in node.value if key_node.tag == _MERGE_TAG]
     for key_node, _ in merges[1:]:
-        _duplicate(document, (*path, "<<"), key_node)
+        _duplicate(loader, document, (*path, "<<"), key_node)
     for _, value_node in merges:
         sources = value_node.value if isinstance(value_node, yaml.SequenceNode) else [value_node]
         for source in sources:
@@ -360,12 +361,22 @@ def _check_merges(
                     continue  # checked where that mapping is merged into this one
                 key = str(_scalar(loader, key_node, path, document))
                 if key in seen:
-                    _duplicate(document, (*path, key), key_node)
+                    _duplicate(loader, document, (*path, key), key_node)
                 seen.add(key)
 
 
-def _duplicate(document: Document, field: FieldPath, key_node: yaml.Node) -> None:
-    """Report ``field``'s key, written at ``key_node``, as given twice in one mapping."""
+def _duplicate(
+    loader: yaml.constructor.SafeConstructor, document: Document, field: FieldPath, key_node: yaml.Node
+) -> None:
+    """Report ``field``'s key, written at ``key_node``, as given twice in one mapping: once per key written.
+
+    A mapping written once is built, or merged, wherever an alias names it (``base: &b {...}`` merged by
+    ``initial: {<<: *b}``): its duplicate is reported where it is first met, not again at each place it lands.
+    """
+    reported: set[int] = loader.duplicates  # type: ignore[attr-defined]  # a _BoundedComposer's
+    if id(key_node) in reported:
+        return
+    reported.add(id(key_node))
     document.lines[field] = key_node.start_mark.line + 1
     document.error(field, "duplicate key (it is already given above)")
 

@@ -733,6 +733,27 @@ def test_a_key_written_beside_a_merge_key_overrides_the_merged_one(write_scenari
 
 
 @pytest.mark.parametrize(
+    ("script", "line", "field"),
+    [
+        ("    - &c {at: 1 s, at: 2 s}\n    - {<<: *c}\n", 15, "controls.script[0].at"),  # built, then merged
+        ("    - {<<: &c {at: 1 s, at: 2 s}}\n    - {<<: *c}\n", 15, "controls.script[0].at"),  # merged twice
+        ("    - &c {at: 1 s, at: 2 s}\n    - *c\n", 15, "controls.script[0].at"),  # built twice
+    ],
+    ids=["anchored and merged", "merged where anchored, and again", "anchored and aliased"],
+)
+def test_a_duplicate_key_in_a_mapping_met_twice_is_reported_once(
+    write_scenario: WriteScenario, script: str, line: int, field: str
+) -> None:
+    """The mapping is written once, with one duplicate: it was reported again at every place it lands."""
+    path = write_scenario(MINIMAL_SCENARIO + "controls:\n  script:\n" + script)
+    with pytest.raises(InputFileError) as caught:
+        load_scenario(path)
+    assert [str(error) for error in caught.value.errors] == [
+        f"{path}:{line}: {field}: duplicate key (it is already given above)"
+    ]
+
+
+@pytest.mark.parametrize(
     ("dt", "outputs", "rate_hz"),
     [
         ("0.01 s", "", 20.0),
