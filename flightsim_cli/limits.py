@@ -130,17 +130,22 @@ def format_count(count: float, digits: int = 3) -> str:
     return f"{int(count):,}" if count == int(count) else f"{count:,}"
 
 
+def digits_apart(value: float, limit: float, shown: Callable[[float, int], str], least: int = 3) -> int:
+    """The fewest significant figures at which ``shown`` writes ``value`` and ``limit`` differently.
+
+    From ``least`` up to a float's 17; 17 where none does (they are the same number).
+    """
+    return next((digits for digits in range(least, 17) if shown(value, digits) != shown(limit, digits)), 17)
+
+
 def figures_apart(value: float, limit: float, shown: Callable[[float, int], str]) -> tuple[str, str]:
     """``value`` and the ``limit`` it passes as ``shown`` writes them, 3 significant figures or more.
 
-    More figures, up to a float's 17, where 3 would write both the same: a message never reads ``about 500 MB
-    of memory, more than the limit 500 MB``.
+    More figures, up to a float's 17, where 3 would write both the same (:func:`digits_apart`): a message never
+    reads ``about 500 MB of memory, more than the limit 500 MB``.
     """
-    for digits in range(3, 18):
-        texts = shown(value, digits), shown(limit, digits)
-        if texts[0] != texts[1]:
-            break
-    return texts
+    digits = digits_apart(value, limit, shown)
+    return shown(value, digits), shown(limit, digits)
 
 
 def too_much(what: str, limit: str, option: str) -> str:

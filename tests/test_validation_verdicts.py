@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
 
 import numpy as np
 import pytest
@@ -18,7 +19,7 @@ from flightsim_cli.core.trajectory import COLUMN_NAMES, Trajectory
 from flightsim_cli.validation.cases import JSBSIM_FLIGHT, RegressionBands, Tolerance
 from flightsim_cli.validation.figures import figures_for
 from flightsim_cli.validation.reference import Reference
-from flightsim_cli.validation.runner import FlightResult, fidelity_checks, regression_checks
+from flightsim_cli.validation.runner import Check, FlightResult, fidelity_checks, regression_checks
 from tests.test_validation_cases import GOOD, load_case, write
 
 EMPTY = Trajectory({name: np.zeros(1) for name in COLUMN_NAMES})
@@ -101,3 +102,52 @@ def test_regression_of_an_unmeasured_figure_passes_only_against_an_unmeasured_re
     changed = regression_checks(case, [flight("point_mass", {"climb_rate": 4.5})], reference)
     assert next(c for c in same if c.figure == "climb_rate").passed
     assert not next(c for c in changed if c.figure == "climb_rate").passed
+
+
+READ_BESIDE_BAND = {  # name: (figure, tolerance, the target in SI, how the line writes the difference and band)
+    "relative": (
+        "climb_rate",
+        Tolerance(relative=0.05),
+        4.5,
+        r"\((?P<figure>[-+][0-9.e+-]+)%\), allowed (?P<band>[0-9.e+-]+)% -> (?P<verdict>within|OUTSIDE)$",
+    ),
+    "absolute": (
+        "flight_path_angle",
+        Tolerance(absolute=math.radians(0.5)),
+        math.radians(6.5),
+        r"difference (?P<figure>[-0-9.e+]+) deg \([^)]*\), allowed (?P<band>[0-9.e+-]+) deg -> "
+        r"(?P<verdict>within|OUTSIDE)$",
+    ),
+}
+NEAR_THE_EDGE = (-1.0000001, -0.9999999, 0.9999999, 1.0000001, 1.0 + 1e-12, 1.0 - 1e-12)  # in bands
+
+
+@pytest.mark.parametrize("limit", list(READ_BESIDE_BAND))
+@pytest.mark.parametrize("factor", NEAR_THE_EDGE)
+def test_a_verdict_line_reads_a_figure_near_its_band_on_the_side_it_is(limit: str, factor: float) -> None:
+    figure, tolerance, target, pattern = READ_BESIDE_BAND[limit]
+    value = target + factor * recomputed_band(tolerance, target)
+    within = abs(value - target) <= recomputed_band(tolerance, target)
+    line = Check("fidelity", "point_mass", figure, value, target, tolerance, within).describe()
+    shown = re.search(pattern, line)
+    assert shown is not None, line
+    assert shown["verdict"] == ("within" if within else "OUTSIDE")
+    # as read: a figure past its band reads larger than it, one inside reads no larger (never equal to it)
+    assert (abs(float(shown["figure"])) > float(shown["band"])) == (not within), line
+    assert abs(float(shown["figure"])) != float(shown["band"]), line
+
+
+def test_a_figure_just_past_a_relative_band_reads_past_it() -> None:
+    tolerance = Tolerance(relative=0.05)
+    line = Check("fidelity", "point_mass", "climb_rate", 4.5 * 1.0500001, 4.5, tolerance, False).describe()
+    assert line == (
+        "fidelity point_mass climb_rate: 930.118 ft/min against JSBSim 885.827 ft/min, difference 44.2914 ft/min "
+        "(+5.00001%), allowed 5% -> OUTSIDE"
+    )
+
+
+def test_a_figure_well_away_from_its_band_keeps_its_usual_figures() -> None:
+    tolerance = Tolerance(absolute=math.radians(0.5))
+    target = math.radians(6.5)
+    line = Check("fidelity", "point_mass", "flight_path_angle", target + math.radians(0.75), target, tolerance, False)
+    assert line.describe().endswith("difference 0.75 deg (+11.5%), allowed 0.5 deg -> OUTSIDE")

@@ -148,13 +148,16 @@ class Tolerance:
         """The allowed |difference| around ``target`` (SI)."""
         return self.absolute + self.relative * abs(target) if math.isfinite(target) else self.absolute
 
-    def describe(self, spec: FigureSpec) -> str:
-        """``0.5 deg``, ``5%`` or ``0.5 deg + 5%``, in the figure's display unit."""
+    def describe(self, spec: FigureSpec, absolute_digits: int = 4, relative_digits: int = 4) -> str:
+        """``0.5 deg``, ``5%`` or ``0.5 deg + 5%``, in the figure's display unit.
+
+        Each part at 4 significant figures, or at ``absolute_digits`` and ``relative_digits``.
+        """
         parts = []
         if self.absolute or not self.relative:
-            parts.append(f"{spec.to_display(self.absolute):.4g} {spec.display_unit}")
+            parts.append(f"{spec.to_display(self.absolute):.{absolute_digits}g} {spec.display_unit}")
         if self.relative:
-            parts.append(f"{100.0 * self.relative:.4g}%")
+            parts.append(f"{100.0 * self.relative:.{relative_digits}g}%")
         return " + ".join(parts)
 
 

@@ -40,7 +40,7 @@ from flightsim_cli.core.atmosphere import StandardAtmosphere, calibrated_airspee
 from flightsim_cli.core.holds import HoldError
 from flightsim_cli.core.simulation import SimulationDivergedError
 from flightsim_cli.core.trajectory import Trajectory
-from flightsim_cli.limits import DEFAULT_LIMITS, Limits
+from flightsim_cli.limits import DEFAULT_LIMITS, Limits, digits_apart
 from flightsim_cli.validation.calibration import CalibrationError
 from flightsim_cli.validation.cases import JSBSIM_FLIGHT, Case, CaseFile, Tolerance, load_case_file
 from flightsim_cli.validation.figures import FIGURES, FlightExtras, difference_figures, figures_for, flight_figures
@@ -129,25 +129,71 @@ class Check:
         return self.value - self.target
 
     def describe(self) -> str:
-        """One line: what was checked, the values in display units, the band and the outcome."""
+        """One line: what was checked, the values in display units, the band and the outcome.
+
+        The difference (6 significant figures, its percentage 3) and the band (4) are given more figures where
+        the difference would read equal to the band, or on its other side, when it is not: a figure just past
+        its band never reads ``+5%, allowed 5% -> OUTSIDE``.
+        """
         spec = FIGURES[self.figure]
         target = "reference" if self.kind == "regression" else "JSBSim"
         if self.note:
             return f"{self.kind} {self.flight} {self.figure}: {self.note}"
         unit = spec.display_unit
+        difference = spec.to_display(self.difference)
+        difference_digits, absolute_digits = 6, 4
+        relative_digits, band_relative_digits = 3, 4
+        if not self.tolerance.relative:  # the band is its absolute part alone
+            band = spec.to_display(self.tolerance.absolute)
+            difference_digits, absolute_digits = _digits_beside(difference, band, difference_digits, absolute_digits)
         relative = ""
         if spec.relative and not spec.comparison and math.isfinite(self.difference) and self.target != 0.0:
-            relative = f" ({100.0 * self.difference / abs(self.target):+.3g}%)"
+            percentage = 100.0 * self.difference / abs(self.target)
+            if not self.tolerance.absolute:  # the band is its relative part alone
+                band = 100.0 * self.tolerance.relative
+                relative_digits, band_relative_digits = _digits_beside(
+                    percentage, band, relative_digits, band_relative_digits
+                )
+            relative = f" ({percentage:+.{relative_digits}g}%)"
+        allowed = self.tolerance.describe(spec, absolute_digits, band_relative_digits)
         return (
             f"{self.kind} {self.flight} {self.figure}: {_shown(spec.to_display(self.value))} {unit} against "
             f"{target} {_shown(spec.to_display(self.target))} {unit}, difference "
-            f"{_shown(spec.to_display(self.difference))} {unit}{relative}, allowed {self.tolerance.describe(spec)}"
+            f"{_shown(difference, difference_digits)} {unit}{relative}, allowed {allowed}"
             f" -> {'within' if self.passed else 'OUTSIDE'}"
         )
 
 
-def _shown(value: float) -> str:
-    return f"{value:.6g}" if math.isfinite(value) else "n/a"
+def _shown(value: float, digits: int = 6) -> str:
+    """``value`` at ``digits`` significant figures, ``n/a`` where it is not finite (a figure not measured)."""
+    return _figures(value, digits) if math.isfinite(value) else "n/a"
+
+
+def _figures(value: float, digits: int) -> str:
+    """``value`` at ``digits`` significant figures."""
+    return f"{value:.{digits}g}"
+
+
+def _side(value: float, limit: float) -> int:
+    """1 where ``value`` is above ``limit``, -1 below it, 0 equal."""
+    return (value > limit) - (value < limit)
+
+
+def _digits_beside(figure: float, band: float, figure_digits: int, band_digits: int) -> tuple[int, int]:
+    """The significant figures to write ``figure`` (signed) and the ``band`` its size is checked against.
+
+    ``figure_digits`` and ``band_digits``, unless the figure would then read equal to the band, or on its other
+    side, when it is not: then as many for both as tell them apart (:func:`~flightsim_cli.limits.digits_apart`),
+    and at least the larger of the two.
+    """
+    size = abs(figure)
+    if not (math.isfinite(size) and math.isfinite(band)):
+        return figure_digits, band_digits
+    read = float(_figures(size, figure_digits)), float(_figures(band, band_digits))
+    if _side(*read) == _side(size, band):
+        return figure_digits, band_digits
+    digits = digits_apart(size, band, _figures, least=max(figure_digits, band_digits))
+    return digits, digits
 
 
 @dataclass(frozen=True)
