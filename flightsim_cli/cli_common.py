@@ -331,7 +331,7 @@ class Size(click.ParamType):
     name = "SIZE"
 
     def convert(self, value: Any, param: click.Parameter | None, ctx: click.Context | None) -> float:
-        """The size in bytes."""
+        """The size in bytes, finite and positive."""
         if isinstance(value, int | float):
             return float(value)
         match = _SIZE.fullmatch(str(value))
@@ -339,6 +339,8 @@ class Size(click.ParamType):
         if match is None or factor is None:
             self.fail(f"{value!r} is not a size (e.g. 400MB, 2GB, 1.5GiB)", param, ctx)
         size = float(match["number"]) * factor
+        if math.isinf(size):  # 1e400MB, or 1e300TB past the largest float: not taken as no limit
+            self.fail(f"{value!r} is not a finite size (e.g. 400MB, 2GB, 1.5GiB)", param, ctx)
         if not size > 0:
             self.fail(f"{value!r} must be a positive size", param, ctx)
         return size

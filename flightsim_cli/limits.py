@@ -20,6 +20,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from decimal import Decimal
 
 KB = 1_000  # bytes: sizes are SI, as the messages print them
 MB = 1_000_000
@@ -111,12 +112,29 @@ DEFAULT_LIMITS = Limits()
 EXACT_COUNT = 2.0**53  # floats hold every whole number up to this, and a count beyond it only roughly
 
 
+_BYTE_UNITS = (("TB", 1e12), ("GB", 1e9), ("MB", 1e6), ("kB", 1e3))  # the SI units sizes are written in
+
+
+def _byte_unit(size: float) -> tuple[str, float]:
+    """The largest SI unit that fits ``size`` (bytes) and its factor: ``("MB", 1e6)``; bytes below 1 kB."""
+    return next(((unit, factor) for unit, factor in _BYTE_UNITS if size >= factor), ("B", 1.0))
+
+
 def format_bytes(size: float, digits: int = 3) -> str:
     """``412 MB``, ``3.6 GB``, ``850 B``: ``digits`` significant figures in the largest SI unit that fits."""
-    for unit, factor in (("TB", 1e12), ("GB", 1e9), ("MB", 1e6), ("kB", 1e3)):
-        if size >= factor:
-            return f"{size / factor:.{digits}g} {unit}"
-    return f"{size:.{digits}g} B"
+    unit, factor = _byte_unit(size)
+    return f"{size / factor:.{digits}g} {unit}"
+
+
+def size_digits(size: float) -> int:
+    """The significant figures that :func:`format_bytes` writes ``size`` with in full, 3 at least.
+
+    ``352.5 MB`` needs 4, ``1.610612736 GB`` (1.5 GiB) 10, ``500 MB`` 3: a limit is written as it was given.
+    """
+    number = size / _byte_unit(size)[1]
+    if not math.isfinite(number) or number == 0.0:
+        return 3
+    return max(3, len(Decimal(repr(number)).normalize().as_tuple().digits))  # repr: the shortest that reads back
 
 
 def format_count(count: float, digits: int = 3) -> str:
@@ -138,13 +156,13 @@ def digits_apart(value: float, limit: float, shown: Callable[[float, int], str],
     return next((digits for digits in range(least, 17) if shown(value, digits) != shown(limit, digits)), 17)
 
 
-def figures_apart(value: float, limit: float, shown: Callable[[float, int], str]) -> tuple[str, str]:
-    """``value`` and the ``limit`` it passes as ``shown`` writes them, 3 significant figures or more.
+def figures_apart(value: float, limit: float, shown: Callable[[float, int], str], least: int = 3) -> tuple[str, str]:
+    """``value`` and the ``limit`` it passes as ``shown`` writes them, ``least`` significant figures or more.
 
-    More figures, up to a float's 17, where 3 would write both the same (:func:`digits_apart`): a message never
-    reads ``about 500 MB of memory, more than the limit 500 MB``.
+    More figures, up to a float's 17, where ``least`` would write both the same (:func:`digits_apart`): a
+    message never reads ``about 500 MB of memory, more than the limit 500 MB``.
     """
-    digits = digits_apart(value, limit, shown)
+    digits = digits_apart(value, limit, shown, least)
     return shown(value, digits), shown(limit, digits)
 
 
@@ -160,8 +178,12 @@ def too_many(what: Callable[[str], str], count: float, limit: float, option: str
 
 
 def too_large(what: Callable[[str], str], size: float, limit: float) -> str:
-    """:func:`too_much` of ``what(size)`` past the memory ``limit``, both in bytes (:func:`format_bytes`)."""
-    size_text, limit_text = figures_apart(size, limit, format_bytes)
+    """:func:`too_much` of ``what(size)`` past the memory ``limit``, both in bytes (:func:`format_bytes`).
+
+    Both with the figures the limit is written with in full (:func:`size_digits`): ``--max-memory 352.5MB`` is
+    ``the limit 352.5 MB``, not 352 MB.
+    """
+    size_text, limit_text = figures_apart(size, limit, format_bytes, size_digits(limit))
     return too_much(what(size_text), limit_text, OPTION_NAMES["max_memory_bytes"])
 
 

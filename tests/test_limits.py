@@ -179,6 +179,36 @@ def test_every_limit_message_writes_the_limit_exactly() -> None:
     assert figures_apart(500.4 * MB, 500 * MB, format_bytes) == ("500.4 MB", "500 MB")
 
 
+def test_a_memory_limit_is_written_with_all_its_figures() -> None:
+    # it read "about 417 MB of memory, more than the limit 352 MB": the limit given was 352.5 MB
+    assert read_message([337_000], Limits(max_memory_bytes=352.5 * MB)) == (
+        "reading 3.37e+05 logged samples would need about 417 MB of memory, more than the limit 352.5 MB (--max-memory)"
+    )
+    # 1.5 GiB in full; the estimate as many figures, so that the two read on the sides they are
+    assert read_message([2_000_000], Limits(max_memory_bytes=1.5 * 2**30)) == (
+        "reading 2e+06 logged samples would need about 2.08 GB of memory, more than the limit 1.610612736 GB "
+        "(--max-memory)"
+    )
+
+
+def test_max_memory_given_with_a_fraction_of_a_megabyte_is_named_so() -> None:
+    result = invoke("check", SCENARIOS / "climb.yaml", "--max-memory", "350.5MB")
+    assert result.exit_code == 2, describe(result)
+    assert "of memory, more than the limit 350.5 MB (--max-memory)" in result.stderr
+    assert "Traceback" not in result.stderr
+
+
+@pytest.mark.parametrize("size", ["1e400MB", "1e300TB", "1e309"])
+def test_an_infinite_max_memory_is_refused_as_a_nan_one_is(size: str) -> None:
+    result = invoke("check", SCENARIOS / "climb.yaml", "--max-memory", size)
+    assert result.exit_code == 2, describe(result)
+    assert result.stdout == ""
+    assert f"Error: Invalid value for '--max-memory': '{size}' is not a finite size (e.g. 400MB, 2GB, 1.5GiB)" in (
+        result.stderr
+    )
+    assert "Traceback" not in result.stderr
+
+
 @pytest.mark.parametrize("command", ["run", "check"])
 @pytest.mark.parametrize("name", list(HOSTILE_SCENARIOS))
 def test_a_hostile_scenario_is_refused_naming_the_figure_and_the_limit(
