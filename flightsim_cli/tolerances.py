@@ -214,8 +214,8 @@ def parse_absolute(value: object, target: Field) -> float:
     Raises ``ValueError`` (a :class:`~flightsim_cli.units.UnitError`) for anything else or a negative value.
     """
     if isinstance(value, str) and _is_number(value):
-        value = float(value)
-    if isinstance(value, str):
+        number = float(value)
+    elif isinstance(value, str):
         number = parse_quantity(value, target.quantity) * target.per_si
     elif isinstance(value, bool) or not isinstance(value, int | float):
         raise UnitError(f"expected a number or a string with a unit, got {describe_value(value)}")
@@ -234,11 +234,10 @@ def parse_relative(value: object) -> float:
     A number written before ``%`` is read as a number, so that ``"nan%"`` is refused as ``nan`` is.
     """
     if isinstance(value, str) and _is_number(value):
-        value = float(value)
+        return non_negative_tolerance(float(value), value, "")
     percentage = _percentage(value)
     if percentage is not None:
-        shown = value if math.isfinite(percentage) else percentage  # 'nan%' is named nan, as a plain nan is
-        return non_negative_tolerance(percentage, shown, "%") / 100.0
+        return non_negative_tolerance(percentage, value, "%") / 100.0
     return non_negative_tolerance(parse_quantity(value, "dimensionless"), value, "")
 
 
@@ -259,17 +258,28 @@ def _is_number(text: str) -> bool:
 
 
 def non_negative_tolerance(number: float, given: object, unit: str) -> float:
-    """``number``, read from ``given`` (``unit`` its unit as shown), if it is finite and not negative.
+    """``number``, read from ``given`` as written (``unit`` its unit as shown), if it is finite and not negative.
 
-    Raises :class:`~flightsim_cli.units.UnitError`: ``nan is not a finite number``, ``a tolerance must not be
-    negative, got -1 m``. Every tolerance flightsim reads passes here (compare's, and validation case files').
+    Raises :class:`~flightsim_cli.units.UnitError`: ``nan is not a finite number``, ``'1e400%' is not a finite
+    number``, ``a tolerance must not be negative, got -1 m`` (``got '-1%'``). Every tolerance flightsim reads
+    passes here (compare's, and validation case files').
     """
     if not math.isfinite(number):
-        raise UnitError(f"{given!r} is not a finite number")
+        raise UnitError(f"{_named(given, number)!r} is not a finite number")
     if number < 0.0:
-        shown = repr(given) if isinstance(given, str) else f"{number:g}{unit}"
+        shown = repr(given) if isinstance(given, str) and not _is_number(given) else f"{number:g}{unit}"
         raise UnitError(f"a tolerance must not be negative, got {shown}")
     return number
+
+
+def _named(given: object, number: float) -> object:
+    """What a message names a tolerance that is not finite by, read from ``given`` as ``number``.
+
+    ``given`` where it was written with digits that overflow a float (``'1e400%'``, ``'1e400'``), else the
+    number (``'nan%'`` is nan, ``'inf %'`` inf, as plain ones are).
+    """
+    overflowed = isinstance(given, str) and math.isinf(number) and any(c.isdigit() for c in given)
+    return given if overflowed else number
 
 
 # --- the command line ---

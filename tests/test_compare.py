@@ -1002,6 +1002,11 @@ def test_tolerance_values_and_units() -> None:
         ("altitude_m=-1", "--tolerance 'altitude_m=-1': a tolerance must not be negative, got -1 m"),
         ("altitude_m=5 kg", "--tolerance 'altitude_m=5 kg': '5 kg' is not a length (expected a unit convertible to m"),
         ("altitude_m=1,-0.1", "--tolerance 'altitude_m=1,-0.1': a tolerance must not be negative, got -0.1"),
+        # a number past the largest float is named as written, not as the inf it became
+        ("altitude_m=,1e400%", "--tolerance 'altitude_m=,1e400%': '1e400%' is not a finite number\n"),
+        ("altitude_m=,1e400", "--tolerance 'altitude_m=,1e400': '1e400' is not a finite number\n"),
+        ("altitude_m=1e400", "--tolerance 'altitude_m=1e400': '1e400' is not a finite number\n"),
+        ("altitude_m=,inf%", "--tolerance 'altitude_m=,inf%': inf is not a finite number\n"),
     ],
 )
 def test_bad_tolerance_options(shipped_logs: dict[str, Path], option: str, message: str) -> None:
@@ -1026,6 +1031,8 @@ def test_bad_tolerance_options(shipped_logs: dict[str, Path], option: str, messa
         ("default:\n  rel: nan\n", ["2: default.rel: nan is not a finite number"]),
         ("default:\n  rel: nan%\n", ["2: default.rel: nan is not a finite number"]),  # as a validation case says
         ("default:\n  rel: inf %\n", ["2: default.rel: inf is not a finite number"]),
+        ("default:\n  rel: 1e400%\n", ["2: default.rel: '1e400%' is not a finite number"]),
+        ("altitude_m: 1e400\n", ["1: altitude_m: '1e400' is not a finite number"]),
         ("default:\n  rel: -1%\n", ["2: default.rel: a tolerance must not be negative, got '-1%'"]),
         ("- altitude_m\n", ["1: a tolerance file must be a YAML mapping of fields, not a list"]),
         ("altitude_m: [\n", [":2: invalid YAML"]),

@@ -251,7 +251,13 @@ BAD_CASES = [
     # infinite one is refused, not dropped (a limit missing) nor kept (every check OUTSIDE, or none).
     *[
         (f"{written} {where}", GOOD + text.format(written), f"13: {field}: {shown} is not a finite number")
-        for written, shown in [("nan%", "nan"), ("inf%", "inf"), ("-inf %", "-inf"), ("1e400%", "inf"), (".nan", "nan")]
+        for written, shown in [
+            ("nan%", "nan"),
+            ("inf%", "inf"),
+            ("-inf %", "-inf"),
+            ("1e400%", "'1e400%'"),
+            (".nan", "nan"),
+        ]
         for where, text, field in [
             ("regression default", "regression:\n  default: {{relative: {}}}\n", "regression.default.relative"),
             (
