@@ -318,9 +318,7 @@ def _construct(loader: yaml.constructor.SafeConstructor, node: yaml.Node, path: 
         mapping: dict[Any, Any] = {}
         written: set[str] = set()
         for key_node, value_node in node.value:
-            key = _scalar(loader, key_node, path, document)
-            if not isinstance(key, str):
-                key = str(key)
+            key = _key(loader, key_node, path, document)
             child = (*path, key)
             if id(key_node) in own and key in written:
                 _duplicate(document, child, key_node)
@@ -336,6 +334,7 @@ def _construct(loader: yaml.constructor.SafeConstructor, node: yaml.Node, path: 
 
 
 _MERGE_TAG = "tag:yaml.org,2002:merge"
+_NULL_TAG = "tag:yaml.org,2002:null"
 
 
 def _check_merges(
@@ -358,10 +357,21 @@ def _check_merges(
             for key_node, _ in source.value:
                 if key_node.tag == _MERGE_TAG:
                     continue  # checked where that mapping is merged into this one
-                key = str(_scalar(loader, key_node, path, document))
+                key = _key(loader, key_node, path, document)
                 if key in seen:
                     _duplicate(document, (*path, key), key_node)
                 seen.add(key)
+
+
+def _key(loader: yaml.constructor.SafeConstructor, key_node: yaml.Node, path: FieldPath, document: Document) -> str:
+    """A mapping's key as text, as fields are named: a string as it is, a null key (``null:``, ``~:``) ``null``.
+
+    Other scalars as Python writes them (``1.5``); ``str(None)`` would name a null key ``None``.
+    """
+    key = _scalar(loader, key_node, path, document)
+    if key is None and key_node.tag == _NULL_TAG:
+        return "null"
+    return key if isinstance(key, str) else str(key)
 
 
 def _duplicate(document: Document, field: FieldPath, key_node: yaml.Node) -> None:

@@ -14,7 +14,7 @@ from flightsim_cli.core.controls import KeyPress, KeyRelease, RampThrust, SetPit
 from flightsim_cli.core.gravity import ConstantGravity, NormalGravity
 from flightsim_cli.scenario import load_scenario
 from flightsim_cli.yaml_source import InputFileError
-from tests.conftest import MINIMAL_SCENARIO, SCENARIOS
+from tests.conftest import MINIMAL_SCENARIO, SCENARIOS, describe, invoke
 
 WriteScenario = Callable[..., Path]
 POINT_MASS_SCENARIO = MINIMAL_SCENARIO.replace(
@@ -386,6 +386,29 @@ BAD_SCENARIOS: list[tuple[str, str, str]] = [
         "13: outputs.log_rate: must be at most 1/dt = 100 Hz, got 500 Hz",
     ),
     ("duplicate key", MINIMAL_SCENARIO + "duration: 5 s\n", "13: duration: duplicate key (it is already given above)"),
+    # a null key is named as YAML writes it, null (it read outputs.None)
+    (
+        "a null key in a section",
+        MINIMAL_SCENARIO + "outputs: {null: 1}\n",
+        "13: outputs.null: unknown field; expected one of: log, plot, plot_format, log_rate",
+    ),
+    (
+        "a null key at the top",
+        MINIMAL_SCENARIO + "null: 3\n",
+        "13: null: unknown field; expected one of: name, description, duration, dt, integrator, model, world, "
+        "aircraft, initial, controls, outputs",
+    ),
+    (
+        "a null key written ~",
+        MINIMAL_SCENARIO + "outputs: {~: 1}\n",
+        "13: outputs.null: unknown field; expected one of: log, plot, plot_format, log_rate",
+    ),
+    ("a null key twice", MINIMAL_SCENARIO + "null: 1\n~: 2\n", "14: null: duplicate key (it is already given above)"),
+    (
+        "a null key twice in a mapping merged in",
+        MINIMAL_SCENARIO + "outputs:\n  <<: {null: 1, ~: 2}\n",
+        "14: outputs.null: duplicate key (it is already given above)",
+    ),
     (
         "two merge keys in one mapping",  # the first was dropped without a word
         MINIMAL_SCENARIO
@@ -626,6 +649,16 @@ def test_bad_scenario_message(case: str, text: str, message: str, write_scenario
         load_scenario(path)
     lines = str(caught.value).splitlines()
     assert f"{path}:{message}" in lines, f"{case}: got {lines}"
+
+
+def test_check_names_a_null_key_null(write_scenario: WriteScenario) -> None:
+    path = write_scenario(MINIMAL_SCENARIO + "outputs: {null: 1}\n")
+    result = invoke("check", path)
+    assert result.exit_code == 2, describe(result)
+    assert result.stdout == ""
+    assert result.stderr == (
+        f"{path}:13: outputs.null: unknown field; expected one of: log, plot, plot_format, log_rate\n"
+    )
 
 
 POINT_MASS_C172 = "duration: 10 s\nmodel: point-mass\naircraft: c172p\ninitial: {altitude: 500 ft, speed: 95 kt}\n"
