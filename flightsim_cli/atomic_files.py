@@ -50,6 +50,33 @@ _PID_DIGITS = 10  # the most a process id takes in a temporary's name (Linux's p
 Kind = Literal["replace", "stream", "in_place"]
 
 
+STANDARD_OUTPUT_NAME = "the standard output"  # how messages name an output given as '-'
+
+
+class StandardOutputPath(type(Path())):  # type: ignore[misc]  # PosixPath: the concrete Path of this system
+    """An output given as ``-``: the system opens ``/dev/stdout``; messages name it ``the standard output``.
+
+    ``os.fspath()`` is ``/dev/stdout``, so that it is looked at and written as that stream; ``str()``, what every
+    message, table and error's file name shows, is :data:`STANDARD_OUTPUT_NAME` (the user wrote no path). It is
+    used whole: a stream has no folder, and no figure is put beside it (such outputs must be regular files).
+    """
+
+    def __str__(self) -> str:
+        """``the standard output``."""
+        return STANDARD_OUTPUT_NAME
+
+    def __fspath__(self) -> str:
+        """``/dev/stdout``, the path the system opens."""
+        return super().__str__()
+
+    def __repr__(self) -> str:
+        """``StandardOutputPath('/dev/stdout')``."""
+        return f"{type(self).__name__}({os.fspath(self)!r})"
+
+
+STANDARD_OUTPUT = StandardOutputPath("/dev/stdout")  # what an output file given as '-' is
+
+
 class RefusedOutputError(OSError):
     """A destination flightsim does not write: a folder, a block device, a socket (``strerror`` says which)."""
 
@@ -210,10 +237,13 @@ def write_failure(error: OSError, what: str, path: Path | None = None) -> str:
     """The one line that says an output was not written: ``cannot write WHAT PATH: REASON``.
 
     ``what`` names the output (``the summary``; empty for a file named by its path alone); the path is the
-    one the error names (this module's errors name the destination), else ``path``; the reason is the
+    one the error names (this module's errors name the destination), else ``path``; an output given as ``-``
+    is ``to the standard output`` (``cannot write the summary to the standard output: ...``); the reason is the
     system's words (``No space left on device``), not Python's ``[Errno 28]``.
     """
     where = error.filename if error.filename is not None else path
+    if where is not None and str(where) == STANDARD_OUTPUT_NAME:  # '-': "the summary to the standard output"
+        where = f"to {STANDARD_OUTPUT_NAME}"
     named = " ".join(str(part) for part in (what, where) if part not in (None, ""))
     return f"cannot write {named}: {error.strerror or error}"
 
@@ -421,8 +451,8 @@ def _to_stream(path: Path) -> Iterator[IO[bytes]]:
     if descriptor is None:  # it was changed since it was looked at
         raise RefusedOutputError(errno.EINVAL, "changed while it was being opened; not written", str(path))
     if descriptor in CLOSED_AT_START:  # /dev/null stands in for it (flightsim_cli.process)
-        name = "output" if descriptor == 1 else "error"
-        raise OSError(errno.EBADF, f"the standard {name} is closed", str(path))
+        stream = f"the standard {'output' if descriptor == 1 else 'error'}"
+        raise OSError(errno.EBADF, f"{'it' if str(path) == stream else stream} is closed", str(path))
     for printed in (sys.stdout, sys.stderr, sys.__stdout__, sys.__stderr__):
         with contextlib.suppress(AttributeError, OSError, ValueError):
             printed.flush()  # type: ignore[union-attr]

@@ -18,7 +18,7 @@ from typing import Any, Literal, NoReturn, Protocol, TypeVar, cast
 
 import click
 
-from flightsim_cli.atomic_files import destination_kind, is_standard_output, output_problem
+from flightsim_cli.atomic_files import STANDARD_OUTPUT, destination_kind, is_standard_output, output_problem
 from flightsim_cli.file_names import one_line, same_file_key
 from flightsim_cli.limits import (
     MAX_CASES,
@@ -38,7 +38,6 @@ EXIT_INTERRUPTED = 130  # 128 + SIGINT (SIGTERM's 143: flightsim_cli.interruptio
 
 
 PathKind = Literal["input", "folder", "output"]
-STANDARD_OUTPUT = Path("/dev/stdout")  # what an output file given as '-' is
 
 
 class PathParameter(click.Path):
@@ -47,7 +46,8 @@ class PathParameter(click.Path):
     click makes ``Path("")`` of an empty value, which is ``.``: ``-o ""`` wrote into the current folder, and
     ``plot ""`` read a folder named ``.``. An empty value names nothing, so it is bad input (click's usage
     error, exit 2), whatever the option; the current folder is ``.``. ``-`` is the standard output for an
-    output file (``--json -``), as it is for most tools; for an input or a folder, which cannot be a
+    output file (``--json -``), as it is for most tools (:data:`~flightsim_cli.atomic_files.STANDARD_OUTPUT`,
+    which messages name ``the standard output``); for an input or a folder, which cannot be a
     standard stream, it is a usage error (it made a file or folder named ``-``): ``./-`` names such a file.
     """
 

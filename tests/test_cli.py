@@ -498,6 +498,16 @@ def test_an_output_on_the_standard_output_is_alone_there(tmp_path: Path, command
     assert result.stderr  # the table or summary, on stderr
 
 
+def test_a_dash_given_for_two_outputs_is_named_the_standard_output() -> None:
+    """``--json - --junit -`` was refused as ``/dev/stdout: is given for two outputs``."""
+    log = SCENARIOS / "baselines" / "level.mcap"
+    result = invoke("compare", log, log, "--json", "-", "--junit", "-")
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr == (
+        "error: the standard output: is given for two outputs: the second would replace the first; give each its own\n"
+    )
+
+
 def test_a_dash_for_an_output_file_is_the_standard_output(tmp_path: Path) -> None:
     """``--summary-json -`` wrote a file named '-' in the current folder."""
     command = ["run", str(SCENARIOS / "level.yaml"), "-o", str(tmp_path), "--no-plot", "-q", "--summary-json", "-"]

@@ -133,6 +133,14 @@ def test_a_link_to_a_closed_standard_output_is_not_replaced(tmp_path: Path) -> N
     assert read_log(out / "level.mcap").trajectory.time_s[-1] == 120.0
 
 
+def test_a_dash_output_on_a_closed_standard_output_is_named_as_it(tmp_path: Path) -> None:
+    """``-o - >&-`` said ``cannot write /dev/stdout: the standard output is closed``."""
+    exported = closed(1, "export", REPO / "scenarios" / "baselines" / "level.mcap", "--to", "csv", "-o", "-")
+    assert (exported.returncode, exported.stderr) == (1, "error: cannot write to the standard output: it is closed\n")
+    ran = closed(1, "run", REPO / "scenarios" / "level.yaml", "-o", tmp_path, "-q", "--no-plot", "--summary-json", "-")
+    assert (ran.returncode, ran.stderr) == (1, "error: cannot write the summary to the standard output: it is closed\n")
+
+
 def test_with_the_standard_error_closed_bad_input_still_exits_2(tmp_path: Path) -> None:
     assert closed(2, "check", tmp_path / "missing.yaml").returncode == 2
     assert closed(2, "check", REPO / "scenarios" / "level.yaml").returncode == 0
@@ -219,6 +227,6 @@ def test_an_output_file_on_a_pipe_its_reader_closed_is_quiet_and_the_command_goe
         )  # fmt: skip
     finally:
         os.close(writer)
-    assert (done.returncode, done.stderr) == (0, "csv: /dev/stdout\n")
+    assert (done.returncode, done.stderr) == (0, "csv: the standard output\n")
     assert (run.returncode, run.stderr) == (0, "")
     assert (tmp_path / "level.mcap").exists()  # the run's other outputs are written

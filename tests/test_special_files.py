@@ -408,3 +408,38 @@ def test_an_output_that_cannot_be_written_stops_the_runs_keeping_the_summary_of_
     )
     assert [run["scenario"] for run in json.loads((tmp_path / "s.json").read_text())["runs"]] == ["a"]
     assert sorted(p.name for p in out.iterdir()) == ["a.mcap", "a.png", "b.mcap", "b.png"]
+
+
+# --- '-', the standard output: messages name it so, as the user wrote no path ---
+
+
+def export_args(i: Inputs) -> list[str | Path]:
+    return ["export", i.log(), "--to", "csv", "-o", "{target}"]
+
+
+DASH_OUTPUTS = {  # every output that takes '-', and what its write failure calls it
+    "run-summary": (SUMMARY, "the summary "),
+    "plot": (plot_args, "the figure "),
+    "export": (export_args, ""),
+    "compare-json": (compare_args("--json"), ""),
+    "compare-junit": (compare_args("--junit"), ""),
+    "regress-json": (regress_args("--json", "{target}"), ""),
+    "regress-junit": (regress_args("--junit", "{target}"), ""),
+    "calibrate": (lambda _: [*CALIBRATE, "-o", "{target}"], "the preset "),
+}
+
+
+@pytest.mark.skipif(not Path("/dev/full").exists(), reason="this platform has no /dev/full")
+@pytest.mark.parametrize(("args", "what"), DASH_OUTPUTS.values(), ids=DASH_OUTPUTS.keys())
+def test_a_dash_output_that_cannot_be_written_is_the_standard_output(
+    tmp_path: Path, args: Callable[[Inputs], list[str | Path]], what: str
+) -> None:
+    """``-o - > /dev/full`` said ``cannot write /dev/stdout``: a path the user never wrote."""
+    command = [str(arg).replace("{target}", "-") for arg in args(Inputs(tmp_path))]
+    with Path("/dev/full").open("wb") as full:
+        done = _flightsim(*command, stdout=full)
+    stderr = done.stderr.decode()
+    assert done.returncode == 1, stderr
+    assert stderr.splitlines()[-1] == f"error: cannot write {what}to the standard output: {ENOSPC}"
+    assert "/dev/stdout" not in stderr
+    assert temporaries(tmp_path) == []
