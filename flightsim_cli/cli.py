@@ -474,14 +474,14 @@ def schema(name: str) -> None:
 def plot(log: Path, output: Path | None, limits: Limits) -> None:
     """Draw the report figure of an existing LOG (an MCAP file written by flightsim run)."""
     from flightsim_cli.mcap_log import LogError, read_log
-    from flightsim_cli.plotting import figure_format, report_figure
+    from flightsim_cli.plotting import BINARY_FIGURE_FORMATS, figure_format, report_figure
 
     target = output if output is not None else log.with_suffix(".png")
     try:
-        figure_format(target)
+        fmt = figure_format(target)
     except ValueError as error:  # names the file and the suffix
         fail(str(error))
-    check_outputs([target])
+    check_outputs([target], binary=BINARY_FIGURE_FORMATS.get(fmt, ""))
     check_distinct([target], [log])
     check_logs_fit([log], limits, figure=True)
     try:

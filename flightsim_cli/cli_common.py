@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import functools
 import math
+import os
 import re
 import sys
 import time
@@ -227,13 +228,15 @@ def check_distinct_names(
         seen[key] = (name, path)
 
 
-def check_outputs(paths: Iterable[Path | None], *, files_only: str = "") -> None:
+def check_outputs(paths: Iterable[Path | None], *, files_only: str = "", binary: str = "") -> None:
     """Exit 2 before any work if an output is one flightsim does not write (:mod:`flightsim_cli.atomic_files`).
 
     A folder, a block device, a socket, or a name too long for its temporary file. With ``files_only`` (why)
     a character device, a FIFO or a standard stream is refused too: the output must be a file, new or not.
-    An output that is the standard output (``--json -``) holds that output alone: what the command prints
-    goes to the standard error from here on (:func:`print_to_standard_error`).
+    With ``binary`` (the outputs' binary format: ``Parquet``, ``PNG``), the standard output is refused while it
+    is a terminal, which would show the bytes as garbage. An output that is the standard output (``--json -``)
+    holds that output alone: what the command prints goes to the standard error from here on
+    (:func:`print_to_standard_error`).
     """
     for path in paths:
         if path is None:
@@ -244,7 +247,14 @@ def check_outputs(paths: Iterable[Path | None], *, files_only: str = "") -> None
         if problem is not None:
             fail(f"{path}: {problem}")
         if is_standard_output(path):
+            if binary and standard_output_is_terminal():
+                fail(f"refusing to write binary {binary} to a terminal: redirect the standard output or give -o FILE")
             print_to_standard_error()
+
+
+def standard_output_is_terminal() -> bool:
+    """Whether this process's standard output (descriptor 1, whatever ``sys.stdout`` is now) is a terminal."""
+    return os.isatty(1)
 
 
 def print_to_standard_error() -> None:

@@ -33,6 +33,7 @@ from flightsim_cli.limits import PARQUET_BYTES, Limits
 
 SUFFIXES = {"csv": ".csv", "parquet": ".parquet", "kml": ".kml", "acmi": ".acmi"}  # format -> the default suffix
 FORMATS = tuple(SUFFIXES)
+BINARY_FORMATS = {"parquet": "Parquet"}  # format -> its name: not written to a terminal (the others are text)
 START = "1970-01-01T00:00:00Z"  # the log's time 0 by default: MCAP's log time 0 (the Unix epoch), Foxglove's too
 
 
@@ -101,7 +102,7 @@ def export(log: Path, export_format: str | None, output: Path | None, start_time
 
     chosen = _chosen_format(export_format, output)
     target = output if output is not None else log.with_suffix(SUFFIXES[chosen])
-    check_outputs([target])
+    check_outputs([target], binary=BINARY_FORMATS.get(chosen, ""))
     check_distinct([target], [log])
     check_logs_fit([log], limits, extra_bytes=PARQUET_BYTES if chosen == "parquet" else 0.0)
     try:

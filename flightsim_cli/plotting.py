@@ -49,6 +49,7 @@ Flight = tuple[str, Trajectory]  # a display name and its trajectory
 # Suffix -> matplotlib format. A path without a suffix is written as PNG.
 FIGURE_FORMATS: dict[str, str] = {".png": "png", ".svg": "svg", ".pdf": "pdf"}
 DEFAULT_FORMAT = "png"
+BINARY_FIGURE_FORMATS: dict[str, str] = {"png": "PNG", "pdf": "PDF"}  # not written to a terminal (SVG is text)
 PNG_DPI = 120  # dots per inch: the report figure is 1440 x 1200 px
 
 # What savefig writes besides the drawing: nothing that changes from run to run or version to version.

@@ -25,7 +25,7 @@ from pathlib import Path
 
 import pytest
 
-from flightsim_cli import atomic_files
+from flightsim_cli import atomic_files, cli_common
 from tests.conftest import MINIMAL_SCENARIO, REPO, describe, flat_trajectory, invoke, write_trajectory_log
 from tests.hostile import file_type, one_line_error, snapshot, temporaries
 
@@ -443,3 +443,80 @@ def test_a_dash_output_that_cannot_be_written_is_the_standard_output(
     assert stderr.splitlines()[-1] == f"error: cannot write {what}to the standard output: {ENOSPC}"
     assert "/dev/stdout" not in stderr
     assert temporaries(tmp_path) == []
+
+
+# --- a binary output to '-' while the standard output is a terminal: refused before any work ---
+
+
+def _on_a_terminal(*args: str | Path) -> tuple[int, str, bytes]:
+    """``flightsim ARGS`` with its standard output a pseudo-terminal: the exit code, stderr, what the terminal got."""
+    import pty  # POSIX only
+
+    master, slave = pty.openpty()
+    command = [sys.executable, "-m", "flightsim_cli", *map(str, args)]
+    shown, stderr = [], []
+    with subprocess.Popen(command, stdout=slave, stderr=subprocess.PIPE) as process:
+        os.close(slave)
+        reader = threading.Thread(target=lambda: stderr.append(process.stderr.read()))  # type: ignore[union-attr]
+        reader.start()
+        with contextlib.suppress(OSError):  # EIO once the process, the slave's last holder, has ended
+            while chunk := os.read(master, 65536):
+                shown.append(chunk)
+        os.close(master)
+        reader.join()
+    return process.returncode, stderr[0].decode(), b"".join(shown)
+
+
+BINARY_ON_A_TERMINAL = {
+    "export-parquet": (lambda i: ["export", i.log(), "--to", "parquet", "-o", "-"], "Parquet"),
+    "plot-png": (lambda i: ["plot", i.log(), "-o", "-"], "PNG"),
+}
+
+
+@pytest.mark.skipif(not hasattr(os, "openpty"), reason="this platform has no pseudo-terminals")
+@pytest.mark.parametrize(("args", "what"), BINARY_ON_A_TERMINAL.values(), ids=BINARY_ON_A_TERMINAL.keys())
+def test_a_binary_output_to_a_terminal_is_refused(
+    tmp_path: Path, args: Callable[[Inputs], list[str | Path]], what: str
+) -> None:
+    """``export LOG --to parquet -o -`` at a shell prompt filled the terminal with Parquet's bytes."""
+    code, stderr, shown = _on_a_terminal(*args(Inputs(tmp_path)))
+    assert (code, stderr) == (
+        2,
+        f"error: refusing to write binary {what} to a terminal: redirect the standard output or give -o FILE\n",
+    )
+    assert shown == b""
+    assert sorted(p.name for p in (tmp_path / "in").iterdir()) == ["flight.mcap"]
+
+
+@pytest.mark.skipif(not hasattr(os, "openpty"), reason="this platform has no pseudo-terminals")
+def test_a_text_output_to_a_terminal_is_written_there(tmp_path: Path) -> None:
+    log = Inputs(tmp_path).log()
+    code, stderr, shown = _on_a_terminal("export", log, "--to", "csv", "-o", "-")
+    assert (code, stderr) == (0, "csv: the standard output\n")
+    assert invoke("export", log, "-o", tmp_path / "direct.csv").exit_code == 0
+    assert shown.replace(b"\r\n", b"\n") == (tmp_path / "direct.csv").read_bytes()  # the terminal ends lines CR LF
+
+
+@pytest.mark.parametrize(
+    ("command", "output", "what"),
+    [
+        (["export", "--to", "parquet"], "/dev/stdout", "Parquet"),
+        (["plot"], "/dev/stdout", "PNG"),
+        (["plot"], "link/f.pdf", "PDF"),
+    ],
+    ids=["export-parquet", "plot-png", "plot-pdf"],
+)
+def test_every_binary_format_is_refused_on_a_terminal_by_any_name(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, command: list[str], output: str, what: str
+) -> None:
+    """The one check, as a terminal would answer it: ``/dev/stdout``, or a link to it named ``f.pdf``, too."""
+    monkeypatch.setattr(cli_common, "standard_output_is_terminal", lambda: True)
+    if output.startswith("link/"):
+        (tmp_path / "link").mkdir()
+        (tmp_path / output).symlink_to("/dev/stdout")
+    name, *options = command
+    result = invoke(name, Inputs(tmp_path).log(), *options, "-o", tmp_path / output if "link" in output else output)
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr == (
+        f"error: refusing to write binary {what} to a terminal: redirect the standard output or give -o FILE\n"
+    )
