@@ -157,16 +157,16 @@ def run_task(task: Task) -> Outcome:
 
 
 def _run_and_judge(task: Task) -> Outcome:
+    """Run the task's scenario (its log alone) and judge the log; a stopped run writes none (``KeyboardInterrupt``)."""
     scenario = replace(task.scenario, outputs=replace(task.scenario.outputs, log=True, plot=False))
     base = Outcome(scenario.name, scenario.path, task.baseline, None, "not_written", "none", "")
     try:
-        outcome = run_scenario(scenario, task.output_dir, log=True, plot=False)
+        outcome = run_scenario(scenario, task.output_dir, log=True, plot=False, keep_partial=False)
     except SimulationDivergedError as error:
         return replace(base, status="diverged", detail=f"{error}; no log written")
     except OSError as error:
         return replace(base, detail=write_failure(error, "the log"))
-    if outcome.result.termination == "interrupted" or outcome.log_path is None:
-        raise KeyboardInterrupt  # the run was stopped by Ctrl-C: nothing to compare
+    assert outcome.log_path is not None  # a log is asked for; a stopped run raised KeyboardInterrupt, writing none
     judged = _judge(replace(base, candidate=outcome.log_path), task.tolerances)
     return _update(judged) if task.update else judged
 

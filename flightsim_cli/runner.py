@@ -230,15 +230,20 @@ def run_scenario(
     log: bool = True,
     plot: bool = True,
     progress: Callable[[float], None] | None = None,
+    keep_partial: bool = True,
 ) -> RunOutcome:
     """Simulate ``scenario`` and write its outputs into ``output_dir``.
 
-    First the temporaries that an earlier run killed outright left of these outputs are removed.
+    First the temporaries that an earlier run killed outright left of these outputs are removed. A run stopped
+    by Ctrl-C (or SIGTERM) writes what it flew as ``NAME.partial.mcap``; with ``keep_partial`` False (``regress``,
+    which compares whole runs only) it writes nothing and raises ``KeyboardInterrupt``.
     """
     for path in output_files(scenario, output_dir, log=log, plot=plot):
         remove_stale_temporaries(path)
     start = time.perf_counter()
     result = simulate_scenario(scenario, progress)
+    if result.termination == "interrupted" and not keep_partial:
+        raise KeyboardInterrupt
     log_path, figure_path = write_outputs(scenario, result, output_dir, log=log, plot=plot)
     summary = run_summary(scenario, result, time.perf_counter() - start)
     return RunOutcome(scenario, result, summary, log_path, figure_path)

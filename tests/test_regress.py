@@ -18,6 +18,7 @@ import sys
 import time
 from dataclasses import replace
 from pathlib import Path
+from typing import Any
 from xml.etree import ElementTree as ET
 
 import numpy as np
@@ -573,3 +574,33 @@ def test_a_device_in_the_scenario_folder_is_named_for_what_it_is(tmp_path: Path)
     )
     for ordinary in (SCENARIOS / "level.yaml", SCENARIOS, tmp_path / "missing.yaml"):
         assert special_file_problem(ordinary) is None
+
+
+def test_a_stopped_regression_keeps_no_partial_log_and_the_earlier_logs_whole(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A SIGTERM while b flew left out/b.partial.mcap, which the stop line did not name: regress compares whole runs.
+
+    Serial (-j 1), the real handler raises where the flight is; README: the run is stopped, "every baseline is whole".
+    """
+    from flightsim_cli import runner
+
+    suite = write_suite(tmp_path / "scenarios", {name: scenario_text(name) for name in "ab"})
+    baselines, out = tmp_path / "baselines", tmp_path / "out"
+    done = invoke("regress", suite, "--baselines", baselines, "--update", "-j", "1", "-o", out)
+    assert done.exit_code == 0, describe(done)
+    earlier = {path.name: path.read_bytes() for path in (*out.iterdir(), *baselines.iterdir())}
+    flown = runner.simulate_scenario
+
+    def b_terminated(scenario: Any, progress: Any = None) -> Any:
+        if scenario.name != "b":
+            return flown(scenario, progress)
+        return flown(scenario, lambda _time_s: os.kill(os.getpid(), signal.SIGTERM))  # within the loop, as a kill
+
+    monkeypatch.setattr(runner, "simulate_scenario", b_terminated)
+    stopped = invoke("regress", suite, "--baselines", baselines, "-j", "1", "-o", out)
+    assert stopped.exit_code == 143, describe(stopped)
+    assert stopped.stderr == "error: terminated (SIGTERM) after 1 of 2 scenarios; every baseline is whole\n"
+    assert stopped.stdout.startswith("a  ok")
+    assert sorted(path.name for path in out.iterdir()) == ["a.mcap", "b.mcap"]
+    assert {path.name: path.read_bytes() for path in (*out.iterdir(), *baselines.iterdir())} == earlier

@@ -175,6 +175,8 @@ def test_sigterm_stops_a_regression_and_its_workers(tmp_path: Path, whom: str) -
     assert stderr == "error: terminated (SIGTERM) after 0 of 2 scenarios; every baseline is whole\n"
     assert stdout == ""
     assert not baselines.exists() or list(baselines.iterdir()) == []
+    # a stopped run keeps no partial log (they left a.partial.mcap and b.partial.mcap)
+    assert not out.exists() or list(out.iterdir()) == []
     assert len(pool) == 2
     for _ in range(1200):  # the pool's workers end after the main process (they were told to stop)
         if all(gone(pid) for pid in pool):
