@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import contextlib
 import math
+import stat
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, replace
@@ -26,6 +28,7 @@ from flightsim_cli.core.simulation import SimulationResult, simulate, simulate_o
 from flightsim_cli.core.trajectory import Event
 from flightsim_cli.file_names import PARTIAL_SUFFIX
 from flightsim_cli.scenario import Scenario
+from flightsim_cli.scenario_fields import PLOT_FORMATS
 from flightsim_cli.scenario_holds import describe_hold
 from flightsim_cli.summary import RunSummary, summarize, summary_of
 
@@ -177,16 +180,55 @@ def write_outputs(
 ) -> tuple[Path | None, Path | None]:
     """Write the log and the figure that the scenario (and the command line) ask for.
 
-    An interrupted run writes only its log, as a complete file named ``NAME.partial.mcap``. An interruption
-    while they are written is :class:`~flightsim_cli.atomic_files.OutputsInterrupted`, which says which is new.
+    An interrupted run writes only its log, as a complete file named ``NAME.partial.mcap``; a complete run that
+    writes its log, once every output is written, removes such a file of an earlier run (:func:`remove_stale_partials`).
+    An interruption while they are written is :class:`~flightsim_cli.atomic_files.OutputsInterrupted`, which says
+    which is new.
     """
     partial = result.termination == "interrupted"
     log_path, figure_path = output_paths(scenario, output_dir, partial=partial)
     logged, plotted = log and scenario.outputs.log, plot and scenario.outputs.plot and not partial
     with outputs_in_turn([path for path, asked in ((log_path, logged), (figure_path, plotted)) if asked]) as written:
-        return _write_in_turn(
+        paths = _write_in_turn(
             scenario, result, (log_path if logged else None, figure_path if plotted else None), written
         )
+        if logged and not partial:  # the complete log stands where an earlier interrupted run's partial one did
+            remove_stale_partials(scenario, output_dir)
+        return paths
+
+
+def stale_partials(scenario: Scenario, output_dir: Path) -> list[Path]:
+    """What an interrupted run of ``scenario`` leaves in ``output_dir``: ``NAME.partial.mcap``, and its figures.
+
+    The figures are those ``flightsim plot`` draws of that log by default or with ``-o``: ``NAME.partial.png``,
+    ``.svg``, ``.pdf``.
+    """
+    partial_log, _ = output_paths(scenario, output_dir, partial=True)
+    return [partial_log, *(partial_log.with_suffix(f".{suffix}") for suffix in PLOT_FORMATS)]
+
+
+def remove_stale_partials(scenario: Scenario, output_dir: Path) -> list[Path]:
+    """Remove the :func:`stale_partials` of ``scenario`` that are regular files; returns those removed.
+
+    For a complete run that has written its log: an earlier interrupted run's partial log would otherwise stay
+    beside it, outdated. A link, a folder, the scenario file itself or a file that cannot be removed is left alone.
+    """
+    removed = []
+    for path in stale_partials(scenario, output_dir):
+        with contextlib.suppress(OSError):
+            if not stat.S_ISREG(path.lstat().st_mode) or _same_file(path, scenario.path):
+                continue
+            path.unlink()
+            removed.append(path)
+    return removed
+
+
+def _same_file(path: Path, other: Path) -> bool:
+    """Whether ``path`` and ``other`` are one file (False when either cannot be looked at)."""
+    try:
+        return path.samefile(other)
+    except OSError:
+        return False
 
 
 def _write_in_turn(

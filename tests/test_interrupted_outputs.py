@@ -6,6 +6,7 @@ beside the earlier run's others. The message said the folder kept its earlier fi
 
 from __future__ import annotations
 
+import errno
 import os
 import signal
 from pathlib import Path
@@ -138,3 +139,73 @@ def test_a_second_ctrl_c_while_a_stopped_sweep_keeps_its_runs_does_not_lose_them
     assert stopped.stderr.endswith("s.partial.csv and .parquet keep the finished ones\n"), stopped.stderr
     assert len((tmp_path / "out" / "s.partial.csv").read_text(encoding="utf-8").splitlines()) == 3  # header, 2 runs
     assert (tmp_path / "out" / "s.partial.parquet").exists()
+
+
+def interrupted_then_plotted(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> tuple[Path, Path]:
+    """A run of the minimal scenario (``tmp_path/s.yaml``) stopped at its start, and its partial log plotted.
+
+    Returns the scenario file and the output folder, which holds minimal.partial.mcap and minimal.partial.png.
+    """
+    from flightsim_cli.core import simulation
+
+    path = tmp_path / "s.yaml"
+    path.write_text(MINIMAL_SCENARIO, encoding="utf-8")
+    out = tmp_path / "out"
+    with monkeypatch.context() as patched:
+        patched.setattr(simulation._Flight, "fly", interrupt)  # Ctrl-C in the first chunk of the flight
+        stopped = invoke("run", path, "-o", out, "-q")
+    assert stopped.exit_code == 130, describe(stopped)
+    plotted = invoke("plot", out / "minimal.partial.mcap")
+    assert plotted.exit_code == 0, describe(plotted)
+    assert sorted(p.name for p in out.iterdir()) == ["minimal.partial.mcap", "minimal.partial.png"]
+    return path, out
+
+
+def test_a_complete_run_removes_the_partial_outputs_an_interrupted_one_left_of_its_name_only(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """An interrupted run's minimal.partial.mcap (and its figure) stayed beside the later complete minimal.mcap."""
+    path, out = interrupted_then_plotted(tmp_path, monkeypatch)
+    decoys = [  # what the removal must leave alone: not a partial output of this scenario's name
+        "minimal.partial.csv",  # a sweep named minimal, stopped, writes it
+        "minimal.partial.mcap.notes",
+        "minimal.partial",
+        "other.partial.mcap",
+        ".minimal.partial.mcap",
+    ]
+    for decoy in decoys:
+        (out / decoy).write_text("keep me\n", encoding="utf-8")
+    (out / "minimal.partial.svg").mkdir()  # a partial figure's name, but a folder
+    (out / "minimal.partial.pdf").symlink_to(tmp_path / "target.pdf")  # and a link
+    (tmp_path / "target.pdf").write_text("the link's target\n", encoding="utf-8")
+    done = invoke("run", path, "-o", out, "-q")
+    assert done.exit_code == 0, describe(done)
+    assert done.stderr == ""
+    assert sorted(p.name for p in out.iterdir()) == sorted(
+        ["minimal.mcap", "minimal.png", "minimal.partial.svg", "minimal.partial.pdf", *decoys]
+    )
+    assert all((out / decoy).read_text(encoding="utf-8") == "keep me\n" for decoy in decoys)
+    assert (out / "minimal.partial.svg").is_dir()
+    assert (out / "minimal.partial.pdf").is_symlink()
+    assert (tmp_path / "target.pdf").read_text(encoding="utf-8") == "the link's target\n"
+
+
+@pytest.mark.parametrize("failure", ["figure not written", "run diverged", "figure interrupted"])
+def test_a_run_that_fails_or_is_stopped_removes_no_partial_output(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, failure: str
+) -> None:
+    path, out = interrupted_then_plotted(tmp_path, monkeypatch)
+    earlier = {p.name: p.read_bytes() for p in out.iterdir()}
+
+    def full_disk(*_args: object, **_kwargs: object) -> None:
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC), str(out / "minimal.png"))
+
+    if failure == "run diverged":
+        path.write_text(MINIMAL_SCENARIO.replace("speed: 50 m/s", "speed: 50 m/s\n  thrust: 1e300 N"), encoding="utf-8")
+    else:
+        monkeypatch.setattr(plotting, "report_figure", full_disk if failure == "figure not written" else interrupt)
+    failed = invoke("run", path, "-o", out, "-q")
+    assert failed.exit_code == {"figure not written": 1, "run diverged": 1, "figure interrupted": 130}[failure], (
+        describe(failed)
+    )
+    assert {p.name: p.read_bytes() for p in out.iterdir() if p.name.startswith("minimal.partial.")} == earlier
