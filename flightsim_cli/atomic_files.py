@@ -110,19 +110,38 @@ def outputs_in_turn(paths: list[Path]) -> Iterator[list[Path]]:
     """The list to append each of ``paths`` to once it is written.
 
     An interruption is :class:`OutputsInterrupted`, a failure to write one :class:`OutputWriteError`: each says
-    which of ``paths`` are this run's.
+    which of ``paths`` are this run's. Those are the ones appended, and those whose name is another file than
+    at the start: a file renamed into place counts as written even when the interruption came before its append.
     """
+    before = {path: _named_file(path) for path in paths}
     written: list[Path] = []
     try:
         yield written
     except KeyboardInterrupt as interruption:
         if isinstance(interruption, OutputsInterrupted):
             raise
-        raise OutputsInterrupted(written, [path for path in paths if path not in written]) from None
+        raise OutputsInterrupted(*_split(paths, written, before)) from None
     except OSError as error:
         if isinstance(error, OutputWriteError):
             raise
-        raise OutputWriteError(error, list(written), [path for path in paths if path not in written]) from error
+        raise OutputWriteError(error, *_split(paths, written, before)) from error
+
+
+def _split(
+    paths: list[Path], written: list[Path], before: dict[Path, tuple[int, int] | None]
+) -> tuple[list[Path], list[Path]]:
+    """``paths`` as this run's (appended to ``written``, or another file than ``before``) and the others."""
+    done = [path for path in paths if path in written or _named_file(path) != before[path]]
+    return done, [path for path in paths if path not in done]
+
+
+def _named_file(path: Path) -> tuple[int, int] | None:
+    """The file that the name ``path`` is now (its device and inode; a link not followed), None for none."""
+    try:
+        status = path.lstat()
+    except OSError:
+        return None
+    return status.st_dev, status.st_ino
 
 
 # --- what a destination is ---------------------------------------------------------------------------------

@@ -7,7 +7,8 @@ Bad input is one line on stderr and exit 2, before anything is written: a missin
 that is not a flightsim log or is of an older log format, a format that is not one of :data:`SUFFIXES`, an
 output that cannot be written (a folder, a name too long, a file where its folder should be) or that is the log
 itself. A write that fails (no permission, a full disk) exits 1, as every command's does; a missing folder is
-created, as every output's is. Either way the earlier file at the output is kept.
+created, as every output's is. Either way the earlier file at the output is kept. Ctrl-C (or SIGTERM) says
+whether the export was already in place (:func:`interrupted_export`), exit 130 (143).
 """
 
 from __future__ import annotations
@@ -19,7 +20,8 @@ from typing import Any
 
 import click
 
-from flightsim_cli.atomic_files import write_failure
+from flightsim_cli import interruption
+from flightsim_cli.atomic_files import OutputsInterrupted, not_written, outputs_in_turn, this_runs, write_failure
 from flightsim_cli.cli_common import (
     EXIT_FAILED,
     InputFile,
@@ -29,6 +31,7 @@ from flightsim_cli.cli_common import (
     fail,
     limit_options,
 )
+from flightsim_cli.interruption import stopped
 from flightsim_cli.limits import PARQUET_BYTES, Limits
 
 SUFFIXES = {"csv": ".csv", "parquet": ".parquet", "kml": ".kml", "acmi": ".acmi"}  # format -> the default suffix
@@ -105,12 +108,27 @@ def export(log: Path, export_format: str | None, output: Path | None, start_time
     check_distinct([target], [log])
     check_logs_fit([log], limits, extra_bytes=PARQUET_BYTES if chosen == "parquet" else 0.0)
     try:
-        export_log(target, chosen, read_log(log, logged=True), log, start_time)
+        with outputs_in_turn([target]) as written:
+            export_log(target, chosen, read_log(log, logged=True), log, start_time)
+            written.append(target)
+            click.echo(f"{chosen}: {target}")  # on stderr when the export is on stdout (check_outputs)
+    except OutputsInterrupted as stop:
+        fail(interrupted_export(stop), interruption.exit_code())
     except (LogError, ExportError) as error:
         fail(str(error))
     except OSError as error:
         fail(write_failure(error, "", target), EXIT_FAILED)
-    click.echo(f"{chosen}: {target}")  # on stderr when the export is on stdout (check_outputs)
+
+
+def interrupted_export(stop: OutputsInterrupted) -> str:
+    """What an export stopped by a signal says: that its file is complete, or that it was not written.
+
+    ``interrupted after the export was written: out/a.csv is this run's`` (the signal came once it was renamed into
+    place), or ``interrupted: out/a.csv was not written (an earlier file, if any, is kept)``.
+    """
+    if stop.written:
+        return f"{stopped()} after the export was written: {this_runs(stop.written)}"
+    return f"{stopped()}: {not_written(stop.unwritten)}"
 
 
 def _chosen_format(export_format: str | None, output: Path | None) -> str:

@@ -12,6 +12,8 @@ import csv
 import errno
 import json
 import math
+import os
+import signal
 import subprocess
 import sys
 import xml.etree.ElementTree as ET
@@ -450,6 +452,39 @@ def test_a_failed_export_keeps_the_earlier_file(tmp_path: Path, monkeypatch: pyt
     assert _only_line(result) == f"error: cannot write {target}: No space left on device"
     assert target.read_bytes() == good
     assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.mcap", "turn.acmi"]  # no temporary left
+
+
+@pytest.mark.parametrize("moment", ["after the rename", "before the rename"])
+def test_an_export_stopped_says_whether_its_file_was_written(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, moment: str
+) -> None:
+    """A SIGTERM right after the export was renamed into place said "terminated (SIGTERM)" as if none was written."""
+    complete = export(tmp_path / "clean", LEVEL, "csv").read_bytes()
+    target = tmp_path / "level.csv"
+    target.write_text("earlier\n", encoding="utf-8")
+    renamed = Path.replace
+
+    def terminated(self: Path, destination: Path) -> Path:  # the real handler raises where the signal comes
+        if moment == "before the rename":
+            os.kill(os.getpid(), signal.SIGTERM)
+        done = renamed(self, destination)
+        os.kill(os.getpid(), signal.SIGTERM)
+        return done
+
+    monkeypatch.setattr(Path, "replace", terminated)
+    result = invoke("export", LEVEL, "--to", "csv", "-o", target)
+    monkeypatch.undo()
+    assert result.exit_code == 143, describe(result)
+    if moment == "after the rename":
+        assert result.stderr == f"error: terminated (SIGTERM) after the export was written: {target} is this run's\n"
+        assert target.read_bytes() == complete
+    else:
+        assert result.stderr == (
+            f"error: terminated (SIGTERM): {target} was not written (an earlier file, if any, is kept)\n"
+        )
+        assert target.read_text(encoding="utf-8") == "earlier\n"
+    assert result.stdout == ""
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["clean", "level.csv"]  # no temporary left
 
 
 def test_a_start_that_would_end_after_the_year_9999_is_refused(tmp_path: Path) -> None:

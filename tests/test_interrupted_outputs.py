@@ -209,3 +209,28 @@ def test_a_run_that_fails_or_is_stopped_removes_no_partial_output(
         describe(failed)
     )
     assert {p.name: p.read_bytes() for p in out.iterdir() if p.name.startswith("minimal.partial.")} == earlier
+
+
+def test_a_run_stopped_right_after_its_log_was_renamed_into_place_says_the_log_is_new(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Ctrl-C between the log's rename and the note that it was written said "no output was replaced"."""
+    path = tmp_path / "s.yaml"
+    path.write_text(MINIMAL_SCENARIO, encoding="utf-8")
+    out = tmp_path / "out"
+    renamed = Path.replace
+
+    def stopped_after(self: Path, destination: Path) -> Path:
+        renamed(self, destination)
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(Path, "replace", stopped_after)
+    stopped = invoke("run", path, "-o", out, "-q")
+    monkeypatch.undo()
+    assert stopped.exit_code == 130, describe(stopped)
+    log, figure = out / "minimal.mcap", out / "minimal.png"
+    assert stopped.stderr == (
+        f"error: {path}: interrupted while writing outputs: {log} is this run's; {figure} was not written (an "
+        "earlier file, if any, is kept)\n"
+    )
+    assert sorted(p.name for p in out.iterdir()) == ["minimal.mcap"]
