@@ -318,7 +318,7 @@ def scenario_from_document(
         _check_jsbsim_aircraft(root, jsbsim_name)
     initial_section = root.section("initial", required=True)
     initial, thrust, throttle = _read_initial(initial_section, world)
-    _check_paper_speed(initial_section, model_name, world, initial)
+    _check_paper_speed(initial_section, model_name, initial)
     _check_altitude_in_atmosphere(root, world, initial)
     controls = root.section("controls")
     controls.check_keys(CONTROLS)
@@ -1019,27 +1019,24 @@ def _read_initial_speed(section: Section, world: World, height_m: float) -> floa
     return true_airspeed_mps(kind, value, altitude, world.atmosphere.temperature_deviation_k)
 
 
-def _check_paper_speed(section: Section, model_name: str, world: World, initial: InitialState) -> None:
+def _check_paper_speed(section: Section, model_name: str, initial: InitialState) -> None:
     """The paper model must start flying forwards: its V at t = 0 greater than 0.
 
     Its V is the speed through the air along the heading, (v - w) . i (section 4.1), and its drag
     D = 1/2 rho V^2 A C_D, from V^2 alone, always acts backwards along the body: flown backwards (V < 0) it
     would push the aircraft ever faster backwards. The model stays as the paper writes it, so the loader
-    refuses such a start (at V = 0 the airflow "from the front" it assumes is not there either).
+    refuses such a start (at V = 0 the airflow "from the front" it assumes is not there either). ``initial.speed``
+    is that V at t = 0 in any wind: it is relative to the air, and the ground velocity starts as it plus the wind
+    (:func:`~flightsim_cli.core.simulation.initial_state_vector`).
     """
     speed = initial.speed_mps
-    if model_name != "paper" or not math.isfinite(speed):
-        return
-    east, north, _ = world.wind.function()(0.0, initial.east_m, initial.north_m, initial.height_m)
-    along = east * math.sin(initial.heading_rad) + north * math.cos(initial.heading_rad)  # the wind along i
-    if not math.isfinite(along) or speed - along > 0.0:
+    if model_name != "paper" or not math.isfinite(speed) or speed > 0.0:
         return
     value = section.data.get("speed")
     shown = repr(value) if isinstance(value, str) else f"{speed:g} m/s"
-    wind = f" less the wind along the heading ({along:g} m/s) is {speed - along:g} m/s" if along else ""
     section.error(
         "speed",
-        f"must be greater than 0 m/s in the paper model, got {shown}{wind}: its V is the speed through the air "
+        f"must be greater than 0 m/s in the paper model, got {shown}: its V is the speed through the air "
         "along the heading and its drag (from V^2) always pushes backwards; to fly the other way, turn the heading",
     )
 

@@ -19,6 +19,7 @@ from pathlib import Path
 import pytest
 
 from flightsim_cli.quantity_syntax import MAX_QUANTITY_CHARS
+from flightsim_cli.runner import simulate_scenario
 from flightsim_cli.scenario import load_scenario
 from flightsim_cli.yaml_source import MAX_ALIASES, MAX_DEPTH, MAX_FILE_BYTES, MAX_NODES
 from tests.conftest import MINIMAL_SCENARIO, REPO, SCENARIOS, describe, invoke
@@ -320,13 +321,6 @@ MISREADINGS: list[tuple[str, str, str, str]] = [
     ),
     ("a paper-model start at -0", "initial.speed", "-0.0", "must be greater than 0 m/s in the paper model"),
     ("a paper-model start backwards in knots", "initial.speed", "-10 kt", "to fly the other way, turn the heading"),
-    (
-        "a paper-model start in a tailwind faster than it",
-        "world.wind.north",
-        "60 m/s",
-        "initial.speed: must be greater than 0 m/s in the paper model, got '50 m/s' less the wind along the heading "
-        "(60 m/s) is -10 m/s",
-    ),
 ]
 
 
@@ -337,6 +331,21 @@ def test_silent_misreadings_are_refused(field: str, value: str, message: str, tm
     path = tmp_path / "scenario.yaml"
     path.write_text(_set_field(field, value), encoding="utf-8")
     check_refused(path, tmp_path / "out", message)
+
+
+def test_a_paper_model_start_in_a_tailwind_faster_than_its_airspeed_flies_at_that_airspeed(tmp_path: Path) -> None:
+    """``initial.speed`` is relative to the air: V = (v - w) . i starts at it whatever the wind.
+
+    The loader took V at t = 0 as the speed less the wind along the heading and refused this start, with a V that
+    the flight never has.
+    """
+    path = tmp_path / "scenario.yaml"
+    path.write_text(_set_field("world.wind.north", "60 m/s"), encoding="utf-8")  # heading 0: a tailwind
+    scenario = load_scenario(path)
+    trajectory = simulate_scenario(scenario).trajectory
+    assert scenario.initial.speed_mps == 50.0
+    assert trajectory["airspeed_mps"][0] == 50.0  # V = (v - w) . i, exactly
+    assert trajectory["velocity_north_mps"][0] == 110.0  # the ground velocity: the airspeed plus the wind
 
 
 @pytest.mark.parametrize(
