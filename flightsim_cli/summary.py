@@ -133,9 +133,11 @@ def format_table(summary: RunSummary) -> str:
 def _fixed(value: float, decimals: int) -> str:
     """``value`` with ``decimals`` decimals, or past :data:`LONGEST_FIXED` six digits and an exponent.
 
-    A diverging flight's 1e200 m/s was a line of two hundred digits.
+    A diverging flight's 1e200 m/s was a line of two hundred digits. A figure that rounds to zero is written
+    without a sign: a level flight's least climb rate, -3e-12 m/s, read ``-0.00 m/s (-0 ft/min)``.
     """
-    return f"{value:.{decimals}f}" if abs(value) < LONGEST_FIXED else f"{value:.6g}"
+    text = f"{value:.{decimals}f}" if abs(value) < LONGEST_FIXED else f"{value:.6g}"
+    return text[1:] if text.startswith("-") and float(text) == 0.0 else text
 
 
 def _climb_text(rate_mps: float) -> str:

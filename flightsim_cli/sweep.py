@@ -5,7 +5,7 @@ chunks of :data:`CHUNK_RUNS`, in run order, each as ``flightsim run`` flies its 
 (:func:`~flightsim_cli.runner.simulate_scenario`). A row holds ``run``, one column per varied field (its SI
 value, named as the sweep file writes it), then the summary figures of ``flightsim run --summary-json``
 (:data:`FIGURES`: the wall time and the scenario's name are left out, so that the table is the same bytes
-for the same input). A run whose simulation diverges is a row with termination ``diverged`` and empty
+for the same input). A run whose simulation diverges is a row with termination ``diverged``, its model and empty
 figures; the sweep goes on.
 """
 
@@ -234,7 +234,7 @@ def built_scenarios(built: BuiltChunk, runs: SweepRuns) -> tuple[Scenario | None
 
 
 def fly(scenario: Scenario) -> tuple[Any, ...]:
-    """The figures (:data:`FIGURES`) of one run, or a ``diverged`` row of empty figures.
+    """The figures (:data:`FIGURES`) of one run, or a ``diverged`` row: its model, and empty figures.
 
     A flight stopped by Ctrl-C (or SIGTERM) ends as ``interrupted``, a partial flight: that stops the sweep
     (``KeyboardInterrupt``), whose finished chunks are kept; it is never a row.
@@ -242,7 +242,8 @@ def fly(scenario: Scenario) -> tuple[Any, ...]:
     try:
         figures = flown_summary(scenario).as_dict()  # its wall time 0: it is not in the table
     except SimulationDivergedError:
-        return tuple(DIVERGED if name == "termination" else None for name in FIGURES)
+        known = {"termination": DIVERGED, "model": scenario.model_name}  # what the run is, without a flight
+        return tuple(known.get(name) for name in FIGURES)
     if figures["termination"] == "interrupted":
         raise KeyboardInterrupt
     return tuple(figures[name] for name in FIGURES)

@@ -336,3 +336,28 @@ def test_the_summary_writes_huge_figures_with_an_exponent(speed_mps: float, show
     )
     line = next(row for row in format_table(summary).splitlines() if "final speed" in row)
     assert line.split()[2:4] == shown.split(), line
+
+
+@pytest.mark.parametrize(
+    ("rate_mps", "shown"),
+    [(-3e-12, "0.00 m/s (0 ft/min)"), (-0.0, "0.00 m/s (0 ft/min)"), (-0.006, "-0.01 m/s (-1 ft/min)")],
+    ids=["rounding to zero", "negative zero", "rounding away from zero"],
+)
+def test_the_summary_writes_a_figure_that_rounds_to_zero_without_a_sign(rate_mps: float, shown: str) -> None:
+    """A level flight's least climb rate read ``-0.00 m/s (-0 ft/min)``."""
+    from flightsim_cli.summary import RunSummary, format_table
+
+    figures = dict.fromkeys(RunSummary.__dataclass_fields__, 0.0)
+    summary = RunSummary(
+        **{
+            **figures,
+            "scenario": "s",
+            "model": "paper",
+            "termination": "duration",
+            "steps": 1,
+            "min_climb_rate_mps": rate_mps,
+            "ground_contact_time_s": None,
+        }
+    )
+    line = next(row for row in format_table(summary).splitlines() if "min climb rate" in row)
+    assert line.split(maxsplit=3)[3] == shown, line

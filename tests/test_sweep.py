@@ -267,6 +267,7 @@ def test_a_diverging_run_is_a_row_and_the_sweep_goes_on(tmp_path: Path, monkeypa
     assert result.exit_code == 0, describe(result)
     rows = read_csv(tmp_path / "out" / "sweep.csv")
     assert [row["termination"] for row in rows] == ["duration", "diverged"]
+    assert [row["model"] for row in rows] == ["paper", "paper"]  # a diverged row still says which model flew
     assert rows[1]["final_altitude_m"] == ""
     assert "1 diverged" in result.stdout
 
