@@ -133,12 +133,21 @@ def interrupted_export(stop: OutputsInterrupted) -> str:
 
 
 def _chosen_format(export_format: str | None, output: Path | None) -> str:
-    """The format asked for, or the one the output's suffix names; exit 2 when there is none."""
+    """The format asked for, or the one the output's suffix names; exit 2 when there is none.
+
+    An output whose suffix is another export format's (``--to csv -o track.kml``) is refused: the file would
+    hold CSV under a name every program opens as KML.
+    """
+    suffix = output.suffix.lower().lstrip(".") if output is not None else ""
     if export_format is not None:
         if export_format.lower() not in FORMATS:
             fail(f"--to {export_format!r}: not an export format; choose one of {', '.join(FORMATS)}")
+        if suffix in FORMATS and suffix != export_format.lower():
+            fail(
+                f"--to {export_format}: the output {output} is named as {suffix.upper()}, another format; "
+                f"name it {SUFFIXES[export_format.lower()]}, or leave out --to"
+            )
         return export_format.lower()
-    suffix = output.suffix.lower().lstrip(".") if output is not None else ""
     if suffix not in FORMATS:
         fail(f"give the format: --to {'|'.join(FORMATS)} (or an -o FILE ending in .csv, .parquet, .kml or .acmi)")
     return suffix

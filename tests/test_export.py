@@ -370,6 +370,27 @@ def test_the_format_comes_from_the_outputs_suffix_when_not_given(tmp_path: Path)
     assert ET.parse(tmp_path / "track.KML").getroot().tag == f"{KML}kml"
 
 
+@pytest.mark.parametrize(("asked", "name"), [("csv", "track.kml"), ("kml", "track.CSV"), ("parquet", "t.acmi")])
+def test_a_format_that_the_outputs_suffix_contradicts_is_refused(tmp_path: Path, asked: str, name: str) -> None:
+    """``--to csv -o track.kml`` wrote CSV into a file that Google Earth then failed to open as KML."""
+    target = tmp_path / name
+    result = invoke("export", BASELINE, "--to", asked, "-o", target)
+    assert result.exit_code == 2, describe(result)
+    suffix = target.suffix.lstrip(".").upper()
+    wanted = {"csv": ".csv", "kml": ".kml", "parquet": ".parquet"}[asked]
+    assert result.stderr == (
+        f"error: --to {asked}: the output {target} is named as {suffix}, another format; "
+        f"name it {wanted}, or leave out --to\n"
+    )
+    assert not target.exists()
+
+
+def test_a_format_given_for_an_output_of_no_export_suffix_is_written(tmp_path: Path) -> None:
+    result = invoke("export", BASELINE, "--to", "csv", "-o", tmp_path / "track.txt")
+    assert result.exit_code == 0, describe(result)
+    assert (tmp_path / "track.txt").read_text(encoding="utf-8").startswith("time_s,")
+
+
 # --- bad input -----------------------------------------------------------------------------------------------
 
 
