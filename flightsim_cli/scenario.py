@@ -102,7 +102,7 @@ from flightsim_cli.scenario_holds import (
     read_hold,
     read_throttle_command,
 )
-from flightsim_cli.units import Kind, UnitError, describe_value, parse_quantity
+from flightsim_cli.units import Kind, UnitError, describe_value, has_unit, parse_quantity
 from flightsim_cli.yaml_source import (
     MISSING,
     ConfigError,
@@ -996,6 +996,28 @@ def _read_initial(section: Section, world: World) -> tuple[InitialState, float, 
     return initial, read(section, INITIAL, "thrust"), throttle
 
 
+def _as_written(section: Section, condition: TrimCondition) -> str:
+    """What a trim's message (in SI, from the core) reads as in the units written: the speed and the altitude.
+
+    `` (initial.speed '95 kt' is 48.8722 m/s, initial.altitude '3000 ft' is 914.4 m above the ground)``, of
+    those written with a unit other than the SI one; empty when there are none.
+    """
+    key = next((k for k in INITIAL_SPEEDS if section.has(k)), "speed")
+    figures = ((key, condition.airspeed_mps, "m/s", ""), ("altitude", condition.height_m, "m", " above the ground"))
+    shown = [
+        f"initial.{name} {section.data[name]!r} is {value:g} {unit}{where}"
+        for name, value, unit, where in figures
+        if _written_in_other_units(section, name, unit)
+    ]
+    return f" ({', '.join(shown)})" if shown else ""
+
+
+def _written_in_other_units(section: Section, key: str, si_unit: str) -> bool:
+    """Whether field ``key`` is written as text with a unit that is not ``si_unit`` (``'95 kt'``, not ``'50 m/s'``)."""
+    value = section.data.get(key)
+    return isinstance(value, str) and has_unit(value) and value.split(maxsplit=1)[-1].strip() != si_unit
+
+
 def _read_initial_speed(section: Section, world: World, height_m: float) -> float:
     """The initial speed (m/s): ``speed``, or the true airspeed of ``calibrated_airspeed`` or ``mach`` there."""
     given = [key for key in INITIAL_SPEEDS if section.has(key)]
@@ -1102,7 +1124,7 @@ def _apply_trim(
     try:
         flight = trim(model, condition, max_thrust_n=limits.max_thrust_n)
     except TrimError as error:
-        section.error("trim", f"no trim: {error}")
+        section.error("trim", f"no trim: {error}{_as_written(section, condition)}")
         return None, initial, 0.0, None
     trimmed = flight.initial_state(condition, initial.heading_rad, initial.east_m, initial.north_m)
     by_throttle = model.aircraft.engine is not None and "thrust" not in use.thrust_source

@@ -166,6 +166,12 @@ BAD: list[tuple[str, str, str]] = [
         "the aircraft's C_L range (stall)",
     ),
     (
+        "a trim below the stall, in knots: the SI figures are named as written",
+        POINT_MASS.replace("speed: 50 m/s", "speed: 30 kt\n  trim: level"),
+        "22: initial.trim: no trim: no steady flight at 15.4333 m/s, gamma 0 deg, bank 0 deg: the lift needed is "
+        "outside the aircraft's C_L range (stall) (initial.speed '30 kt' is 15.4333 m/s)",
+    ),
+    (
         "a trim beyond the engine",
         POINT_MASS.replace("speed: 50 m/s", "speed: 50 m/s\n  trim: {flight_path: 30 deg}"),
         "22: initial.trim: no trim: not enough thrust: the trim at 50 m/s, 1000 m needs 5729.1 N, the engine gives at "
