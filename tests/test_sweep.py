@@ -660,7 +660,12 @@ def test_a_problem_of_a_field_not_varied_is_put_at_vary_not_at_its_first_entry(t
         for run, altitude in ((1, "3000 ft"), (3, "3100 ft"))
     ]
     assert [line[: len(start)] for line, start in zip(lines, expected, strict=True)] == expected
-    assert all(line.endswith("(stall)") for line in lines), lines
+    for line, altitude in zip(lines, ("3000 ft", "3100 ft"), strict=True):  # in SI, then as written
+        height = float(altitude.split()[0]) * 0.3048
+        assert line.endswith(
+            f"(stall) (initial.speed '20 kt' is 10.2889 m/s, initial.altitude '{altitude}' is {height:g} m "
+            "above the ground)"
+        ), line
 
 
 def test_a_problem_of_a_varied_field_is_put_at_its_entry(tmp_path: Path) -> None:
