@@ -941,9 +941,10 @@ def _load_preset(section: Section, scenario_path: Path) -> Section | None:
         section.document.errors.extend(error.errors)
         return None
     root = preset.root("aircraft preset")
-    root.check_keys([key for key in AIRCRAFT if key != "preset"])
-    # Problems inside the preset are reported against the preset file but raised with the scenario's.
+    # Problems inside the preset are reported against the preset file but raised with the scenario's: its
+    # unknown fields too (checked before this, they went to a list of the preset's that nobody raised).
     preset.errors = section.document.errors
+    root.check_keys([key for key in AIRCRAFT if key != "preset"])
     return root
 
 

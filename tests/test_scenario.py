@@ -228,6 +228,44 @@ def test_a_preset_that_is_no_mapping_is_said_in_english(write_scenario: WriteSce
     assert str(caught.value) == f"{preset}:1: {said}"
 
 
+SMALL_PRESET = (
+    "name: tiny\nmass: 1000 kg\nwing_area: 16 m^2\nlift_coefficient: 0.4\ndrag_coefficient: 0.04\n"
+    "frontal_area: 16 m^2\n"
+)
+
+
+def test_a_presets_unknown_fields_are_refused_at_its_own_lines(write_scenario: WriteScenario, tmp_path: Path) -> None:
+    """A misspelt or unknown field of a preset file was ignored: check said ok (fuzzing)."""
+    (tmp_path / "aircraft").mkdir()
+    preset = tmp_path / "aircraft" / "small.yaml"
+    preset.write_text(SMALL_PRESET + "mas: 5 kg\nbogus: {a: 1}\n", encoding="utf-8")
+    path = write_scenario("duration: 10 s\naircraft: small\ninitial: {altitude: 1000 m, speed: 50 m/s}\n")
+    result = invoke("check", path)
+    assert result.exit_code == 2, describe(result)
+    allowed = "name, mass, wing_area, lift_coefficient, drag_coefficient, frontal_area, lift_slope, zero_lift_angle, "
+    allowed += (
+        "max_lift_coefficient, min_lift_coefficient, zero_lift_drag_coefficient, induced_drag_factor, engine, jsbsim"
+    )
+    assert result.stderr.splitlines() == [
+        f"{preset}:7: mas: unknown field; did you mean 'mass'?",
+        f"{preset}:8: bogus: unknown field; expected one of: {allowed}",
+    ]
+
+
+def test_a_misspelt_field_of_a_copied_shipped_preset_is_refused(write_scenario: WriteScenario, tmp_path: Path) -> None:
+    """``min_lift_coeficient`` appended to a copy of c172p.yaml was ignored and the default C_L,min flown."""
+    (tmp_path / "aircraft").mkdir()
+    shipped = (SCENARIOS / "aircraft" / "c172p.yaml").read_text(encoding="utf-8")
+    preset = tmp_path / "aircraft" / "mine.yaml"
+    preset.write_text(shipped + "min_lift_coeficient: -0.5\n", encoding="utf-8")
+    path = write_scenario("duration: 10 s\naircraft: mine\ninitial: {altitude: 100 m, speed: 40 m/s}\n")
+    result = invoke("check", path)
+    assert result.exit_code == 2, describe(result)
+    line = len(shipped.splitlines()) + 1
+    said = "min_lift_coeficient: unknown field; did you mean 'min_lift_coefficient'?"
+    assert result.stderr.strip() == f"{preset}:{line}: {said}"
+
+
 # Each bad scenario: (what is changed, YAML text, the exact message after "FILE:").
 BAD_SCENARIOS: list[tuple[str, str, str]] = [
     ("unreadable YAML", "duration: [1, 2\n", "2: invalid YAML: expected ',' or ']', but got '<stream end>'"),
