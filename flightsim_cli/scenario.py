@@ -928,10 +928,13 @@ def _aircraft_problem(root: Section, value: object) -> None:
 def _load_preset(section: Section, scenario_path: Path) -> Section | None:
     """The preset file's root section; its name is looked up beside the scenario, then in the shipped set."""
     name = section.string("preset")
+    problem = preset_name_problem(name)
+    if problem is not None:
+        section.error("preset", problem)
+        return None
     found = _found_preset(name, scenario_path)
     if found is None:
-        candidates = _preset_candidates(name, scenario_path)
-        available = sorted({p.stem for folder in {c.parent for c in candidates} for p in folder.glob("*.yaml")})
+        available = _available_presets(scenario_path)
         hint = f"; available: {', '.join(available)}" if available else ""
         section.error("preset", f"no aircraft preset {name!r} (looked in {PRESET_FOLDER}/ beside the scenario){hint}")
         return None
@@ -948,17 +951,53 @@ def _load_preset(section: Section, scenario_path: Path) -> Section | None:
     return root
 
 
+def preset_name_problem(name: str) -> str | None:
+    """What is wrong with ``name`` as a preset's name (the message for its ``aircraft`` line), or None.
+
+    A preset is named as its file ``aircraft/NAME.yaml`` is: a plain file name (:func:`name_problem`), not a
+    path (``../p`` read the scenario ``p.yaml`` itself as its preset, ``../../x/737`` a file of any folder).
+    """
+    problem = name_problem(name)
+    if problem is None:
+        return None
+    where = f"{PRESET_FOLDER}/NAME.yaml beside the scenario, or a shipped one"
+    return f"{shown_name(name)} is not a preset's name: it {problem} (a preset NAME is the file {where})"
+
+
+def _preset_folders(scenario_path: Path) -> tuple[Path, Path]:
+    """Where presets are looked for, in order: the presets folder beside the scenario, then ours."""
+    return scenario_path.parent / PRESET_FOLDER, SHIPPED_PRESETS
+
+
 def _preset_candidates(name: str, scenario_path: Path) -> list[Path]:
-    """Where preset ``name`` is looked for, in order: a file beside the scenario, its presets folder, ours."""
-    candidates = [scenario_path.parent / PRESET_FOLDER / f"{name}.yaml", SHIPPED_PRESETS / f"{name}.yaml"]
-    if name.endswith((".yaml", ".yml")):
-        candidates.insert(0, scenario_path.parent / name)
-    return candidates
+    """The files preset ``name`` may be, in order (:func:`_preset_folders`)."""
+    return [folder / f"{name}.yaml" for folder in _preset_folders(scenario_path)]
+
+
+def _is_preset_file(path: Path) -> bool:
+    """Whether ``path`` is a file a preset can be read from: a regular file (not a FIFO, nor /dev/zero)."""
+    return path.is_file()
 
 
 def _found_preset(name: str, scenario_path: Path) -> Path | None:
-    """The file of preset ``name`` for the scenario at ``scenario_path`` (:func:`_preset_candidates`), or None."""
-    return next((path for path in _preset_candidates(name, scenario_path) if path.is_file()), None)
+    """The file of preset ``name`` for the scenario at ``scenario_path`` (:func:`_preset_candidates`), or None.
+
+    None too for a name that is no preset's (:func:`preset_name_problem`): it is looked up nowhere.
+    """
+    if preset_name_problem(name) is not None:
+        return None
+    return next((path for path in _preset_candidates(name, scenario_path) if _is_preset_file(path)), None)
+
+
+def _available_presets(scenario_path: Path) -> list[str]:
+    """The names of the presets the scenario at ``scenario_path`` can name: those :func:`_found_preset` finds."""
+    names = {
+        path.stem
+        for folder in _preset_folders(scenario_path)
+        for path in folder.glob("*.yaml")
+        if preset_name_problem(path.stem) is None and _is_preset_file(path)
+    }
+    return sorted(names)
 
 
 def _preset_document(path: Path) -> Document:

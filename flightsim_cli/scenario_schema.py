@@ -134,6 +134,8 @@ def _plain(spec: FieldSpec, path: str) -> dict[str, Any]:
         return {"enum": list(spec.choices)}
     if spec.kind == "integer":
         return _number(spec, integer=True)
+    if spec.kind == "string" and path in FILE_NAME_FIELDS:
+        return _file_name_form()
     if spec.kind in ("string", "boolean"):
         return {"type": spec.kind}
     if spec.kind == "list":
@@ -148,13 +150,15 @@ SHORT_FORMS: dict[str, dict[str, Any]] = {
     "aircraft": {"type": "string", "minLength": 1, "description": "the name of an aircraft preset"},
     "initial.trim": {"const": "level"},
 }
+# Strings that name a file, and so are plain file names (flightsim_cli.file_names): a preset's name.
+FILE_NAME_FIELDS = frozenset({"aircraft", "aircraft.preset"})
 
 
 def field_schema(spec: FieldSpec, path: str) -> dict[str, Any]:
     """The schema of one field at ``path``: its forms (a mapping form too, if it has one), null if optional."""
     forms, unit = _value(spec, path)
     if path in SHORT_FORMS:
-        forms.insert(0, SHORT_FORMS[path])
+        forms.insert(0, SHORT_FORMS[path] | (_file_name_form() if path in FILE_NAME_FIELDS else {}))
     elif path in SECTIONS and spec.kind != "mapping":  # thrust: 500 N, or thrust: {to: ..., over: ...}
         forms.append(section_schema(path))
     if not spec.required:
@@ -286,6 +290,11 @@ def name_pattern() -> str:
     devices = "|".join(_any_case(device) for device in sorted(WINDOWS_DEVICES))
     partial = _any_case(PARTIAL_SUFFIX)
     return rf"^(?![-. ])(?!(?:{devices}) *(?:\.|$))(?!.*{partial}$)[^{refused}]*[^{refused} ]$"
+
+
+def _file_name_form() -> dict[str, Any]:
+    """A string that is a plain file name (:func:`name_pattern`): a preset's name, ``aircraft/NAME.yaml``."""
+    return {"type": "string", "pattern": name_pattern(), "maxLength": MAX_NAME_BYTES}
 
 
 def _any_case(text: str) -> str:

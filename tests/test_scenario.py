@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import os
 import re
 from collections.abc import Callable
 from pathlib import Path
@@ -264,6 +265,75 @@ def test_a_misspelt_field_of_a_copied_shipped_preset_is_refused(write_scenario: 
     line = len(shipped.splitlines()) + 1
     said = "min_lift_coeficient: unknown field; did you mean 'min_lift_coefficient'?"
     assert result.stderr.strip() == f"{preset}:{line}: {said}"
+
+
+PRESET_NAME_RULE = "(a preset NAME is the file aircraft/NAME.yaml beside the scenario, or a shipped one)"
+SHIPPED_PRESET_NAMES = ", ".join(sorted(p.stem for p in (SCENARIOS / "aircraft").glob("*.yaml")))
+
+
+def test_a_preset_named_by_a_path_to_the_scenario_itself_is_refused_at_its_line(tmp_path: Path) -> None:
+    """``aircraft: ../p`` in p.yaml read p.yaml itself as its preset: a line per field of the scenario (fuzzing)."""
+    (tmp_path / "aircraft").mkdir()
+    path = tmp_path / "p.yaml"
+    path.write_text("duration: 10 s\naircraft: ../p\ninitial: {altitude: 100 m, speed: 40 m/s}\n", encoding="utf-8")
+    result = invoke("check", path)
+    assert result.exit_code == 2, describe(result)
+    said = "'../p' is not a preset's name: it must not contain '/': a name is a file name, not a path"
+    assert result.stderr.strip() == f"{path}:2: aircraft.preset: {said} {PRESET_NAME_RULE}"
+
+
+@pytest.mark.parametrize(
+    ("name", "problem"),
+    [
+        ("../short", "must not contain '/': a name is a file name, not a path"),
+        ("..", "names a folder ('.' or '..'), not a file"),
+        ("a\\b", "must not contain '\\\\': a name is a file name, not a path"),
+        (".hidden", "must not start with '.' (a hidden file, and how flightsim's temporary files start)"),
+        ("", "must not be empty"),
+    ],
+    ids=["a relative path", "the parent folder", "a backslash", "hidden", "empty"],
+)
+def test_a_preset_name_is_a_plain_file_name(write_scenario: WriteScenario, name: str, problem: str) -> None:
+    """A failed ``../short`` listed the other folder's files as the presets "available" (fuzzing)."""
+    path = write_scenario(
+        f"duration: 10 s\naircraft: {{preset: '{name}'}}\ninitial: {{altitude: 100 m, speed: 40 m/s}}\n"
+    )
+    result = invoke("check", path)
+    assert result.exit_code == 2, describe(result)
+    shown = repr(name)
+    assert (
+        result.stderr.strip()
+        == f"{path}:2: aircraft.preset: {shown} is not a preset's name: it {problem} {PRESET_NAME_RULE}"
+    )
+
+
+def test_a_path_to_a_shipped_preset_is_no_preset_name(write_scenario: WriteScenario, tmp_path: Path) -> None:
+    """``aircraft: ../../scenarios/aircraft/737`` (relative to the scenario) was flown: the README names only NAME."""
+    relative = Path("..", "..", *(".." for _ in tmp_path.parts[1:]), *(SCENARIOS / "aircraft" / "737").parts[1:])
+    assert (tmp_path / "aircraft" / f"{relative}.yaml").resolve() == (SCENARIOS / "aircraft" / "737.yaml").resolve()
+    path = write_scenario(f'duration: 10 s\naircraft: "{relative}"\ninitial: {{altitude: 100 m, speed: 40 m/s}}\n')
+    result = invoke("check", path)
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr.startswith(f"{path}:2: aircraft.preset: "), describe(result)
+    assert "is not a preset's name: it must not contain '/': a name is a file name, not a path" in result.stderr
+
+
+def test_only_presets_that_can_be_read_are_available(write_scenario: WriteScenario, tmp_path: Path) -> None:
+    """A FIFO and a link to /dev/zero were listed as available, while naming them said there was no such preset."""
+    folder = tmp_path / "aircraft"
+    folder.mkdir()
+    (folder / "small.yaml").write_text(SMALL_PRESET, encoding="utf-8")
+    os.mkfifo(folder / "fifo.yaml")
+    (folder / "zero.yaml").symlink_to("/dev/zero")
+    (folder / ".hidden.yaml").write_text(SMALL_PRESET, encoding="utf-8")
+    (folder / "sub.yaml").mkdir()
+    available = ", ".join(sorted([*SHIPPED_PRESET_NAMES.split(", "), "small"]))
+    for name in ("zero", "fifo"):
+        path = write_scenario(f"duration: 10 s\naircraft: {name}\ninitial: {{altitude: 100 m, speed: 40 m/s}}\n")
+        result = invoke("check", path)
+        assert result.exit_code == 2, describe(result)
+        said = f"no aircraft preset {name!r} (looked in aircraft/ beside the scenario); available: {available}"
+        assert result.stderr.strip() == f"{path}:2: aircraft.preset: {said}"
 
 
 # Each bad scenario: (what is changed, YAML text, the exact message after "FILE:").

@@ -325,6 +325,9 @@ CASES = [
     case("a preset by name", "paper", "aircraft", "c172p", True),
     case("a preset that does not exist", "paper", "aircraft", "cessna", False, "files"),
     case("an empty preset name", "paper", "aircraft", "", False),
+    case("a preset named by a path", "paper", "aircraft", "../aircraft/c172p", False),  # a plain name (fuzzing)
+    case("a preset's name with a backslash", "paper", "aircraft", {"preset": "..\\c172p"}, False),
+    case("a hidden preset", "paper", "aircraft", {"preset": ".c172p"}, False),
     case("a preset with an override", "paper", "aircraft", {"preset": "c172p", "mass": "2000 lb"}, True),
     case("lift slope in hertz", "polar", "aircraft.lift_slope", "5 Hz", False),
     case("lift slope per degree", "polar", "aircraft.lift_slope", "0.1 /deg", True),
