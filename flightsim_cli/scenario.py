@@ -698,8 +698,12 @@ def _aircraft_key(
     return written, model_name, aerodynamics, preset
 
 
-def _read_aircraft(root: Section, document: Document, model_name: str, aerodynamics: str) -> tuple[Aircraft, str]:
+def _read_aircraft(
+    root: Section, document: Document, model_name: str, aerodynamics: str, preset_file: Path | None = None
+) -> tuple[Aircraft, str]:
     """The aircraft mapping, or a preset name, or a mapping that starts from a preset and overrides fields.
+
+    ``preset_file``: the file of the preset named, when it is given by its path (:func:`load_aircraft_preset`).
 
     Returned with its JSBSim name (``jsbsim``, '' when neither the scenario nor the preset gives one).
     A field given in the scenario is read (and reported) there; one taken from the preset, in the preset.
@@ -719,7 +723,7 @@ def _read_aircraft(root: Section, document: Document, model_name: str, aerodynam
     if section.has("preset") and not isinstance(section.data["preset"], str):
         section.string("preset")  # reported: a preset's name is text
         return unknown
-    preset = _load_preset(section, document.path) if section.has("preset") else None
+    preset = _load_preset(section, document.path, preset_file) if section.has("preset") else None
     if section.has("preset") and preset is None:
         return unknown
 
@@ -909,8 +913,8 @@ def load_aircraft_preset(path: Path) -> tuple[Aircraft, str]:
     ``jsbsim`` is the JSBSim aircraft the preset was calibrated from ('' when it says none). Raises
     :class:`InputFileError` with every problem of the file.
     """
-    holder = Document(path, "", {"aircraft": {"preset": path.name}})  # a field missing from it is reported there
-    aircraft, jsbsim = _read_aircraft(Section(holder, (), holder.data), holder, "point-mass", "polar")
+    holder = Document(path, "", {"aircraft": {"preset": path.stem}})  # a field missing from it is reported there
+    aircraft, jsbsim = _read_aircraft(Section(holder, (), holder.data), holder, "point-mass", "polar", path)
     holder.raise_if_errors()
     return aircraft, jsbsim
 
@@ -925,18 +929,13 @@ def _aircraft_problem(root: Section, value: object) -> None:
     root.error("aircraft", f"must be a preset's name or a mapping of fields, got {describe_value(value)}{hint}")
 
 
-def _load_preset(section: Section, scenario_path: Path) -> Section | None:
-    """The preset file's root section; its name is looked up beside the scenario, then in the shipped set."""
-    name = section.string("preset")
-    problem = preset_name_problem(name)
-    if problem is not None:
-        section.error("preset", problem)
-        return None
-    found = _found_preset(name, scenario_path)
+def _load_preset(section: Section, scenario_path: Path, preset_file: Path | None = None) -> Section | None:
+    """The preset file's root section; its name is looked up beside the scenario, then in the shipped set.
+
+    ``preset_file``: the file to read instead, named by its path (:func:`load_aircraft_preset`), not looked up.
+    """
+    found = preset_file if preset_file is not None else _named_preset_file(section, scenario_path)
     if found is None:
-        available = _available_presets(scenario_path)
-        hint = f"; available: {', '.join(available)}" if available else ""
-        section.error("preset", f"no aircraft preset {name!r} (looked in {PRESET_FOLDER}/ beside the scenario){hint}")
         return None
     try:
         preset = _preset_document(found)
@@ -949,6 +948,21 @@ def _load_preset(section: Section, scenario_path: Path) -> Section | None:
     preset.errors = section.document.errors
     root.check_keys([key for key in AIRCRAFT if key != "preset"])
     return root
+
+
+def _named_preset_file(section: Section, scenario_path: Path) -> Path | None:
+    """The file of the preset ``section`` names, or None after reporting a bad name or one not found."""
+    name = section.string("preset")
+    problem = preset_name_problem(name)
+    if problem is not None:
+        section.error("preset", problem)
+        return None
+    found = _found_preset(name, scenario_path)
+    if found is None:
+        available = _available_presets(scenario_path)
+        hint = f"; available: {', '.join(available)}" if available else ""
+        section.error("preset", f"no aircraft preset {name!r} (looked in {PRESET_FOLDER}/ beside the scenario){hint}")
+    return found
 
 
 def preset_name_problem(name: str) -> str | None:

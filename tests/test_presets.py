@@ -20,7 +20,7 @@ import pytest
 import yaml
 
 from flightsim_cli.core.point_mass_model import PointMassModel, trim
-from flightsim_cli.scenario import load_scenario
+from flightsim_cli.scenario import load_aircraft_preset, load_scenario
 from flightsim_cli.validation.calibration_report import preset_yaml
 from flightsim_cli.validation.jsbsim_calibration import AircraftCalibration
 from flightsim_cli.yaml_source import InputFileError
@@ -64,6 +64,15 @@ def test_every_shipped_preset_loads_with_its_engine(preset: str, tmp_path: Path)
     assert aircraft.engine is not None
     assert (aircraft.engine.throttle[0], aircraft.engine.throttle[-1]) == (0.0, 1.0)
     assert aircraft.frontal_area_m2 == aircraft.wing_area_m2  # C_D referred to S
+
+
+@pytest.mark.parametrize("preset", PRESETS)
+def test_every_shipped_preset_loads_by_its_path(preset: str) -> None:
+    """``flightsim validate`` reads a preset by its path (load_aircraft_preset), not by a name looked up."""
+    aircraft, jsbsim = load_aircraft_preset(SCENARIOS / "aircraft" / f"{preset}.yaml")
+    assert jsbsim == preset
+    assert aircraft.polar is not None
+    assert aircraft.engine is not None
 
 
 def test_the_committed_c172p_preset_is_what_the_command_computes(c172p_calibration: AircraftCalibration) -> None:
