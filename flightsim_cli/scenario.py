@@ -698,8 +698,12 @@ def _aircraft_key(
     return written, model_name, aerodynamics, preset
 
 
-def _read_aircraft(root: Section, document: Document, model_name: str, aerodynamics: str) -> tuple[Aircraft, str]:
+def _read_aircraft(
+    root: Section, document: Document, model_name: str, aerodynamics: str, preset_file: Path | None = None
+) -> tuple[Aircraft, str]:
     """The aircraft mapping, or a preset name, or a mapping that starts from a preset and overrides fields.
+
+    ``preset_file``: the file of the preset named, when it is given by its path (:func:`load_aircraft_preset`).
 
     Returned with its JSBSim name (``jsbsim``, '' when neither the scenario nor the preset gives one).
     A field given in the scenario is read (and reported) there; one taken from the preset, in the preset.
@@ -719,7 +723,7 @@ def _read_aircraft(root: Section, document: Document, model_name: str, aerodynam
     if section.has("preset") and not isinstance(section.data["preset"], str):
         section.string("preset")  # reported: a preset's name is text
         return unknown
-    preset = _load_preset(section, document.path) if section.has("preset") else None
+    preset = _load_preset(section, document.path, preset_file) if section.has("preset") else None
     if section.has("preset") and preset is None:
         return unknown
 
@@ -909,8 +913,8 @@ def load_aircraft_preset(path: Path) -> tuple[Aircraft, str]:
     ``jsbsim`` is the JSBSim aircraft the preset was calibrated from ('' when it says none). Raises
     :class:`InputFileError` with every problem of the file.
     """
-    holder = Document(path, "", {"aircraft": {"preset": path.name}})  # a field missing from it is reported there
-    aircraft, jsbsim = _read_aircraft(Section(holder, (), holder.data), holder, "point-mass", "polar")
+    holder = Document(path, "", {"aircraft": {"preset": path.stem}})  # a field missing from it is reported there
+    aircraft, jsbsim = _read_aircraft(Section(holder, (), holder.data), holder, "point-mass", "polar", path)
     holder.raise_if_errors()
     return aircraft, jsbsim
 
@@ -925,15 +929,13 @@ def _aircraft_problem(root: Section, value: object) -> None:
     root.error("aircraft", f"must be a preset's name or a mapping of fields, got {describe_value(value)}{hint}")
 
 
-def _load_preset(section: Section, scenario_path: Path) -> Section | None:
-    """The preset file's root section; its name is looked up beside the scenario, then in the shipped set."""
-    name = section.string("preset")
-    found = _found_preset(name, scenario_path)
+def _load_preset(section: Section, scenario_path: Path, preset_file: Path | None = None) -> Section | None:
+    """The preset file's root section; its name is looked up beside the scenario, then in the shipped set.
+
+    ``preset_file``: the file to read instead, named by its path (:func:`load_aircraft_preset`), not looked up.
+    """
+    found = preset_file if preset_file is not None else _named_preset_file(section, scenario_path)
     if found is None:
-        candidates = _preset_candidates(name, scenario_path)
-        available = sorted({p.stem for folder in {c.parent for c in candidates} for p in folder.glob("*.yaml")})
-        hint = f"; available: {', '.join(available)}" if available else ""
-        section.error("preset", f"no aircraft preset {name!r} (looked in {PRESET_FOLDER}/ beside the scenario){hint}")
         return None
     try:
         preset = _preset_document(found)
@@ -941,23 +943,75 @@ def _load_preset(section: Section, scenario_path: Path) -> Section | None:
         section.document.errors.extend(error.errors)
         return None
     root = preset.root("aircraft preset")
-    root.check_keys([key for key in AIRCRAFT if key != "preset"])
-    # Problems inside the preset are reported against the preset file but raised with the scenario's.
+    # Problems inside the preset are reported against the preset file but raised with the scenario's: its
+    # unknown fields too (checked before this, they went to a list of the preset's that nobody raised).
     preset.errors = section.document.errors
+    root.check_keys([key for key in AIRCRAFT if key != "preset"])
     return root
 
 
+def _named_preset_file(section: Section, scenario_path: Path) -> Path | None:
+    """The file of the preset ``section`` names, or None after reporting a bad name or one not found."""
+    name = section.string("preset")
+    problem = preset_name_problem(name)
+    if problem is not None:
+        section.error("preset", problem)
+        return None
+    found = _found_preset(name, scenario_path)
+    if found is None:
+        available = _available_presets(scenario_path)
+        hint = f"; available: {', '.join(available)}" if available else ""
+        section.error("preset", f"no aircraft preset {name!r} (looked in {PRESET_FOLDER}/ beside the scenario){hint}")
+    return found
+
+
+def preset_name_problem(name: str) -> str | None:
+    """What is wrong with ``name`` as a preset's name (the message for its ``aircraft`` line), or None.
+
+    A preset is named as its file ``aircraft/NAME.yaml`` is: a plain file name (:func:`name_problem`), not a
+    path (``../p`` read the scenario ``p.yaml`` itself as its preset, ``../../x/737`` a file of any folder).
+    """
+    problem = name_problem(name)
+    if problem is None:
+        return None
+    where = f"{PRESET_FOLDER}/NAME.yaml beside the scenario, or a shipped one"
+    return f"{shown_name(name)} is not a preset's name: it {problem} (a preset NAME is the file {where})"
+
+
+def _preset_folders(scenario_path: Path) -> tuple[Path, Path]:
+    """Where presets are looked for, in order: the presets folder beside the scenario, then ours."""
+    return scenario_path.parent / PRESET_FOLDER, SHIPPED_PRESETS
+
+
 def _preset_candidates(name: str, scenario_path: Path) -> list[Path]:
-    """Where preset ``name`` is looked for, in order: a file beside the scenario, its presets folder, ours."""
-    candidates = [scenario_path.parent / PRESET_FOLDER / f"{name}.yaml", SHIPPED_PRESETS / f"{name}.yaml"]
-    if name.endswith((".yaml", ".yml")):
-        candidates.insert(0, scenario_path.parent / name)
-    return candidates
+    """The files preset ``name`` may be, in order (:func:`_preset_folders`)."""
+    return [folder / f"{name}.yaml" for folder in _preset_folders(scenario_path)]
+
+
+def _is_preset_file(path: Path) -> bool:
+    """Whether ``path`` is a file a preset can be read from: a regular file (not a FIFO, nor /dev/zero)."""
+    return path.is_file()
 
 
 def _found_preset(name: str, scenario_path: Path) -> Path | None:
-    """The file of preset ``name`` for the scenario at ``scenario_path`` (:func:`_preset_candidates`), or None."""
-    return next((path for path in _preset_candidates(name, scenario_path) if path.is_file()), None)
+    """The file of preset ``name`` for the scenario at ``scenario_path`` (:func:`_preset_candidates`), or None.
+
+    None too for a name that is no preset's (:func:`preset_name_problem`): it is looked up nowhere.
+    """
+    if preset_name_problem(name) is not None:
+        return None
+    return next((path for path in _preset_candidates(name, scenario_path) if _is_preset_file(path)), None)
+
+
+def _available_presets(scenario_path: Path) -> list[str]:
+    """The names of the presets the scenario at ``scenario_path`` can name: those :func:`_found_preset` finds."""
+    names = {
+        path.stem
+        for folder in _preset_folders(scenario_path)
+        for path in folder.glob("*.yaml")
+        if preset_name_problem(path.stem) is None and _is_preset_file(path)
+    }
+    return sorted(names)
 
 
 def _preset_document(path: Path) -> Document:
