@@ -360,13 +360,14 @@ def check_jsbsim_runs(scenarios: list[Scenario]) -> None:
     flown = [s for s in scenarios if s.model_name == "jsbsim"]
     if not flown:
         return
-    from flightsim_cli.validation.jsbsim_scenario import ScenarioRefusedError, check_scenario
+    from flightsim_cli.validation.jsbsim_scenario import ScenarioRefusedError, check_scenario, refused_problem
+    from flightsim_cli.yaml_source import parse_document
 
     for scenario in flown:
         try:
             check_scenario(scenario)
-        except ScenarioRefusedError as error:
-            fail(f"{scenario.path}: model jsbsim: {error}; no output written")
+        except ScenarioRefusedError as error:  # at its field's line in the file (read again: only when refused)
+            fail(f"{refused_problem(error, parse_document(scenario.path, scenario.text))}; no output written")
 
 
 class _RunStoppedError(Exception):

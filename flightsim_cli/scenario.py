@@ -331,6 +331,8 @@ def scenario_from_document(
     commands, script_holds = _read_script(controls, duration, keyboard, use, flight) if fits else ([], [])
     holds += script_holds
     throttle = _thrust_mode(initial_section, aircraft, use, throttle)
+    if model_name == "jsbsim":
+        _check_jsbsim_flight(world_section, world, aircraft, use, throttle)
     trimmed = None
     if initial_section.has("trim") and not document.errors:
         by_jsbsim = model_name == "jsbsim" and aircraft.polar is None  # no polar to check the trim with: JSBSim's
@@ -1064,6 +1066,33 @@ def _thrust_mode(initial: Section, aircraft: Aircraft, use: AxisUse, throttle: f
     if throttle is None and (by_throttle or trims_engine):
         return 0.0  # the trim, or the default throttle of a scenario that sets it later
     return throttle
+
+
+def _check_jsbsim_flight(
+    world_section: Section, world: World, aircraft: Aircraft, use: AxisUse, throttle: float | None
+) -> None:
+    """What model jsbsim does not fly (yet), known before JSBSim starts: reported at its field, as ``check`` does.
+
+    JSBSim flies in its standard atmosphere on a standard day; a scenario that flies by thrust has its thrust
+    turned into JSBSim's throttle through the aircraft's engine table, so it needs one.
+    """
+    document = world_section.document
+    said = {error.field for error in document.errors}  # a value already refused is not refused twice
+    if not isinstance(world.atmosphere, StandardAtmosphere) and "world.atmosphere" not in said:
+        world_section.error("atmosphere", "model jsbsim flies in JSBSim's standard atmosphere (atmosphere: isa)")
+    deviation = world.atmosphere.temperature_deviation_k if isinstance(world.atmosphere, StandardAtmosphere) else 0.0
+    if math.isfinite(deviation) and deviation != 0.0:
+        world_section.error(
+            "temperature_deviation",
+            "model jsbsim flies a standard day (JSBSim's temperature bias also changes the pressure at an altitude, "
+            "where our models keep the standard pressure)",
+        )
+    if throttle is None and "thrust" in use.thrust_source and aircraft.engine is None:
+        document.error(
+            use.thrust_source["thrust"],
+            "model jsbsim turns thrust into throttle through the aircraft's engine table: it has none (give "
+            "aircraft.engine, e.g. a preset written by flightsim calibrate, or command the throttle)",
+        )
 
 
 def _apply_trim(

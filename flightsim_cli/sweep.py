@@ -157,17 +157,21 @@ def build_chunk(runs: SweepRuns, chunk: range, limits: Limits, *, keep: bool = T
 def jsbsim_refusal(runs: SweepRuns, scenario: Scenario) -> InputFileError | None:
     """Why JSBSim cannot fly a model-jsbsim run (its set-up and trim, as the flight will do them), else None.
 
-    The problem is put at the base scenario's ``model`` line, as ``flightsim run`` says it of a single file.
+    The problem is put at the base scenario's line of the field to blame, as ``flightsim run`` says it of a single file
+    (and :func:`~flightsim_cli.sweep_file.run_errors` then at the ``vary`` entry that varies it).
     """
     if scenario.model_name != "jsbsim":
         return None
-    from flightsim_cli.validation.jsbsim_scenario import ScenarioRefusedError, check_scenario  # noqa: PLC0415
+    from flightsim_cli.validation.jsbsim_scenario import (  # noqa: PLC0415
+        ScenarioRefusedError,
+        check_scenario,
+        refused_problem,
+    )
 
     try:
         check_scenario(scenario)
     except ScenarioRefusedError as error:
-        base = runs.plan.base
-        return InputFileError([ConfigError(str(base.path), base.line(("model",)), "model", f"model jsbsim: {error}")])
+        return InputFileError([refused_problem(error, runs.plan.base)])
     return None
 
 

@@ -366,7 +366,7 @@ BAD = {
     ),
     "a shipped folder JSBSim cannot load": (
         "aircraft: {jsbsim: blank}",
-        "model jsbsim: aircraft.jsbsim: JSBSim could not load the aircraft 'blank'",
+        ":6: aircraft.jsbsim: model jsbsim: JSBSim could not load the aircraft 'blank'",
     ),
     "a name YAML reads as a number": (
         "aircraft: {jsbsim: 737}",
@@ -400,7 +400,7 @@ def test_a_trim_jsbsim_cannot_find_is_one_line_exit_2_no_output(
     assert result.exit_code == 2, describe(result)
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1, describe(result)
-    assert "model jsbsim: initial.trim: JSBSim's straight and level trim failed" in lines[0]
+    assert f"{scenario}:7: initial.trim: model jsbsim: JSBSim's straight and level trim failed" in lines[0]
     assert lines[0].endswith("no output written")
     assert not (tmp_path / "out").exists()
 
@@ -419,7 +419,57 @@ def test_what_jsbsim_is_not_given_yet_is_refused_not_flown_otherwise(
     tmp_path: Path, write_scenario: Callable[[str, str], Path], world: str, message: str
 ) -> None:
     text = LEVEL.replace("world: {atmosphere: isa,", f"world: {{{world},")
-    result = invoke("run", write_scenario(text, "level"), "-o", tmp_path / "out")
+    scenario = write_scenario(text, "level")
+    checked = invoke("check", scenario)  # known before JSBSim starts: check refuses it as run does, at its line
+    assert checked.exit_code == 2, describe(checked)
+    assert checked.stderr.startswith(f"{scenario}:5: {message}"), describe(checked)
+    result = invoke("run", scenario, "-o", tmp_path / "out")
     assert result.exit_code == 2, describe(result)
-    assert message in result.stderr
+    assert result.stderr == checked.stderr
+    assert not (tmp_path / "out").exists()
+
+
+ENGINE_TABLE_NEEDED = (
+    "model jsbsim turns thrust into throttle through the aircraft's engine table: it has none (give aircraft.engine, "
+    "e.g. a preset written by flightsim calibrate, or command the throttle)"
+)
+
+
+@pytest.mark.parametrize(
+    ("controls", "where"),
+    [
+        ("controls:\n      script: [{at: 1 s, thrust: 1000 N}]\n", "10: controls.script[0].thrust"),
+        (
+            "controls:\n      keyboard: {thrust_rate: 200 N/s}\n      script: [{at: 1 s, press: W}]\n",
+            "11: controls.script[0].press",
+        ),
+    ],
+)
+def test_thrust_without_an_engine_table_is_refused_at_its_command_by_check_and_run(
+    tmp_path: Path, write_scenario: Callable[[str, str], Path], controls: str, where: str
+) -> None:
+    # aircraft.jsbsim alone has no engine table to turn thrust into JSBSim's throttle: known before JSBSim starts
+    text = LEVEL.replace("    aircraft: c172p", "    aircraft: {jsbsim: c172p}") + "    " + controls
+    scenario = write_scenario(text, "level")
+    checked = invoke("check", scenario)
+    assert checked.exit_code == 2, describe(checked)
+    assert checked.stderr.splitlines() == [f"{scenario}:{where}: {ENGINE_TABLE_NEEDED}"]
+    result = invoke("run", scenario, "-o", tmp_path / "out")
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr.splitlines() == [f"{scenario}:{where}: {ENGINE_TABLE_NEEDED}"]
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_mass_jsbsim_cannot_load_is_refused_at_aircraft_mass_in_kg(
+    tmp_path: Path, write_scenario: Callable[[str, str], Path]
+) -> None:
+    # JSBSim's c172p weighs 1880 lb (852.8 kg) as loaded: 1 kg would need a negative payload (known once loaded)
+    text = LEVEL.replace("    aircraft: c172p", "    aircraft: {preset: c172p, mass: 1 kg}")
+    scenario = write_scenario(text, "level")
+    result = invoke("run", scenario, "-o", tmp_path / "out")
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr.splitlines() == [
+        f"error: {scenario}:6: aircraft.mass: model jsbsim: JSBSim cannot load 1.0 kg by payload: the aircraft "
+        "weighs 852.8 kg as loaded and payload cannot be negative; no output written"
+    ]
     assert not (tmp_path / "out").exists()

@@ -227,8 +227,22 @@ def test_a_run_jsbsim_cannot_trim_is_refused_at_its_vary_line(tmp_path: Path) ->
     assert len(lines) == 1, result.stderr
     assert lines[0].startswith(f"{path}:3: vary.initial.speed: run 1 (initial.speed = '150 kt'): ")
     assert lines[0].endswith(
-        "base.yaml:4: model: model jsbsim: initial.trim: JSBSim's straight and level trim failed "
+        "base.yaml:7: initial.trim: model jsbsim: JSBSim's straight and level trim failed "
         "(JSBSim: udot doesn't appear to be trimmable)"
+    )
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_mass_jsbsim_cannot_load_is_refused_at_the_vary_line_of_aircraft_mass(tmp_path: Path) -> None:
+    path = write_sweep(tmp_path, "vary:\n  aircraft.mass: [1 kg, 900 kg]\n", JSBSIM_BASE)
+    result = invoke("sweep", path, "-o", tmp_path / "out")
+    assert result.exit_code == 2, describe(result)
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1, result.stderr
+    assert lines[0].startswith(f"{path}:3: vary.aircraft.mass: run 0 (aircraft.mass = '1 kg'): ")
+    assert lines[0].endswith(
+        "base.yaml:6: aircraft.mass: model jsbsim: JSBSim cannot load 1.0 kg by payload: the aircraft weighs "
+        "852.8 kg as loaded and payload cannot be negative"
     )
     assert not (tmp_path / "out").exists()
 

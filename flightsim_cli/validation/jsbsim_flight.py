@@ -90,6 +90,21 @@ class SetupError(JsbsimError):
     """JSBSim could not be set up as the case asks (weight out of reach, start condition not taken...)."""
 
 
+class WeightError(SetupError):
+    """The case's weight cannot be loaded on the aircraft; ``str()`` in lb, :meth:`in_unit` in another unit.
+
+    ``template`` names the weights (lb) of ``weights_lb`` as ``{name}`` fields, each written with its unit.
+    """
+
+    def __init__(self, template: str, **weights_lb: float) -> None:
+        self.template, self.weights_lb = template, weights_lb
+        super().__init__(self.in_unit("lb", 1.0))
+
+    def in_unit(self, unit: str, per_lb: float) -> str:
+        """The message with each weight in ``unit``, ``per_lb`` of them a pound (kg: :data:`LB_TO_KG`)."""
+        return self.template.format(**{k: f"{v * per_lb:.1f} {unit}" for k, v in self.weights_lb.items()})
+
+
 class TrimFailedError(JsbsimError):
     """JSBSim's trim did not converge at the case's start condition."""
 
@@ -263,17 +278,21 @@ def _add_payload(fdm: jsbsim.FGFDMExec, start: Start, extra_lb: float, loaded_lb
     missing = [i for i in stations if i not in available]
     if missing or not stations:
         have = ", ".join(str(i) for i in available) or "none"
-        raise SetupError(
-            f"cannot load {target_lb:.1f} lb by payload: point mass(es) {missing or 'to load'} not found "
-            f"(this aircraft has point masses: {have}; as loaded it weighs {loaded_lb:.1f} lb); try loading: fuel"
+        raise WeightError(
+            f"cannot load {{target}} by payload: point mass(es) {missing or 'to load'} not found "
+            f"(this aircraft has point masses: {have}; as loaded it weighs {{loaded}}); try loading: fuel",
+            target=target_lb,
+            loaded=loaded_lb,
         )
     share = extra_lb / len(stations)
     for i in stations:
         new = fdm[pattern.format(i)] + share
         if new < 0.0:
-            raise SetupError(
-                f"cannot load {target_lb:.1f} lb by payload: the aircraft weighs {loaded_lb:.1f} lb as loaded "
-                "and payload cannot be negative"
+            raise WeightError(
+                "cannot load {target} by payload: the aircraft weighs {loaded} as loaded and payload cannot be "
+                "negative",
+                target=target_lb,
+                loaded=loaded_lb,
             )
         fdm[pattern.format(i)] = new
 
@@ -283,9 +302,11 @@ def _scale_fuel(fdm: jsbsim.FGFDMExec, extra_lb: float, loaded_lb: float, target
     tanks = _indices(fdm, pattern)
     fuel_lb = sum(fdm[pattern.format(i)] for i in tanks)
     if fuel_lb <= 0.0 or fuel_lb + extra_lb < -MAX_NEGATIVE_FUEL_LB:
-        raise SetupError(
-            f"cannot load {target_lb:.1f} lb by fuel: the aircraft weighs {loaded_lb:.1f} lb as loaded "
-            f"with {fuel_lb:.1f} lb of fuel"
+        raise WeightError(
+            "cannot load {target} by fuel: the aircraft weighs {loaded} as loaded with {fuel} of fuel",
+            target=target_lb,
+            loaded=loaded_lb,
+            fuel=fuel_lb,
         )
     factor = max(0.0, (fuel_lb + extra_lb) / fuel_lb)
     for i in tanks:

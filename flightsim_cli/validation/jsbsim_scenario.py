@@ -48,10 +48,16 @@ from typing import TypeVar
 import jsbsim
 import numpy as np
 
-from flightsim_cli.core.atmosphere import StandardAtmosphere
 from flightsim_cli.core.channels import InputChannels
 from flightsim_cli.core.controls import KeyPress, RampThrottle, RampThrust, SetThrottle, SetThrust
-from flightsim_cli.core.conversions import DEG_TO_RAD, FPS_TO_MPS, FT_TO_M, KT_TO_MPS, SLUG_PER_FT3_TO_KG_PER_M3
+from flightsim_cli.core.conversions import (
+    DEG_TO_RAD,
+    FPS_TO_MPS,
+    FT_TO_M,
+    KT_TO_MPS,
+    LB_TO_KG,
+    SLUG_PER_FT3_TO_KG_PER_M3,
+)
 from flightsim_cli.core.holds import (
     BankHold,
     HoldGains,
@@ -72,6 +78,7 @@ from flightsim_cli.validation.jsbsim_flight import (
     MessageLog,
     TrimFailedError,
     TrimPoint,
+    WeightError,
     apply,
     build_trajectory,
     check_flying,
@@ -84,6 +91,7 @@ from flightsim_cli.validation.jsbsim_flight import (
     set_wind,
     start_in_wind,
 )
+from flightsim_cli.yaml_source import ConfigError, Document, FieldPath, format_path
 
 PITCH_WARNING_DEG = 3.0  # deg: a pitch attitude this far from its target for WARNING_AFTER_S is not flown
 BANK_WARNING_DEG = 5.0  # deg: likewise for the bank (a roll rate beyond the aircraft's)
@@ -100,7 +108,14 @@ T = TypeVar("T")
 
 
 class ScenarioRefusedError(JsbsimError):
-    """The scenario cannot be flown by JSBSim as it is (bad input: exit 2); ``str()`` is one line."""
+    """The scenario cannot be flown by JSBSim as it is (bad input: exit 2); ``str()`` is one line.
+
+    ``field``: the scenario's field to blame (its line is where the problem is reported).
+    """
+
+    def __init__(self, field: FieldPath, message: str) -> None:
+        super().__init__(message)
+        self.field = field
 
 
 @dataclass(frozen=True)
@@ -139,24 +154,10 @@ def trim_angles(scenario: Scenario) -> tuple[float, float]:
     return math.atan2(initial.vertical_speed_mps, initial.speed_mps), initial.bank_rad
 
 
-def refusal(scenario: Scenario) -> str | None:
-    """Why JSBSim cannot fly ``scenario`` as written (one line), or None: what this model does not take yet."""
-    world = scenario.world
-    if not isinstance(world.atmosphere, StandardAtmosphere):
-        return "world.atmosphere: model jsbsim flies in JSBSim's standard atmosphere (atmosphere: isa)"
-    if world.atmosphere.temperature_deviation_k != 0.0:
-        return (
-            "world.temperature_deviation: model jsbsim flies a standard day (JSBSim's temperature bias also changes "
-            "the pressure at an altitude, where our models keep the standard pressure)"
-        )
-    by_thrust = scenario.initial_throttle is None and any(
-        isinstance(c, SetThrust | RampThrust) for c in scenario.commands
-    )
-    if by_thrust and scenario.aircraft.engine is None:
-        return (
-            "controls.script: model jsbsim turns thrust into throttle through the aircraft's engine table: it has none"
-        )
-    return None
+def refused_problem(error: ScenarioRefusedError, document: Document) -> ConfigError:
+    """``error`` as a problem of the scenario's file ``document``: ``FILE:LINE: FIELD: model jsbsim: ...``."""
+    field = error.field
+    return ConfigError(str(document.path), document.line(field), format_path(field), f"model jsbsim: {error}")
 
 
 def check_scenario(scenario: Scenario) -> None:
@@ -169,14 +170,11 @@ def _with_jsbsim(scenario: Scenario, body: Callable[[jsbsim.FGFDMExec, TrimPoint
 
     ``wind``: the scenario's wind (:func:`wind_function`; None in still air), its turbulence generated once.
     """
-    problem = refusal(scenario)
-    if problem is not None:
-        raise ScenarioRefusedError(problem)
     with tempfile.TemporaryDirectory(prefix="flightsim-jsbsim-") as folder, quiet_jsbsim() as log:
         try:
             fdm = new_fdm(scenario.jsbsim_aircraft, Path(folder))
         except JsbsimError as error:  # the loader checks the name against the shipped ones: a broken aircraft
-            raise ScenarioRefusedError(f"aircraft.jsbsim: {error}") from error
+            raise ScenarioRefusedError(("aircraft", "jsbsim"), str(error)) from error
         wind = wind_function(scenario)
         result = body(fdm, _prepare(fdm, scenario, log, wind), wind)
         del fdm  # JSBSim's destructors may print too: inside the quiet block
@@ -193,9 +191,13 @@ def _prepare(fdm: jsbsim.FGFDMExec, scenario: Scenario, log: MessageLog, wind: W
         if wind is not None:
             start_in_wind(fdm, *wind(0.0, 0.0, 0.0, scenario.initial.height_m))
     except TrimFailedError as error:
-        raise ScenarioRefusedError(f"{'initial.trim' if scenario.trim is not None else 'initial'}: {error}") from error
+        raise ScenarioRefusedError(
+            ("initial", "trim") if scenario.trim is not None else ("initial",), str(error)
+        ) from error
+    except WeightError as error:  # the mass given: JSBSim's weight as loaded is known once it is loaded
+        raise ScenarioRefusedError(("aircraft", "mass"), f"JSBSim {error.in_unit('kg', LB_TO_KG)}") from error
     except JsbsimError as error:
-        raise ScenarioRefusedError(f"the start condition: {error}") from error
+        raise ScenarioRefusedError(("initial",), f"the start condition: {error}") from error
     return point
 
 
@@ -396,7 +398,7 @@ class _Flight:
         if self.inputs.throttle is not None:
             return float(self.inputs.throttle(time_s))
         engine = self.scenario.aircraft.engine
-        assert engine is not None  # refusal() refuses thrust commands without an engine
+        assert engine is not None  # the loader refuses thrust commands without an engine for model jsbsim
         thrust_n = float(self.inputs.thrust_n(time_s))
         airspeed = self.fdm["velocities/vtrue-fps"] * FPS_TO_MPS
         density = self.fdm["atmosphere/rho-slugs_ft3"] * SLUG_PER_FT3_TO_KG_PER_M3
