@@ -480,32 +480,37 @@ def outcome_line(outcome: Outcome, name_width: int, *, update: bool) -> str:
     return f"{outcome.name:<{name_width}}  {label:<9}  {detail}"
 
 
+_FAILED_NAMES = {
+    "beyond": "beyond tolerance",
+    "no_baseline": "without a baseline",
+    "bad_baseline": "with an unreadable baseline",
+    "diverged": "diverged",
+    "not_written": "not written",
+}  # what a scenario that did not pass is counted as in the summary, in this order
+
+
+def _counts(values: Sequence[str], names: dict[str, str]) -> str:
+    """``2 identical, 1 within tolerance``: how many of ``values`` are each key of ``names``, in its order."""
+    return ", ".join(f"{values.count(key)} {name}" for key, name in names.items() if values.count(key))
+
+
 def summary_line(outcomes: Sequence[Outcome], *, update: bool) -> str:
-    """``4 scenarios: 3 passed (2 identical, 1 within tolerance), 1 beyond tolerance`` or the update counts."""
+    """``4 scenarios: 3 passed (2 identical, 1 within tolerance), 1 beyond tolerance`` or the update counts.
 
-    def count(values: Sequence[str], order: Sequence[str], names: dict[str, str]) -> str:
-        return ", ".join(f"{values.count(key)} {names.get(key, key)}" for key in order if values.count(key))
-
+    With ``update``: ``3 scenarios: 1 created, 1 unchanged, 1 diverged`` (``no baseline written`` when none
+    was created, replaced, updated, kept or unchanged). A scenario that did not pass is counted by what it
+    was, in the same words in both modes.
+    """
     total = f"{len(outcomes)} scenario{'s' if len(outcomes) != 1 else ''}"
     if update:
-        actions = [o.action for o in outcomes]
-        errors = sum(1 for o in outcomes if o.action == "none")
-        done = count(actions, ("created", "replaced", "updated", "kept", "unchanged"), {})
-        return f"{total}: {done}" + (f", {errors} errors" if errors else "")
+        actions = ("created", "replaced", "updated", "kept", "unchanged")
+        done = _counts([o.action for o in outcomes], dict(zip(actions, actions, strict=True)))
+        failed = _counts([o.status for o in outcomes if o.action == "none"], _FAILED_NAMES)
+        return f"{total}: " + ", ".join(part for part in (done or "no baseline written", failed) if part)
     statuses = [o.status for o in outcomes]
     passed = sum(1 for s in statuses if s in PASSED)
-    detail = count(statuses, ("identical", "within"), {"within": "within tolerance"})
-    failed = count(
-        statuses,
-        ("beyond", "no_baseline", "bad_baseline", "diverged", "not_written"),
-        {
-            "beyond": "beyond tolerance",
-            "no_baseline": "without a baseline",
-            "bad_baseline": "with an unreadable baseline",
-            "diverged": "diverged",
-            "not_written": "not written",
-        },
-    )
+    detail = _counts(statuses, {"identical": "identical", "within": "within tolerance"})
+    failed = _counts(statuses, _FAILED_NAMES)
     return f"{total}: {passed} passed" + (f" ({detail})" if detail else "") + (f", {failed}" if failed else "")
 
 

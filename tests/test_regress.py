@@ -174,6 +174,43 @@ def test_exit_codes_failures_and_errors(tmp_path: Path) -> None:
     assert detail.endswith("; no log written")
 
 
+def diverging_text(name: str) -> str:
+    """The minimal scenario named ``name`` with a thrust of 1e300 N: its simulation diverges."""
+    return scenario_text(name, "speed: 50 m/s", "speed: 50 m/s\n  thrust: 1e300 N")
+
+
+@pytest.mark.parametrize(
+    ("count", "checked", "updated"),
+    [
+        (1, "1 scenario: 0 passed, 1 diverged", "1 scenario: no baseline written, 1 diverged"),
+        (2, "2 scenarios: 0 passed, 2 diverged", "2 scenarios: no baseline written, 2 diverged"),
+    ],
+)
+def test_the_summary_of_scenarios_that_all_diverge_is_well_formed_with_and_without_update(
+    tmp_path: Path, count: int, checked: str, updated: str
+) -> None:
+    suite, baselines, out = tmp_path / "scenarios", tmp_path / "baselines", tmp_path / "out"
+    write_suite(suite, {f"diverging{i}": diverging_text(f"diverging{i}") for i in range(count)})
+    baselines.mkdir()  # none in it: a run that diverges has no log to compare or to write as one
+    for options, summary in (((), checked), (("--update",), updated)):
+        report = tmp_path / "report.json"
+        result = invoke("regress", suite, "--baselines", baselines, "-o", out, "-j", "1", "--json", report, *options)
+        assert result.exit_code == 1, describe(result)
+        assert result.stdout.splitlines()[-1] == summary
+        assert json.loads(report.read_text(encoding="utf-8"))["summary"] == summary
+
+
+def test_the_update_summary_counts_the_failures_as_a_check_does(tmp_path: Path) -> None:
+    suite, baselines, out = tmp_path / "scenarios", tmp_path / "baselines", tmp_path / "out"
+    write_suite(suite, {"good": scenario_text("good"), "diverging": diverging_text("diverging")})
+    result = invoke("regress", suite, "--baselines", baselines, "-o", out, "-j", "1", "--update")
+    assert result.exit_code == 1, describe(result)
+    assert result.stdout.splitlines()[-1] == "2 scenarios: 1 created, 1 diverged"
+    result = invoke("regress", suite, "--baselines", baselines, "-o", out, "-j", "1")
+    assert result.exit_code == 1, describe(result)
+    assert result.stdout.splitlines()[-1] == "2 scenarios: 1 passed (1 identical), 1 diverged"
+
+
 @pytest.fixture(scope="module")
 def weight_log(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """The log regress writes of the minimal scenario named ``weight``."""
