@@ -10,6 +10,8 @@ any were found, so a user sees all of them at once.
 from __future__ import annotations
 
 import difflib
+import functools
+import itertools
 import math
 import re
 import sys
@@ -88,6 +90,15 @@ class Document:
     errors: list[ConfigError] = field(default_factory=list)
     names: dict[FieldPath, str] = field(default_factory=dict)  # a field reported by another name (a grid's value)
 
+    @functools.cached_property
+    def last_line(self) -> int:
+        """The number of the file's last line, as :func:`last_line` counts."""
+        return last_line(self.text)
+
+    def mark_line(self, mark: yaml.Mark) -> int:
+        """The 1-based line of a PyYAML mark, within the file (an empty value after ``---`` is past its end)."""
+        return min(mark.line + 1, self.last_line)
+
     def line(self, path: FieldPath) -> int:
         """The line of ``path``, or of its nearest enclosing field that has one."""
         while path and path not in self.lines:
@@ -111,6 +122,14 @@ class Document:
             self.error((), f"{article} {what} file must be a YAML mapping of fields, not {describe_value(self.data)}")
             self.raise_if_errors()
         return Section(self, (), self.data)
+
+
+def last_line(text: str) -> int:
+    """The number of the last line of ``text`` as editors and ``grep -n`` count them (1 for an empty text).
+
+    A line break ends a line: ``---`` is one line long with a line break after it or without.
+    """
+    return max(1, text.count("\n") + (0 if text.endswith("\n") else 1))
 
 
 def load_document(path: Path) -> Document:
@@ -142,23 +161,25 @@ def parse_document(path: Path, text: str) -> Document:
     if kept is not None:
         return Document(path, text, kept[0], kept[1])
     document = Document(path, text, None)
+    stand_ins = StandIns.of(text)
     try:
         try:
-            _compose_into(document, _fast_loader(text))
+            _compose_into(document, _fast_loader(stand_ins))
         except _LimitExceeded:  # counted by the same composer whichever parser's events it counts
             raise
         except yaml.YAMLError:  # reported as PyYAML's own parser reports it: the same words and lines as ever
             document = Document(path, text, None)
-            _compose_into(document, _BoundedLoader(text))
+            _compose_into(document, _BoundedLoader(stand_ins))
     except _LimitExceeded as error:
-        raise InputFileError([ConfigError(str(path), error.line, "", error.message)]) from None
+        raise InputFileError([ConfigError(str(path), document.mark_line(error.mark), "", error.message)]) from None
     except yaml.MarkedYAMLError as error:
         mark = error.problem_mark or error.context_mark
-        line = mark.line + 1 if mark is not None else 1
+        line = document.mark_line(mark) if mark is not None else 1
         problem = error.problem or error.context or "invalid YAML"
         if error.context and problem.startswith("but "):  # "expected a single document ..., but found another"
             problem = f"{error.context}, {problem}"
-        raise InputFileError([ConfigError(str(path), line, "", f"invalid YAML: {problem}")]) from None
+        message = f"invalid YAML: {stand_ins.restore_message(problem)}"
+        raise InputFileError([ConfigError(str(path), line, "", message)]) from None
     except yaml.reader.ReaderError as error:  # a control character: YAML allows only printable ones
         line = text.count("\n", 0, error.position) + 1
         character = f"#x{error.character:04x}" if isinstance(error.character, int) else repr(error.character)
@@ -166,7 +187,8 @@ def parse_document(path: Path, text: str) -> Document:
         raise InputFileError([ConfigError(str(path), line, "", message)]) from None
     except yaml.YAMLError as error:
         first = str(error).strip().splitlines()[0] if str(error).strip() else type(error).__name__
-        raise InputFileError([ConfigError(str(path), 1, "", f"invalid YAML: {first}")]) from None
+        message = f"invalid YAML: {stand_ins.restore_message(first)}"
+        raise InputFileError([ConfigError(str(path), 1, "", message)]) from None
     document.raise_if_errors()
     document_cache.store(text, document.data, document.lines)
     return document
@@ -188,12 +210,57 @@ def _read_text(path: Path) -> str | None:
     return None if len(data) > MAX_FILE_BYTES else data.decode("utf-8")
 
 
+# YAML 1.1, which PyYAML and libyaml read, takes these for line breaks; YAML 1.2, editors and `grep -n` do not
+UNICODE_BREAKS = "\x85\u2028\u2029"  # NEXT LINE, LINE SEPARATOR, PARAGRAPH SEPARATOR
+
+
+@dataclass(frozen=True)
+class StandIns:
+    """A text to parse as YAML 1.2 reads it: NEL, LS and PS (:data:`UNICODE_BREAKS`) are not line breaks.
+
+    Read as YAML 1.1 breaks, one in a comment made the rest of its line YAML (``# note``, U+2028, ``b: 2`` gave a
+    field ``b``), one in a quoted string put every later line one line further than the file has it, and one
+    after a value hid the rest of its line from the value. So each is parsed as a character that is none of
+    those (one of the private use areas that the text does not hold), and every string and message built from
+    the parse gets the character back: it is part of the comment or of the value it is written in, as in YAML 1.2.
+    """
+
+    text: str  # the text to parse: ``original`` with each of UNICODE_BREAKS replaced by its stand-in
+    back: dict[int, str]  # a :meth:`str.translate` table: each stand-in's code point to the break it stands for
+
+    @classmethod
+    def of(cls, original: str) -> StandIns:
+        """``original`` with a stand-in for each break it holds (itself where it holds none, the common case)."""
+        written = [break_ for break_ in UNICODE_BREAKS if break_ in original]
+        if not written:
+            return cls(original, {})
+        held = set(original)
+        free = (chr(code) for code in itertools.chain(*_STAND_IN_RANGES) if chr(code) not in held)
+        back = {ord(stand_in): break_ for break_, stand_in in zip(written, free, strict=False)}
+        return cls(original.translate({ord(break_): code for code, break_ in back.items()}), back)
+
+    def restore(self, value: str) -> str:
+        """``value`` (a string of the parsed text) with the breaks its stand-ins stand for."""
+        return value.translate(self.back) if self.back else value
+
+    def restore_message(self, message: str) -> str:
+        """A PyYAML message about the parsed text, with the breaks, also where it shows a character by repr."""
+        for code, break_ in self.back.items():
+            message = message.replace(repr(chr(code))[1:-1], repr(break_)[1:-1])
+        return self.restore(message)
+
+
+# Where stand-ins are looked for: the private use areas, then the rest of the planes above the first. A text of
+# MAX_FILE_BYTES holds at most a million characters of four bytes, fewer than these ranges: three are always free.
+_STAND_IN_RANGES = (range(0xE000, 0xF900), range(0xF0000, 0x110000), range(0x10000, 0xF0000))
+
+
 class _LimitExceeded(yaml.YAMLError):
-    """A file beyond :data:`MAX_ALIASES`, :data:`MAX_NODES` or :data:`MAX_DEPTH`, at its 1-based ``line``."""
+    """A file beyond :data:`MAX_ALIASES`, :data:`MAX_NODES` or :data:`MAX_DEPTH`, at ``mark``."""
 
     def __init__(self, mark: yaml.Mark, message: str) -> None:
         super().__init__(message)
-        self.line = mark.line + 1
+        self.mark = mark
         self.message = message
 
 
@@ -209,8 +276,9 @@ class _BoundedComposer(yaml.composer.Composer):
     of the loader it is part of (:class:`_BoundedLoader` or :class:`_BoundedCLoader`).
     """
 
-    def __init__(self) -> None:
+    def __init__(self, stand_ins: StandIns) -> None:
         yaml.composer.Composer.__init__(self)
+        self.stand_ins = stand_ins  # of the text parsed, for :func:`_scalar` to give back what they stand for
         self.aliases = 0
         self.nodes = 0
         self.depth = 0
@@ -264,9 +332,9 @@ class _BoundedComposer(yaml.composer.Composer):
 class _BoundedLoader(_BoundedComposer, yaml.SafeLoader):
     """PyYAML's safe loader, all in Python, within the limits: what reports a file that is not valid YAML."""
 
-    def __init__(self, text: str) -> None:
-        yaml.SafeLoader.__init__(self, text)
-        _BoundedComposer.__init__(self)
+    def __init__(self, stand_ins: StandIns) -> None:
+        yaml.SafeLoader.__init__(self, stand_ins.text)
+        _BoundedComposer.__init__(self, stand_ins)
 
 
 try:
@@ -282,21 +350,21 @@ else:
         tags of plain scalars and constructing the values are PyYAML's Python code, as in :class:`_BoundedLoader`.
         """
 
-        def __init__(self, text: str) -> None:
-            CParser.__init__(self, text)
+        def __init__(self, stand_ins: StandIns) -> None:
+            CParser.__init__(self, stand_ins.text)
             yaml.constructor.SafeConstructor.__init__(self)
             yaml.resolver.Resolver.__init__(self)
-            _BoundedComposer.__init__(self)
+            _BoundedComposer.__init__(self, stand_ins)
 
 
-def _fast_loader(text: str) -> _BoundedLoader | _BoundedCLoader:
+def _fast_loader(stand_ins: StandIns) -> _BoundedLoader | _BoundedCLoader:
     """The loader over libyaml's parser where PyYAML has it, else the pure-Python one.
 
     A file beyond a limit is refused at once (the composer and its counts are the same); any other error
     libyaml finds :func:`load_document` reads again with :class:`_BoundedLoader`, so that every message keeps
     PyYAML's words and lines.
     """
-    return _BoundedLoader(text) if _BoundedCLoader is None else _BoundedCLoader(text)
+    return _BoundedLoader(stand_ins) if _BoundedCLoader is None else _BoundedCLoader(stand_ins)
 
 
 _COLLECTION_TAGS = ("tag:yaml.org,2002:map", "tag:yaml.org,2002:seq")
@@ -308,7 +376,7 @@ def _construct(loader: yaml.constructor.SafeConstructor, node: yaml.Node, path: 
     Mappings and lists are built here, not by PyYAML, so a tag on one (``!!python/object/apply:os.system [ls]``)
     would be silently dropped: any but the plain ``!!map`` and ``!!seq`` is reported instead.
     """
-    document.lines.setdefault(path, node.start_mark.line + 1)
+    document.lines.setdefault(path, document.mark_line(node.start_mark))
     if isinstance(node, yaml.CollectionNode) and node.tag not in _COLLECTION_TAGS:
         document.error(path, f"invalid YAML: could not determine a constructor for the tag {node.tag!r}")
         return None
@@ -326,7 +394,7 @@ def _construct(loader: yaml.constructor.SafeConstructor, node: yaml.Node, path: 
                 continue
             if id(key_node) in own:
                 written.add(key)
-            document.lines[child] = key_node.start_mark.line + 1
+            document.lines[child] = document.mark_line(key_node.start_mark)
             mapping[key] = _construct(loader, value_node, child, document)
         return mapping
     if isinstance(node, yaml.SequenceNode):
@@ -387,7 +455,7 @@ def _duplicate(
     if id(key_node) in reported:
         return
     reported.add(id(key_node))
-    document.lines[field] = key_node.start_mark.line + 1
+    document.lines[field] = document.mark_line(key_node.start_mark)
     document.error(field, "duplicate key (it is already given above)")
 
 
@@ -402,18 +470,22 @@ def _scalar(loader: yaml.constructor.SafeConstructor, node: yaml.Node, path: Fie
 
     PyYAML's constructors fail with plain Python errors on some scalars its resolver or a tag let through: a
     date that does not exist (``2001-13-01``), ``!!float abc``, ``!!int ''``, ``!!timestamp ''``, an integer of
-    more than the 4300 digits Python converts.
+    more than the 4300 digits Python converts. A string has the line breaks of YAML 1.1 back (:class:`StandIns`).
     """
+    stand_ins: StandIns = loader.stand_ins  # type: ignore[attr-defined]  # a _BoundedComposer's
     try:
         if node.tag in _PLAIN_SCALAR_TAGS and isinstance(node, yaml.ScalarNode):
-            return loader.yaml_constructors[node.tag](loader, node)
-        return loader.construct_object(node, deep=True)
+            value = loader.yaml_constructors[node.tag](loader, node)
+        else:
+            value = loader.construct_object(node, deep=True)
     except (ValueError, OverflowError, TypeError, AttributeError, IndexError) as error:
         tag = str(node.tag).rsplit(":", 1)[-1]
-        value = node.value if isinstance(node.value, str) else ""
-        shown = repr(value) if len(value) <= 32 else f"{value[:32]!r}... ({len(value)} characters)"
-        document.error(path, f"cannot read {shown} as a YAML {tag}: {_construct_problem(error, tag)}")
+        written = node.value if isinstance(node.value, str) else ""
+        shown = repr(written) if len(written) <= 32 else f"{written[:32]!r}... ({len(written)} characters)"
+        message = f"cannot read {shown} as a YAML {tag}: {_construct_problem(error, tag)}"
+        document.error(path, stand_ins.restore_message(message))
         return None
+    return stand_ins.restore(value) if stand_ins.back and isinstance(value, str) else value
 
 
 def _construct_problem(error: Exception, tag: str) -> str:
@@ -430,7 +502,7 @@ def _octal_as_written(document: Document, path: FieldPath, value: Any) -> str | 
     """How an integer was written, if YAML 1.1 read it as octal (``045`` is 37), from its line; else None."""
     if isinstance(value, bool) or not isinstance(value, int) or value == 0:
         return None
-    lines = document.text.splitlines()
+    lines = document.text.split("\n")  # as lines are counted (str.splitlines would split at U+2028 too)
     line = document.line(path)
     if not 0 < line <= len(lines):
         return None

@@ -230,7 +230,11 @@ def test_a_preset_that_is_no_mapping_is_said_in_english(write_scenario: WriteSce
 
 # Each bad scenario: (what is changed, YAML text, the exact message after "FILE:").
 BAD_SCENARIOS: list[tuple[str, str, str]] = [
-    ("unreadable YAML", "duration: [1, 2\n", "2: invalid YAML: expected ',' or ']', but got '<stream end>'"),
+    (
+        "unreadable YAML",
+        "duration: [1, 2\n",
+        "1: invalid YAML: expected ',' or ']', but got '<stream end>'",
+    ),  # the last line, not past it
     ("not a mapping", "- 1\n- 2\n", "1: a scenario file must be a YAML mapping of fields, not a list"),
     (
         "unknown top-level key",
@@ -883,3 +887,43 @@ def test_an_aircraft_problem_is_one_line_not_one_per_field_it_lacks(
     with pytest.raises(InputFileError) as raised:
         load_scenario(path)
     assert [line.removeprefix(f"{path}:") for line in str(raised.value).splitlines()] == [said]
+
+
+# U+0085, U+2028, U+2029: line breaks to YAML 1.1 (PyYAML, libyaml), not to YAML 1.2, editors or `grep -n`
+UNICODE_BREAKS = [("\x85", "NEL"), ("\u2028", "LS"), ("\u2029", "PS")]
+
+
+@pytest.mark.parametrize("character", [c for c, _ in UNICODE_BREAKS], ids=[n for _, n in UNICODE_BREAKS])
+def test_a_unicode_line_separator_in_a_string_moves_no_later_line(
+    write_scenario: WriteScenario, character: str
+) -> None:
+    """A misspelled field on line 3 was reported at line 4, every later line one further on (fuzzing)."""
+    text = MINIMAL_SCENARIO.replace("duration: 10 s", f'description: "pasted{character}text"\ndurration: 10 s')
+    path = write_scenario(text)
+    result = invoke("check", path)
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr == (
+        f"{path}:1: duration: is required\n{path}:3: durration: unknown field; did you mean 'duration'?\n"
+    )
+
+
+@pytest.mark.parametrize("character", [c for c, _ in UNICODE_BREAKS], ids=[n for _, n in UNICODE_BREAKS])
+def test_a_unicode_line_separator_in_a_comment_is_part_of_the_comment(
+    write_scenario: WriteScenario, character: str
+) -> None:
+    """The rest of the comment was read as YAML: the file refused as invalid, or a field in it taken (fuzzing)."""
+    path = write_scenario(f"# pasted from a web page:{character} see the manual\n{MINIMAL_SCENARIO}")
+    result = invoke("check", path)
+    assert result.exit_code == 0, describe(result)
+    hidden = MINIMAL_SCENARIO.replace("duration: 10 s", f"duration: 10 s  # was{character}dt: 1 s")
+    scenario = load_scenario(write_scenario(f'{hidden}description: "a{character} b"\n'))
+    assert (scenario.dt_s, scenario.description) == (0.01, f"a{character} b")  # the string as written
+
+
+@pytest.mark.parametrize("text", ["---\n", "---"], ids=["with a line break", "without"])
+def test_an_empty_document_is_reported_at_its_only_line(write_scenario: WriteScenario, text: str) -> None:
+    """``---`` and a line break was said at line 2, past the end of the file (fuzzing)."""
+    path = write_scenario(text)
+    result = invoke("check", path)
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr == f"{path}:1: a scenario file must be a YAML mapping of fields, not nothing (null)\n"

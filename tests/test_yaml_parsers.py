@@ -70,6 +70,9 @@ def test_every_hostile_file_is_refused_alike_with_or_without_libyaml(
         "a: 'unclosed\n",
         "a: b: c\n",
         "é: \x85\n",  # NEL, a line break to YAML 1.1
+        "# a\u2028 b: 2\na: 1\n",  # LS, a line break to YAML 1.1 only: part of the comment
+        'a: "x\u2029  y"\nb: x\x85y\nc: [1,\u2028 2]\nd: |\n  e\u2028f\n',
+        "a: &x\u2028y 1\n",  # a message that shows the character
         "x: é\x07\n",  # a control character after a character of two bytes (libyaml counts bytes)
         "%YAML 1.3\n---\na: 1\n",
         "a: &x 1\nb: &x 2\nc: *x\n",
