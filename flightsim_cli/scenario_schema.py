@@ -5,7 +5,8 @@ supports JSON Schema draft-07 and below) completion and checking. Everything com
 loader reads with: types, choices, defaults, required fields, bounds (for numbers), null as "not given", and
 the rules between fields of one file that JSON Schema can say (one action per command, a trim or the angles
 it sets, what each model requires of the aircraft...). A string with a unit is matched against the unit
-spellings of its kind (:mod:`flightsim_cli.unit_spellings`), its sign against the lower bound. What the
+spellings of its kind (:mod:`flightsim_cli.unit_spellings`), its sign against the lower bound (its number of
+any exponent, as the loader reads it: a float's range is the loader's to check). What the
 schema cannot check is listed in the README ("Editor schema") and in ``tests/test_schema_agreement.py``.
 """
 
@@ -38,11 +39,12 @@ DRAFT = "http://json-schema.org/draft-07/schema#"  # the newest draft the VS Cod
 SCHEMA_ID = "https://flightsim.invalid/scenario.schema.json"  # an identifier, not a download address
 NULL = {"type": "null"}
 
-# Numbers in a quantity string, as the grammar reads them (flightsim_cli.quantity_syntax); an exponent of at
-# most two digits keeps every number finite and non-zero whatever its unit.
+# Numbers in a quantity string, as the grammar reads them (flightsim_cli.quantity_syntax): an exponent of any
+# length, as the loader reads it (-1e300 m/s, 1e-320 m^2). Whether the number in SI is a finite float, and not
+# zero where it must be positive, the loader checks (1e400 m and 1e-400 m^2 match: README, "Editor schema").
 _DIGITS = r"(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)"
 _NONZERO = r"(?:0*[1-9][0-9]*(?:\.[0-9]*)?|0*\.0*[1-9][0-9]*)"
-_EXPONENT = r"(?:[eE][+-]?[0-9]{1,2})?"
+_EXPONENT = r"(?:[eE][+-]?[0-9]+)?"
 _SPACE = r"[ \t]*"
 _POWERS = {"2": "²", "3": "³", "-1": "⁻¹"}
 

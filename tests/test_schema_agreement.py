@@ -52,6 +52,7 @@ GAPS = {
     "flight": "what needs the flight: a trim that exists, the paper model's airspeed against the wind",
     "run limits": "the run's limits: steps, memory (flightsim check --max-memory...)",
     "unit spelling": "a unit pint knows that the schema does not list (the schema refuses it, the loader runs it)",
+    "float range": "a quantity's number beyond a float in SI: 1e400 m, 1e-400 m^2 (0, where it must be positive)",
 }
 
 PAPER = """\
@@ -256,6 +257,9 @@ CASES = [
     case("altitude in nautical miles", "paper", "initial.altitude", "0.5 NM", True),
     case("altitude in nm, ambiguous", "paper", "initial.altitude", "5e2 nm", False),
     case("vertical speed in fpm", "paper", "initial.vertical_speed", "500 fpm", True),
+    # an exponent of three digits: the schema allowed two (fuzzing)
+    case("vertical speed of -1e300 m/s", "paper", "initial.vertical_speed", "-1e300 m/s", True),
+    case("vertical speed of 1e400 m/s", "paper", "initial.vertical_speed", "1e400 m/s", False, "float range"),
     case("a hold at a flight level", "held", "controls.hold.pitch.altitude", "FL045", True),
     Case("initial Mach", "paper", ISA | {"initial.speed": DELETE, "initial.mach": 0.15}, True),
     Case(
@@ -317,6 +321,8 @@ CASES = [
     case("wing area in ft^2", "paper", "aircraft.wing_area", "174 ft^2", True),
     case("wing area in ft²", "paper", "aircraft.wing_area", "174 ft²", True),
     case("wing area in ft**2", "paper", "aircraft.wing_area", "174 ft**2", True),
+    case("wing area of 1e-320 m^2", "paper", "aircraft.wing_area", "1e-320 m^2", True),
+    case("wing area of 1e-400 m^2", "paper", "aircraft.wing_area", "1e-400 m^2", False, "float range"),
     case("paper model without C_D", "paper", "aircraft.drag_coefficient", DELETE, False),
     case("negative drag coefficient", "paper", "aircraft.drag_coefficient", -0.1, False),
     case("drag coefficient in degrees", "paper", "aircraft.drag_coefficient", "0.04 deg", False),
@@ -583,16 +589,22 @@ ANY_SIGN = FieldSpec("", "time", "")
 @settings(max_examples=300, deadline=None, derandomize=True, database=None)
 @given(data=st.data())
 def test_a_string_the_schema_accepts_the_loader_reads(data: st.DataObject) -> None:
-    """Soundness of every generated pattern: a matching string is a quantity of its kind, positive if asked."""
+    """Soundness of every generated pattern: a matching string is a quantity of its kind, positive if asked.
+
+    Except where its exponent has three digits or more and its number so may be beyond a float ("float range").
+    """
     kind = data.draw(st.sampled_from(sorted(FORMS)))
     spec = data.draw(st.sampled_from([POSITIVE, ANY_SIGN]))
     text = data.draw(st.from_regex(quantity_pattern(spec, kind), fullmatch=True).filter(lambda t: len(t) <= 64))
+    large = re.search(r"[eE][+-]?0*[1-9][0-9]{2}", text) is not None
     try:
         value = parse_quantity(text, kind)  # type: ignore[arg-type]
     except UnitError as error:
-        raise AssertionError(f"{kind}: {text!r}: {error}") from None
+        if not large:
+            raise AssertionError(f"{kind}: {text!r}: {error}") from None
+        return
     assert math.isfinite(value)
-    assert spec is ANY_SIGN or value > 0.0, (kind, text, value)
+    assert spec is ANY_SIGN or value > 0.0 or large, (kind, text, value)
 
 
 # The other tests' tables of bad input: every one is refused by the loader; the schema refuses it too, except
@@ -601,6 +613,7 @@ OTHER_GAPS = {
     "dt above duration": "between fields",
     "non-finite number": "non-finite",
     "infinite number": "non-finite",
+    "a number beyond the largest float": "float range",
     "controls out of time order": "between fields",
     "control after the end": "between fields",
     "key without keyboard rate": "keys",
@@ -642,6 +655,7 @@ def test_the_other_tests_bad_scenarios_are_refused_by_both(
 PATTERN_SAMPLES = [
     *("5 s", "-5 s", "0 s", "2 min", "95 kt", "174 ft²", "174 ft^2", "174 ft**2", "2 kt / (1000 ft)", "0.1 /deg"),
     *("5 s⁻¹", "10 µs", "-21.94 °", "50 kg", "1e99 m", "1e999 m", "4 %", " 5 s ", "5\ts", "+.5e-3 h", "6000 ft/min"),
+    *("-1e300 m/s", "1e-320 m^2", "1E+0400 m"),
     *("climb", ".x", "-x", "con", "CON.txt", "com1 .yaml", "a b", "a/b", "a:b", "Überflug", "x\u2028y", "x\x7f"),
 ]
 JS_PATTERNS = """
