@@ -105,10 +105,10 @@ class Document:
             path = path[:-1]
         return self.lines.get(path, 1)
 
-    def error(self, path: FieldPath, message: str) -> None:
-        """Record a problem at ``path`` (named as :attr:`names` says, else by its path)."""
+    def error(self, path: FieldPath, message: str, line: int | None = None) -> None:
+        """Record a problem at ``path`` (named as :attr:`names` says, else by its path), at its line or ``line``."""
         name = self.names.get(path) or format_path(path)
-        self.errors.append(ConfigError(str(self.path), self.line(path), name, message))
+        self.errors.append(ConfigError(str(self.path), self.line(path) if line is None else line, name, message))
 
     def raise_if_errors(self) -> None:
         """Raise :class:`InputFileError` if any problem was recorded."""
@@ -284,7 +284,7 @@ class _BoundedComposer(yaml.composer.Composer):
         self.depth = 0
         self.heights: list[int] = [0]  # the tallest child so far of each collection being composed
         self.anchored: dict[int, tuple[int, int]] = {}  # id of an anchored node: its (size, height)
-        self.duplicates: set[int] = set()  # ids of the key nodes reported as duplicates (:func:`_duplicate`)
+        self.reported_keys: set[int] = set()  # ids of the key nodes reported (:func:`_duplicate`, :func:`_key`)
 
     def compose_node(self, parent: yaml.Node | None, index: Any) -> yaml.Node:
         """Compose one node as PyYAML does, counting it (or, for an alias, what it names) against the limits."""
@@ -388,6 +388,8 @@ def _construct(loader: yaml.constructor.SafeConstructor, node: yaml.Node, path: 
         written: set[str] = set()
         for key_node, value_node in node.value:
             key = _key(loader, key_node, path, document)
+            if key is None:
+                continue
             child = (*path, key)
             if id(key_node) in own and key in written:
                 _duplicate(loader, document, child, key_node)
@@ -427,16 +429,27 @@ def _check_merges(
                 if key_node.tag == _MERGE_TAG:
                     continue  # checked where that mapping is merged into this one
                 key = _key(loader, key_node, path, document)
+                if key is None:
+                    continue
                 if key in seen:
                     _duplicate(loader, document, (*path, key), key_node)
                 seen.add(key)
 
 
-def _key(loader: yaml.constructor.SafeConstructor, key_node: yaml.Node, path: FieldPath, document: Document) -> str:
+def _key(
+    loader: yaml.constructor.SafeConstructor, key_node: yaml.Node, path: FieldPath, document: Document
+) -> str | None:
     """A mapping's key as text, as fields are named: a string as it is, a null key (``null:``, ``~:``) ``null``.
 
-    Other scalars as Python writes them (``1.5``); ``str(None)`` would name a null key ``None``.
+    Other scalars as Python writes them (``1.5``); ``str(None)`` would name a null key ``None``. A list or a
+    mapping (``? [a, b]``, ``{x: 1}: 2``) names no field: it is reported at its line, once, and None returned
+    (it was named as Python writes it, ``['a', 'b']: unknown field``).
     """
+    if isinstance(key_node, yaml.CollectionNode):
+        if _first_report(loader, key_node):
+            what = "a list" if isinstance(key_node, yaml.SequenceNode) else "a mapping"
+            document.error(path, f"a key must be a name, got {what}", document.mark_line(key_node.start_mark))
+        return None
     key = _scalar(loader, key_node, path, document)
     if key is None and key_node.tag == _NULL_TAG:
         return "null"
@@ -451,12 +464,19 @@ def _duplicate(
     A mapping written once is built, or merged, wherever an alias names it (``base: &b {...}`` merged by
     ``initial: {<<: *b}``): its duplicate is reported where it is first met, not again at each place it lands.
     """
-    reported: set[int] = loader.duplicates  # type: ignore[attr-defined]  # a _BoundedComposer's
-    if id(key_node) in reported:
+    if not _first_report(loader, key_node):
         return
-    reported.add(id(key_node))
     document.lines[field] = document.mark_line(key_node.start_mark)
     document.error(field, "duplicate key (it is already given above)")
+
+
+def _first_report(loader: yaml.constructor.SafeConstructor, key_node: yaml.Node) -> bool:
+    """Whether ``key_node`` is reported for the first time (a mapping an alias names is built at each place)."""
+    reported: set[int] = loader.reported_keys  # type: ignore[attr-defined]  # a _BoundedComposer's
+    if id(key_node) in reported:
+        return False
+    reported.add(id(key_node))
+    return True
 
 
 # Plain scalars are built by PyYAML's constructor of their tag, called directly: construct_object's bookkeeping

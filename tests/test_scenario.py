@@ -927,3 +927,13 @@ def test_an_empty_document_is_reported_at_its_only_line(write_scenario: WriteSce
     result = invoke("check", path)
     assert result.exit_code == 2, describe(result)
     assert result.stderr == f"{path}:1: a scenario file must be a YAML mapping of fields, not nothing (null)\n"
+
+
+def test_a_key_that_is_a_list_or_a_mapping_is_refused_at_its_line(write_scenario: WriteScenario) -> None:
+    """Each was named as Python writes it: "['a', 'b']: unknown field; expected one of: ..." (fuzzing)."""
+    path = write_scenario(MINIMAL_SCENARIO + "? [a, b]\n: 1\noutputs:\n  {log: x}: 2\n")
+    result = invoke("check", path)
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr == (
+        f"{path}:13: a key must be a name, got a list\n{path}:16: outputs: a key must be a name, got a mapping\n"
+    )
