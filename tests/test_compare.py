@@ -1035,7 +1035,7 @@ def test_bad_tolerance_options(shipped_logs: dict[str, Path], option: str, messa
         ("altitude_m: 1e400\n", ["1: altitude_m: '1e400' is not a finite number"]),
         ("default:\n  rel: -1%\n", ["2: default.rel: a tolerance must not be negative, got '-1%'"]),
         ("- altitude_m\n", ["1: a tolerance file must be a YAML mapping of fields, not a list"]),
-        ("altitude_m: [\n", [":2: invalid YAML"]),
+        ("altitude_m: [\n", [":1: invalid YAML"]),
         (
             "time_s: 1 m\nspeed_mps: 1 kg\n",
             ["1: time_s: '1 m' is not a time", "2: speed_mps: '1 kg' is not a speed"],  # every problem, at once
