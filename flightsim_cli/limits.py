@@ -148,12 +148,20 @@ def format_count(count: float, digits: int = 3) -> str:
     return f"{int(count):,}" if count == int(count) else f"{count:,}"
 
 
+def digits_where(reads_right: Callable[[int], bool], least: int = 3) -> int:
+    """The fewest significant figures, from ``least`` up to a float's 17, at which ``reads_right`` holds.
+
+    17 where none does: at 17 every float is written exactly.
+    """
+    return next((digits for digits in range(least, 17) if reads_right(digits)), 17)
+
+
 def digits_apart(value: float, limit: float, shown: Callable[[float, int], str], least: int = 3) -> int:
     """The fewest significant figures at which ``shown`` writes ``value`` and ``limit`` differently.
 
     From ``least`` up to a float's 17; 17 where none does (they are the same number).
     """
-    return next((digits for digits in range(least, 17) if shown(value, digits) != shown(limit, digits)), 17)
+    return digits_where(lambda digits: shown(value, digits) != shown(limit, digits), least)
 
 
 def figures_apart(value: float, limit: float, shown: Callable[[float, int], str], least: int = 3) -> tuple[str, str]:

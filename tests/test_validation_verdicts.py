@@ -17,7 +17,7 @@ import pytest
 
 from flightsim_cli.core.trajectory import COLUMN_NAMES, Trajectory
 from flightsim_cli.validation.cases import JSBSIM_FLIGHT, RegressionBands, Tolerance
-from flightsim_cli.validation.figures import figures_for
+from flightsim_cli.validation.figures import FIGURES, figures_for
 from flightsim_cli.validation.reference import Reference
 from flightsim_cli.validation.runner import Check, FlightResult, fidelity_checks, regression_checks
 from tests.test_validation_cases import GOOD, load_case, write
@@ -151,3 +151,67 @@ def test_a_figure_well_away_from_its_band_keeps_its_usual_figures() -> None:
     target = math.radians(6.5)
     line = Check("fidelity", "point_mass", "flight_path_angle", target + math.radians(0.75), target, tolerance, False)
     assert line.describe().endswith("difference 0.75 deg (+11.5%), allowed 0.5 deg -> OUTSIDE")
+
+
+# An 8-s c172p climb (window 3-8 s) found by fuzzing: JSBSim's and the point-mass model's rates of climb (m/s),
+# 171.83031579 ft/min apart (+21.0871431612%); each band below is within a hair of that difference.
+FUZZED_CLIMB_RATES = (4.1394796703453975, 5.012377674561731)
+FUZZED_LIMITS = {  # a fidelity limit as a case file writes it: the parts its line writes as given ("" for none)
+    "171.8303 ft/min": "",
+    "{absolute: 0.87289800421633 m/s}": "",
+    "{absolute: 171.749 ft/min, relative: 0.01%}": "171.749 ft/min + 0.01% ",
+    "{absolute: 171.7488 ft/min, relative: 0.01%}": "171.7488 ft/min + 0.01% ",
+    "21.08714316124419%": "",
+}
+VERDICT_LINE = re.compile(
+    r"difference (?P<difference>[-+0-9.e]+) ft/min \((?P<percentage>[-+0-9.e]+)%\), "
+    r"allowed (?P<band>.+) -> (?P<verdict>within|OUTSIDE)$"
+)
+
+
+def at_the_edge(target: float, band: float, where: str) -> float:
+    """The value of the model: the fuzzed one, or the float just inside (or just outside) ``band`` of ``target``."""
+    if where == "fuzzed":
+        return FUZZED_CLIMB_RATES[1]
+    value = target + band
+    while abs(value - target) > band:
+        value = math.nextafter(value, -math.inf)
+    while abs(math.nextafter(value, math.inf) - target) <= band:
+        value = math.nextafter(value, math.inf)
+    return value if where == "just inside" else math.nextafter(value, math.inf)
+
+
+@pytest.mark.parametrize("limit", list(FUZZED_LIMITS))
+@pytest.mark.parametrize("where", ["fuzzed", "just inside", "just outside"])
+def test_a_difference_and_its_band_read_on_the_side_the_verdict_puts_them(tmp_path, limit: str, where: str) -> None:
+    case = load_case(write(tmp_path, GOOD + f"fidelity:\n  paper: {{climb_rate: {limit}}}\n"))
+    tolerance = case.fidelity["paper"]["climb_rate"]
+    target = FUZZED_CLIMB_RATES[0]
+    band = recomputed_band(tolerance, target)
+    value = at_the_edge(target, band, where)
+    within = abs(value - target) <= band
+    assert within == (where == "just inside" or (where == "fuzzed" and "171.749 " in limit))
+    flights = [flight(JSBSIM_FLIGHT, {"climb_rate": target}), flight("paper", {"climb_rate": value})]
+    (check,) = fidelity_checks({"paper": {"climb_rate": tolerance}}, flights)
+    line = check.describe()
+    shown = VERDICT_LINE.search(line)
+    assert shown is not None, line
+    assert shown["verdict"] == ("within" if within else "OUTSIDE"), line
+    factor = FIGURES["climb_rate"].display_factor  # ft/min in m/s
+    if tolerance.absolute:  # the difference is read against the band's total, in ft/min
+        parts, total = FUZZED_LIMITS[limit], re.fullmatch(r"(?:.*\()?([0-9.e+-]+) ft/min\)?", shown["band"])
+        assert total is not None, line
+        assert shown["band"].startswith(f"{parts}(" if parts else total[1]), line
+        figure, figure_shown = abs(value - target) / factor, abs(float(shown["difference"]))
+        band_true, band_shown = band / factor, float(total[1])
+    else:  # the percentage is read against the band's
+        assert shown["band"].endswith("%"), line
+        figure, figure_shown = 100.0 * abs(value - target) / abs(target), abs(float(shown["percentage"]))
+        band_true, band_shown = 100.0 * tolerance.relative, float(shown["band"][:-1])
+    if abs(value - target) == band:  # at the band: both written the same
+        assert figure_shown == band_shown, line
+        return
+    # each figure as written, against the other as written and as it is, reads on the verdict's side, not on it
+    for a, b in ((figure_shown, band_shown), (figure_shown, band_true), (figure, band_shown)):
+        assert (a > b) == (not within), line
+        assert a != b, line

@@ -148,17 +148,32 @@ class Tolerance:
         """The allowed |difference| around ``target`` (SI)."""
         return self.absolute + self.relative * abs(target) if math.isfinite(target) else self.absolute
 
-    def describe(self, spec: FigureSpec, absolute_digits: int = 4, relative_digits: int = 4) -> str:
-        """``0.5 deg``, ``5%`` or ``0.5 deg + 5%``, in the figure's display unit.
+    def describe(self, spec: FigureSpec) -> str:
+        """``0.5 deg``, ``5%`` or ``171.7488 ft/min + 0.01%``, in the figure's display unit.
 
-        Each part at 4 significant figures, or at ``absolute_digits`` and ``relative_digits``.
+        Each part as it was given (:func:`as_given`): the fewest figures that read back as it, to the rounding
+        of a unit's conversion.
         """
         parts = []
         if self.absolute or not self.relative:
-            parts.append(f"{spec.to_display(self.absolute):.{absolute_digits}g} {spec.display_unit}")
+            parts.append(f"{as_given(spec.to_display(self.absolute))} {spec.display_unit}")
         if self.relative:
-            parts.append(f"{100.0 * self.relative:.{relative_digits}g}%")
+            parts.append(f"{as_given(100.0 * self.relative)}%")
         return " + ".join(parts)
+
+
+def as_given(number: float) -> str:
+    """``number`` with the fewest significant figures, 4 to 10, that read back as it to 1e-9.
+
+    A band given as ``171.7488 ft/min`` and converted to SI and back is written ``171.7488``, not ``171.7``;
+    one given in another unit than it is shown in (``0.2 m/s`` in kt) with 10 figures.
+    """
+    if not math.isfinite(number):
+        return f"{number:g}"
+    return next(
+        (text for digits in range(4, 11) if math.isclose(float(text := f"{number:.{digits}g}"), number, rel_tol=1e-9)),
+        f"{number:.10g}",
+    )
 
 
 @dataclass(frozen=True)
