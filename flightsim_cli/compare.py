@@ -32,6 +32,7 @@ import numpy as np
 from flightsim_cli.core.trajectory import Event, Trajectory
 from flightsim_cli.file_names import one_line
 from flightsim_cli.junit_report import JunitCase
+from flightsim_cli.limits import as_given, digits_beside, side_of
 from flightsim_cli.tolerances import FIELDS, TIME_FIELD, Field, Tolerance, Tolerances
 
 TOLERANCE_RULE = "|candidate - baseline| <= abs + rel * |baseline|"  # numpy.isclose's rule
@@ -501,15 +502,16 @@ def format_table(comparison: Comparison) -> str:
     rows = [_HEADER]
     for f in comparison.fields:
         first = "-" if f.first_beyond_s is None else f"{f.first_beyond_s:.6g} s"
+        max_abs, abs_tol = _largest_and_tolerance(f)
         rows.append(
             (
                 f.field,
                 f.unit,
-                _statistic(f, f.max_abs),
+                max_abs,
                 _statistic(f, f.max_rel),
                 _statistic(f, f.rms),
-                f"{f.tolerance.abs_tol:g}",
-                f"{f.tolerance.rel_tol:g}",
+                abs_tol,
+                as_given(f.tolerance.rel_tol, 6),
                 ratio_text(f),
                 first,
                 "ok" if f.passed else "FAIL",
@@ -523,6 +525,21 @@ def format_table(comparison: Comparison) -> str:
     lines += [f"final   {describe_final(comparison)}"]
     lines += [f"result  {verdict(comparison)}"]
     return "\n".join(lines)
+
+
+def _largest_and_tolerance(f: FieldComparison) -> tuple[str, str]:
+    """The table's ``max |Δ|`` (4 significant figures) and ``abs tol`` (as given) of ``f``.
+
+    Without a relative part the largest difference is what is checked against the absolute tolerance: both are
+    then given the figures that put each on its side of the other (:func:`~flightsim_cli.limits.digits_beside`),
+    so that a field beyond ``9.999999999999`` by a difference of 10 never reads ``10`` beside ``10``.
+    """
+    tolerance = f.tolerance
+    if tolerance.rel_tol or f.nan_time_s is not None or not math.isfinite(f.max_abs):
+        return _statistic(f, f.max_abs), as_given(tolerance.abs_tol, 6)
+    side = 1 if not f.passed else side_of(f.max_abs, tolerance.abs_tol)
+    digits, band_digits = digits_beside(f.max_abs, tolerance.abs_tol, 4, 6, side)
+    return f"{f.max_abs:.{digits}g}", as_given(tolerance.abs_tol, band_digits)
 
 
 def _table_row(cells: Sequence[str], widths: Sequence[int], left: set[int]) -> str:
@@ -559,8 +576,10 @@ def describe_final(comparison: Comparison) -> str:
     failed = comparison.failed_final
     if not failed:
         return "same: every field within tolerance at each log's last sample"
+    tolerances = {f.field: f.tolerance for f in comparison.fields}
     shown = "; ".join(
-        f"{f.field} {f.baseline:.6g} -> {f.candidate:.6g} {f.unit} (Δ {difference_text(f)})" for f in failed[:3]
+        f"{f.field} {f.baseline:.6g} -> {f.candidate:.6g} {f.unit} (Δ {difference_text(f, tolerances[f.field])})"
+        for f in failed[:3]
     )
     more = f"; and {len(failed) - 3} more" if len(failed) > 3 else ""
     return f"DIFFERS in {len(failed)} fields: {shown}{more}"
@@ -601,9 +620,41 @@ def describe_worst(f: FieldComparison) -> str:
     return text + (f", first beyond at t = {f.first_beyond_s:.6g} s" if f.first_beyond_s is not None else "")
 
 
-def difference_text(final: FinalValue) -> str:
-    """The final values' difference as the table shows it: ``+0.5``, ``nan`` where one of them is NaN."""
-    return "nan" if math.isnan(final.baseline) != math.isnan(final.candidate) else f"{final.difference:+.4g}"
+def difference_text(final: FinalValue, tolerance: Tolerance) -> str:
+    """The final values' difference as the table shows it: ``+0.5``, ``nan`` where one of them is NaN.
+
+    4 significant figures, or those that set it apart from its ``tolerance`` (:func:`final_band`).
+    """
+    if math.isnan(final.baseline) != math.isnan(final.candidate):
+        return "nan"
+    return f"{final.difference:+.{_final_digits(final, tolerance)[0]}g}"
+
+
+def _final_band(final: FinalValue, tolerance: Tolerance) -> float:
+    """The largest final difference that passes: ``abs + rel * |baseline|`` (abs alone for a baseline not finite)."""
+    if not math.isfinite(final.baseline):
+        return tolerance.abs_tol
+    return float(tolerance.allowed(np.array([final.baseline]))[0])
+
+
+def _final_digits(final: FinalValue, tolerance: Tolerance) -> tuple[int, int]:
+    """The figures of a final difference (4) and of its band (6), more where they would not read apart."""
+    band = _final_band(final, tolerance)
+    side = 1 if not final.passed else side_of(abs(final.difference), band)
+    return digits_beside(final.difference, band, 4, 6, side)
+
+
+def final_band(final: FinalValue, tolerance: Tolerance) -> str:
+    """The tolerance of a final value as given; with a relative part, its total at this baseline beside it.
+
+    ``10 N``, ``9.999999999999 N`` beside a difference of 10, ``0.1 N + 1e-06·|baseline| (0.1015 N)``.
+    """
+    band = _final_band(final, tolerance)
+    band_digits = _final_digits(final, tolerance)[1]
+    unit = f" {final.unit}" if final.unit != "1" else ""
+    if tolerance.rel_tol and math.isfinite(final.baseline):
+        return f"{tolerance.describe(final.unit)} ({band:.{band_digits}g}{unit})"
+    return f"{as_given(band, band_digits)}{unit}"
 
 
 def _json_number(value: float | None) -> float | None:
@@ -697,10 +748,10 @@ def junit_cases(comparison: Comparison, classname: str) -> list[JunitCase]:
     first_event = f"{events[0]} (time tolerance {tolerance})" if comparison.event_differences else None
     cases.append(_case("events", classname, first_event, "\n".join(events)))
     for final in comparison.final:
-        allowed = by_field[final.field].tolerance.describe(final.unit)
+        tolerance = by_field[final.field].tolerance
         text = (
             f"final {final.field}: baseline {final.baseline:.6g}, candidate {final.candidate:.6g} {final.unit} "
-            f"(Δ {difference_text(final)}), tolerance {allowed}"
+            f"(Δ {difference_text(final, tolerance)}), tolerance {final_band(final, tolerance)}"
         )
         cases.append(_case(f"final_state.{final.field}", classname, None if final.passed else text, text))
     return cases

@@ -174,6 +174,66 @@ def figures_apart(value: float, limit: float, shown: Callable[[float, int], str]
     return shown(value, digits), shown(limit, digits)
 
 
+def as_given(number: float, least: int = 4) -> str:
+    """``number`` with the fewest significant figures, ``least`` or more, that read back as it to 1e-14.
+
+    A tolerance read from ``171.7488 ft/min``, or ``9.999999999999``, is written so, not ``171.7`` or ``10``:
+    to 1e-14, not exactly, so that the rounding of a unit's conversion there and back is not written out.
+    """
+    if not math.isfinite(number):
+        return f"{number:g}"
+    return next(
+        (
+            text
+            for digits in range(least, 17)
+            if math.isclose(float(text := f"{number:.{digits}g}"), number, rel_tol=1e-14)
+        ),
+        f"{number:.17g}",
+    )
+
+
+def side_of(value: float, limit: float) -> int:
+    """1 where ``value`` is above ``limit``, -1 below it, 0 equal (or either is NaN)."""
+    return (value > limit) - (value < limit)
+
+
+def _figures(value: float, digits: int) -> str:
+    return f"{value:.{digits}g}"
+
+
+def reads_on_its_side(size: float, band: float, size_digits: int, band_digits: int, side: int) -> bool:
+    """Whether ``size`` and ``band``, written at these significant figures, read on ``side`` of each other.
+
+    The written size against the written band, and each written one against the other's true value: a band of
+    171.8303 written ``171.8`` beside a size written ``171.83`` reads on the right side of it, but the size
+    then reads inside the true band. Where the two are equal (``side`` 0), they are written the same.
+    """
+    shown_size, shown_band = float(_figures(size, size_digits)), float(_figures(band, band_digits))
+    if side == 0:
+        return shown_size == shown_band
+    return side_of(shown_size, shown_band) == side_of(shown_size, band) == side_of(size, shown_band) == side
+
+
+def digits_beside(
+    figure: float, band: float, figure_digits: int, band_digits: int, side: int | None = None
+) -> tuple[int, int]:
+    """The significant figures to write ``figure`` (signed) and the ``band`` its size is checked against.
+
+    ``figure_digits`` and ``band_digits``, unless the figure would then read equal to the band, or on its other
+    side (``side``, the verdict's: that of the figure's size against the band unless given), or either would
+    read on the other side of the other's true value (:func:`reads_on_its_side`): then as many for both as
+    tell them apart, and at least the larger of the two (up to a float's 17, which write each exactly).
+    """
+    size = abs(figure)
+    if not (math.isfinite(size) and math.isfinite(band)):
+        return figure_digits, band_digits
+    side = side_of(size, band) if side is None else side
+    if reads_on_its_side(size, band, figure_digits, band_digits, side):
+        return figure_digits, band_digits
+    digits = digits_where(lambda d: reads_on_its_side(size, band, d, d, side), max(figure_digits, band_digits))
+    return digits, digits
+
+
 def too_much(what: str, limit: str, option: str) -> str:
     """``{what}, more than the limit {limit} ({option})``: the message of a refused input."""
     return f"{what}, more than the limit {limit} ({option})"

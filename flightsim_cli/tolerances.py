@@ -57,6 +57,7 @@ from typing import Any
 import numpy as np
 
 from flightsim_cli.core.conversions import RAD_TO_DEG
+from flightsim_cli.limits import as_given
 from flightsim_cli.mcap_log import LOGGED_COLUMNS
 from flightsim_cli.units import Kind, UnitError, describe_value, parse_quantity
 from flightsim_cli.yaml_source import Section, load_document
@@ -142,8 +143,9 @@ class Tolerance:
 
     def describe(self, unit: str) -> str:
         """``0.01 m + 1e-06·|baseline|``, or ``0.001 deg`` without a relative part."""
-        text = f"{self.abs_tol:g} {unit}" if unit != "1" else f"{self.abs_tol:g}"
-        return text + (f" + {self.rel_tol:g}·|baseline|" if self.rel_tol else "")
+        absolute, relative = as_given(self.abs_tol, 6), as_given(self.rel_tol, 6)  # as given: 9.999999999999, not 10
+        text = f"{absolute} {unit}" if unit != "1" else absolute
+        return text + (f" + {relative}·|baseline|" if self.rel_tol else "")
 
 
 # Per quantity, in the log's units (angles in degrees): see the module docstring for the reasons.

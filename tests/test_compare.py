@@ -1208,3 +1208,33 @@ def test_help() -> None:
     assert result.exit_code == 0, describe(result)
     assert "|candidate - baseline| <= abs + rel * |baseline|" in result.stdout
     assert "--tolerance FIELD=ABS[,REL]" in result.stdout
+
+
+THRUST_APART = re.compile(  # the final thrust's JUnit failure: its difference and its tolerance, as written
+    r"^final thrust_n: baseline 1500, candidate 1510 N \(Δ \+(?P<difference>[0-9.e+-]+)\), "
+    r"tolerance (?P<band>[0-9.e+-]+) N$"
+)
+
+
+@pytest.mark.parametrize("tolerance", [9.999999999999, 10.000000000001, 9.99, 10.5])
+def test_a_difference_and_its_tolerance_read_apart_when_they_differ(tolerance: float, tmp_path: Path) -> None:
+    # The thrust differs by 10 N all along, to the end: the verdict recomputed is |10| <= tolerance, rel 0.
+    baseline, candidate = field_logs(tmp_path, "thrust_n", _constant(1500.0), _constant(1510.0))
+    junit = tmp_path / "c.xml"
+    result = invoke("compare", baseline, candidate, "-t", f"thrust_n={tolerance!r},0", "--junit", junit)
+    within = abs(1510.0 - 1500.0) <= tolerance + 0.0 * 1500.0  # |d| <= abs + rel * |baseline|
+    assert result.exit_code == (0 if within else 1), describe(result)
+    cases = {case.get("name"): case for case in ET.parse(junit).getroot().iter("testcase")}
+    final = cases["final_state.thrust_n"]
+    failure = final.find("failure")
+    assert (failure is None) == within
+    message = final.findtext("system-out") if within else failure.get("message")
+    shown = THRUST_APART.match(message or "")
+    assert shown is not None, message
+    difference, band = float(shown["difference"]), float(shown["band"])
+    row = next(line.split() for line in result.output.splitlines() if line.startswith("thrust_n "))
+    largest, abs_tol = float(row[2]), float(row[5])  # the table's max |Δ| and abs tol
+    for figure, limit in ((difference, band), (largest, abs_tol), (difference, tolerance), (10.0, band)):
+        assert (figure > limit) == (not within), (message, row)
+        assert figure != limit, (message, row)
+    assert band == tolerance == abs_tol  # the tolerance as given, each of its figures

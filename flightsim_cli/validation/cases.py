@@ -37,7 +37,14 @@ from typing import Any, Literal
 
 from flightsim_cli.core.conversions import DEG_TO_RAD, FT_TO_M
 from flightsim_cli.file_names import name_problem, same_file_key, shown_name
-from flightsim_cli.limits import DEFAULT_LIMITS, Limits, ValidationEstimate, cases_message, validation_messages
+from flightsim_cli.limits import (
+    DEFAULT_LIMITS,
+    Limits,
+    ValidationEstimate,
+    as_given,
+    cases_message,
+    validation_messages,
+)
 from flightsim_cli.tolerances import non_negative_tolerance, parse_relative
 from flightsim_cli.units import Kind, UnitError, describe_value, parse_quantity, si_unit
 from flightsim_cli.validation.autopilot import GAIN_UNITS, SETTLE_FIELDS, Gains, SettleLimits
@@ -152,7 +159,7 @@ class Tolerance:
         """``0.5 deg``, ``5%`` or ``171.7488 ft/min + 0.01%``, in the figure's display unit.
 
         Each part as it was given (:func:`as_given`): the fewest figures that read back as it, to the rounding
-        of a unit's conversion.
+        of a unit's conversion (:func:`~flightsim_cli.limits.as_given`).
         """
         parts = []
         if self.absolute or not self.relative:
@@ -160,20 +167,6 @@ class Tolerance:
         if self.relative:
             parts.append(f"{as_given(100.0 * self.relative)}%")
         return " + ".join(parts)
-
-
-def as_given(number: float) -> str:
-    """``number`` with the fewest significant figures, 4 to 10, that read back as it to 1e-9.
-
-    A band given as ``171.7488 ft/min`` and converted to SI and back is written ``171.7488``, not ``171.7``;
-    one given in another unit than it is shown in (``0.2 m/s`` in kt) with 10 figures.
-    """
-    if not math.isfinite(number):
-        return f"{number:g}"
-    return next(
-        (text for digits in range(4, 11) if math.isclose(float(text := f"{number:.{digits}g}"), number, rel_tol=1e-9)),
-        f"{number:.10g}",
-    )
 
 
 @dataclass(frozen=True)

@@ -40,7 +40,7 @@ from flightsim_cli.core.atmosphere import StandardAtmosphere, calibrated_airspee
 from flightsim_cli.core.holds import HoldError
 from flightsim_cli.core.simulation import SimulationDivergedError
 from flightsim_cli.core.trajectory import Trajectory
-from flightsim_cli.limits import DEFAULT_LIMITS, Limits, digits_where
+from flightsim_cli.limits import DEFAULT_LIMITS, Limits, digits_beside, side_of
 from flightsim_cli.validation.calibration import CalibrationError
 from flightsim_cli.validation.cases import JSBSIM_FLIGHT, Case, CaseFile, Tolerance, load_case_file
 from flightsim_cli.validation.figures import FIGURES, FlightExtras, difference_figures, figures_for, flight_figures
@@ -145,19 +145,19 @@ class Check:
         unit = spec.display_unit
         tolerance = self.tolerance
         difference = spec.to_display(self.difference)
-        side = _side(abs(self.difference), tolerance.band(self.target))  # the verdict's, in SI
+        side = side_of(abs(self.difference), tolerance.band(self.target))  # the verdict's, in SI
         percentage = math.nan
         if spec.relative and not spec.comparison and math.isfinite(self.difference) and self.target != 0.0:
             percentage = 100.0 * self.difference / abs(self.target)
         difference_digits, relative_digits = 6, 3
         band_percentage = 100.0 * tolerance.relative
-        if tolerance.relative and not tolerance.absolute and _side(abs(percentage), band_percentage) == side:
+        if tolerance.relative and not tolerance.absolute and side_of(abs(percentage), band_percentage) == side:
             # the band is its relative part alone, and the percentage is what is compared with it
-            relative_digits, band_digits = _digits_beside(percentage, band_percentage, relative_digits, 4, side)
+            relative_digits, band_digits = digits_beside(percentage, band_percentage, relative_digits, 4, side)
             allowed = f"{_figures(band_percentage, band_digits)}%"
         else:
             band = spec.to_display(tolerance.band(self.target))
-            difference_digits, band_digits = _digits_beside(difference, band, difference_digits, 4, side)
+            difference_digits, band_digits = digits_beside(difference, band, difference_digits, 4, side)
             allowed = f"{_shown(band, band_digits)} {unit}"
             if tolerance.relative:  # the parts as given, then their total, which the difference is compared with
                 allowed = f"{tolerance.describe(spec)} ({allowed})"
@@ -178,44 +178,6 @@ def _shown(value: float, digits: int = 6) -> str:
 def _figures(value: float, digits: int) -> str:
     """``value`` at ``digits`` significant figures."""
     return f"{value:.{digits}g}"
-
-
-def _side(value: float, limit: float) -> int:
-    """1 where ``value`` is above ``limit``, -1 below it, 0 equal (or either is NaN)."""
-    return (value > limit) - (value < limit)
-
-
-def _reads_on_its_side(size: float, band: float, size_digits: int, band_digits: int, side: int) -> bool:
-    """Whether ``size`` and ``band``, written at these figures, read on ``side`` of each other.
-
-    The written size against the written band, and each written one against the other's true value: a band of
-    171.8303 written ``171.8`` beside a size written ``171.83`` reads on the right side of it, but the size
-    then reads inside the true band. Where the two are equal (``side`` 0), they are written the same.
-    """
-    shown_size, shown_band = float(_figures(size, size_digits)), float(_figures(band, band_digits))
-    if side == 0:
-        return shown_size == shown_band
-    return _side(shown_size, shown_band) == _side(shown_size, band) == _side(size, shown_band) == side
-
-
-def _digits_beside(
-    figure: float, band: float, figure_digits: int, band_digits: int, side: int | None = None
-) -> tuple[int, int]:
-    """The significant figures to write ``figure`` (signed) and the ``band`` its size is checked against.
-
-    ``figure_digits`` and ``band_digits``, unless the figure would then read equal to the band, or on its other
-    side (``side``, the verdict's: that of the figure's size against the band unless given), or either would
-    read on the other side of the other's true value (:func:`_reads_on_its_side`): then as many for both as
-    tell them apart, and at least the larger of the two (up to a float's 17, which write each exactly).
-    """
-    size = abs(figure)
-    if not (math.isfinite(size) and math.isfinite(band)):
-        return figure_digits, band_digits
-    side = _side(size, band) if side is None else side
-    if _reads_on_its_side(size, band, figure_digits, band_digits, side):
-        return figure_digits, band_digits
-    digits = digits_where(lambda d: _reads_on_its_side(size, band, d, d, side), max(figure_digits, band_digits))
-    return digits, digits
 
 
 @dataclass(frozen=True)
