@@ -233,13 +233,16 @@ def parse_relative(value: object) -> float:
     """A relative tolerance: a fraction (``1e-5``) or a percentage (``"5%"``, ``"0.1 %"``), finite, not negative.
 
     The one reading of a relative tolerance: compare's files and ``--tolerance``, and validation case files.
-    A number written before ``%`` is read as a number, so that ``"nan%"`` is refused as ``nan`` is.
+    A number written before ``%`` is read as a number, so that ``"nan%"`` is refused as ``nan`` is; any other
+    string with a ``%`` is refused (``'5 %%' is not a relative tolerance``), not read as percent squared.
     """
     if isinstance(value, str) and _is_number(value):
         return non_negative_tolerance(float(value), value, "")
     percentage = _percentage(value)
     if percentage is not None:
         return non_negative_tolerance(percentage, value, "%") / 100.0
+    if isinstance(value, str) and "%" in value:  # '5 %%' would be read as percent squared, a band 100x tighter
+        raise UnitError(f"{value!r} is not a relative tolerance: write e.g. '5%'")
     return non_negative_tolerance(parse_quantity(value, "dimensionless"), value, "")
 
 

@@ -1007,6 +1007,9 @@ def test_tolerance_values_and_units() -> None:
         ("altitude_m=,1e400", "--tolerance 'altitude_m=,1e400': '1e400' is not a finite number\n"),
         ("altitude_m=1e400", "--tolerance 'altitude_m=1e400': '1e400' is not a finite number\n"),
         ("altitude_m=,inf%", "--tolerance 'altitude_m=,inf%': inf is not a finite number\n"),
+        # a typo of a percentage, refused: pint read '5 %%' as percent squared, a band 100x tighter (rel 0.0005)
+        ("thrust_n=1,5 %%", "--tolerance 'thrust_n=1,5 %%': '5 %%' is not a relative tolerance: write e.g. '5%'\n"),
+        ("thrust_n=1,%", "--tolerance 'thrust_n=1,%': '%' is not a relative tolerance: write e.g. '5%'\n"),
     ],
 )
 def test_bad_tolerance_options(shipped_logs: dict[str, Path], option: str, message: str) -> None:
@@ -1034,6 +1037,8 @@ def test_bad_tolerance_options(shipped_logs: dict[str, Path], option: str, messa
         ("default:\n  rel: 1e400%\n", ["2: default.rel: '1e400%' is not a finite number"]),
         ("altitude_m: 1e400\n", ["1: altitude_m: '1e400' is not a finite number"]),
         ("default:\n  rel: -1%\n", ["2: default.rel: a tolerance must not be negative, got '-1%'"]),
+        ("default:\n  rel: 5 %%\n", ["2: default.rel: '5 %%' is not a relative tolerance: write e.g. '5%'"]),
+        ("lift_n: {rel: 5%%}\n", ["1: lift_n.rel: '5%%' is not a relative tolerance: write e.g. '5%'"]),
         ("- altitude_m\n", ["1: a tolerance file must be a YAML mapping of fields, not a list"]),
         ("altitude_m: [\n", [":2: invalid YAML"]),
         (

@@ -267,6 +267,20 @@ BAD_CASES = [
             ),
         ]
     ],
+    # a typo of a percentage is refused, not read as percent squared (a band 100x tighter: 'allowed 0.05%')
+    *[
+        (f"{written} {where}", GOOD + text.format(written), f"13: {field}: '{written}' is not a relative tolerance")
+        for written in ("5 %%", "5%%", "5 % %")
+        for where, text, field in [
+            ("limit", "fidelity:\n  paper: {{climb_rate: {}}}\n", "fidelity.paper.climb_rate"),
+            ("regression default", "regression:\n  default: {}\n", "regression.default"),
+            (
+                "relative part",
+                "fidelity:\n  paper: {{climb_rate: {{relative: {}}}}}\n",
+                "fidelity.paper.climb_rate.relative",
+            ),
+        ]
+    ],
     ("nan% default", GOOD + "regression:\n  default: nan%\n", "13: regression.default: nan is not a finite number"),
     ("inf% default", GOOD + "regression:\n  default: inf%\n", "13: regression.default: inf is not a finite number"),
     ("nan% limit", GOOD + "fidelity:\n  paper: {climb_rate: nan%}\n", "13: fidelity.paper.climb_rate: nan is not a"),
