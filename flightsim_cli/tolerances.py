@@ -57,6 +57,7 @@ from typing import Any
 import numpy as np
 
 from flightsim_cli.core.conversions import RAD_TO_DEG
+from flightsim_cli.limits import as_given
 from flightsim_cli.mcap_log import LOGGED_COLUMNS
 from flightsim_cli.units import Kind, UnitError, describe_value, parse_quantity
 from flightsim_cli.yaml_source import Section, load_document
@@ -142,8 +143,9 @@ class Tolerance:
 
     def describe(self, unit: str) -> str:
         """``0.01 m + 1e-06·|baseline|``, or ``0.001 deg`` without a relative part."""
-        text = f"{self.abs_tol:g} {unit}" if unit != "1" else f"{self.abs_tol:g}"
-        return text + (f" + {self.rel_tol:g}·|baseline|" if self.rel_tol else "")
+        absolute, relative = as_given(self.abs_tol, 6), as_given(self.rel_tol, 6)  # as given: 9.999999999999, not 10
+        text = f"{absolute} {unit}" if unit != "1" else absolute
+        return text + (f" + {relative}·|baseline|" if self.rel_tol else "")
 
 
 # Per quantity, in the log's units (angles in degrees): see the module docstring for the reasons.
@@ -231,13 +233,16 @@ def parse_relative(value: object) -> float:
     """A relative tolerance: a fraction (``1e-5``) or a percentage (``"5%"``, ``"0.1 %"``), finite, not negative.
 
     The one reading of a relative tolerance: compare's files and ``--tolerance``, and validation case files.
-    A number written before ``%`` is read as a number, so that ``"nan%"`` is refused as ``nan`` is.
+    A number written before ``%`` is read as a number, so that ``"nan%"`` is refused as ``nan`` is; any other
+    string with a ``%`` is refused (``'5 %%' is not a relative tolerance``), not read as percent squared.
     """
     if isinstance(value, str) and _is_number(value):
         return non_negative_tolerance(float(value), value, "")
     percentage = _percentage(value)
     if percentage is not None:
         return non_negative_tolerance(percentage, value, "%") / 100.0
+    if isinstance(value, str) and "%" in value:  # '5 %%' would be read as percent squared, a band 100x tighter
+        raise UnitError(f"{value!r} is not a relative tolerance: write e.g. '5%'")
     return non_negative_tolerance(parse_quantity(value, "dimensionless"), value, "")
 
 

@@ -1007,6 +1007,9 @@ def test_tolerance_values_and_units() -> None:
         ("altitude_m=,1e400", "--tolerance 'altitude_m=,1e400': '1e400' is not a finite number\n"),
         ("altitude_m=1e400", "--tolerance 'altitude_m=1e400': '1e400' is not a finite number\n"),
         ("altitude_m=,inf%", "--tolerance 'altitude_m=,inf%': inf is not a finite number\n"),
+        # a typo of a percentage, refused: pint read '5 %%' as percent squared, a band 100x tighter (rel 0.0005)
+        ("thrust_n=1,5 %%", "--tolerance 'thrust_n=1,5 %%': '5 %%' is not a relative tolerance: write e.g. '5%'\n"),
+        ("thrust_n=1,%", "--tolerance 'thrust_n=1,%': '%' is not a relative tolerance: write e.g. '5%'\n"),
     ],
 )
 def test_bad_tolerance_options(shipped_logs: dict[str, Path], option: str, message: str) -> None:
@@ -1034,6 +1037,8 @@ def test_bad_tolerance_options(shipped_logs: dict[str, Path], option: str, messa
         ("default:\n  rel: 1e400%\n", ["2: default.rel: '1e400%' is not a finite number"]),
         ("altitude_m: 1e400\n", ["1: altitude_m: '1e400' is not a finite number"]),
         ("default:\n  rel: -1%\n", ["2: default.rel: a tolerance must not be negative, got '-1%'"]),
+        ("default:\n  rel: 5 %%\n", ["2: default.rel: '5 %%' is not a relative tolerance: write e.g. '5%'"]),
+        ("lift_n: {rel: 5%%}\n", ["1: lift_n.rel: '5%%' is not a relative tolerance: write e.g. '5%'"]),
         ("- altitude_m\n", ["1: a tolerance file must be a YAML mapping of fields, not a list"]),
         ("altitude_m: [\n", [":1: invalid YAML"]),
         (
@@ -1208,3 +1213,33 @@ def test_help() -> None:
     assert result.exit_code == 0, describe(result)
     assert "|candidate - baseline| <= abs + rel * |baseline|" in result.stdout
     assert "--tolerance FIELD=ABS[,REL]" in result.stdout
+
+
+THRUST_APART = re.compile(  # the final thrust's JUnit failure: its difference and its tolerance, as written
+    r"^final thrust_n: baseline 1500, candidate 1510 N \(Δ \+(?P<difference>[0-9.e+-]+)\), "
+    r"tolerance (?P<band>[0-9.e+-]+) N$"
+)
+
+
+@pytest.mark.parametrize("tolerance", [9.999999999999, 10.000000000001, 9.99, 10.5])
+def test_a_difference_and_its_tolerance_read_apart_when_they_differ(tolerance: float, tmp_path: Path) -> None:
+    # The thrust differs by 10 N all along, to the end: the verdict recomputed is |10| <= tolerance, rel 0.
+    baseline, candidate = field_logs(tmp_path, "thrust_n", _constant(1500.0), _constant(1510.0))
+    junit = tmp_path / "c.xml"
+    result = invoke("compare", baseline, candidate, "-t", f"thrust_n={tolerance!r},0", "--junit", junit)
+    within = abs(1510.0 - 1500.0) <= tolerance + 0.0 * 1500.0  # |d| <= abs + rel * |baseline|
+    assert result.exit_code == (0 if within else 1), describe(result)
+    cases = {case.get("name"): case for case in ET.parse(junit).getroot().iter("testcase")}
+    final = cases["final_state.thrust_n"]
+    failure = final.find("failure")
+    assert (failure is None) == within
+    message = final.findtext("system-out") if within else failure.get("message")
+    shown = THRUST_APART.match(message or "")
+    assert shown is not None, message
+    difference, band = float(shown["difference"]), float(shown["band"])
+    row = next(line.split() for line in result.output.splitlines() if line.startswith("thrust_n "))
+    largest, abs_tol = float(row[2]), float(row[5])  # the table's max |Δ| and abs tol
+    for figure, limit in ((difference, band), (largest, abs_tol), (difference, tolerance), (10.0, band)):
+        assert (figure > limit) == (not within), (message, row)
+        assert figure != limit, (message, row)
+    assert band == tolerance == abs_tol  # the tolerance as given, each of its figures

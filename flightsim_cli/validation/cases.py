@@ -37,7 +37,14 @@ from typing import Any, Literal
 
 from flightsim_cli.core.conversions import DEG_TO_RAD, FT_TO_M
 from flightsim_cli.file_names import name_problem, same_file_key, shown_name
-from flightsim_cli.limits import DEFAULT_LIMITS, Limits, ValidationEstimate, cases_message, validation_messages
+from flightsim_cli.limits import (
+    DEFAULT_LIMITS,
+    Limits,
+    ValidationEstimate,
+    as_given,
+    cases_message,
+    validation_messages,
+)
 from flightsim_cli.tolerances import non_negative_tolerance, parse_relative
 from flightsim_cli.units import Kind, UnitError, describe_value, parse_quantity, si_unit
 from flightsim_cli.validation.autopilot import GAIN_UNITS, SETTLE_FIELDS, Gains, SettleLimits
@@ -148,16 +155,17 @@ class Tolerance:
         """The allowed |difference| around ``target`` (SI)."""
         return self.absolute + self.relative * abs(target) if math.isfinite(target) else self.absolute
 
-    def describe(self, spec: FigureSpec, absolute_digits: int = 4, relative_digits: int = 4) -> str:
-        """``0.5 deg``, ``5%`` or ``0.5 deg + 5%``, in the figure's display unit.
+    def describe(self, spec: FigureSpec) -> str:
+        """``0.5 deg``, ``5%`` or ``171.7488 ft/min + 0.01%``, in the figure's display unit.
 
-        Each part at 4 significant figures, or at ``absolute_digits`` and ``relative_digits``.
+        Each part as it was given (:func:`as_given`): the fewest figures that read back as it, to the rounding
+        of a unit's conversion (:func:`~flightsim_cli.limits.as_given`).
         """
         parts = []
         if self.absolute or not self.relative:
-            parts.append(f"{spec.to_display(self.absolute):.{absolute_digits}g} {spec.display_unit}")
+            parts.append(f"{as_given(spec.to_display(self.absolute))} {spec.display_unit}")
         if self.relative:
-            parts.append(f"{100.0 * self.relative:.{relative_digits}g}%")
+            parts.append(f"{as_given(100.0 * self.relative)}%")
         return " + ".join(parts)
 
 
