@@ -91,13 +91,17 @@ def build_tolerances(tolerance_file: Path | None, options: Sequence[str]) -> Tol
 
 
 def _check_figure_path(path: Path | None) -> None:
-    """Refuse a ``--plot`` suffix that is not png, svg or pdf before any work is done."""
+    """Refuse a ``--plot`` name, or its difference figure's, of no format before any work is done.
+
+    A png, svg or pdf suffix, or none (a PNG, as ``plot -o`` writes it); ``fig.`` is refused.
+    """
     if path is None:
         return
     from flightsim_cli.plotting import figure_format  # matplotlib is slow to import
 
     try:
         figure_format(path)
+        figure_format(difference_path(path))
     except ValueError as error:
         fail(str(error))
 

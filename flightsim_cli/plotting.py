@@ -126,15 +126,16 @@ _EVENT_ALPHA = 0.7
 def figure_format(path: Path) -> str:
     """The matplotlib format for ``path`` from its suffix (case-insensitive; none means PNG).
 
-    Raises ``ValueError`` naming the accepted suffixes for any other suffix.
+    Raises ``ValueError`` naming the accepted suffixes for any other suffix, and for a name that ends in a dot
+    (``fig.``: a suffix left empty, which Python reads as none).
     """
-    suffix = path.suffix.lower()
-    if not suffix:
+    written = "." if path.name.endswith(".") else path.suffix
+    if not written:
         return DEFAULT_FORMAT
-    if suffix not in FIGURE_FORMATS:
+    if written.lower() not in FIGURE_FORMATS:
         accepted = ", ".join(FIGURE_FORMATS)
-        raise ValueError(f"{path}: cannot write a figure as {path.suffix!r}; use one of {accepted}")
-    return FIGURE_FORMATS[suffix]
+        raise ValueError(f"{path}: cannot write a figure as {written!r}; use one of {accepted}")
+    return FIGURE_FORMATS[written.lower()]
 
 
 def column_unit(column: str) -> str:

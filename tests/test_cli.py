@@ -101,6 +101,14 @@ def test_plot_to_a_format_it_cannot_write_names_the_file_once_before_reading_the
     assert list(tmp_path.iterdir()) == []
 
 
+def test_plot_to_a_name_ending_in_a_dot_is_refused_as_compare_plot_is(tmp_path: Path) -> None:
+    target = tmp_path / "p."  # a suffix left empty: not a PNG without a suffix
+    result = invoke("plot", tmp_path / "missing.mcap", "-o", target)
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr == f"error: {target}: cannot write a figure as '.'; use one of .png, .svg, .pdf\n"
+    assert list(tmp_path.iterdir()) == []
+
+
 def test_bad_scenario_exit_2_with_file_line_field(write_scenario: WriteScenario, tmp_path: Path) -> None:
     path = write_scenario(MINIMAL_SCENARIO.replace("mass: 1000 kg", "mass: -1 kg"))
     result = invoke("run", path, "-o", tmp_path / "out")

@@ -1120,6 +1120,30 @@ def test_a_bad_figure_suffix_is_refused_before_comparing(shipped_logs: dict[str,
     assert result.stdout == ""
 
 
+@pytest.mark.parametrize("name", ["fig.", "noext.", "fig.png."])
+def test_a_figure_name_ending_in_a_dot_is_refused_before_any_output(name: str, tmp_path: Path) -> None:
+    # 'fig.' has no suffix to Python, but its difference figure 'fig.-difference' had one ('.-difference'):
+    # the overlay and the JSON were written before that figure failed with a traceback
+    baseline, candidate = field_logs(tmp_path / "logs", "altitude_m", [0.0] * len(SECONDS), [1.0] * len(SECONDS))
+    outputs = tmp_path / "outputs"
+    result = invoke("compare", baseline, candidate, "--plot", outputs / name, "--json", outputs / "r.json")
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr == f"error: {outputs / name}: cannot write a figure as '.'; use one of .png, .svg, .pdf\n"
+    assert result.stdout == ""
+    assert not outputs.exists()
+
+
+@pytest.mark.parametrize(("name", "difference"), [("same", "same-difference"), ("fig..png", "fig.-difference.png")])
+def test_a_figure_name_without_a_suffix_is_a_png_as_plot_writes_it(name: str, difference: str, tmp_path: Path) -> None:
+    baseline, candidate = field_logs(tmp_path / "logs", "altitude_m", [0.0] * len(SECONDS), [1.0] * len(SECONDS))
+    result = invoke("compare", baseline, candidate, "--plot", tmp_path / name)
+    assert result.exit_code == 1, describe(result)
+    for figure in (tmp_path / name, tmp_path / difference):
+        assert figure.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+        assert f"figure     {figure}" in result.stdout
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(["logs", name, difference])
+
+
 # --- bad input ---
 
 
