@@ -192,13 +192,20 @@ def _write_error_report(path: Path, command: str, problems: Sequence[str], time_
         error_line(f"{path}: the JUnit report cannot be written: {error.strerror or error}")
 
 
-def load_inputs(paths: Sequence[Path], load: Callable[[Path], Loaded]) -> list[Loaded]:
+def load_inputs(
+    paths: Sequence[Path],
+    load: Callable[[Path], Loaded],
+    what: str = "name",
+    hint: str = "give one a different 'name'",
+) -> list[Loaded]:
     """Load every file; if any is bad, print all their problems and exit 2 before anything runs.
 
-    Two files of the same name are refused too: their outputs would overwrite each other.
+    A file given twice is refused first; two files of the same name (``what``) are refused too, with ``hint``
+    (:func:`check_distinct_names`): their outputs would overwrite each other.
     """
     from flightsim_cli.yaml_source import InputFileError  # noqa: PLC0415 - PyYAML is not needed to list commands
 
+    check_given_once(paths)
     loaded, problems = [], []
     for path in paths:
         try:
@@ -207,8 +214,23 @@ def load_inputs(paths: Sequence[Path], load: Callable[[Path], Loaded]) -> list[L
             problems.append(str(error))
     if problems:
         bad_input(problems)
-    check_distinct_names([(item.name, item.path) for item in loaded])
+    check_distinct_names([(item.name, item.path) for item in loaded], what, hint)
     return loaded
+
+
+def check_given_once(paths: Sequence[Path]) -> None:
+    """Exit 2 if one input file is given twice (``a.yaml a.yaml``, ``a.yaml ./a.yaml``, a link to it)."""
+    seen: dict[tuple[int, int] | str, Path] = {}
+    for path in paths:
+        try:
+            status = path.stat()
+            key: tuple[int, int] | str = (status.st_dev, status.st_ino)
+        except OSError:  # the loader says what is wrong with it
+            key = same_file_key(str(path.absolute()))
+        if (other := seen.get(key)) is not None:
+            which = "" if str(path) == str(other) else f" (as {other})"
+            fail(f"{path}: is given twice{which}: give each file once")
+        seen[key] = path
 
 
 def check_distinct_names(

@@ -5,6 +5,7 @@ from __future__ import annotations
 import errno
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -192,9 +193,16 @@ def test_missing_file(tmp_path: Path) -> None:
 
 
 def test_duplicate_names_refused(tmp_path: Path) -> None:
-    result = invoke("run", SCENARIOS / "level.yaml", SCENARIOS / "level.yaml", "-o", tmp_path)
+    copy = tmp_path / "copy" / "level.yaml"  # one name, two files (one file given twice is said so: test_hostile_names)
+    copy.parent.mkdir()
+    shutil.copyfile(SCENARIOS / "level.yaml", copy)
+    result = invoke("run", SCENARIOS / "level.yaml", copy, "-o", tmp_path / "out")
     assert result.exit_code == 2, describe(result)
-    assert "outputs would overwrite each other" in result.stderr
+    assert result.stderr == (
+        f"error: {copy}: name 'level' is also the name of {SCENARIOS / 'level.yaml'}: "
+        "their outputs would overwrite each other (give one a different 'name')\n"
+    )
+    assert not (tmp_path / "out").exists()
 
 
 def test_diverging_run_exit_1_keeps_earlier_outputs(write_scenario: WriteScenario, tmp_path: Path) -> None:

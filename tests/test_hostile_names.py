@@ -201,6 +201,38 @@ def test_two_case_files_whose_outputs_would_have_one_name_are_refused(tmp_path: 
     assert not (tmp_path / "report").exists()
 
 
+def test_two_case_files_of_one_name_are_told_to_rename_one_not_to_give_a_name(tmp_path: Path) -> None:
+    # a case file has no 'name' field (one is an unknown field): the advice was "give one a different 'name'"
+    first, second = case_file(tmp_path / "d1", "same.yaml"), case_file(tmp_path / "d2", "same.yaml")
+    before = snapshot(tmp_path)
+    result = invoke("validate", first, second, "--report", tmp_path / "report")
+    line = one_line_error(result, 2)
+    assert line == (
+        f"error: {second}: case file name 'same' is also the case file name of {first}: "
+        "their outputs would overwrite each other (rename one of the files)"
+    )
+    assert snapshot(tmp_path) == before
+
+
+@pytest.mark.parametrize("command", ["validate", "run"])
+def test_a_file_given_twice_is_said_to_be_given_twice(command: str, tmp_path: Path) -> None:
+    # it read "name 'mine' is also the name of mine.yaml: ... (give one a different 'name')"
+    if command == "validate":
+        path = case_file(tmp_path / "in", "mine.yaml")
+    else:
+        (tmp_path / "in").mkdir()
+        path = tmp_path / "in" / "mine.yaml"
+        path.write_text(MINIMAL_SCENARIO, encoding="utf-8")
+    link = tmp_path / "in" / "link.yaml"
+    link.symlink_to(path.name)
+    before = snapshot(tmp_path)
+    for again, shown in ((path, ""), (link, f" (as {path})")):
+        result = invoke(command, path, again, "--report" if command == "validate" else "-o", tmp_path / "out")
+        line = one_line_error(result, 2)
+        assert line == f"error: {again}: is given twice{shown}: give each file once"
+        assert snapshot(tmp_path) == before
+
+
 def test_the_shipped_cases_and_scenarios_pass_the_rule(tmp_path: Path) -> None:
     cases = sorted((REPO / "validation" / "cases").glob("*.yaml"))
     shutil.copytree(REPO / "scenarios", tmp_path / "scenarios")
