@@ -192,6 +192,11 @@ def _write_error_report(path: Path, command: str, problems: Sequence[str], time_
         error_line(f"{path}: the JUnit report cannot be written: {error.strerror or error}")
 
 
+def counted(count: int, noun: str) -> str:
+    """``1 run``, ``2 runs``: ``count`` and ``noun``, plural (an ``s``) unless the count is one."""
+    return f"{count} {noun}{'' if count == 1 else 's'}"
+
+
 def load_inputs(
     paths: Sequence[Path],
     load: Callable[[Path], Loaded],

@@ -37,6 +37,7 @@ import numpy as np
 
 from flightsim_cli import interruption
 from flightsim_cli.atomic_files import atomic_output, write_failure
+from flightsim_cli.cli_common import counted
 from flightsim_cli.compare import (
     Comparison,
     ComparisonError,
@@ -501,7 +502,7 @@ def summary_line(outcomes: Sequence[Outcome], *, update: bool) -> str:
     was created, replaced, updated, kept or unchanged). A scenario that did not pass is counted by what it
     was, in the same words in both modes.
     """
-    total = f"{len(outcomes)} scenario{'s' if len(outcomes) != 1 else ''}"
+    total = counted(len(outcomes), "scenario")
     if update:
         actions = ("created", "replaced", "updated", "kept", "unchanged")
         done = _counts([o.action for o in outcomes], dict(zip(actions, actions, strict=True)))

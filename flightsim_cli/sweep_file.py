@@ -33,7 +33,16 @@ from flightsim_cli.file_names import name_problem, shown_name
 from flightsim_cli.limits import OPTION_NAMES, too_many
 from flightsim_cli.quantity_syntax import QuantitySyntaxError, parse_quantity_text
 from flightsim_cli.summary import RunSummary
-from flightsim_cli.units import SI_UNITS, UnitError, describe_value, parse_degrees, parse_quantity, si_unit
+from flightsim_cli.units import (
+    SI_UNITS,
+    UnitError,
+    describe_value,
+    dimension_kind,
+    has_unit,
+    parse_degrees,
+    parse_quantity,
+    si_unit,
+)
 from flightsim_cli.yaml_source import ConfigError, Document, FieldPath, InputFileError, Section, load_document
 
 DISTRIBUTIONS = ("uniform", "normal", "choice", "integers")  # in the order the messages list them
@@ -325,7 +334,7 @@ def _read_spec(spec: Section, written: str, path: FieldPath, line: int) -> Varia
 
 def column_unit(values: Sequence[Any], path: FieldPath) -> str:
     """The SI unit of the values written for ``path`` (by the first with a unit), as the table holds them."""
-    if isinstance(path[-1], str) and path[-1].endswith("_deg"):
+    if _is_degrees(path):
         return "deg"
     kinds = [quantity_kind(value) for value in values]
     kind = next((k for k in kinds if k), "")
@@ -405,8 +414,31 @@ _PARAMETER_READERS = {"uniform": _uniform, "normal": _normal, "choice": _choice,
 def _si_number(key: str | int, value: Any, path: FieldPath) -> float:
     number = si_value(value, path)
     if isinstance(number, bool) or not isinstance(number, int | float) or not math.isfinite(number):
-        raise _SpecError(key, f"expected a number or a quantity with a unit, got {describe_value(value)}")
+        raise _SpecError(key, _no_number_reason(value, path))
     return float(number)
+
+
+def _no_number_reason(value: Any, path: FieldPath) -> str:
+    """Why a distribution's parameter ``value`` (for ``path``) gives no SI number, for its message.
+
+    A quantity of a unit that converts to no kind is refused as the scenario loader refuses it in a grid
+    (``'-5 degC' is not a temperature difference (...)``; ``'5 m' is not an angle`` for a ``_deg`` key).
+    """
+    if _is_degrees(path):
+        kind: str | None = "angle"
+    else:
+        kind = dimension_kind(value) if has_unit(value) else None
+    if kind is not None:
+        try:
+            parse_degrees(value) if _is_degrees(path) else parse_quantity(value, kind)  # type: ignore[arg-type]
+        except UnitError as error:
+            return str(error)
+    return f"expected a number or a quantity with a unit, got {describe_value(value)}"
+
+
+def _is_degrees(path: FieldPath) -> bool:
+    """Whether ``path`` is a ``_deg`` key's: degrees, whatever the unit a value is written in."""
+    return isinstance(path[-1], str) and path[-1].endswith("_deg")
 
 
 def si_value(value: Any, path: FieldPath) -> Any:
@@ -415,7 +447,7 @@ def si_value(value: Any, path: FieldPath) -> Any:
     A string with a unit is read in the one unit kind its dimension fits (the field's own kind is checked
     when the scenario is loaded); a string that is no quantity (``isa``) is kept as text.
     """
-    degrees = isinstance(path[-1], str) and path[-1].endswith("_deg")
+    degrees = _is_degrees(path)
     if not isinstance(value, str) or isinstance(value, bool):
         return float(parse_degrees(value)) if degrees and isinstance(value, int | float) else value
     try:
@@ -500,6 +532,9 @@ def _with_value(data: Any, path: FieldPath, value: Any) -> Any:
 
 
 def _shown(value: Any) -> str:
+    """A value as a message shows it: a string quoted, a float to 6 digits, null and booleans as YAML writes them."""
+    if value is None or isinstance(value, bool):
+        return "null" if value is None else str(value).lower()
     return repr(value) if isinstance(value, str) else f"{value:.6g}" if isinstance(value, float) else str(value)
 
 

@@ -30,7 +30,7 @@ from flightsim_cli.atomic_files import (
     this_runs,
     write_failure,
 )
-from flightsim_cli.cli_common import EXIT_FAILED, check_distinct, check_outputs, fail, input_replaced
+from flightsim_cli.cli_common import EXIT_FAILED, check_distinct, check_outputs, counted, fail, input_replaced
 from flightsim_cli.file_names import PARTIAL_SUFFIX, name_problem, one_line, shown_name
 from flightsim_cli.interruption import stopped
 from flightsim_cli.limits import OPTION_NAMES, Limits, too_large, too_many
@@ -589,7 +589,7 @@ def _write_run(runs: SweepRuns, run: int, run_dir: Path, limits: Limits) -> Path
 def _report(plan: SweepPlan, table: SweepTable, paths: dict[str, Path], no_plot: bool, logs: list[Path]) -> None:
     terminations = table.column("termination")
     counts = ", ".join(f"{terminations.count(t)} {_ENDINGS.get(t, t)}" for t in sorted(set(terminations)))
-    click.echo(f"{plan.path}: {len(table.rows)} runs ({counts})")
+    click.echo(f"{plan.path}: {counted(len(table.rows), 'run')} ({counts})")
     shown = [paths["csv"], paths["parquet"], *([] if no_plot else [paths["figure"]]), *logs]
     for path in shown:
         click.echo(f"  {path}")

@@ -134,6 +134,30 @@ def has_unit(value: object) -> bool:
         return False
 
 
+def dimension_kind(text: str) -> Kind | None:
+    """The kind whose SI unit has the dimension of ``text``'s unit, by pint, if it fits no kind's conversion.
+
+    So that a message can say what such a quantity is not: ``'-5 degC'`` has a temperature's dimension but an
+    offset unit, which converts to no kind, and is read as a temperature difference (K) to say so. None for
+    text without a unit pint knows, or of a dimension no kind has.
+    """
+    try:
+        units = parse_quantity_text(text).units
+    except QuantitySyntaxError:
+        return None
+    if not units or not all(_known_unit(name) for name, _ in units):
+        return None
+    registry = _registry()
+
+    def dimension_of(name: str) -> Any:
+        return registry.parse_units(name).dimensionality
+
+    dimension = dimension_of("dimensionless")
+    for name, power in units:
+        dimension = dimension * dimension_of(name) ** power
+    return next((kind for kind, (unit, _, _) in SI_UNITS.items() if dimension_of(unit) == dimension), None)
+
+
 def parse_degrees(value: object) -> float:
     """An angle in degrees, as a ``_deg`` key takes it.
 

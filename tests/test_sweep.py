@@ -283,7 +283,18 @@ def test_a_diverging_run_is_a_row_and_the_sweep_goes_on(tmp_path: Path, monkeypa
     assert [row["termination"] for row in rows] == ["duration", "diverged"]
     assert [row["model"] for row in rows] == ["paper", "paper"]  # a diverged row still says which model flew
     assert rows[1]["final_altitude_m"] == ""
-    assert "1 diverged" in result.stdout
+    assert f"{path}: 2 runs (1 diverged, 1 flew the duration)\n" in result.stdout
+
+
+def test_a_sweep_of_one_run_says_1_run(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    def diverge(_scenario: object) -> object:
+        raise sweep_module.SimulationDivergedError(1.0, {"altitude_m": math.inf})
+
+    monkeypatch.setattr(sweep_module, "flown_summary", diverge)
+    path = write_sweep(tmp_path, "vary:\n  aircraft.mass: [900 kg]\n")
+    result = invoke("sweep", path, "-o", tmp_path / "out", "--no-plot")
+    assert result.exit_code == 0, describe(result)
+    assert result.stdout.splitlines()[0] == f"{path}: 1 run (1 diverged)"  # it read '1 runs'
 
 
 def test_runs_fly_without_logs_and_only_logged_runs_are_checked_with_theirs(tmp_path: Path) -> None:
@@ -467,6 +478,26 @@ BAD_SWEEPS = [
         "samples: 3\nvary:\n  initial.heading: {uniform: [0, 360]}\n",
         4,
         " rad is more than a turn (6.28319 rad either way): write the unit, e.g. '",
+    ),
+    (
+        "a temperature deviation drawn in degC",  # read "expected a number or a quantity with a unit, got the string"
+        "samples: 2\nvary:\n  world.temperature_deviation: {uniform: [-5 degC, 5 degC]}\n",
+        4,
+        "vary.world.temperature_deviation.uniform[0]: '-5 degC' is not a temperature difference "
+        "(expected a unit convertible to K, e.g. '15 K')",
+    ),
+    (
+        "a latitude in degrees drawn in metres",
+        "samples: 2\nvary:\n  world.origin.latitude_deg: {uniform: [5 m, 6 m]}\n",
+        4,
+        "vary.world.origin.latitude_deg.uniform[0]: '5 m' is not an angle "
+        "(expected a unit convertible to rad, e.g. '10 deg')",
+    ),
+    (
+        "a choice of null",  # the run read "(initial.speed = None)"
+        "samples: 1\nvary:\n  initial.speed: {choice: [null]}\n",
+        4,
+        "vary.initial.speed: run 0 (initial.speed = null): ",
     ),
     (
         "a mass drawn negative",
