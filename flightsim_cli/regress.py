@@ -94,6 +94,7 @@ class Outcome:
     detail: str
     comparison: Comparison | None = None
     time_s: float = 0.0
+    baseline_missing: bool = False  # a run that diverged had no baseline either (a plain run: bad input too)
 
     @property
     def passed(self) -> bool:
@@ -164,12 +165,21 @@ def _run_and_judge(task: Task) -> Outcome:
     try:
         outcome = run_scenario(scenario, task.output_dir, log=True, plot=False, keep_partial=False)
     except SimulationDivergedError as error:
-        return replace(base, status="diverged", detail=f"{error}; no log written")
+        diverged = replace(base, status="diverged", detail=f"{error}; no log written")
+        return diverged if task.update else _without_baseline(diverged)
     except OSError as error:
         return replace(base, detail=write_failure(error, "the log"))
     assert outcome.log_path is not None  # a log is asked for; a stopped run raised KeyboardInterrupt, writing none
     judged = _judge(replace(base, candidate=outcome.log_path), task.tolerances)
     return _update(judged) if task.update else judged
+
+
+def _without_baseline(outcome: Outcome) -> Outcome:
+    """``outcome`` (a run that wrote no log) saying so if its baseline is missing too: that is bad input as well."""
+    if outcome.baseline.exists():
+        return outcome
+    missing = f"; and no baseline {outcome.baseline} ({_UPDATE_HINT['no_baseline']})"
+    return replace(outcome, detail=outcome.detail + missing, baseline_missing=True)
 
 
 def _judge(outcome: Outcome, tolerances: Tolerances) -> Outcome:
@@ -511,17 +521,19 @@ def summary_line(outcomes: Sequence[Outcome], *, update: bool) -> str:
     statuses = [o.status for o in outcomes]
     passed = sum(1 for s in statuses if s in PASSED)
     detail = _counts(statuses, {"identical": "identical", "within": "within tolerance"})
-    failed = _counts(statuses, _FAILED_NAMES)
+    missing = ["no_baseline" for o in outcomes if o.baseline_missing]  # diverged, and without a baseline too
+    failed = _counts(statuses + missing, _FAILED_NAMES)
     return f"{total}: {passed} passed" + (f" ({detail})" if detail else "") + (f", {failed}" if failed else "")
 
 
 def exit_code(outcomes: Sequence[Outcome], *, update: bool) -> int:
     """The exit code: 2 bad input, 1 failed, 0 passed.
 
-    2 if a baseline is missing or unreadable (bad input, as for ``compare``; not with ``--update``, which
-    writes them), 1 if a comparison failed or a run diverged or a log could not be written, else 0.
+    2 if a baseline is missing (of a run that diverged too) or unreadable (bad input, as for ``compare``;
+    not with ``--update``, which writes them), 1 if a comparison failed or a run diverged or a log could not
+    be written, else 0.
     """
-    if not update and any(o.status in BAD_INPUT for o in outcomes):
+    if not update and any(o.status in BAD_INPUT or o.baseline_missing for o in outcomes):
         return 2
     if any(not o.passed for o in outcomes):
         return 1

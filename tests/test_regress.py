@@ -182,8 +182,8 @@ def diverging_text(name: str) -> str:
 @pytest.mark.parametrize(
     ("count", "checked", "updated"),
     [
-        (1, "1 scenario: 0 passed, 1 diverged", "1 scenario: no baseline written, 1 diverged"),
-        (2, "2 scenarios: 0 passed, 2 diverged", "2 scenarios: no baseline written, 2 diverged"),
+        (1, "1 scenario: 0 passed, 1 without a baseline, 1 diverged", "1 scenario: no baseline written, 1 diverged"),
+        (2, "2 scenarios: 0 passed, 2 without a baseline, 2 diverged", "2 scenarios: no baseline written, 2 diverged"),
     ],
 )
 def test_the_summary_of_scenarios_that_all_diverge_is_well_formed_with_and_without_update(
@@ -192,12 +192,28 @@ def test_the_summary_of_scenarios_that_all_diverge_is_well_formed_with_and_witho
     suite, baselines, out = tmp_path / "scenarios", tmp_path / "baselines", tmp_path / "out"
     write_suite(suite, {f"diverging{i}": diverging_text(f"diverging{i}") for i in range(count)})
     baselines.mkdir()  # none in it: a run that diverges has no log to compare or to write as one
-    for options, summary in (((), checked), (("--update",), updated)):
+    for options, summary, code in (((), checked, 2), (("--update",), updated, 1)):  # a missing baseline: exit 2
         report = tmp_path / "report.json"
         result = invoke("regress", suite, "--baselines", baselines, "-o", out, "-j", "1", "--json", report, *options)
-        assert result.exit_code == 1, describe(result)
+        assert result.exit_code == code, describe(result)
         assert result.stdout.splitlines()[-1] == summary
         assert json.loads(report.read_text(encoding="utf-8"))["summary"] == summary
+
+
+def test_a_diverged_scenario_without_a_baseline_says_both_and_exits_2(tmp_path: Path) -> None:
+    # it said only "diverged", exit 1: the missing baseline (exit 2 alone) was never mentioned
+    suite, baselines, out = tmp_path / "scenarios", tmp_path / "baselines", tmp_path / "out"
+    write_suite(suite, {"diverging": diverging_text("diverging")})
+    baselines.mkdir()
+    result = invoke("regress", suite, "--baselines", baselines, "-o", out, "-j", "1")
+    assert result.exit_code == 2, describe(result)
+    label, detail = lines_by_name(result)["diverging"]
+    assert label == "ERROR"
+    assert detail.startswith("the simulation diverged at t = ")
+    missing = f"; no log written; and no baseline {baselines / 'diverging.mcap'} (run with --update to create it)"
+    assert detail.endswith(missing), detail
+    assert result.stdout.splitlines()[-1] == "1 scenario: 0 passed, 1 without a baseline, 1 diverged"
+    assert list(baselines.iterdir()) == []
 
 
 def test_the_update_summary_counts_the_failures_as_a_check_does(tmp_path: Path) -> None:
@@ -207,8 +223,8 @@ def test_the_update_summary_counts_the_failures_as_a_check_does(tmp_path: Path) 
     assert result.exit_code == 1, describe(result)
     assert result.stdout.splitlines()[-1] == "2 scenarios: 1 created, 1 diverged"
     result = invoke("regress", suite, "--baselines", baselines, "-o", out, "-j", "1")
-    assert result.exit_code == 1, describe(result)
-    assert result.stdout.splitlines()[-1] == "2 scenarios: 1 passed (1 identical), 1 diverged"
+    assert result.exit_code == 2, describe(result)  # the diverging scenario has no baseline: bad input too
+    assert result.stdout.splitlines()[-1] == "2 scenarios: 1 passed (1 identical), 1 without a baseline, 1 diverged"
 
 
 @pytest.fixture(scope="module")
