@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 import time
 import unicodedata
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -103,6 +104,19 @@ def _reference(reference: Reference, options: Options) -> Reference:
     return reference
 
 
+def _how_many(values: Sequence[float], texts: Sequence[str]) -> str:
+    """``2`` or, where some are repeated, ``2 distinct of 3 given ('80 kt' repeats an earlier one)``.
+
+    ``values`` are ``texts`` read as numbers (so ``80 kt`` and ``41.16 m/s`` may be one).
+    """
+    distinct = len(set(values))
+    if distinct == len(values):
+        return str(distinct)
+    repeated = [text for index, (value, text) in enumerate(zip(values, texts, strict=True)) if value in values[:index]]
+    verb = "repeats" if len(repeated) == 1 else "repeat"
+    return f"{distinct} distinct of {len(values)} given ({', '.join(map(repr, repeated))} {verb} an earlier one)"
+
+
 def _envelope(aircraft: str, options: Options) -> Envelope:
     """The envelope the options ask for: the aircraft's defaults (if it has them) with the options over them."""
     from flightsim_cli.validation.jsbsim_calibration import ENVELOPES, Envelope, Reference
@@ -119,7 +133,7 @@ def _envelope(aircraft: str, options: Options) -> Envelope:
             altitudes, weights, "payload", speeds, Reference(altitudes[0], weights[0], middle, "calibrated")
         )
     if speeds and len(set(speeds)) < 3:
-        fail(f"--speed: a fit needs at least three speeds, got {len(set(speeds))}")
+        fail(f"--speed: a fit needs at least three speeds, got {_how_many(speeds, options.speed)}")
     table_altitudes = _quantities(options.table_altitude, "length", "--table-altitude", zero=True)
     if table_altitudes and len(set(table_altitudes)) < 2:
         fail("--table-altitude: the table needs at least two altitudes")

@@ -354,6 +354,18 @@ def test_flightsim_calibrate_prints_the_fit_and_writes_a_preset(tmp_path: Path) 
             2,
             "error: --speed: a fit needs at least three speeds, got 2",
         ),
+        (  # it read "got 2", as if two had been given
+            ("c172p", "--speed", "70 kt", "--speed", "80 kt", "--speed", "80 kt"),
+            2,
+            "error: --speed: a fit needs at least three speeds, got 2 distinct of 3 given "
+            "('80 kt' repeats an earlier one)\n",
+        ),
+        (
+            ("c172p", "--speed", "80 kt", "--speed", "80 kt", "--speed", "80 kt"),
+            2,
+            "error: --speed: a fit needs at least three speeds, got 1 distinct of 3 given "
+            "('80 kt', '80 kt' repeat an earlier one)\n",
+        ),
         (("c172p", "--altitude", "-3 ft"), 2, "error: --altitude: must be positive, got '-3 ft'"),
         (("c172p", "--set", "fcs/advance-cmd-norm"), 2, "error: --set: expected PROPERTY=VALUE with a number"),
         (("c172p", "--set", "fcs/no-such-thing=1"), 2, "JSBSim's c172p has no property 'fcs/no-such-thing'"),
