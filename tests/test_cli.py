@@ -367,14 +367,15 @@ def test_ctrl_c_keeps_a_finished_partial_log_and_the_earlier_good_one(
     short = write_scenario(MINIMAL_SCENARIO.replace("lift_coefficient: 0.4", "lift_coefficient: 0.5"))
     assert invoke("run", short, "-o", out, "-q").exit_code == 0
     good = (out / "minimal.mcap").read_bytes()
-    # Level flight (L = W, T = D) for 250 hours: 90 million steps (the limit is 100 million), far more than the
-    # test waits for.
+    # Level flight (L = W, T = D) for 2500 hours: 900 million steps (the limit raised for it), some minutes of CPU,
+    # far more than the test waits for (250 hours, 90 million steps, were once flown to the end first on a loaded
+    # machine).
     level = "speed: 50.0169614088 m/s\n  thrust: 980.665 N"
-    long_text = MINIMAL_SCENARIO.replace("duration: 10 s", "duration: 250 h").replace("speed: 50 m/s", level)
+    long_text = MINIMAL_SCENARIO.replace("duration: 10 s", "duration: 2500 h").replace("speed: 50 m/s", level)
     long_text += "outputs: {log_rate: 0.01 Hz}\n"
     long = write_scenario(long_text)
     process = subprocess.Popen(
-        [sys.executable, "-m", "flightsim_cli", "run", str(long), "-o", str(out)],
+        [sys.executable, "-m", "flightsim_cli", "run", str(long), "-o", str(out), "--max-steps", "1e9"],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
@@ -391,7 +392,7 @@ def test_ctrl_c_keeps_a_finished_partial_log_and_the_earlier_good_one(
     assert (out / "minimal.mcap").read_bytes() == good
     partial = read_log(out / "minimal.partial.mcap")
     assert partial.events[-1].kind == "interrupted"
-    assert 0.0 < partial.trajectory.time_s[-1] < 900000.0
+    assert 0.0 < partial.trajectory.time_s[-1] < 9_000_000.0
     assert sorted(p.name for p in out.iterdir()) == ["minimal.mcap", "minimal.partial.mcap", "minimal.png"]
 
 
