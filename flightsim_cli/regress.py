@@ -26,6 +26,7 @@ import multiprocessing
 import os
 import signal
 import stat
+import threading
 import time
 from collections.abc import Iterator, Sequence
 from concurrent.futures import Future, ProcessPoolExecutor
@@ -404,8 +405,16 @@ def _stop_workers(pool: ProcessPoolExecutor) -> None:
     A worker flying a task stops it (its temporaries removed), one idle or still starting takes no task. Each
     is sent SIGTERM itself: a kill of the main process alone, or a signal the workers ignore (SIGINT for a
     background job's), does not reach them otherwise.
+
+    Then the pool's threads (its manager, its queues' feeders) are joined, to their very end. The first
+    ``shutdown`` lets go of the manager thread without waiting, so the second no longer joins it, and the
+    manager frees the pool's queues as it ends, after ``threading`` counts it gone: the process, alone by that
+    count, ended (``os._exit``, :mod:`flightsim_cli.process`) in the middle of a queue semaphore's clean-up,
+    and multiprocessing's resource tracker printed "There appear to be 1 leaked semaphore objects" (one
+    ``regress -j 2`` stop in seven here).
     """
     children = multiprocessing.active_children()
+    threads = [thread for thread in threading.enumerate() if thread is not threading.current_thread()]
     with interruption.deferred():  # a second Ctrl-C is noted, not raised in the middle of this
         for child in children:
             child.terminate()  # SIGTERM (on Windows, its end); nothing for one already gone
@@ -417,9 +426,9 @@ def _stop_workers(pool: ProcessPoolExecutor) -> None:
             if child.is_alive():
                 child.kill()
                 child.join()
-        # and the pool's own end, now that no worker is left to wait for: left to the interpreter's exit, its
-        # queue's semaphore was at times not released in time ("resource_tracker: ... leaked semaphore")
-        pool.shutdown(wait=True)
+        pool.shutdown(wait=True)  # the pool's own end, now that no worker is left to wait for
+        for thread in threads:
+            thread.join(STOP_WAIT_S)
 
 
 def _finished(futures: Sequence[Future[Outcome]]) -> list[Outcome]:
