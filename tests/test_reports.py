@@ -259,7 +259,7 @@ def test_a_bad_input_report_is_not_written_over_a_file_that_is_not_a_junit_repor
     folder = tmp_path / "scenarios"
     scenario(folder, "a", MINIMAL_SCENARIO)
     baselines = tmp_path / "baselines"
-    assert invoke("regress", folder, "--baselines", baselines, "--update").exit_code == 0
+    assert invoke("regress", folder, "--baselines", baselines, "--update", "-o", tmp_path / "out").exit_code == 0
     scenario(folder, "z", "bogus: [\n")
     target = folder / "a.yaml" if over == "a scenario" else baselines / "minimal.mcap"
     before = target.read_bytes()
