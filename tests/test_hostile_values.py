@@ -313,6 +313,16 @@ def test_a_file_that_is_not_utf8_is_refused_at_the_line_of_its_first_bad_byte(tm
     assert result.stderr == f"{path}:3: is not UTF-8 text: byte 0xe9 (invalid continuation byte)\n"
 
 
+def _summary_line(label: str, **figures: float) -> str:
+    """The line ``label`` of the summary table of a run whose figures are 0 but ``figures``."""
+    from flightsim_cli.summary import RunSummary, format_table
+
+    zero = dict.fromkeys(RunSummary.__dataclass_fields__, 0.0)
+    given = {"scenario": "s", "model": "paper", "termination": "duration", "steps": 1, "ground_contact_time_s": None}
+    summary = RunSummary(**{**zero, **given, **figures})
+    return next(row for row in format_table(summary).splitlines() if label in row)
+
+
 @pytest.mark.parametrize(
     ("speed_mps", "shown"),
     [(999_999_999_999_999.0, "999999999999999.00 m/s"), (1e15, "1e+15 m/s"), (1e200, "1e+200 m/s")],
@@ -320,21 +330,7 @@ def test_a_file_that_is_not_utf8_is_refused_at_the_line_of_its_first_bad_byte(tm
 )
 def test_the_summary_writes_huge_figures_with_an_exponent(speed_mps: float, shown: str) -> None:
     """1e200 m/s was printed as two hundred digits."""
-    from flightsim_cli.summary import RunSummary, format_table
-
-    figures = dict.fromkeys(RunSummary.__dataclass_fields__, 0.0)
-    summary = RunSummary(
-        **{
-            **figures,
-            "scenario": "s",
-            "model": "paper",
-            "termination": "duration",
-            "steps": 1,
-            "final_speed_mps": speed_mps,
-            "ground_contact_time_s": None,
-        }
-    )
-    line = next(row for row in format_table(summary).splitlines() if "final speed" in row)
+    line = _summary_line("final speed", final_speed_mps=speed_mps)
     assert line.split()[2:4] == shown.split(), line
 
 
@@ -345,19 +341,5 @@ def test_the_summary_writes_huge_figures_with_an_exponent(speed_mps: float, show
 )
 def test_the_summary_writes_a_figure_that_rounds_to_zero_without_a_sign(rate_mps: float, shown: str) -> None:
     """A level flight's least climb rate read ``-0.00 m/s (-0 ft/min)``."""
-    from flightsim_cli.summary import RunSummary, format_table
-
-    figures = dict.fromkeys(RunSummary.__dataclass_fields__, 0.0)
-    summary = RunSummary(
-        **{
-            **figures,
-            "scenario": "s",
-            "model": "paper",
-            "termination": "duration",
-            "steps": 1,
-            "min_climb_rate_mps": rate_mps,
-            "ground_contact_time_s": None,
-        }
-    )
-    line = next(row for row in format_table(summary).splitlines() if "min climb rate" in row)
+    line = _summary_line("min climb rate", min_climb_rate_mps=rate_mps)
     assert line.split(maxsplit=3)[3] == shown, line

@@ -219,31 +219,32 @@ def test_a_sweep_of_a_jsbsim_base_flies_each_run_with_jsbsim_as_run_does(tmp_pat
     assert float(rows[0]["max_climb_rate_mps"]) > float(rows[1]["max_climb_rate_mps"]) > 0.0
 
 
-def test_a_run_jsbsim_cannot_trim_is_refused_at_its_vary_line(tmp_path: Path) -> None:
-    path = write_sweep(tmp_path, "vary:\n  initial.speed: [95 kt, 150 kt]\n", JSBSIM_BASE)
+@pytest.mark.parametrize(
+    ("vary", "start", "end"),
+    [
+        (
+            "initial.speed: [95 kt, 150 kt]",
+            "vary.initial.speed: run 1 (initial.speed = '150 kt'): ",
+            "base.yaml:7: initial.trim: model jsbsim: JSBSim's straight and level trim failed "
+            "(JSBSim: udot doesn't appear to be trimmable)",
+        ),
+        (
+            "aircraft.mass: [1 kg, 900 kg]",
+            "vary.aircraft.mass: run 0 (aircraft.mass = '1 kg'): ",
+            "base.yaml:6: aircraft.mass: model jsbsim: JSBSim cannot load 1.0 kg by payload: the aircraft weighs "
+            "852.8 kg as loaded and payload cannot be negative",
+        ),
+    ],
+    ids=["a speed JSBSim cannot trim at", "a mass JSBSim cannot load"],
+)
+def test_a_run_jsbsim_refuses_is_refused_at_its_vary_line(tmp_path: Path, vary: str, start: str, end: str) -> None:
+    path = write_sweep(tmp_path, f"vary:\n  {vary}\n", JSBSIM_BASE)
     result = invoke("sweep", path, "-o", tmp_path / "out")
     assert result.exit_code == 2, describe(result)
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1, result.stderr
-    assert lines[0].startswith(f"{path}:3: vary.initial.speed: run 1 (initial.speed = '150 kt'): ")
-    assert lines[0].endswith(
-        "base.yaml:7: initial.trim: model jsbsim: JSBSim's straight and level trim failed "
-        "(JSBSim: udot doesn't appear to be trimmable)"
-    )
-    assert not (tmp_path / "out").exists()
-
-
-def test_a_mass_jsbsim_cannot_load_is_refused_at_the_vary_line_of_aircraft_mass(tmp_path: Path) -> None:
-    path = write_sweep(tmp_path, "vary:\n  aircraft.mass: [1 kg, 900 kg]\n", JSBSIM_BASE)
-    result = invoke("sweep", path, "-o", tmp_path / "out")
-    assert result.exit_code == 2, describe(result)
-    lines = result.stderr.strip().splitlines()
-    assert len(lines) == 1, result.stderr
-    assert lines[0].startswith(f"{path}:3: vary.aircraft.mass: run 0 (aircraft.mass = '1 kg'): ")
-    assert lines[0].endswith(
-        "base.yaml:6: aircraft.mass: model jsbsim: JSBSim cannot load 1.0 kg by payload: the aircraft weighs "
-        "852.8 kg as loaded and payload cannot be negative"
-    )
+    assert lines[0].startswith(f"{path}:3: {start}")
+    assert lines[0].endswith(end)
     assert not (tmp_path / "out").exists()
 
 
