@@ -20,7 +20,7 @@ from typing import Any, Literal, NoReturn, Protocol, TypeVar, cast
 import click
 
 from flightsim_cli.atomic_files import STANDARD_OUTPUT, destination_kind, is_standard_output, output_problem
-from flightsim_cli.file_names import one_line, same_file_key
+from flightsim_cli.file_names import one_line, same_file, same_file_key
 from flightsim_cli.limits import (
     MAX_CASES,
     MAX_COMMANDS,
@@ -319,16 +319,6 @@ def input_replaced(path: Path, inputs: Iterable[Path]) -> str | None:
             which = "" if str(path) == str(source) else f" ({source})"
             return f"is an input of this command{which}: writing it would replace it"
     return None
-
-
-def same_file(a: Path, b: Path) -> bool:
-    """Whether ``a`` and ``b`` name one file: the same existing file, or the same absolute path."""
-    try:
-        if a.exists() and b.exists():
-            return a.samefile(b)
-    except OSError:
-        pass
-    return same_file_key(str(a.absolute())) == same_file_key(str(b.absolute()))
 
 
 def _special(path: Path) -> bool:

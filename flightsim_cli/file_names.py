@@ -26,6 +26,10 @@ Letters of any script, digits, spaces inside, and ``_ - + = , ; ( ) [ ] { } ' ! 
 from __future__ import annotations
 
 import unicodedata
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from pathlib import Path
 
 MAX_NAME_BYTES = 128  # bytes of UTF-8; see the module's docstring for the room it leaves
 PARTIAL_SUFFIX = ".partial"  # an interrupted run's outputs: NAME.partial.mcap, a sweep's NAME.partial.csv
@@ -118,6 +122,16 @@ def _escaped(character: str) -> str:
 def same_file_key(name: str) -> str:
     """The key under which two names are the same file on a case-insensitive file system (macOS, Windows)."""
     return unicodedata.normalize("NFC", name).casefold()
+
+
+def same_file(a: Path, b: Path) -> bool:
+    """Whether ``a`` and ``b`` name one file: the same existing file, or the same absolute path."""
+    try:
+        if a.exists() and b.exists():
+            return a.samefile(b)
+    except OSError:
+        pass
+    return same_file_key(str(a.absolute())) == same_file_key(str(b.absolute()))
 
 
 def utf8_text(text: str) -> str:

@@ -26,7 +26,7 @@ from flightsim_cli.core.controls import (
 )
 from flightsim_cli.core.simulation import SimulationResult, simulate, simulate_outcome
 from flightsim_cli.core.trajectory import Event
-from flightsim_cli.file_names import PARTIAL_SUFFIX
+from flightsim_cli.file_names import PARTIAL_SUFFIX, same_file
 from flightsim_cli.scenario import Scenario
 from flightsim_cli.scenario_fields import PLOT_FORMATS
 from flightsim_cli.scenario_holds import describe_hold
@@ -207,28 +207,16 @@ def stale_partials(scenario: Scenario, output_dir: Path) -> list[Path]:
     return [partial_log, *(partial_log.with_suffix(f".{suffix}") for suffix in PLOT_FORMATS)]
 
 
-def remove_stale_partials(scenario: Scenario, output_dir: Path) -> list[Path]:
-    """Remove the :func:`stale_partials` of ``scenario`` that are regular files; returns those removed.
+def remove_stale_partials(scenario: Scenario, output_dir: Path) -> None:
+    """Remove the :func:`stale_partials` of ``scenario`` that are regular files.
 
     For a complete run that has written its log: an earlier interrupted run's partial log would otherwise stay
     beside it, outdated. A link, a folder, the scenario file itself or a file that cannot be removed is left alone.
     """
-    removed = []
     for path in stale_partials(scenario, output_dir):
         with contextlib.suppress(OSError):
-            if not stat.S_ISREG(path.lstat().st_mode) or _same_file(path, scenario.path):
-                continue
-            path.unlink()
-            removed.append(path)
-    return removed
-
-
-def _same_file(path: Path, other: Path) -> bool:
-    """Whether ``path`` and ``other`` are one file (False when either cannot be looked at)."""
-    try:
-        return path.samefile(other)
-    except OSError:
-        return False
+            if stat.S_ISREG(path.lstat().st_mode) and not same_file(path, scenario.path):
+                path.unlink()
 
 
 def _write_in_turn(
