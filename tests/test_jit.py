@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 import math
+import os
+import subprocess
+import sys
 from pathlib import Path
 from types import SimpleNamespace
 
@@ -52,22 +55,40 @@ def test_outside_the_atmosphere_the_compiled_loop_gives_nan_too() -> None:
     assert all(math.isnan(v) for v in state_scalar(90000.0))
 
 
-class _Context:
-    def __init__(self) -> None:
-        self.refreshed = 0
-
-    def refresh(self) -> None:
-        self.refreshed += 1
-
-
-def test_the_compilers_set_up_refreshes_both_contexts_of_numbas_cpu_target() -> None:
-    target = SimpleNamespace(typing_context=_Context(), target_context=_Context())
-    jit._set_up_compiler(SimpleNamespace(core=SimpleNamespace(registry=SimpleNamespace(cpu_target=target))))
-    assert (target.typing_context.refreshed, target.target_context.refreshed) == (1, 1)
+_LOADED_CHILD = """
+import sys
+import numpy as np
+from flightsim_cli.core.atmosphere import StandardAtmosphere
+altitudes = np.array([-5000.0, 0.0, 914.4, 11000.0, 20000.0, 86000.0])
+print(repr(StandardAtmosphere().state(altitudes).density_kgpm3.tolist()))
+print("numba.np.linalg" in sys.modules)
+"""
 
 
-def test_a_numba_without_that_target_is_left_to_set_itself_up() -> None:
-    jit._set_up_compiler(SimpleNamespace())  # nothing to call, nothing raised
+def _child(cache: Path) -> tuple[str, str]:
+    """The densities of a compiled loop in a fresh process with numba's cache in ``cache``; numba set up or not."""
+    environment = {**os.environ, "NUMBA_CACHE_DIR": str(cache)}
+    done = subprocess.run(
+        [sys.executable, "-c", _LOADED_CHILD], capture_output=True, text=True, check=True, env=environment
+    )
+    densities, set_up = done.stdout.splitlines()
+    return densities, set_up
+
+
+def test_a_loop_loaded_from_the_cache_runs_without_numbas_compiler_set_up(tmp_path: Path) -> None:
+    """The first process compiles (numba sets its compiler up); the second loads the loop and does not."""
+    expected = repr(
+        StandardAtmosphere().state(np.array([-5000.0, 0.0, 914.4, 11000.0, 20000.0, 86000.0])).density_kgpm3.tolist()
+    )
+    assert _child(tmp_path) == (expected, "True")
+    assert _child(tmp_path) == (expected, "False")
+
+
+def test_a_numba_cache_without_what_the_loading_relies_on_is_left_as_it_is() -> None:
+    cache = SimpleNamespace(load_overload=print)
+    jit._loading_without_set_up(SimpleNamespace(_cache=cache))
+    assert cache.load_overload is print
+    jit._loading_without_set_up(SimpleNamespace())  # no cache at all: nothing to change, nothing raised
 
 
 @pytest.mark.parametrize(("value", "absolute"), [("", False), ("relative/cache", False), ("/srv/cache", True)])

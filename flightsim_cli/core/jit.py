@@ -131,29 +131,41 @@ def _prepare() -> Any:
         numba.config.CACHE_DIR = str(folder) if folder is not None else ""
         for function in _KERNELS:
             register_jitable(inline="always" if function in _INLINED else "never")(function)
-        _set_up_compiler(numba)
         _READY.append(folder is not None)
     return numba
 
 
-def _set_up_compiler(numba: Any) -> None:
-    """Do now numba's own first-use set-up of its CPU target: its typing and lowering registries.
+def _loading_without_set_up(dispatcher: Any) -> None:
+    """Let ``dispatcher`` load its compiled loop from numba's cache without numba's set-up of its compiler.
 
-    numba does it on the first call of a compiled function (even one loaded from the cache): it imports some
-    fifty modules of its own and installs their registries. Done here, it is done with the collector paused.
-    The call is numba's ``refresh`` of its CPU target's contexts, what its dispatcher calls itself; a numba
-    without them does the set-up on the first call, as before.
+    Before it loads a compiled function from the cache, numba's cache ``refresh``-es its CPU target's typing
+    and lowering contexts: it imports some fifty modules of its own and installs their registries (0.1 to
+    0.2 s of CPU, measured with ``../shared/tools/cputime`` on the logged 10-minute run). The loaded machine
+    code needs none of that, only numba's runtime (NRT: the arrays the loops return), which is started here
+    instead. A cache miss still gets the whole set-up: numba's compiler refreshes the contexts itself before
+    it compiles. A numba whose cache lacks what this relies on is left as it is (the set-up on loading).
     """
-    target = getattr(getattr(getattr(numba, "core", None), "registry", None), "cpu_target", None)
-    for context in ("typing_context", "target_context"):
-        refresh = getattr(getattr(target, context, None), "refresh", None)
-        if callable(refresh):
-            refresh()
+    cache = getattr(dispatcher, "_cache", None)
+    guard = getattr(cache, "_guard_against_spurious_io_errors", None)
+    load = getattr(cache, "_load_overload", None)
+    if not (callable(guard) and callable(load)):
+        return
+    from numba.core.runtime import rtsys  # noqa: PLC0415 - numba is imported by then
+
+    def load_overload(signature: Any, target_context: Any) -> Any:
+        rtsys.initialize(target_context)
+        with guard():
+            return load(signature, target_context)
+        return None  # the guard swallowed an error reading the cache: compile instead (numba's own behaviour)
+
+    cache.load_overload = load_overload
 
 
 def compiled(function: F) -> F:
     """``function`` (a loop over kernels) compiled by numba, with the cache of :func:`cache_folder`."""
     if function not in _COMPILED:
         numba = _prepare()
-        _COMPILED[function] = numba.njit(cache=_READY[0], error_model="numpy")(function)
+        dispatcher = numba.njit(cache=_READY[0], error_model="numpy")(function)
+        _loading_without_set_up(dispatcher)
+        _COMPILED[function] = dispatcher
     return _COMPILED[function]  # type: ignore[return-value]
