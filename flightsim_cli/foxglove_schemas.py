@@ -78,17 +78,17 @@ def location_fix_schema() -> Schema:
 
 
 def frame_transforms(
-    times_ns: np.ndarray,
+    times: pb.Timestamps,
     parent_frame: str,
     child_frame: str,
     translation_m: tuple[np.ndarray, np.ndarray, np.ndarray],
     rotation: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray],
 ) -> list[bytes]:
-    """``foxglove.FrameTransform`` messages, one per time (ns): the pose of ``child_frame`` in ``parent_frame``.
+    """``foxglove.FrameTransform`` messages, one per time: the pose of ``child_frame`` in ``parent_frame``.
 
     ``translation_m`` is (x, y, z) in metres, ``rotation`` the unit quaternion (x, y, z, w), one value per time.
     """
-    rows = len(times_ns)
+    rows = len(times.lengths)
     fixed = np.hstack(
         [
             pb.constant(rows, pb.string_field(_TF_PARENT, parent_frame) + pb.string_field(_TF_CHILD, child_frame)),
@@ -96,17 +96,17 @@ def frame_transforms(
             pb.embedded(_TF_ROTATION, pb.double_fields(list(zip(_XYZW, rotation, strict=True)))),
         ]
     )
-    return pb.messages(fixed, pb.timestamp_field(_TF_TIMESTAMP, times_ns))
+    return pb.messages(fixed, pb.timestamp_field(_TF_TIMESTAMP, times))
 
 
 def location_fixes(
-    times_ns: np.ndarray, frame: str, latitude_deg: np.ndarray, longitude_deg: np.ndarray, altitude_m: np.ndarray
+    times: pb.Timestamps, frame: str, latitude_deg: np.ndarray, longitude_deg: np.ndarray, altitude_m: np.ndarray
 ) -> list[bytes]:
-    """``foxglove.LocationFix`` messages, one per time (ns): WGS 84 latitude, longitude (deg), height (m).
+    """``foxglove.LocationFix`` messages, one per time: WGS 84 latitude, longitude (deg), height (m).
 
     The covariance is unknown: nine zeros, of type ``UNKNOWN``.
     """
-    rows = len(times_ns)
+    rows = len(times.lengths)
     covariance = bytes(8 * _COVARIANCE_SIZE)  # packed repeated double: 9 x 0.0
     constants = (
         pb.length_delimited(_FIX_COVARIANCE, covariance)
@@ -116,7 +116,7 @@ def location_fixes(
     )
     fix = [(_FIX_LATITUDE, latitude_deg), (_FIX_LONGITUDE, longitude_deg), (_FIX_ALTITUDE, altitude_m)]
     fixed = np.hstack([pb.double_fields(fix), pb.constant(rows, constants)])
-    return pb.messages(fixed, pb.timestamp_field(_FIX_TIMESTAMP, times_ns))
+    return pb.messages(fixed, pb.timestamp_field(_FIX_TIMESTAMP, times))
 
 
 def log_schema() -> JsonSchema:

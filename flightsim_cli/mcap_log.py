@@ -266,9 +266,10 @@ def _sample_messages(
             trajectory["heading_rad"][block], trajectory["pitch_rad"][block], trajectory["bank_rad"][block]
         )
         translation = (logged["east_m"][block], logged["north_m"][block], logged["altitude_m"][block])
-        transforms = fox.frame_transforms(times_ns[block], WORLD_FRAME, AIRCRAFT_FRAME, translation, rotation)
+        stamps = pb.timestamps(times_ns[block])
+        transforms = fox.frame_transforms(stamps, WORLD_FRAME, AIRCRAFT_FRAME, translation, rotation)
         fix = geodetic_position(*translation, origin)
-        yield states, transforms, fox.location_fixes(times_ns[block], AIRCRAFT_FRAME, *fix)
+        yield states, transforms, fox.location_fixes(stamps, AIRCRAFT_FRAME, *fix)
 
 
 def geodetic_position(

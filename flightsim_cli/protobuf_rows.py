@@ -17,6 +17,7 @@ holds 7 bits per byte, least significant first, the high bit set on every byte b
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -64,18 +65,17 @@ def constant(rows: int, data: bytes) -> np.ndarray:
 def double_fields(fields: Sequence[tuple[int, np.ndarray]]) -> np.ndarray:
     """``double`` fields ``(field number, values)`` of each row: a (rows, width) uint8 matrix.
 
-    Every value is written, NaN, infinities and -0.0 as they are (IEEE 754 binary64, little-endian).
+    Every value is written, NaN, infinities and -0.0 as they are (IEEE 754 binary64, little-endian). The rows
+    are records of a packed numpy dtype, a key and a double per field, so each column is written whole.
     """
     rows = len(fields[0][1]) if fields else 0
-    keys = [key(number, WIRE_I64) for number, _ in fields]
-    out = np.empty((rows, sum(len(k) + 8 for k in keys)), dtype=np.uint8)
-    offset = 0
-    for field_key, (_, values) in zip(keys, fields, strict=True):
-        out[:, offset : offset + len(field_key)] = np.frombuffer(field_key, dtype=np.uint8)
-        offset += len(field_key)
-        out[:, offset : offset + 8] = np.ascontiguousarray(values, dtype="<f8").view(np.uint8).reshape(rows, 8)
-        offset += 8
-    return out
+    keys = [np.frombuffer(key(number, WIRE_I64), dtype=np.uint8) for number, _ in fields]
+    layout = [part for n, k in enumerate(keys) for part in ((f"key{n}", "u1", (len(k),)), (f"value{n}", "<f8"))]
+    out = np.empty(rows, dtype=np.dtype(layout))  # packed: no padding between the fields
+    for n, (field_key, (_, values)) in enumerate(zip(keys, fields, strict=True)):
+        out[f"key{n}"] = field_key
+        out[f"value{n}"] = values
+    return out.view(np.uint8).reshape(rows, out.dtype.itemsize)
 
 
 def embedded(field_number: int, content: np.ndarray) -> np.ndarray:
@@ -98,11 +98,20 @@ def varints(values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return groups[:, :widest].astype(np.uint8) | (more * _VARINT_MORE).astype(np.uint8), lengths
 
 
-def timestamp_field(field_number: int, times_ns: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """A ``google.protobuf.Timestamp`` field (``seconds`` = 1, ``nanos`` = 2) of each time (int ns, >= 0).
+@dataclass(frozen=True)
+class Timestamps:
+    """The contents of ``google.protobuf.Timestamp`` messages, one per row, for any field that holds them.
 
-    Returns the (rows, widest) uint8 matrix of the fields, left-aligned, and each row's length.
+    ``content`` is a (rows, widest) uint8 matrix, left-aligned (``seconds`` = 1, ``nanos`` = 2), ``lengths``
+    each row's length: computed once for the messages of several topics at the same times.
     """
+
+    content: np.ndarray
+    lengths: np.ndarray
+
+
+def timestamps(times_ns: np.ndarray) -> Timestamps:
+    """The ``google.protobuf.Timestamp`` of each time (int ns, >= 0)."""
     seconds, nanoseconds = np.divmod(np.asarray(times_ns, dtype=np.int64), 1_000_000_000)
     parts = [
         (constant(len(seconds), key(1, WIRE_VARINT)), np.ones(len(seconds), dtype=np.int64)),
@@ -110,9 +119,14 @@ def timestamp_field(field_number: int, times_ns: np.ndarray) -> tuple[np.ndarray
         (constant(len(seconds), key(2, WIRE_VARINT)), np.ones(len(seconds), dtype=np.int64)),
         varints(nanoseconds),
     ]
-    content, lengths = join_ragged(parts)  # under 128 bytes: its length is one varint byte
-    head = np.hstack([constant(len(seconds), key(field_number, WIRE_LEN)), lengths.astype(np.uint8)[:, None]])
-    return np.hstack([head, content]), head.shape[1] + lengths  # the head's width is the same in every row
+    return Timestamps(*join_ragged(parts))
+
+
+def timestamp_field(field_number: int, stamps: Timestamps) -> tuple[np.ndarray, np.ndarray]:
+    """A ``google.protobuf.Timestamp`` field of each row: the (rows, widest) uint8 matrix, left-aligned, and lengths."""
+    rows = len(stamps.lengths)  # each content is under 128 bytes: its length is one varint byte
+    head = np.hstack([constant(rows, key(field_number, WIRE_LEN)), stamps.lengths.astype(np.uint8)[:, None]])
+    return np.hstack([head, stamps.content]), head.shape[1] + stamps.lengths  # the head's width is the same
 
 
 def join_ragged(parts: Sequence[tuple[np.ndarray, np.ndarray]]) -> tuple[np.ndarray, np.ndarray]:

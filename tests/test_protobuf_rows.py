@@ -76,7 +76,7 @@ def test_double_fields_keep_every_value_bit_for_bit() -> None:
 
 def test_timestamps_are_seconds_and_nanoseconds() -> None:
     times_ns = np.array([0, 1, 999_999_999, 1_000_000_000, 5_123_456_789, 86_400 * 10**9 * 365 * 50 + 7])
-    messages = pb.messages(np.zeros((len(times_ns), 0), dtype=np.uint8), pb.timestamp_field(1, times_ns))
+    messages = pb.messages(np.zeros((len(times_ns), 0), dtype=np.uint8), pb.timestamp_field(1, pb.timestamps(times_ns)))
     transform = _message_class(FrameTransform.get_schema().data, "foxglove.FrameTransform")
     for data, time_ns in zip(messages, times_ns.tolist(), strict=True):
         stamp = transform.FromString(data).timestamp
@@ -88,7 +88,7 @@ def test_frame_transforms_decode_with_foxglove_schema() -> None:
     times_ns = np.array([0, 10_000_000, 2_500_000_000])
     translation = tuple(rng.normal(size=3) * 1e4 for _ in range(3))
     rotation = tuple(rng.normal(size=3) for _ in range(4))
-    messages = fox.frame_transforms(times_ns, "world", "aircraft", translation, rotation)
+    messages = fox.frame_transforms(pb.timestamps(times_ns), "world", "aircraft", translation, rotation)
     transform = _message_class(FrameTransform.get_schema().data, "foxglove.FrameTransform")
     for row, data in enumerate(messages):
         decoded = transform.FromString(data)
@@ -102,7 +102,7 @@ def test_frame_transforms_decode_with_foxglove_schema() -> None:
 def test_location_fixes_decode_with_foxglove_schema() -> None:
     times_ns = np.array([0, 123_456_789_012])
     latitude, longitude, altitude = np.array([64.1, -89.9]), np.array([-21.9, 179.9]), np.array([30.0, -5.5])
-    messages = fox.location_fixes(times_ns, "aircraft", latitude, longitude, altitude)
+    messages = fox.location_fixes(pb.timestamps(times_ns), "aircraft", latitude, longitude, altitude)
     fix_class = _message_class(LocationFix.get_schema().data, "foxglove.LocationFix")
     for row, data in enumerate(messages):
         fix = fix_class.FromString(data)
