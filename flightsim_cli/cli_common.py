@@ -345,6 +345,8 @@ class Count(click.ParamType):
             self.fail(f"{value!r} is not a number (e.g. 1e9)", param, ctx)
         if math.isnan(number) or number <= 0:
             self.fail(f"{value!r} must be a positive number", param, ctx)
+        if not number.is_integer() and not math.isinf(number):  # inf: no limit (1e400)
+            self.fail(f"{value!r} is not a whole number: a count of steps, commands, cases, runs or logs", param, ctx)
         return number
 
 
@@ -370,6 +372,8 @@ class Size(click.ParamType):
             self.fail(f"{value!r} is not a finite size (e.g. 400MB, 2GB, 1.5GiB)", param, ctx)
         if not size > 0:
             self.fail(f"{value!r} must be a positive size", param, ctx)
+        if size < 1:  # '0.5': half a byte, no limit anything could be within
+            self.fail(f"{value!r} is less than a byte: give the unit (e.g. 0.5GB)", param, ctx)
         return size
 
 

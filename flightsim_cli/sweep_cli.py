@@ -18,7 +18,7 @@ from flightsim_cli.cli_common import InputFile, SchedulerAddress, limit_options,
 @output_dir_option("the tables, the figure and the runs' logs")
 @click.option(
     "--logs",
-    default="",
+    default=None,
     help="Also write these runs' scenarios and MCAP logs: run numbers, min:COLUMN, max:COLUMN or COLUMN=VALUE "
     "of the table, comma-separated (e.g. 0,17,min:final_altitude_m,termination=ground_contact).",
 )

@@ -47,13 +47,16 @@ def parse_logs(text: str, columns: Sequence[str], numeric: Sequence[str], run_co
     """The items of ``--logs`` ``text``, checked against the table's ``columns`` (``numeric``: those of numbers).
 
     Raises :class:`LogsError` naming the first item that is not a run of the sweep's ``run_count``, not a
-    column, or asks for the extreme of a column of text.
+    column, or asks for the extreme of a column of text, and for a ``text`` of no item at all (``''``, ``','``:
+    it would write no log, silently). An empty item between commas is passed over.
     """
     items: list[LogItem] = []
     for item in filter(None, (part.strip() for part in text.split(","))):
         parsed = _item(item, columns, numeric, run_count)
         if parsed not in items:
             items.append(parsed)
+    if not items:
+        raise LogsError("names no run: give run numbers, min:COLUMN, max:COLUMN or COLUMN=VALUE (e.g. 0,17)")
     return items
 
 

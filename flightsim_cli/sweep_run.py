@@ -69,7 +69,7 @@ OUTCOMES = tuple(f for f in FIGURES if f not in ("termination", "model"))  # wha
 def run_sweep(
     sweep_file: Path,
     output_dir: Path,
-    logs: str,
+    logs: str | None,
     outcome: str,
     jobs: int,
     scheduler: str | None,
@@ -363,8 +363,13 @@ def _memory_plan(plan: SweepPlan, limits: Limits, *, figure: bool) -> bool:
     return False
 
 
-def _log_items(path: Path, text: str, runs: SweepRuns, limits: Limits) -> list[LogItem]:
-    """The items of ``--logs`` (:mod:`flightsim_cli.sweep_logs`), checked before anything flies; exit 2 if wrong."""
+def _log_items(path: Path, text: str | None, runs: SweepRuns, limits: Limits) -> list[LogItem]:
+    """The items of ``--logs`` (:mod:`flightsim_cli.sweep_logs`), checked before anything flies; exit 2 if wrong.
+
+    None: no ``--logs`` given, no items.
+    """
+    if text is None:
+        return []
     numeric = ["run", *(v.written for v, c in zip(runs.plan.variations, runs.columns, strict=True) if _numbers(c))]
     try:
         items = parse_logs(text, column_names(runs), [*numeric, *OUTCOMES], runs.plan.run_count)

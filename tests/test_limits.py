@@ -209,6 +209,30 @@ def test_an_infinite_max_memory_is_refused_as_a_nan_one_is(size: str) -> None:
     assert "Traceback" not in result.stderr
 
 
+@pytest.mark.parametrize(
+    ("option", "value", "message"),
+    [
+        ("--max-steps", "1.5", "'1.5' is not a whole number: a count of steps, commands, cases, runs or logs"),
+        ("--max-commands", "2.5e0", "'2.5e0' is not a whole number"),
+        ("--max-memory", "0.5", "'0.5' is less than a byte: give the unit (e.g. 0.5GB)"),
+        ("--max-memory", "0.999B", "'0.999B' is less than a byte"),
+    ],
+)
+def test_a_limit_that_is_no_count_or_under_a_byte_is_refused(option: str, value: str, message: str) -> None:
+    result = invoke("check", SCENARIOS / "climb.yaml", option, value)
+    assert result.exit_code == 2, describe(result)
+    assert result.stdout == ""
+    assert f"Error: Invalid value for '{option}': {message}" in result.stderr
+
+
+@pytest.mark.parametrize(("option", "value"), [("--max-steps", "1e9"), ("--max-steps", "6000"), ("--max-memory", "1")])
+def test_a_whole_count_and_a_byte_are_limits(option: str, value: str) -> None:
+    """Just inside: 6000 steps is the climb's own count, 1e9 a whole number; one byte is a size (refused later)."""
+    result = invoke("check", SCENARIOS / "climb.yaml", option, value)
+    assert "Invalid value" not in result.stderr, describe(result)
+    assert result.exit_code == (2 if option == "--max-memory" else 0), describe(result)
+
+
 @pytest.mark.parametrize("command", ["run", "check"])
 @pytest.mark.parametrize("name", list(HOSTILE_SCENARIOS))
 def test_a_hostile_scenario_is_refused_naming_the_figure_and_the_limit(

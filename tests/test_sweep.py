@@ -778,6 +778,8 @@ def test_a_sweep_past_the_step_limit_is_refused_before_its_runs_are_built(
         ),
         (["--logs", "6"], "--logs '6': '6' is not a run of this sweep (0 to 5)"),
         (["--logs", "1,x"], "--logs '1,x': 'x' is not a run of this sweep (0 to 5)"),
+        (["--logs", ""], "--logs '': names no run: give run numbers, min:COLUMN, max:COLUMN or COLUMN=VALUE"),
+        (["--logs", " , "], "--logs ' , ': names no run"),
         (["--outcome", "final_hight_m"], "--outcome 'final_hight_m': not a figure of a run; one of simulated_time_s"),
     ],
 )
