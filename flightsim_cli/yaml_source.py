@@ -441,7 +441,8 @@ def _key(
 ) -> str | None:
     """A mapping's key as text, as fields are named: a string as it is, a null key (``null:``, ``~:``) ``null``.
 
-    Other scalars as Python writes them (``1.5``); ``str(None)`` would name a null key ``None``. A list or a
+    Other scalars as the file writes them (``true``, ``yes``, ``0x1F``, ``1.5``): as Python writes their values
+    they were named ``True``, ``True``, ``31``, and ``str(None)`` named a null key ``None``. A list or a
     mapping (``? [a, b]``, ``{x: 1}: 2``) names no field: it is reported at its line, once, and None returned
     (it was named as Python writes it, ``['a', 'b']: unknown field``).
     """
@@ -453,7 +454,7 @@ def _key(
     key = _scalar(loader, key_node, path, document)
     if key is None and key_node.tag == _NULL_TAG:
         return "null"
-    return key if isinstance(key, str) else str(key)
+    return key if isinstance(key, str) else str(key_node.value)
 
 
 def _duplicate(

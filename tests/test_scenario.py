@@ -515,6 +515,18 @@ BAD_SCENARIOS: list[tuple[str, str, str]] = [
         MINIMAL_SCENARIO + "outputs: {~: 1}\n",
         "13: outputs.null: unknown field; expected one of: log, plot, plot_format, log_rate",
     ),
+    # other keys that are not text are named as written too (they read True and 31)
+    (
+        "a key that YAML reads as true",
+        MINIMAL_SCENARIO + "outputs: {yes: 1}\n",
+        "13: outputs.yes: unknown field; expected one of: log, plot, plot_format, log_rate",
+    ),
+    (
+        "a key that YAML reads as a number",
+        MINIMAL_SCENARIO + "0x1F: 1\n",
+        "13: 0x1F: unknown field; expected one of: name, description, duration, dt, integrator, model, world, "
+        "aircraft, initial, controls, outputs",
+    ),
     ("a null key twice", MINIMAL_SCENARIO + "null: 1\n~: 2\n", "14: null: duplicate key (it is already given above)"),
     (
         "a null key twice in a mapping merged in",
