@@ -62,10 +62,13 @@ print(len(collections), gc.isenabled(), gc.get_freeze_count(), "numba.np.npyimpl
 
 
 def test_numbas_import_and_set_up_run_no_collection_and_are_frozen() -> None:
-    """In a fresh process: no collection during numba's import and set-up, which includes its registries."""
+    """In a fresh process: no collection during numba's import and set-up, which leaves out its registries.
+
+    They are left to a compile (a loop loaded from the cache needs none: ``tests/test_jit.py``).
+    """
     done = subprocess.run(
         [sys.executable, "-c", NUMBA_SET_UP], capture_output=True, text=True, cwd=REPO, check=True, timeout=300
     )
     collections, enabled, frozen, registries = done.stdout.split()
-    assert (collections, enabled, registries) == ("0", "True", "True")
-    assert int(frozen) > 100_000
+    assert (collections, enabled, registries) == ("0", "True", "False")
+    assert int(frozen) > 50_000  # numba's import alone makes some 80,000 objects

@@ -90,6 +90,16 @@ def test_a_grid_names_its_own_bad_value_and_a_field_keeps_its_name(tmp_path: Pat
     ]
 
 
+def test_a_grid_duration_shorter_than_the_window_is_blamed_at_its_value(tmp_path: Path) -> None:
+    """It was reported at window.end's line (10), which every other point of the grid flies."""
+    text = GOOD + "grid:\n  start.weight: [2000 lb, 2400 lb]\n  duration: [60 s, 20 s]\n"
+    assert problems(tmp_path, text) == [
+        "14: grid.duration[1]: the flight (20 s) ends before the window does (window.end: 60 s)"
+    ]
+    longer = GOOD + "grid:\n  duration: [60 s, 90 s]\n"  # just inside: the window ends with the shortest flight
+    assert len(load_validation_file(write(tmp_path, longer)).cases) == 2
+
+
 def test_a_case_is_read_in_si(tmp_path: Path) -> None:
     case = load_case(write(tmp_path, GOOD, "climb"))
     assert case.name == "climb"

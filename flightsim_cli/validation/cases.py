@@ -598,8 +598,22 @@ def _window(section: Section, duration_s: float) -> Window:
         if end - start < MIN_WINDOW_S:
             section.error("end", f"the window must last at least {MIN_WINDOW_S:g} s (start {start:g} s, end {end:g} s)")
         elif math.isfinite(duration_s) and end > duration_s * (1.0 + 1e-12):
-            section.error("end", f"the window ends at {end:g} s, after the flight ({duration_s:g} s)")
+            _window_after_flight(section, end, duration_s)
     return Window(start, end)
+
+
+def _window_after_flight(section: Section, end_s: float, duration_s: float) -> None:
+    """Report a window that ends after the flight: at ``window.end``, or at the grid's duration that is shorter.
+
+    A grid that varies ``duration`` (and not the window) makes the flight too short at one of its values: that
+    value is to blame, at its line, not the window's end that every other point flies.
+    """
+    names = section.document.names
+    if ("duration",) in names and (*section.path, "end") not in names:
+        message = f"the flight ({duration_s:g} s) ends before the window does (window.end: {end_s:g} s)"
+        section.document.error(("duration",), message)
+    else:
+        section.error("end", f"the window ends at {end_s:g} s, after the flight ({duration_s:g} s)")
 
 
 def _models(root: Section, registered: list[str]) -> tuple[str, ...]:
