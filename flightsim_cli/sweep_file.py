@@ -372,8 +372,12 @@ def _normal(data: Any, path: FieldPath) -> tuple[Any, ...]:
 
 
 def _choice(data: Any, _path: FieldPath) -> tuple[Any, ...]:
+    """A choice's items as written: single values, as a grid's are (a mapping has no value for its column)."""
     if not isinstance(data, list) or not data or len(data) > MAX_GRID_VALUES:
         raise _SpecError(None, f"a choice takes a list of 1 to {MAX_GRID_VALUES} values, e.g. [isa, constant]")
+    for index, value in enumerate(data):
+        if isinstance(value, dict | list):
+            raise _SpecError(index, f"a choice's value must be one value, got {describe_value(value)}")
     return tuple(data)
 
 

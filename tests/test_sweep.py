@@ -501,6 +501,18 @@ BAD_SWEEPS = [
         "vary.initial.speed: run 0 (initial.speed = null): ",
     ),
     (
+        "a grid of mappings",  # no value for its column
+        "vary:\n  world.wind: [{speed: 5 m/s}, {speed: 10 m/s}]\n",
+        3,
+        "vary.world.wind[0]: a grid value must be one value, got a mapping",
+    ),
+    (
+        "a choice of mappings",  # was taken, and its column held Python's repr of the mapping
+        "samples: 2\nvary:\n  world.wind: {choice: [{speed: 5 m/s}, {speed: 10 m/s}]}\n",
+        4,
+        "vary.world.wind.choice[0]: a choice's value must be one value, got a mapping",
+    ),
+    (
         "a mass drawn negative",
         "samples: 20\nvary:\n  aircraft.mass: {normal: {mean: 10 kg, sd: 100 kg}}\n",
         4,
