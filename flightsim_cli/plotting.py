@@ -856,6 +856,9 @@ def sweep_figure(
             axes[0].set_xlabel(x_name)
             axes[0].set_ylabel(y_name)
         if not np.isfinite(y).any():  # every run diverged, or the outcome has no value (no ground contact)
+            for axis in axes:  # their scales (matplotlib's -0.04..0.04 of no data) would mean nothing
+                axis.set_xticks([])
+                axis.set_yticks([])
             axes[0].text(0.5, 0.5, f"no run has a value of {name}", transform=axes[0].transAxes, ha="center")
         width_in = figure.get_size_inches()[0]
         figure.subplots_adjust(left=_LEFT_IN / width_in, right=0.97, bottom=0.14, top=0.84, wspace=0.3)
@@ -891,6 +894,39 @@ def _sweep_histogram(axis: Axes, name: str, values: np.ndarray) -> None:
     axis.set_xlabel(name)
     axis.set_ylabel("runs")
     if len(finite):
-        for percent, value in zip(SWEEP_PERCENTILES, np.percentile(finite, SWEEP_PERCENTILES), strict=True):
-            axis.axvline(value, color="0.2", linestyle="--", linewidth=0.8)
-            axis.annotate(f"P{percent:g}", (value, 1.0), xycoords=("data", "axes fraction"), fontsize=7, va="bottom")
+        _percentile_marks(axis, np.percentile(finite, SWEEP_PERCENTILES))
+
+
+_LABEL_GAP = 0.08  # of the x-axis's width: percentile labels nearer than this to one another go a row higher
+_LABEL_ROW_PT = 8  # points between those rows
+
+
+def _percentile_marks(axis: Axes, values: np.ndarray) -> None:
+    """A dashed line and a label at each of :data:`SWEEP_PERCENTILES` (``values``), the labels not on each other.
+
+    Equal percentiles (one run, or runs of one value) share a line and a label, ``P5 = P50 = P95``; labels
+    nearer than :data:`_LABEL_GAP` of the axis to one already placed go a row higher.
+    """
+    marks: list[tuple[float, list[str]]] = []
+    for percent, value in zip(SWEEP_PERCENTILES, values.tolist(), strict=True):
+        if marks and value == marks[-1][0]:
+            marks[-1][1].append(f"P{percent:g}")
+        else:
+            marks.append((value, [f"P{percent:g}"]))
+    low, high = axis.get_xlim()
+    placed: list[tuple[float, int]] = []
+    for value, names in marks:
+        row = 0
+        while any(r == row and abs(value - x) < _LABEL_GAP * (high - low) for x, r in placed):
+            row += 1
+        placed.append((value, row))
+        axis.axvline(value, color="0.2", linestyle="--", linewidth=0.8)
+        axis.annotate(
+            " = ".join(names),
+            (value, 1.0),
+            xycoords=("data", "axes fraction"),
+            xytext=(0, _LABEL_ROW_PT * row),
+            textcoords="offset points",
+            fontsize=7,
+            va="bottom",
+        )

@@ -560,7 +560,7 @@ def _figure(path: Path, plan: SweepPlan, runs: SweepRuns, table: SweepTable, out
         for v, column in zip(plan.variations, runs.columns, strict=True)
         if _numbers(column)
     ]
-    title = f"{plan.name}: {outcome} over {plan.run_count} runs"
+    title = f"{plan.name}: {outcome} over {counted(plan.run_count, 'run')}"
     sweep_figure(path, (outcome, numeric(table.column(outcome))), varied, drawn=bool(plan.draws), title=title)
 
 

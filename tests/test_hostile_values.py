@@ -16,7 +16,7 @@ import sys
 import textwrap
 import warnings
 import xml.etree.ElementTree as ET
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -247,6 +247,46 @@ def test_a_sweeps_scatter_labels_stay_off_the_panel_to_their_left(
         assert labels
         assert min(box.x0 for box in labels) > left.get_window_extent(renderer).x1
         assert bool(axis.yaxis.get_major_formatter().get_offset()) is offset
+
+
+def _sweep_figure_of(monkeypatch: pytest.MonkeyPatch, tmp_path: Path, outcome: Sequence[float]) -> Figure:
+    """The figure a Monte Carlo sweep of ``outcome`` draws (against one varied field), kept to be measured."""
+    figures: list[Figure] = []
+    render = plotting._render
+    monkeypatch.setattr(
+        plotting, "_render", lambda path, build: render(path, lambda: figures.append(build()) or figures[-1])
+    )
+    varied = [("a", np.linspace(0.0, 1.0, len(outcome)))]
+    plotting.sweep_figure(tmp_path / "s.png", ("final_altitude_m", outcome), varied, drawn=True, title="t")
+    return figures[0]
+
+
+@pytest.mark.parametrize(
+    ("outcome", "labels"),
+    [
+        ([959.3], ["P5 = P50 = P95"]),  # one run: the three were drawn on each other
+        ([1.0] * 9 + [2.0], ["P5 = P50", "P95"]),
+        (list(np.linspace(0.0, 1.0, 101)), ["P5", "P50", "P95"]),  # far apart: each its own, on one row
+        ([0.0] * 10 + [0.01] + [1.0] * 9, ["P5", "P50", "P95"]),  # P5 and P50 close: one above the other
+    ],
+    ids=["one-run", "equal", "apart", "close"],
+)
+def test_a_histograms_percentile_labels_do_not_cover_one_another(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path, outcome: list[float], labels: list[str]
+) -> None:
+    figure = _sweep_figure_of(monkeypatch, tmp_path, outcome)
+    renderer = figure.canvas.get_renderer()
+    texts = [t for t in figure.axes[0].texts if t.get_text().startswith("P")]
+    assert [t.get_text() for t in texts] == labels
+    boxes = [t.get_window_extent(renderer) for t in texts]
+    for n, box in enumerate(boxes):
+        assert not any(box.overlaps(other) for other in boxes[n + 1 :]), [t.get_text() for t in texts]
+
+
+def test_the_panels_of_an_outcome_no_run_has_show_no_scale(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
+    """They showed matplotlib's -0.04..0.04 of no data."""
+    figure = _sweep_figure_of(monkeypatch, tmp_path, [math.nan] * 3)
+    assert [(len(a.get_xticks()), len(a.get_yticks())) for a in figure.axes] == [(0, 0), (0, 0)]
 
 
 # --- messages that named the wrong thing, or nothing ---
