@@ -476,6 +476,7 @@ def plot(log: Path, output: Path | None, limits: Limits) -> None:
     """Draw the report figure of an existing LOG (an MCAP file written by flightsim run)."""
     from flightsim_cli.mcap_log import LogError, read_log
     from flightsim_cli.plotting import BINARY_FIGURE_FORMATS, figure_format, report_figure
+    from flightsim_cli.runner import figure_title
 
     target = output if output is not None else log.with_suffix(".png")
     try:
@@ -490,9 +491,10 @@ def plot(log: Path, output: Path | None, limits: Limits) -> None:
     except LogError as error:
         fail(str(error))
     meta = flight.metadata.get("flightsim", {})
-    title = f"{meta.get('scenario', log.stem)}: {meta.get('model', '?')} model, {meta.get('integrator', '?')}"
     try:
-        report_figure(flight.trajectory, target, title=title, subtitle=meta.get("description", ""))
+        report_figure(
+            flight.trajectory, target, title=figure_title(meta, log.stem), subtitle=meta.get("description", "")
+        )
     except OSError as error:
         fail(write_failure(error, "the figure", target), EXIT_FAILED)
     click.echo(f"figure: {target}")  # on stderr when the figure is on stdout (check_outputs)

@@ -6,7 +6,7 @@ import contextlib
 import math
 import stat
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -96,6 +96,7 @@ def run_metadata(scenario: Scenario, result: SimulationResult) -> dict[str, str]
     return {
         "scenario": scenario.name,
         "description": scenario.description,
+        "aircraft": scenario.aircraft.name,
         "model": scenario.model_name,
         "model_options": ", ".join(f"{k}={v}" for k, v in scenario.model_options),
         **jsbsim,
@@ -224,6 +225,7 @@ def _write_in_turn(
 ) -> tuple[Path | None, Path | None]:
     """The log and the figure at ``paths`` (None: not asked for), each appended to ``written`` once written."""
     log_path, figure_path = paths
+    metadata = run_metadata(scenario, result)
     if log_path is not None:
         from flightsim_cli.mcap_log import write_log  # noqa: PLC0415 - mcap is only needed when writing logs
 
@@ -233,7 +235,7 @@ def _write_in_turn(
             origin_latitude_deg=scenario.origin.latitude_deg,
             origin_longitude_deg=scenario.origin.longitude_deg,
             origin_altitude_m=scenario.origin.altitude_m,
-            metadata=run_metadata(scenario, result),
+            metadata=metadata,
             attachment_name=scenario.path.name,
             attachment_text=scenario.text,
         )
@@ -241,16 +243,24 @@ def _write_in_turn(
     if figure_path is not None:
         from flightsim_cli.plotting import report_figure  # noqa: PLC0415 - matplotlib is slow to import
 
-        report_figure(result.trajectory, figure_path, title=figure_title(scenario), subtitle=scenario.description)
+        report_figure(
+            result.trajectory, figure_path, title=figure_title(metadata, scenario.name), subtitle=scenario.description
+        )
         written.append(figure_path)
     return log_path, figure_path
 
 
-def figure_title(scenario: Scenario) -> str:
-    """Title of a run's report figure: the scenario, the aircraft, the model and the integrator."""
-    options = ", ".join(f"{key} {value}" for key, value in scenario.model_options)
-    model = f"{scenario.model_name} model" + (f" ({options})" if options else "")
-    return f"{scenario.name}: {scenario.aircraft.name}, {model}, {integrator_of(scenario)}, dt = {scenario.dt_s:g} s"
+def figure_title(metadata: Mapping[str, str], name: str) -> str:
+    """Title of a run's report figure, from its log's metadata (:func:`run_metadata`): what ``run`` and ``plot`` draw.
+
+    The scenario (``name`` where the metadata has none), the aircraft, the model and its options, the
+    integrator and dt; a part the metadata lacks (a log of an earlier flightsim) is left out.
+    """
+    options = metadata.get("model_options", "")
+    model = f"{metadata.get('model', '?')} model" + (f" ({options})" if options else "")
+    dt = metadata.get("dt_s")
+    parts = [metadata.get("aircraft"), model, metadata.get("integrator"), f"dt = {float(dt):g} s" if dt else None]
+    return f"{metadata.get('scenario', name)}: " + ", ".join(part for part in parts if part)
 
 
 def run_scenario(

@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 
 from flightsim_cli.mcap_log import read_log
+from flightsim_cli.runner import figure_title
 from tests.conftest import MINIMAL_SCENARIO, SCENARIOS, describe, foxglove_check, invoke
 
 WriteScenario = Callable[..., Path]
@@ -336,13 +337,25 @@ def test_schema_validates_the_shipped_scenarios_and_rejects_a_typo() -> None:
         assert validator.is_valid(scenario) is valid, value
 
 
-def test_plot_command_redraws_from_the_log(tmp_path: Path) -> None:
-    assert invoke("run", SCENARIOS / "level.yaml", "-o", tmp_path, "-q").exit_code == 0
-    original = (tmp_path / "level.png").read_bytes()
-    result = invoke("plot", tmp_path / "level.mcap", "-o", tmp_path / "again.png")
+@pytest.mark.parametrize("name", ["level", "turn-point-mass"])
+def test_plot_command_redraws_the_runs_figure_from_the_log(tmp_path: Path, name: str) -> None:
+    """The same figure, byte for byte: its title too (plot's lacked the aircraft and dt, from the metadata)."""
+    assert invoke("run", SCENARIOS / f"{name}.yaml", "-o", tmp_path, "-q").exit_code == 0
+    original = (tmp_path / f"{name}.png").read_bytes()
+    result = invoke("plot", tmp_path / f"{name}.mcap", "-o", tmp_path / "again.png")
     assert result.exit_code == 0, describe(result)
-    assert (tmp_path / "again.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert original[:8] == b"\x89PNG\r\n\x1a\n"
     assert len(original) > 10_000
+    assert (tmp_path / "again.png").read_bytes() == original
+
+
+def test_a_figure_title_leaves_out_what_a_logs_metadata_lacks() -> None:
+    """A log of an earlier flightsim has no aircraft in its metadata; one with nothing is named by its file."""
+    earlier = {"scenario": "climb", "model": "paper", "integrator": "rk4", "dt_s": "0.01"}
+    assert figure_title(earlier, "file") == "climb: paper model, rk4, dt = 0.01 s"
+    now = earlier | {"aircraft": "c172p", "model_options": "aerodynamics=fixed"}
+    assert figure_title(now, "file") == "climb: c172p, paper model (aerodynamics=fixed), rk4, dt = 0.01 s"
+    assert figure_title({}, "file") == "file: ? model"
 
 
 def test_plot_of_a_file_that_is_not_a_log(tmp_path: Path) -> None:
