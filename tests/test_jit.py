@@ -14,6 +14,7 @@ import pytest
 
 from flightsim_cli.core import jit
 from flightsim_cli.core.atmosphere import StandardAtmosphere, state_scalar
+from tests.conftest import SCENARIOS
 
 
 def test_a_kernel_is_the_plain_function() -> None:
@@ -61,27 +62,49 @@ import numpy as np
 from flightsim_cli.core.atmosphere import StandardAtmosphere
 altitudes = np.array([-5000.0, 0.0, 914.4, 11000.0, 20000.0, 86000.0])
 print(repr(StandardAtmosphere().state(altitudes).density_kgpm3.tolist()))
-print("numba.np.linalg" in sys.modules)
+print("numba.np.linalg" in sys.modules, "numba.np.arrayobj" in sys.modules)
 """
 
 
-def _child(cache: Path) -> tuple[str, str]:
-    """The densities of a compiled loop in a fresh process with numba's cache in ``cache``; numba set up or not."""
-    environment = {**os.environ, "NUMBA_CACHE_DIR": str(cache)}
-    done = subprocess.run(
-        [sys.executable, "-c", _LOADED_CHILD], capture_output=True, text=True, check=True, env=environment
-    )
-    densities, set_up = done.stdout.splitlines()
-    return densities, set_up
+def _child(cache: Path | None, script: str = _LOADED_CHILD) -> list[str]:
+    """The lines ``script`` prints in a fresh process, numba's cache in ``cache`` (None: the session's)."""
+    environment = {**os.environ, **({"NUMBA_CACHE_DIR": str(cache)} if cache is not None else {})}
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=True, env=environment)
+    return done.stdout.splitlines()
 
 
 def test_a_loop_loaded_from_the_cache_runs_without_numbas_compiler_set_up(tmp_path: Path) -> None:
-    """The first process compiles (numba sets its compiler up); the second loads the loop and does not."""
+    """The first process compiles (numba sets its compiler up); the second loads the loop and does not.
+
+    Nor does it import numba's array implementation: the loop writes into an array it is given.
+    """
     expected = repr(
         StandardAtmosphere().state(np.array([-5000.0, 0.0, 914.4, 11000.0, 20000.0, 86000.0])).density_kgpm3.tolist()
     )
-    assert _child(tmp_path) == (expected, "True")
-    assert _child(tmp_path) == (expected, "False")
+    assert _child(tmp_path) == [expected, "True True"]
+    assert _child(tmp_path) == [expected, "False False"]
+
+
+_FLIGHT_CHILD = """
+import sys
+from pathlib import Path
+from flightsim_cli.runner import simulate_scenario
+from flightsim_cli.scenario import load_scenario
+result = simulate_scenario(load_scenario(Path({path!r})))
+print(len(result.trajectory), "numba.np.linalg" in sys.modules, "numba.np.arrayobj" in sys.modules)
+"""
+
+
+def test_a_flight_whose_loops_come_from_the_cache_needs_neither_numbas_set_up_nor_its_arrays() -> None:
+    """The loops, the script's channels and the diagnostics of every logged sample, loaded from the cache.
+
+    The first process fills the session's cache if an earlier test has not; the second loads every loop.
+    """
+    script = _FLIGHT_CHILD.format(path=str(SCENARIOS / "turn.yaml"))
+    _child(None, script)
+    samples, set_up, arrays = _child(None, script)[0].split()
+    assert int(samples) > 100
+    assert (set_up, arrays) == ("False", "False")
 
 
 def test_a_numba_cache_without_what_the_loading_relies_on_is_left_as_it_is() -> None:

@@ -132,17 +132,16 @@ class StandardAtmosphere:
         :func:`state_scalar` at every altitude of an array, in a compiled loop (the same equations).
         """
         z = np.asarray(altitude_msl_m, dtype=float)
-        columns = compiled(_state_columns)(np.ascontiguousarray(z.reshape(-1)), float(self.temperature_deviation_k))
+        columns = np.empty((4, z.size))  # allocated here: see :func:`~flightsim_cli.core.jit.compiled`
+        compiled(_state_columns)(np.ascontiguousarray(z.reshape(-1)), float(self.temperature_deviation_k), columns)
         temperature, pressure, density, speed_of_sound = (column.reshape(z.shape) for column in columns)
         return AtmosphereState(temperature, pressure, density, speed_of_sound)
 
 
-def _state_columns(altitude_msl_m: np.ndarray, temperature_deviation_k: float) -> np.ndarray:
-    """Rows T (K), p (Pa), rho (kg/m^3), a (m/s) of :func:`deviated_state` at each altitude (m): a compiled loop."""
-    out = np.empty((4, altitude_msl_m.size))
+def _state_columns(altitude_msl_m: np.ndarray, temperature_deviation_k: float, out: np.ndarray) -> None:
+    """Rows T (K), p (Pa), rho (kg/m^3), a (m/s) of :func:`deviated_state` at each altitude (m) into ``out`` (4, N)."""
     for i in range(altitude_msl_m.size):
         out[0, i], out[1, i], out[2, i], out[3, i] = deviated_state(altitude_msl_m[i], temperature_deviation_k)
-    return out
 
 
 @kernel

@@ -49,12 +49,12 @@ def segment_value(
     return start_value[i] + slope[i] * dt
 
 
-def _values(start_s: np.ndarray, start_value: np.ndarray, slope: np.ndarray, time_s: np.ndarray) -> np.ndarray:
-    """:func:`segment_value` of one channel at every time of ``time_s`` (s): a compiled loop."""
-    out = np.empty(time_s.size)
+def _values(
+    start_s: np.ndarray, start_value: np.ndarray, slope: np.ndarray, time_s: np.ndarray, out: np.ndarray
+) -> None:
+    """:func:`segment_value` of one channel at every time of ``time_s`` (s) into ``out``: a compiled loop."""
     for k in range(time_s.size):
         out[k] = segment_value(start_s, start_value, slope, 0, start_s.size, time_s[k])
-    return out
 
 
 @dataclass(frozen=True)
@@ -91,7 +91,9 @@ class Channel:
         t = np.asarray(time_s, dtype=float)
         if t.ndim == 0:
             return np.asarray(segment_value(self.start_s, self.start_value, self.slope, 0, self.start_s.size, float(t)))
-        values = compiled(_values)(self.start_s, self.start_value, self.slope, np.ascontiguousarray(t.reshape(-1)))
+        times = np.ascontiguousarray(t.reshape(-1))
+        values = np.empty(times.size)  # allocated here: see :func:`~flightsim_cli.core.jit.compiled`
+        compiled(_values)(self.start_s, self.start_value, self.slope, times, values)
         return values.reshape(t.shape)
 
     def rate(self, time_s: npt.ArrayLike) -> FloatArray:

@@ -136,14 +136,14 @@ def diagnose(
     out[16, i], out[17, i] = cl, cd
 
 
-def _diagnostic_columns(c: FlightConstants, gusts: np.ndarray, u: np.ndarray, state: np.ndarray) -> np.ndarray:
-    """:func:`diagnose` at every sample: stage inputs ``u`` (6, N), states (6, N); rows :data:`DIAGNOSTIC_ROWS`."""
-    out = np.empty((len(DIAGNOSTIC_ROWS), u.shape[1]))
+def _diagnostic_columns(
+    c: FlightConstants, gusts: np.ndarray, u: np.ndarray, state: np.ndarray, out: np.ndarray
+) -> None:
+    """:func:`diagnose` at every sample into ``out``: inputs ``u`` (6, N), states (6, N), :data:`DIAGNOSTIC_ROWS`."""
     for i in range(u.shape[1]):
         sample = (u[0, i], u[1, i], u[2, i], u[3, i], u[4, i], u[5, i])
         s = (state[0, i], state[1, i], state[2, i], state[3, i], state[4, i], state[5, i])
         diagnose(c, gusts, sample, s, out, i)
-    return out
 
 
 class FlightDynamics:
@@ -168,7 +168,9 @@ class FlightDynamics:
         """The model's forces and derived quantities along a trajectory (:func:`diagnose`, compiled over samples)."""
         stage = np.array(np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in u)), dtype=float)
         state = np.ascontiguousarray(np.concatenate([position, velocity]), dtype=float)
-        rows = compiled(_diagnostic_columns)(self.constants, self.gusts, stage.reshape(6, -1), state.reshape(6, -1))
+        stage6, state6 = stage.reshape(6, -1), state.reshape(6, -1)
+        rows = np.empty((len(DIAGNOSTIC_ROWS), stage6.shape[1]))  # see :func:`~flightsim_cli.core.jit.compiled`
+        compiled(_diagnostic_columns)(self.constants, self.gusts, stage6, state6, rows)
         named = dict(zip(DIAGNOSTIC_ROWS, rows, strict=True))
         return Diagnostics(
             airspeed_mps=named["airspeed_mps"],

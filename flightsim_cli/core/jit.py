@@ -162,7 +162,13 @@ def _loading_without_set_up(dispatcher: Any) -> None:
 
 
 def compiled(function: F) -> F:
-    """``function`` (a loop over kernels) compiled by numba, with the cache of :func:`cache_folder`."""
+    """``function`` (a loop over kernels) compiled by numba, with the cache of :func:`cache_folder`.
+
+    The core's loops write into arrays their callers allocate and return nothing: loading a loop that
+    allocates one from the cache imports numba's array implementation (``numba.np.arrayobj`` and the string
+    types it takes: some 0.05 s of CPU) for the environment of its allocation, which a flight otherwise
+    never needs (``tests/test_jit.py``).
+    """
     if function not in _COMPILED:
         numba = _prepare()
         dispatcher = numba.njit(cache=_READY[0], error_model="numpy")(function)

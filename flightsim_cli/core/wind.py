@@ -358,7 +358,9 @@ class Wind:
         :func:`wind_mps` at every sample, in a compiled loop.
         """
         t, z = (np.ascontiguousarray(a, dtype=float).reshape(-1) for a in np.broadcast_arrays(time_s, height_m))
-        return compiled(_wind_columns)(*self.constants(), t, z)
+        out = np.empty((3, t.size))  # allocated here: see :func:`~flightsim_cli.core.jit.compiled`
+        compiled(_wind_columns)(*self.constants(), t, z, out)
+        return out
 
     def function(self) -> WindFn:
         """The wind as a function of plain floats ``(t, x, y, z) -> (east, north, up)`` (m/s): :func:`wind_mps`."""
@@ -408,12 +410,12 @@ def wind_mps(wind: WindConstants, gusts: np.ndarray, t_s: float, height_m: float
     )
 
 
-def _wind_columns(wind: WindConstants, gusts: np.ndarray, time_s: np.ndarray, height_m: np.ndarray) -> np.ndarray:
-    """:func:`wind_mps` at each sample: shape (3, N). A compiled loop."""
-    out = np.empty((3, time_s.size))
+def _wind_columns(
+    wind: WindConstants, gusts: np.ndarray, time_s: np.ndarray, height_m: np.ndarray, out: np.ndarray
+) -> None:
+    """:func:`wind_mps` at each sample into ``out``, shape (3, N). A compiled loop."""
     for i in range(time_s.size):
         out[0, i], out[1, i], out[2, i] = wind_mps(wind, gusts, time_s[i], height_m[i])
-    return out
 
 
 CALM = Wind()
