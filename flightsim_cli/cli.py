@@ -33,7 +33,6 @@ from flightsim_cli.cli_common import (
     EXIT_FAILED,
     InputFile,
     OutputFile,
-    bad_input,
     check_distinct,
     check_outputs,
     error_line,
@@ -353,31 +352,22 @@ def run(
         raise SystemExit(EXIT_FAILED)
 
 
-def jsbsim_refusals(scenarios: list[Scenario]) -> list[str]:
-    """``FILE:LINE: FIELD: model jsbsim: ...`` for each model-jsbsim scenario that JSBSim cannot fly, in order.
+def check_jsbsim_runs(scenarios: list[Scenario]) -> None:
+    """Exit 2 before anything is flown or written if JSBSim cannot fly one of the model-jsbsim ``scenarios``.
 
     JSBSim is set up and trimmed for each (milliseconds), as its run will be: a trim that fails is bad input.
     """
     flown = [s for s in scenarios if s.model_name == "jsbsim"]
     if not flown:
-        return []
+        return
     from flightsim_cli.validation.jsbsim_scenario import ScenarioRefusedError, check_scenario, refused_problem
     from flightsim_cli.yaml_source import parse_document
 
-    refused = []
     for scenario in flown:
         try:
             check_scenario(scenario)
         except ScenarioRefusedError as error:  # at its field's line in the file (read again: only when refused)
-            refused.append(str(refused_problem(error, parse_document(scenario.path, scenario.text))))
-    return refused
-
-
-def check_jsbsim_runs(scenarios: list[Scenario]) -> None:
-    """Exit 2 before anything is flown or written if JSBSim cannot fly one of the model-jsbsim ``scenarios``."""
-    refused = jsbsim_refusals(scenarios)
-    if refused:
-        bad_input([one_line(f"{problem}; no output written") for problem in refused], "error: ")
+            fail(f"{refused_problem(error, parse_document(scenario.path, scenario.text))}; no output written")
 
 
 class _RunStoppedError(Exception):
@@ -443,15 +433,10 @@ def _stop_line(outcome: RunOutcome) -> str:
 def check(scenarios: tuple[Path, ...], limits: Limits) -> None:
     """Validate SCENARIOS without running them (exit 0 if all are valid, 2 otherwise).
 
-    Nothing is simulated (a trim asked for is computed: a trim that does not exist is bad input; a scenario of
-    model jsbsim has JSBSim set up and trimmed, as its run will). Each run is estimated as `flightsim run`
-    estimates it, and refused past the same limits.
+    Nothing is simulated (a trim asked for is computed: a trim that does not exist is bad input). Each run is
+    estimated as `flightsim run` estimates it, and refused past the same limits.
     """
-    loaded = load_all(scenarios, limits)
-    refused = jsbsim_refusals(loaded)  # what run refuses before it flies: JSBSim's set-up and trim
-    if refused:
-        bad_input(refused)
-    for scenario in loaded:
+    for scenario in load_all(scenarios, limits):
         estimate = scenario.estimate()
         click.echo(
             f"{one_line(str(scenario.path))}: ok ({scenario.name}: {scenario.duration_s:g} s at dt "

@@ -403,10 +403,6 @@ def test_a_trim_jsbsim_cannot_find_is_one_line_exit_2_no_output(
     assert f"{scenario}:7: initial.trim: model jsbsim: JSBSim's straight and level trim failed" in lines[0]
     assert lines[0].endswith("no output written")
     assert not (tmp_path / "out").exists()
-    checked = invoke("check", scenario)  # check sets JSBSim up and trims it as run does (it passed such a file)
-    assert checked.exit_code == 2, describe(checked)
-    assert checked.stdout == ""
-    assert checked.stderr.splitlines() == [lines[0].removeprefix("error: ").removesuffix("; no output written")]
 
 
 @pytest.mark.parametrize(
@@ -477,11 +473,3 @@ def test_a_mass_jsbsim_cannot_load_is_refused_at_aircraft_mass_in_kg(
         "weighs 852.8 kg as loaded and payload cannot be negative; no output written"
     ]
     assert not (tmp_path / "out").exists()
-    good = write_scenario(LEVEL.replace("name: level", "name: good"), "good")
-    checked = invoke("check", good, scenario)  # every file's problem at once, and no "ok" for the good one
-    assert checked.exit_code == 2, describe(checked)
-    assert checked.stdout == ""
-    assert checked.stderr.splitlines() == [
-        f"{scenario}:6: aircraft.mass: model jsbsim: JSBSim cannot load 1.0 kg by payload: the aircraft "
-        "weighs 852.8 kg as loaded and payload cannot be negative"
-    ]
