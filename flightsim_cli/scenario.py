@@ -59,6 +59,7 @@ from flightsim_cli.limits import (
     Limits,
     RunEstimate,
     commands_message,
+    figures_apart,
     flight_steps,
     input_size_message,
     logged_samples,
@@ -306,7 +307,8 @@ def scenario_from_document(
     duration = read(root, TOP, "duration")
     dt = read(root, TOP, "dt")
     if math.isfinite(duration) and math.isfinite(dt) and dt > duration > 0:
-        root.error("dt", f"must not exceed the duration ({duration:g} s), got {dt:g} s")
+        duration_text, dt_text = figures_apart(duration, dt, lambda x, digits: f"{x:.{digits}g}", least=6)
+        root.error("dt", f"must not exceed the duration ({duration_text} s), got {dt_text} s")
     _check_steps(root, duration, dt, work_limits)
     name = read(root, TOP, "name") if root.has("name") else path.stem
     _check_name(root, name)

@@ -538,6 +538,18 @@ def _degrees_hint(value: Any, unit: str) -> str:
     return f" (a number without a unit is in {unit}: write the unit, e.g. '{value:g} {unit.replace('rad', 'deg')}')"
 
 
+def _bound_and_value(bound: float, number: float, value: Any, unit: str) -> tuple[str, str]:
+    """A bound and the value that passes it, for a message: the value as written where it is a string.
+
+    A number is written with the figures that set it apart from the bound (6 or more: ``must be at most 90
+    deg, got 90.0000001 deg``, never ``got 90 deg``); ``unit`` (with its space) follows it.
+    """
+    if isinstance(value, str):
+        return f"{bound:g}", repr(value)
+    bound_text, shown = figures_apart(bound, number, lambda x, digits: f"{x:.{digits}g}", least=6)
+    return bound_text, f"{shown}{unit}"
+
+
 MISSING: Any = object()  # marks a required field
 
 
@@ -643,13 +655,15 @@ class Section:
             return math.nan
         hint = _degrees_hint(value, unit)
         unit = "" if unit == "1" else f" {unit}"  # a dimensionless number is shown bare
-        shown = f"{value!r}" if isinstance(value, str) else f"{number:g}{unit}"
-        if exclusive_minimum is not None and not number > exclusive_minimum:
-            self.error(key, f"must be greater than {exclusive_minimum:g}{unit}, got {shown}{hint}")
-        elif minimum is not None and number < minimum:
-            self.error(key, f"must be at least {minimum:g}{unit}, got {shown}{hint}")
-        elif maximum is not None and number > maximum:
-            self.error(key, f"must be at most {maximum:g}{unit}, got {shown}{hint}")
+        for bound, passed, relation in (
+            (exclusive_minimum, lambda bound: not number > bound, "greater than"),
+            (minimum, lambda bound: number < bound, "at least"),
+            (maximum, lambda bound: number > bound, "at most"),
+        ):
+            if bound is not None and passed(bound):
+                bound_text, shown = _bound_and_value(bound, number, value, unit)
+                self.error(key, f"must be {relation} {bound_text}{unit}, got {shown}{hint}")
+                break
         return number
 
     def string(self, key: str, default: str | None = MISSING, choices: Iterable[str] | None = None) -> str:

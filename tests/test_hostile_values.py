@@ -331,6 +331,51 @@ def test_a_log_rate_just_past_1_over_dt_shows_the_digits_that_differ(tmp_path: P
     assert "outputs.log_rate: must be at most 1/dt = 100 Hz, got 100.0001 Hz" in result.stderr
 
 
+@pytest.mark.parametrize(
+    ("extra", "message"),
+    [
+        (
+            "world: {origin: {latitude_deg: 90.0000001}}",
+            "world.origin.latitude_deg: must be at most 90 deg, got 90.0000001 deg",
+        ),
+        ("world: {origin: {latitude_deg: 90.0}}", None),
+        (
+            "controls: {limits: {pitch: 1.5707964}}",
+            "controls.limits.pitch: must be at most 1.5707963 rad, got 1.5707964 rad (a number without a unit is "
+            "in rad: write the unit, e.g. '1.5708 deg')",
+        ),
+        ("controls: {limits: {pitch: 1.5707963}}", None),
+        (
+            "world: {atmosphere: isa}\ncontrols: {hold: {pitch: {mach: 0.9900000001}}}",
+            "controls.hold.pitch.mach: must be at most 0.99, got 0.9900000001",
+        ),
+        ("world: {density: -1.0e-7}", "world.density: must be greater than 0 kg/m^3, got -1e-07 kg/m^3"),
+    ],
+)
+def test_a_bare_number_just_past_its_bound_shows_the_digits_that_differ(
+    tmp_path: Path, extra: str, message: str | None
+) -> None:
+    path = scenario(tmp_path, "bound", extra=extra + "\n")
+    result = invoke("check", path)
+    if message is None:  # just inside the bound
+        assert result.exit_code == 0, describe(result)
+        return
+    assert result.exit_code == 2, describe(result)
+    line = path.read_text(encoding="utf-8").count("\n")  # the last line, the bounded field's
+    assert result.stderr.splitlines() == [f"{path}:{line}: {message}"]  # was 'at most 90 deg, got 90 deg'
+
+
+@pytest.mark.parametrize(("dt", "exit_code"), [("1 s", 0), ("1.000000001 s", 2)])
+def test_a_dt_just_past_the_duration_shows_the_digits_that_differ(tmp_path: Path, dt: str, exit_code: int) -> None:
+    path = scenario(tmp_path, "step", extra=f"dt: {dt}\n")
+    path.write_text(path.read_text(encoding="utf-8").replace("dt: 0.01 s\n", ""), encoding="utf-8")
+    result = invoke("check", path)
+    assert result.exit_code == exit_code, describe(result)
+    if exit_code:
+        expected = f"{path}:12: dt: must not exceed the duration (1 s), got 1.000000001 s"  # was 'got 1 s'
+        assert result.stderr.splitlines() == [expected]
+
+
 def test_a_map_export_of_a_log_whose_origin_has_no_latitude_blames_the_origin(tmp_path: Path) -> None:
     from flightsim_cli.mcap_log import write_log
 
