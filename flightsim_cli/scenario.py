@@ -754,6 +754,7 @@ def _read_aircraft(
         )
     name = section.data.get("name") or (preset.data.get("name") or preset.document.path.stem if preset else "aircraft")
     jsbsim_owner = preset if preset is not None and "jsbsim" not in section.data else section
+    engine_owner = preset if preset is not None and "engine" not in section.data else section
     aircraft = Aircraft(
         name=str(name),
         mass_kg=get("mass"),
@@ -762,8 +763,10 @@ def _read_aircraft(
         drag_coefficient=get("drag_coefficient"),
         frontal_area_m2=get("frontal_area"),
         polar=_read_polar(get, section),
-        engine=_read_engine(preset if preset is not None and "engine" not in section.data else section),
+        engine=_read_engine(engine_owner),
     )
+    if aircraft.engine is None and engine_owner.has("engine"):
+        return unknown  # its engine is wrong (reported): not "needs an aircraft with an engine" on top
     return aircraft, str(read(jsbsim_owner, AIRCRAFT, "jsbsim") or "")
 
 

@@ -1009,6 +1009,53 @@ def test_an_aircraft_problem_is_one_line_not_one_per_field_it_lacks(
     assert [line.removeprefix(f"{path}:") for line in str(raised.value).splitlines()] == [said]
 
 
+POINT_MASS_AIRCRAFT = """\
+mass: 800 kg
+wing_area: 16 m^2
+lift_slope: 5 /rad
+zero_lift_angle: -3 deg
+max_lift_coefficient: 1.4
+zero_lift_drag_coefficient: 0.03
+induced_drag_factor: 0.08
+engine:
+  throttle: THROTTLES
+  airspeed: [0 m/s, 100 m/s]
+  density: [1.0 kg/m^3, 1.3 kg/m^3]
+  thrust: [[[0 N, 0 N], [0 N, 0 N]], [[1000 N, 1000 N], [800 N, 800 N]]]
+"""
+FLIES_BY_THROTTLE = "model: point-mass\naircraft: pp\ninitial: {altitude: 1000 m, speed: 50 m/s, throttle: 0.5}\n"
+
+
+@pytest.mark.parametrize(
+    ("throttles", "said"), [("[0, 1]", None), ("[0, 1.5]", "throttle values must lie within 0..1")]
+)
+def test_a_presets_wrong_engine_is_told_at_the_preset_not_as_an_aircraft_without_one(
+    tmp_path: Path, throttles: str, said: str | None
+) -> None:
+    """It was told twice: at the preset's engine, and as ``initial.throttle: needs an aircraft with an engine``."""
+    (tmp_path / "aircraft").mkdir()
+    preset = tmp_path / "aircraft" / "pp.yaml"
+    preset.write_text(POINT_MASS_AIRCRAFT.replace("THROTTLES", throttles), encoding="utf-8")
+    path = tmp_path / "s.yaml"
+    path.write_text(f"duration: 2 s\n{FLIES_BY_THROTTLE}", encoding="utf-8")
+    result = invoke("check", path)
+    if said is None:
+        assert result.exit_code == 0, describe(result)
+        return
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr.splitlines() == [f"{preset}:8: engine: {said}"]
+
+
+def test_an_engine_of_its_own_is_no_missing_engine_when_another_field_is_wrong(write_scenario: WriteScenario) -> None:
+    """A problem before the engine leaves its table unbuilt: that read as ``needs an aircraft with an engine``."""
+    aircraft = "aircraft:\n" + "".join(f"  {line}\n" for line in POINT_MASS_AIRCRAFT.splitlines())
+    text = f"duration: -2 s\n{FLIES_BY_THROTTLE.replace('aircraft: pp', aircraft.rstrip())}"
+    path = write_scenario(text.replace("THROTTLES", "[0, 1]"))
+    result = invoke("check", path)
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr.splitlines() == [f"{path}:1: duration: must be greater than 0 s, got '-2 s'"]
+
+
 # U+0085, U+2028, U+2029: line breaks to YAML 1.1 (PyYAML, libyaml), not to YAML 1.2, editors or `grep -n`
 UNICODE_BREAKS = [("\x85", "NEL"), ("\u2028", "LS"), ("\u2029", "PS")]
 
