@@ -765,9 +765,10 @@ def _read_aircraft(
         polar=_read_polar(get, section),
         engine=_read_engine(engine_owner),
     )
+    jsbsim_name = str(read(jsbsim_owner, AIRCRAFT, "jsbsim") or "")
     if aircraft.engine is None and engine_owner.has("engine"):
-        return unknown  # its engine is wrong (reported): not "needs an aircraft with an engine" on top
-    return aircraft, str(read(jsbsim_owner, AIRCRAFT, "jsbsim") or "")
+        return unknown[0], jsbsim_name  # its engine is wrong (reported): not "needs an aircraft with an engine" on top
+    return aircraft, jsbsim_name
 
 
 def jsbsim_aircraft_folder() -> Path | None:

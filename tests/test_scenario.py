@@ -1046,10 +1046,17 @@ def test_a_presets_wrong_engine_is_told_at_the_preset_not_as_an_aircraft_without
     assert result.stderr.splitlines() == [f"{preset}:8: engine: {said}"]
 
 
-def test_an_engine_of_its_own_is_no_missing_engine_when_another_field_is_wrong(write_scenario: WriteScenario) -> None:
-    """A problem before the engine leaves its table unbuilt: that read as ``needs an aircraft with an engine``."""
-    aircraft = "aircraft:\n" + "".join(f"  {line}\n" for line in POINT_MASS_AIRCRAFT.splitlines())
+@pytest.mark.parametrize("model", ["point-mass", "jsbsim"])
+def test_an_engine_of_its_own_is_no_missing_engine_when_another_field_is_wrong(
+    write_scenario: WriteScenario, model: str
+) -> None:
+    """A problem before the engine leaves its table unbuilt: that read as ``needs an aircraft with an engine``.
+
+    Model jsbsim: the aircraft's JSBSim name is kept (not ``JSBSim has no aircraft ''``).
+    """
+    aircraft = "aircraft:\n  jsbsim: c172p\n" + "".join(f"  {line}\n" for line in POINT_MASS_AIRCRAFT.splitlines())
     text = f"duration: -2 s\n{FLIES_BY_THROTTLE.replace('aircraft: pp', aircraft.rstrip())}"
+    text = text.replace("model: point-mass", f"model: {model}\nworld: {{atmosphere: isa}}")
     path = write_scenario(text.replace("THROTTLES", "[0, 1]"))
     result = invoke("check", path)
     assert result.exit_code == 2, describe(result)
