@@ -90,6 +90,9 @@ def test_coordinated_turn_relations() -> None:
     omega = coordinated_turn_rate_radps(g, phi, v)
     assert omega == pytest.approx(9.80665 * 0.5773503 / 50.0, rel=1e-7)
     assert coordinated_turn_radius_m(g, phi, v) == pytest.approx(v / omega)
+    # a left turn: the rate turns the other way, the radius is the same (it was -R, '+200%' from the circle fit)
+    assert coordinated_turn_rate_radps(g, -phi, v) == -omega
+    assert coordinated_turn_radius_m(g, -phi, v) == coordinated_turn_radius_m(g, phi, v)
 
 
 def trajectory(time_s: np.ndarray, **columns: np.ndarray) -> Trajectory:

@@ -156,8 +156,11 @@ def coordinated_turn_rate_radps(gravity_mps2: float, bank_rad: float, speed_mps:
 
 
 def coordinated_turn_radius_m(gravity_mps2: float, bank_rad: float, speed_mps: float) -> float:
-    """Turn radius R = V^2 / (g tan(phi)) (m) of a level, coordinated turn (Anderson, sec. 6.17)."""
-    return speed_mps * speed_mps / (gravity_mps2 * math.tan(bank_rad))
+    """Turn radius R = V^2 / (g |tan(phi)|) (m) of a level, coordinated turn (Anderson, sec. 6.17).
+
+    A radius, positive in a left turn (phi < 0) too, as the circle fit's is.
+    """
+    return speed_mps * speed_mps / (gravity_mps2 * abs(math.tan(bank_rad)))
 
 
 # --- figures of one flight ---------------------------------------------------------------------------------
