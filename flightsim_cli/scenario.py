@@ -59,6 +59,7 @@ from flightsim_cli.limits import (
     Limits,
     RunEstimate,
     commands_message,
+    figures_apart,
     flight_steps,
     input_size_message,
     logged_samples,
@@ -306,7 +307,8 @@ def scenario_from_document(
     duration = read(root, TOP, "duration")
     dt = read(root, TOP, "dt")
     if math.isfinite(duration) and math.isfinite(dt) and dt > duration > 0:
-        root.error("dt", f"must not exceed the duration ({duration:g} s), got {dt:g} s")
+        duration_text, dt_text = figures_apart(duration, dt, lambda x, digits: f"{x:.{digits}g}", least=6)
+        root.error("dt", f"must not exceed the duration ({duration_text} s), got {dt_text} s")
     _check_steps(root, duration, dt, work_limits)
     name = read(root, TOP, "name") if root.has("name") else path.stem
     _check_name(root, name)
@@ -752,6 +754,7 @@ def _read_aircraft(
         )
     name = section.data.get("name") or (preset.data.get("name") or preset.document.path.stem if preset else "aircraft")
     jsbsim_owner = preset if preset is not None and "jsbsim" not in section.data else section
+    engine_owner = preset if preset is not None and "engine" not in section.data else section
     aircraft = Aircraft(
         name=str(name),
         mass_kg=get("mass"),
@@ -760,9 +763,12 @@ def _read_aircraft(
         drag_coefficient=get("drag_coefficient"),
         frontal_area_m2=get("frontal_area"),
         polar=_read_polar(get, section),
-        engine=_read_engine(preset if preset is not None and "engine" not in section.data else section),
+        engine=_read_engine(engine_owner),
     )
-    return aircraft, str(read(jsbsim_owner, AIRCRAFT, "jsbsim") or "")
+    jsbsim_name = str(read(jsbsim_owner, AIRCRAFT, "jsbsim") or "")
+    if aircraft.engine is None and engine_owner.has("engine"):
+        return unknown[0], jsbsim_name  # its engine is wrong (reported): not "needs an aircraft with an engine" on top
+    return aircraft, jsbsim_name
 
 
 def jsbsim_aircraft_folder() -> Path | None:
