@@ -531,7 +531,7 @@ def _octal_as_written(document: Document, path: FieldPath, value: Any) -> str | 
     return written.group() if written else None
 
 
-def _degrees_hint(value: Any, unit: str) -> str:
+def unitless_angle_hint(value: Any, unit: str) -> str:
     """For an angle (or a rate of one) written as a bare number: that it is read in radians, and the fix."""
     if "rad" not in unit or isinstance(value, bool) or not isinstance(value, int | float):
         return ""
@@ -653,7 +653,7 @@ class Section:
         except UnitError as error:
             self.error(key, str(error))
             return math.nan
-        hint = _degrees_hint(value, unit)
+        hint = unitless_angle_hint(value, unit)
         unit = "" if unit == "1" else f" {unit}"  # a dimensionless number is shown bare
         for bound, passed, relation in (
             (exclusive_minimum, lambda bound: not number > bound, "greater than"),

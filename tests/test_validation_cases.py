@@ -100,6 +100,19 @@ def test_a_grid_duration_shorter_than_the_window_is_blamed_at_its_value(tmp_path
     assert len(load_validation_file(write(tmp_path, longer)).cases) == 2
 
 
+@pytest.mark.parametrize(
+    ("bank", "message"),
+    [
+        ("30", "got 1718.87 deg (a number without a unit is in rad: write the unit, e.g. '30 deg')"),
+        ("'30 rad'", "got 1718.87 deg"),  # the unit written: no hint
+    ],
+)
+def test_a_bank_without_a_unit_is_said_to_be_read_in_radians(tmp_path: Path, bank: str, message: str) -> None:
+    (line,) = problems(tmp_path, TURN.replace("bank: -30 deg", f"bank: {bank}"))
+    assert line.startswith("8: manoeuvre.bank: a level turn's bank must be ")
+    assert line.endswith(message)
+
+
 def test_a_case_is_read_in_si(tmp_path: Path) -> None:
     case = load_case(write(tmp_path, GOOD, "climb"))
     assert case.name == "climb"

@@ -49,7 +49,15 @@ from flightsim_cli.tolerances import non_negative_tolerance, parse_relative
 from flightsim_cli.units import Kind, UnitError, describe_value, parse_quantity, si_unit
 from flightsim_cli.validation.autopilot import GAIN_UNITS, SETTLE_FIELDS, Gains, SettleLimits
 from flightsim_cli.validation.figures import FIGURES, MANOEUVRE_KINDS, FigureSpec, ManoeuvreKind, Window, figures_for
-from flightsim_cli.yaml_source import MISSING, ConfigError, Document, InputFileError, Section, load_document
+from flightsim_cli.yaml_source import (
+    MISSING,
+    ConfigError,
+    Document,
+    InputFileError,
+    Section,
+    load_document,
+    unitless_angle_hint,
+)
 
 AirspeedKind = Literal["calibrated", "true"]
 Loading = Literal["payload", "fuel"]
@@ -584,8 +592,10 @@ def _manoeuvre(section: Section) -> Manoeuvre:
     bank = section.quantity("bank", "angle")
     bank_deg = bank / DEG_TO_RAD
     if math.isfinite(bank_deg) and not MIN_BANK_DEG <= abs(bank_deg) <= MAX_BANK_DEG:
+        hint = unitless_angle_hint(section.data.get("bank"), "rad")  # 30 is 1718.87 deg
         section.error(
-            "bank", f"a level turn's bank must be {MIN_BANK_DEG:g} to {MAX_BANK_DEG:g} deg, got {bank_deg:g} deg"
+            "bank",
+            f"a level turn's bank must be {MIN_BANK_DEG:g} to {MAX_BANK_DEG:g} deg, got {bank_deg:g} deg{hint}",
         )
     return Manoeuvre("level_turn", bank_rad=bank)
 
