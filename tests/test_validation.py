@@ -602,11 +602,18 @@ def test_an_aircraft_without_a_preset_cannot_be_predicted(tmp_path: Path, monkey
     ), explain(result)
 
 
-def test_an_unknown_jsbsim_property_is_a_setup_error(tmp_path: Path) -> None:
-    text = CLIMB_CASE + "jsbsim_properties: {fcs/no-such-thing: 1}\n"
-    result = invoke(write_case(tmp_path, "odd", text))
-    assert result.exit_code == 1, explain(result)
-    assert re.search(r"^ERROR +odd .*has no property 'fcs/no-such-thing'", result.stdout, re.M)
+def test_an_unknown_jsbsim_property_is_bad_input_at_its_line_before_anything_flies(tmp_path: Path) -> None:
+    """It was found by the flight: an ERROR row, exit 1, no line. A property the aircraft has is taken."""
+    text = CLIMB_CASE + "jsbsim_properties:\n  fcs/mixture-cmd-norm: 1.0\n  fcs/no-such-thing: 1\n"
+    path = write_case(tmp_path, "odd", text)
+    result = invoke(path)
+    assert result.exit_code == 2, explain(result)
+    line = len(textwrap.dedent(CLIMB_CASE).splitlines()) + 3
+    assert result.stderr.splitlines() == [
+        f"{path}:{line}: jsbsim_properties.fcs/no-such-thing: JSBSim's c172p has no property 'fcs/no-such-thing' "
+        "(JSBSim would create it, and ignore it)"
+    ]
+    assert result.stdout == ""
 
 
 def test_weight_out_of_reach_is_reported(tmp_path: Path) -> None:

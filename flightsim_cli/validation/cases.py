@@ -29,7 +29,7 @@ import difflib
 import itertools
 import math
 import os
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field, fields
 from pathlib import Path
 from types import MappingProxyType
@@ -251,13 +251,22 @@ class CaseFile:
 # --- reading -----------------------------------------------------------------------------------------------
 
 
+MissingProperties = Callable[[str, tuple[str, ...]], tuple[str, ...]]  # (aircraft, names) -> those it lacks
+
+
 def load_case_file(
-    path: Path, *, models: Sequence[str], aircraft: Sequence[str], limits: Limits = DEFAULT_LIMITS
+    path: Path,
+    *,
+    models: Sequence[str],
+    aircraft: Sequence[str],
+    limits: Limits = DEFAULT_LIMITS,
+    missing_properties: MissingProperties | None = None,
 ) -> CaseFile:
     """Read and check the case file ``path``; raises :class:`InputFileError` listing every problem.
 
-    ``models`` are the registered model names and ``aircraft`` JSBSim's aircraft (the caller's: this module
-    imports neither the registry nor JSBSim). A grid is expanded into one case per combination, in the order
+    ``models`` are the registered model names and ``aircraft`` JSBSim's aircraft, ``missing_properties`` which
+    of the ``jsbsim_properties`` JSBSim's aircraft does not have (the caller's: this module imports neither the
+    registry nor JSBSim; None: not checked). A grid is expanded into one case per combination, in the order
     the grid lists its fields and values; a problem that every point shares is reported once. A grid of more
     cases than ``limits`` allow is refused before it is expanded, and the cases' flights are estimated
     (:func:`~flightsim_cli.limits.validation_steps`) and refused past ``limits`` too.
@@ -272,6 +281,7 @@ def load_case_file(
         document.raise_if_errors()
     cases = [_case_at(document, grid, point, models, aircraft) for point in points or []]
     _check_file_names(document, cases)
+    _check_properties(root, cases, missing_properties)
     document.errors = list(dict.fromkeys(document.errors))  # the same problem at every grid point, once
     document.raise_if_errors()
     _check_flights(root, cases, bool(grid), limits)
@@ -301,6 +311,20 @@ def _check_file_names(document: Document, cases: Sequence[Case]) -> None:
             other = seen[key]
             document.error(("grid",), f"{other.name} and {case.name} give their outputs one name, {case.slug!r}")
         seen.setdefault(key, case)
+
+
+def _check_properties(root: Section, cases: Sequence[Case], missing: MissingProperties | None) -> None:
+    """Refuse a JSBSim property the aircraft does not have, at its line: JSBSim would create it and ignore it.
+
+    The file's aircraft and properties are its every case's (no grid varies them); checked only once the file
+    has no other problem (its aircraft is then one JSBSim has).
+    """
+    if missing is None or not cases or not cases[0].jsbsim_properties or root.document.errors:
+        return
+    aircraft = cases[0].aircraft
+    section = root.section("jsbsim_properties")
+    for name in missing(aircraft, tuple(cases[0].jsbsim_properties)):
+        section.error(name, f"JSBSim's {aircraft} has no property {name!r} (JSBSim would create it, and ignore it)")
 
 
 def load_case(path: Path, *, models: Sequence[str], aircraft: Sequence[str]) -> Case:

@@ -507,6 +507,24 @@ def apply_settings(fdm: jsbsim.FGFDMExec, settings: Mapping[str, float]) -> None
         fdm[name] = value
 
 
+@lru_cache(maxsize=16)
+def missing_properties(aircraft: str, names: tuple[str, ...]) -> tuple[str, ...]:
+    """Those of the property ``names`` that JSBSim's ``aircraft`` does not have, as :func:`apply_settings` finds them.
+
+    The aircraft is loaded once for each aircraft and set of names; one it cannot load has none missing here
+    (its flight says what is wrong with it).
+    """
+    with tempfile.TemporaryDirectory(prefix="flightsim-jsbsim-") as folder, quiet_jsbsim():
+        try:
+            fdm = new_fdm(aircraft, Path(folder))
+        except JsbsimError:
+            return ()
+        manager = fdm.get_property_manager()
+        missing = tuple(name for name in names if not manager.hasNode(name))
+        del fdm  # JSBSim's destructors may print too: inside the quiet block
+    return missing
+
+
 def trim_at(
     aircraft: str, start: Start, bank_rad: float = 0.0, settings: Mapping[str, float] = MappingProxyType({})
 ) -> TrimPoint:

@@ -50,6 +50,7 @@ from flightsim_cli.validation.jsbsim_flight import (
     aircraft_names,
     fly,
     jsbsim_version,
+    missing_properties,
     trim_at,
 )
 from flightsim_cli.validation.models import MODELS, DerivedParameters, ModelContext, derive_parameters, fly_model
@@ -82,7 +83,9 @@ def shipped_case_paths() -> list[Path]:
 
 def load_validation_file(path: Path, limits: Limits = DEFAULT_LIMITS) -> CaseFile:
     """A case file, checked against the registered models, JSBSim's aircraft and ``limits`` (InputFileError if bad)."""
-    return load_case_file(path, models=list(MODELS), aircraft=aircraft_names(), limits=limits)
+    return load_case_file(
+        path, models=list(MODELS), aircraft=aircraft_names(), limits=limits, missing_properties=missing_properties
+    )
 
 
 def reference_path(case: Case, mode: Mode) -> Path:
