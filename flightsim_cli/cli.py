@@ -507,9 +507,11 @@ def plot(log: Path, output: Path | None, limits: Limits) -> None:
         fail(str(error))
     meta = flight.metadata.get("flightsim", {})
     try:
-        report_figure(
-            flight.trajectory, target, title=figure_title(meta, log.stem), subtitle=meta.get("description", "")
-        )
+        title = figure_title(meta, log.stem)
+    except ValueError as error:
+        fail(f"{log}: its flightsim metadata's {error}: the log is damaged")
+    try:
+        report_figure(flight.trajectory, target, title=title, subtitle=meta.get("description", ""))
     except OSError as error:
         fail(write_failure(error, "the figure", target), EXIT_FAILED)
     click.echo(f"figure: {target}")  # on stderr when the figure is on stdout (check_outputs)

@@ -26,7 +26,7 @@ from flightsim_cli.core.controls import (
 )
 from flightsim_cli.core.simulation import SimulationResult, simulate, simulate_outcome
 from flightsim_cli.core.trajectory import Event
-from flightsim_cli.file_names import PARTIAL_SUFFIX, same_file
+from flightsim_cli.file_names import PARTIAL_SUFFIX, same_file, shown_name
 from flightsim_cli.scenario import Scenario
 from flightsim_cli.scenario_fields import PLOT_FORMATS
 from flightsim_cli.scenario_holds import describe_hold
@@ -255,12 +255,30 @@ def figure_title(metadata: Mapping[str, str], name: str) -> str:
 
     The scenario (``name`` where the metadata has none), the aircraft, the model and its options, the
     integrator and dt; a part the metadata lacks (a log of an earlier flightsim) is left out.
+
+    Raises ``ValueError`` naming the entry if ``dt_s`` is not a positive finite number (s): a damaged log's.
     """
     options = metadata.get("model_options", "")
     model = f"{metadata.get('model', '?')} model" + (f" ({options})" if options else "")
     dt = metadata.get("dt_s")
-    parts = [metadata.get("aircraft"), model, metadata.get("integrator"), f"dt = {float(dt):g} s" if dt else None]
+    parts = [
+        metadata.get("aircraft"),
+        model,
+        metadata.get("integrator"),
+        f"dt = {_time_step_s(dt):g} s" if dt else None,
+    ]
     return f"{metadata.get('scenario', name)}: " + ", ".join(part for part in parts if part)
+
+
+def _time_step_s(text: str) -> float:
+    """The metadata's ``dt_s`` (s) as a number; ``ValueError`` if it is not a positive finite one."""
+    try:
+        dt_s = float(text)
+    except ValueError:
+        dt_s = math.nan
+    if not (math.isfinite(dt_s) and dt_s > 0.0):
+        raise ValueError(f"dt_s is {shown_name(text)}, not a time step in seconds")
+    return dt_s
 
 
 def run_scenario(

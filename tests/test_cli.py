@@ -16,9 +16,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from flightsim_cli.mcap_log import read_log
+from flightsim_cli.mcap_log import read_log, write_log
 from flightsim_cli.runner import figure_title
-from tests.conftest import MINIMAL_SCENARIO, SCENARIOS, describe, foxglove_check, invoke
+from tests.conftest import MINIMAL_SCENARIO, SCENARIOS, describe, flat_trajectory, foxglove_check, invoke
 
 WriteScenario = Callable[..., Path]
 
@@ -356,6 +356,27 @@ def test_a_figure_title_leaves_out_what_a_logs_metadata_lacks() -> None:
     now = earlier | {"aircraft": "c172p", "model_options": "aerodynamics=fixed"}
     assert figure_title(now, "file") == "climb: c172p, paper model (aerodynamics=fixed), rk4, dt = 0.01 s"
     assert figure_title({}, "file") == "file: ? model"
+
+
+@pytest.mark.parametrize("dt_s", ["abc", "nan", "-0.01", "0", "1e400", "x" * 1000])
+def test_plot_of_a_log_whose_metadata_has_no_valid_dt_is_one_line(tmp_path: Path, dt_s: str) -> None:
+    """A log altered by another tool: its dt_s, drawn in the title, was a traceback (float('abc'))."""
+    log = tmp_path / "log.mcap"
+    write_log(
+        log,
+        flat_trajectory([0.0, 1.0], altitude_m=[1.0, 2.0]),
+        origin_latitude_deg=0.0,
+        origin_longitude_deg=0.0,
+        origin_altitude_m=0.0,
+        metadata={"scenario": "s", "dt_s": dt_s},
+    )
+    result = invoke("plot", log, "-o", tmp_path / "log.png")
+    assert result.exit_code == 2, describe(result)
+    shown = repr(dt_s) if len(dt_s) <= 40 else "'xxxxxxxxxxxxxxxxxxxx'...'xxxxxxxxxx'"
+    assert result.stderr == (
+        f"error: {log}: its flightsim metadata's dt_s is {shown}, not a time step in seconds: the log is damaged\n"
+    )
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["log.mcap"]
 
 
 def test_plot_of_a_file_that_is_not_a_log(tmp_path: Path) -> None:
