@@ -249,7 +249,9 @@ def as_logged(trajectory: Trajectory, item: Field, times: np.ndarray, aligned: n
         return aligned
     logged = trajectory[item.column] * item.per_si
     before = np.clip(np.searchsorted(trajectory.time_s, times, side="right") - 1, 0, len(logged) - 1)
-    return logged[before] + (aligned - _unwrap_deg(logged)[before])
+    with np.errstate(invalid="ignore"):  # inf - inf: a value that is not finite has no turns to take off
+        turns = aligned - _unwrap_deg(logged)[before]
+    return np.where(np.isfinite(turns), logged[before] + turns, aligned)
 
 
 def _unwrap_deg(values_deg: np.ndarray) -> np.ndarray:

@@ -214,3 +214,36 @@ def test_the_rms_of_differences_whose_squares_overflow_is_their_rms_not_inf() ->
     assert root_mean_square(ordinary) == float(np.sqrt(np.mean(np.square(ordinary))))  # the plain formula's bits
     assert root_mean_square(np.array([1.0, np.inf])) == math.inf
     assert math.isnan(root_mean_square(np.array([1.0, np.nan])))
+
+
+@pytest.mark.parametrize("bad", [math.inf, math.nan], ids=["inf", "nan"])
+def test_an_angle_that_is_not_finite_is_compared_and_drawn_without_warnings(tmp_path: Path, bad: float) -> None:
+    """numpy's warnings came out on stderr (inf - inf while its turns were taken off, np.unwrap's remainder)."""
+    times = [0.0, 0.5, 1.0, 1.5, 2.0]
+    zero = write_trajectory_log(tmp_path / "zero.mcap", flat_trajectory(times))
+    with np.errstate(invalid="ignore"):  # the /tf quaternion of that sample (no run logs one: it diverges)
+        odd = write_trajectory_log(tmp_path / "odd.mcap", flat_trajectory(times, pitch_rad=[0.0, bad, 0, 0, 0]))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # as pytest's configuration makes them: a warning was an exception
+        itself = invoke("compare", odd, odd, "--json", tmp_path / "itself.json")
+        against = invoke("compare", zero, odd, "--json", tmp_path / "against.json", "--plot", tmp_path / "c.png")
+    assert itself.exit_code == 0, describe(itself)
+    assert itself.exception is None, itself.exception
+    assert against.exit_code == 1, describe(against)
+    assert isinstance(against.exception, SystemExit), against.exception
+    assert against.stderr == ""
+    assert "pitch_deg" in against.stdout.split("result")[1]  # the one field beyond its tolerance
+    assert (tmp_path / "c.png").is_file()
+    assert (tmp_path / "c-difference.png").is_file()
+
+
+def test_the_difference_figure_of_an_angle_goes_on_after_a_sample_that_is_not_finite() -> None:
+    """np.unwrap made every sample after a NaN NaN, so the panel showed nothing from there on."""
+    from flightsim_cli.plotting import field_difference
+
+    times = [0.0, 1.0, 2.0, 3.0, 4.0]
+    reference = flat_trajectory(times)
+    other = flat_trajectory(times, heading_rad=np.radians([0.0, np.nan, 10.0, 20.0, 30.0]))
+    _, difference_deg = field_difference(reference, other, "heading_rad")
+    assert np.isnan(difference_deg[1])
+    assert difference_deg[[0, 2, 3, 4]] == pytest.approx([0.0, 10.0, 20.0, 30.0], abs=1e-12)
