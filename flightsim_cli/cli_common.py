@@ -50,6 +50,8 @@ class PathParameter(click.Path):
     output file (``--json -``), as it is for most tools (:data:`~flightsim_cli.atomic_files.STANDARD_OUTPUT`,
     which messages name ``the standard output``); for an input or a folder, which cannot be a
     standard stream, it is a usage error (it made a file or folder named ``-``): ``./-`` names such a file.
+    An output file written as a folder (``-o new/``, ``-o new/.``) that is no folder is a usage error too: a Path
+    drops the ``/``, and a file ``new`` was written; an existing folder is refused by :func:`check_outputs`.
     """
 
     def __init__(self, kind: PathKind) -> None:
@@ -65,7 +67,22 @@ class PathParameter(click.Path):
                 return STANDARD_OUTPUT
             what = "a folder" if self.kind == "folder" else "a file to read"
             self.fail(f"'-' (a standard stream) cannot be {what} here; ./- names a file or folder '-'", param, ctx)
+        ending = _folder_ending(value) if self.kind == "output" else ""
+        if ending and not Path(os.fsdecode(value)).is_dir():
+            self.fail(f"{os.fsdecode(value)!r} names a folder (it ends in {ending!r}); give a file name", param, ctx)
         return super().convert(value, param, ctx)
+
+
+def _folder_ending(value: Any) -> str:
+    """How a path as given names a folder by its form: its ending ``/`` (``out/``) or ``/.`` (``out/.``), else ''."""
+    if not isinstance(value, str | bytes):
+        return ""
+    text = os.fsdecode(value)
+    for separator in (s for s in (os.sep, os.altsep) if s):
+        for ending in (separator, separator + "."):
+            if text.endswith(ending):
+                return ending
+    return ""
 
 
 InputFile = PathParameter("input")  # a file read; a folder is refused by the reader, in one line with the rest

@@ -494,6 +494,39 @@ def test_an_empty_path_is_bad_input_not_the_current_folder(
     assert list(tmp_path.iterdir()) == []
 
 
+FOLDER_OUTPUTS = {  # an output file written as a folder that does not exist: a file named 'new' was written
+    "plot-o": ["plot", "{s}/baselines/level.mcap", "-o", "{t}"],
+    "export-o": ["export", "{s}/baselines/level.mcap", "--to", "csv", "-o", "{t}"],
+    "compare-json": ["compare", "{s}/baselines/level.mcap", "{s}/baselines/level.mcap", "--json", "{t}"],
+    "compare-junit": ["compare", "{s}/baselines/level.mcap", "{s}/baselines/level.mcap", "--junit", "{t}"],
+    "compare-plot": ["compare", "{s}/baselines/level.mcap", "{s}/baselines/level.mcap", "--plot", "{t}"],
+    "run-summary-json": ["run", "{s}/level.yaml", "--no-log", "--no-plot", "--summary-json", "{t}"],
+    "regress-junit": ["regress", "{s}", "--junit", "{t}"],
+}
+
+
+@pytest.mark.parametrize("ending", ["/", "/."])
+@pytest.mark.parametrize("args", FOLDER_OUTPUTS.values(), ids=FOLDER_OUTPUTS.keys())
+def test_an_output_file_written_as_a_missing_folder_is_bad_input_not_a_file(
+    args: list[str], ending: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A Path drops the final '/': ``plot -o new/`` wrote the figure into a file ``new``."""
+    monkeypatch.chdir(tmp_path)
+    given = f"{tmp_path}/new{ending}"
+    result = invoke(*(arg.format(s=SCENARIOS, t=given) for arg in args))
+    assert result.exit_code == 2, describe(result)
+    expected = f": {given!r} names a folder (it ends in {ending!r}); give a file name"
+    assert result.stderr.splitlines()[-1].endswith(expected), describe(result)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_an_output_file_written_as_an_existing_folder_is_the_output_checks_one_line(tmp_path: Path) -> None:
+    result = invoke("plot", SCENARIOS / "baselines" / "level.mcap", "-o", f"{tmp_path}/")
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr == f"error: {tmp_path}: is a folder; give a file name\n"
+    assert list(tmp_path.iterdir()) == []
+
+
 def test_a_figure_plotted_to_the_standard_output_is_the_figure_alone(tmp_path: Path) -> None:
     """Its "figure: PATH" line went after the PNG, into the same stream."""
     through = tmp_path / "through.png"
