@@ -16,9 +16,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from flightsim_cli.mcap_log import read_log
+from flightsim_cli.mcap_log import read_log, write_log
 from flightsim_cli.runner import figure_title
-from tests.conftest import MINIMAL_SCENARIO, SCENARIOS, describe, foxglove_check, invoke
+from tests.conftest import MINIMAL_SCENARIO, SCENARIOS, describe, flat_trajectory, foxglove_check, invoke
 
 WriteScenario = Callable[..., Path]
 
@@ -358,6 +358,27 @@ def test_a_figure_title_leaves_out_what_a_logs_metadata_lacks() -> None:
     assert figure_title({}, "file") == "file: ? model"
 
 
+@pytest.mark.parametrize("dt_s", ["abc", "nan", "-0.01", "0", "1e400", "x" * 1000])
+def test_plot_of_a_log_whose_metadata_has_no_valid_dt_is_one_line(tmp_path: Path, dt_s: str) -> None:
+    """A log altered by another tool: its dt_s, drawn in the title, was a traceback (float('abc'))."""
+    log = tmp_path / "log.mcap"
+    write_log(
+        log,
+        flat_trajectory([0.0, 1.0], altitude_m=[1.0, 2.0]),
+        origin_latitude_deg=0.0,
+        origin_longitude_deg=0.0,
+        origin_altitude_m=0.0,
+        metadata={"scenario": "s", "dt_s": dt_s},
+    )
+    result = invoke("plot", log, "-o", tmp_path / "log.png")
+    assert result.exit_code == 2, describe(result)
+    shown = repr(dt_s) if len(dt_s) <= 40 else "'xxxxxxxxxxxxxxxxxxxx'...'xxxxxxxxxx'"
+    assert result.stderr == (
+        f"error: {log}: its flightsim metadata's dt_s is {shown}, not a time step in seconds: the log is damaged\n"
+    )
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["log.mcap"]
+
+
 def test_plot_of_a_file_that_is_not_a_log(tmp_path: Path) -> None:
     path = tmp_path / "notes.mcap"
     path.write_text("hello")
@@ -470,6 +491,39 @@ def test_an_empty_path_is_bad_input_not_the_current_folder(
     assert result.stderr.splitlines()[-1].endswith(
         ": an empty path names no file or folder (the current folder is '.')"
     ), describe(result)
+    assert list(tmp_path.iterdir()) == []
+
+
+FOLDER_OUTPUTS = {  # an output file written as a folder that does not exist: a file named 'new' was written
+    "plot-o": ["plot", "{s}/baselines/level.mcap", "-o", "{t}"],
+    "export-o": ["export", "{s}/baselines/level.mcap", "--to", "csv", "-o", "{t}"],
+    "compare-json": ["compare", "{s}/baselines/level.mcap", "{s}/baselines/level.mcap", "--json", "{t}"],
+    "compare-junit": ["compare", "{s}/baselines/level.mcap", "{s}/baselines/level.mcap", "--junit", "{t}"],
+    "compare-plot": ["compare", "{s}/baselines/level.mcap", "{s}/baselines/level.mcap", "--plot", "{t}"],
+    "run-summary-json": ["run", "{s}/level.yaml", "--no-log", "--no-plot", "--summary-json", "{t}"],
+    "regress-junit": ["regress", "{s}", "--junit", "{t}"],
+}
+
+
+@pytest.mark.parametrize("ending", ["/", "/."])
+@pytest.mark.parametrize("args", FOLDER_OUTPUTS.values(), ids=FOLDER_OUTPUTS.keys())
+def test_an_output_file_written_as_a_missing_folder_is_bad_input_not_a_file(
+    args: list[str], ending: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A Path drops the final '/': ``plot -o new/`` wrote the figure into a file ``new``."""
+    monkeypatch.chdir(tmp_path)
+    given = f"{tmp_path}/new{ending}"
+    result = invoke(*(arg.format(s=SCENARIOS, t=given) for arg in args))
+    assert result.exit_code == 2, describe(result)
+    expected = f": {given!r} names a folder (it ends in {ending!r}); give a file name"
+    assert result.stderr.splitlines()[-1].endswith(expected), describe(result)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_an_output_file_written_as_an_existing_folder_is_the_output_checks_one_line(tmp_path: Path) -> None:
+    result = invoke("plot", SCENARIOS / "baselines" / "level.mcap", "-o", f"{tmp_path}/")
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr == f"error: {tmp_path}: is a folder; give a file name\n"
     assert list(tmp_path.iterdir()) == []
 
 
