@@ -113,6 +113,17 @@ def test_a_bank_without_a_unit_is_said_to_be_read_in_radians(tmp_path: Path, ban
     assert line.endswith(message)
 
 
+def test_an_empty_grid_exclusion_is_refused_at_its_line(tmp_path: Path) -> None:
+    """It matched, and excluded, every point: reported at the grid's line as "excludes every one of its points"."""
+    grid = "grid:\n  start.weight: [2000 lb, 2400 lb]\n"
+    text = GOOD + grid + "grid_exclude:\n  - {start.weight: 2400 lb}\n  - {}\n"
+    assert problems(tmp_path, text) == [
+        "16: grid_exclude[1]: an exclusion names at least one grid field and its value, got {}"
+    ]
+    one = GOOD + grid + "grid_exclude:\n  - {start.weight: 2400 lb}\n"  # just inside: one field excludes one point
+    assert len(load_validation_file(write(tmp_path, one)).cases) == 1
+
+
 def test_a_case_is_read_in_si(tmp_path: Path) -> None:
     case = load_case(write(tmp_path, GOOD, "climb"))
     assert case.name == "climb"

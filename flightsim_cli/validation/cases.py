@@ -395,6 +395,9 @@ def _excluded(root: Section, grid: list[tuple[str, list[GridValue]]]) -> list[di
         item = root.child(path, entry, "grid exclusion")
         if item is None:
             continue
+        if not item.data:  # it would match, and exclude, every point
+            root.document.error(path, "an exclusion names at least one grid field and its value, got {}")
+            continue
         for key, value in item.data.items():
             if key not in values:
                 item.error(key, f"is not a field of the grid{_suggest(key, list(values))}")
