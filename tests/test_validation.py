@@ -616,6 +616,19 @@ def test_an_unknown_jsbsim_property_is_bad_input_at_its_line_before_anything_fli
     assert result.stdout == ""
 
 
+def test_a_payload_station_the_aircraft_lacks_is_bad_input_at_its_line(tmp_path: Path) -> None:
+    """Found only by a flight that needs payload before; stations 1 and 2 the c172p has (just inside)."""
+    text = CLIMB_CASE.replace("  weight: 2000 lb\n", "  weight: 2000 lb\n  payload_stations: [1, 2, 17]\n")
+    path = write_case(tmp_path, "stations", text)
+    result = invoke(path)
+    assert result.exit_code == 2, explain(result)
+    assert result.stderr.splitlines() == [
+        f"{path}:7: start.payload_stations[2]: JSBSim's c172p has no point mass 17 "
+        "(no property inertia/pointmass-weight-lbs[17])"
+    ]
+    assert result.stdout == ""
+
+
 def test_weight_out_of_reach_is_reported(tmp_path: Path) -> None:
     light = CLIMB_CASE.replace("weight: 2000 lb", "weight: 1000 lb")
     result = invoke(write_case(tmp_path, "light", light))

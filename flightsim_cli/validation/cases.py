@@ -251,6 +251,7 @@ class CaseFile:
 # --- reading -----------------------------------------------------------------------------------------------
 
 
+POINT_MASS_PROPERTY = "inertia/pointmass-weight-lbs[{}]"  # JSBSim's weight (lb) of point mass {index}
 MissingProperties = Callable[[str, tuple[str, ...]], tuple[str, ...]]  # (aircraft, names) -> those it lacks
 
 
@@ -314,17 +315,24 @@ def _check_file_names(document: Document, cases: Sequence[Case]) -> None:
 
 
 def _check_properties(root: Section, cases: Sequence[Case], missing: MissingProperties | None) -> None:
-    """Refuse a JSBSim property the aircraft does not have, at its line: JSBSim would create it and ignore it.
+    """Refuse a JSBSim property, or a payload station, the aircraft does not have, at its line.
 
-    The file's aircraft and properties are its every case's (no grid varies them); checked only once the file
-    has no other problem (its aircraft is then one JSBSim has).
+    JSBSim would create a property it lacks and ignore it; a station it lacks would be found only by a flight
+    that needs payload. The file's aircraft, properties and stations are its every case's (no grid varies them);
+    checked only once the file has no other problem (its aircraft is then one JSBSim has).
     """
-    if missing is None or not cases or not cases[0].jsbsim_properties or root.document.errors:
+    if missing is None or not cases or root.document.errors:
         return
-    aircraft = cases[0].aircraft
+    aircraft, properties, stations = cases[0].aircraft, cases[0].jsbsim_properties, cases[0].start.payload_stations
     section = root.section("jsbsim_properties")
-    for name in missing(aircraft, tuple(cases[0].jsbsim_properties)):
+    for name in missing(aircraft, tuple(properties)) if properties else ():
         section.error(name, f"JSBSim's {aircraft} has no property {name!r} (JSBSim would create it, and ignore it)")
+    masses = tuple(POINT_MASS_PROPERTY.format(i) for i in stations or ())
+    lacking = set(missing(aircraft, masses)) if masses else set()
+    for path, value in root.section("start").items("payload_stations"):
+        name = POINT_MASS_PROPERTY.format(value)
+        if name in lacking:
+            root.document.error(path, f"JSBSim's {aircraft} has no point mass {value} (no property {name})")
 
 
 def load_case(path: Path, *, models: Sequence[str], aircraft: Sequence[str]) -> Case:

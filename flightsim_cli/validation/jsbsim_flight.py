@@ -72,7 +72,7 @@ from flightsim_cli.core.conversions import (
 from flightsim_cli.core.trajectory import COLUMN_NAMES, Trajectory
 from flightsim_cli.scenario import shipped_jsbsim_aircraft
 from flightsim_cli.validation.autopilot import Autopilot, Commands, Sensors, Targets, Trim
-from flightsim_cli.validation.cases import Case, Manoeuvre, Start
+from flightsim_cli.validation.cases import POINT_MASS_PROPERTY, Case, Manoeuvre, Start
 from flightsim_cli.validation.figures import window_mask
 
 TRIM_STRAIGHT = 1  # do_trim mode: full longitudinal + lateral trim, straight flight (FGTrim tFull)
@@ -270,7 +270,7 @@ def load_weight(fdm: jsbsim.FGFDMExec, start: Start) -> None:
 
 
 def _add_payload(fdm: jsbsim.FGFDMExec, start: Start, extra_lb: float, loaded_lb: float, target_lb: float) -> None:
-    pattern = "inertia/pointmass-weight-lbs[{}]"
+    pattern = POINT_MASS_PROPERTY
     available = _indices(fdm, pattern)
     stations = list(start.payload_stations) if start.payload_stations is not None else None
     if stations is None:
