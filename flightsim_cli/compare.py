@@ -230,7 +230,7 @@ def aligned_values(trajectory: Trajectory, item: Field, times: np.ndarray) -> np
     """
     values = trajectory[item.column] * item.per_si
     if item.is_angle:
-        values = _unwrap_deg(values)
+        values = unwrap_angles(values)
     source = trajectory.time_s
     if len(source) == len(times) and np.array_equal(source, times):
         return values
@@ -250,17 +250,21 @@ def as_logged(trajectory: Trajectory, item: Field, times: np.ndarray, aligned: n
     logged = trajectory[item.column] * item.per_si
     before = np.clip(np.searchsorted(trajectory.time_s, times, side="right") - 1, 0, len(logged) - 1)
     with np.errstate(invalid="ignore"):  # inf - inf: a value that is not finite has no turns to take off
-        turns = aligned - _unwrap_deg(logged)[before]
+        turns = aligned - unwrap_angles(logged)[before]
     return np.where(np.isfinite(turns), logged[before] + turns, aligned)
 
 
-def _unwrap_deg(values_deg: np.ndarray) -> np.ndarray:
-    """Angles (deg) with jumps of more than 180 deg between samples removed; non-finite samples kept as they are."""
-    finite = np.isfinite(values_deg)
+def unwrap_angles(values: np.ndarray, turn: float = 360.0) -> np.ndarray:
+    """Angles (a ``turn`` is 360 deg, or 2 pi rad) with jumps of more than half a turn between samples removed.
+
+    A sample that is not finite is kept as it is: ``np.unwrap`` alone makes every sample after a NaN or an
+    infinity NaN (its correction is a cumulative sum). What ``compare`` and its difference figure both unwrap.
+    """
+    finite = np.isfinite(values)
     if finite.all():
-        return np.unwrap(values_deg, period=360.0)
-    unwrapped = values_deg.copy()
-    unwrapped[finite] = np.unwrap(values_deg[finite], period=360.0)
+        return np.unwrap(values, period=turn)
+    unwrapped = values.copy()
+    unwrapped[finite] = np.unwrap(values[finite], period=turn)
     return unwrapped
 
 

@@ -30,6 +30,7 @@ from pathlib import Path
 import numpy as np
 
 from flightsim_cli.atomic_files import atomic_output
+from flightsim_cli.compare import unwrap_angles
 from flightsim_cli.core.collector import paused_collector
 from flightsim_cli.core.conversions import RAD_TO_DEG
 from flightsim_cli.core.trajectory import COLUMNS, Event, Trajectory
@@ -218,25 +219,12 @@ def field_difference(reference: Trajectory, other: Trajectory, column: str) -> t
             f"other {t_other[0]:g}-{t_other[-1]:g} s"
         )
     times = t_ref[inside]
-    other_values = unwrap_rad(other[column]) if is_angle(column) else other[column]
+    other_values = unwrap_angles(other[column], 2 * math.pi) if is_angle(column) else other[column]
     with np.errstate(invalid="ignore"):  # inf - inf, or an infinite angle wrapped: NaN, not drawn
         difference = np.interp(times, t_other, other_values) - reference[column][inside]
         if is_angle(column):
             difference = wrap_rad(difference)
     return times, to_display(column, difference)
-
-
-def unwrap_rad(angle_rad: np.ndarray) -> np.ndarray:
-    """Angles (rad) with jumps of more than pi between samples removed; a sample that is not finite is kept as it is.
-
-    ``np.unwrap`` alone makes every sample after a NaN or an infinity NaN (its correction is a cumulative sum).
-    """
-    finite = np.isfinite(angle_rad)
-    if finite.all():
-        return np.unwrap(angle_rad)
-    unwrapped = angle_rad.copy()
-    unwrapped[finite] = np.unwrap(angle_rad[finite])
-    return unwrapped
 
 
 def break_wraps_deg(time_s: np.ndarray, angle_deg: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
