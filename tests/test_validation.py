@@ -602,30 +602,32 @@ def test_an_aircraft_without_a_preset_cannot_be_predicted(tmp_path: Path, monkey
     ), explain(result)
 
 
-def test_an_unknown_jsbsim_property_is_bad_input_at_its_line_before_anything_flies(tmp_path: Path) -> None:
-    """It was found by the flight: an ERROR row, exit 1, no line. A property the aircraft has is taken."""
-    text = CLIMB_CASE + "jsbsim_properties:\n  fcs/mixture-cmd-norm: 1.0\n  fcs/no-such-thing: 1\n"
-    path = write_case(tmp_path, "odd", text)
+@pytest.mark.parametrize(
+    ("added", "where", "message"),
+    [
+        (  # was found by the flight: an ERROR row, exit 1, no line; fcs/mixture-cmd-norm, which it has, is taken
+            (
+                "models: [point_mass]\n",
+                "models: [point_mass]\njsbsim_properties: {fcs/mixture-cmd-norm: 1.0,\n  fcs/no-such-thing: 1}\n",
+            ),
+            "12: jsbsim_properties.fcs/no-such-thing",
+            "JSBSim's c172p has no property 'fcs/no-such-thing' (JSBSim would create it, and ignore it)",
+        ),
+        (  # was found only by a flight that needed payload; stations 1 and 2, which it has, are taken
+            ("  weight: 2000 lb\n", "  weight: 2000 lb\n  payload_stations: [1, 2, 17]\n"),
+            "7: start.payload_stations[2]",
+            "JSBSim's c172p has no point mass 17 (no property inertia/pointmass-weight-lbs[17])",
+        ),
+    ],
+    ids=["property", "payload-station"],
+)
+def test_what_the_jsbsim_aircraft_lacks_is_bad_input_at_its_line_before_anything_flies(
+    tmp_path: Path, added: tuple[str, str], where: str, message: str
+) -> None:
+    path = write_case(tmp_path, "odd", CLIMB_CASE.replace(*added))
     result = invoke(path)
     assert result.exit_code == 2, explain(result)
-    line = len(textwrap.dedent(CLIMB_CASE).splitlines()) + 3
-    assert result.stderr.splitlines() == [
-        f"{path}:{line}: jsbsim_properties.fcs/no-such-thing: JSBSim's c172p has no property 'fcs/no-such-thing' "
-        "(JSBSim would create it, and ignore it)"
-    ]
-    assert result.stdout == ""
-
-
-def test_a_payload_station_the_aircraft_lacks_is_bad_input_at_its_line(tmp_path: Path) -> None:
-    """Found only by a flight that needs payload before; stations 1 and 2 the c172p has (just inside)."""
-    text = CLIMB_CASE.replace("  weight: 2000 lb\n", "  weight: 2000 lb\n  payload_stations: [1, 2, 17]\n")
-    path = write_case(tmp_path, "stations", text)
-    result = invoke(path)
-    assert result.exit_code == 2, explain(result)
-    assert result.stderr.splitlines() == [
-        f"{path}:7: start.payload_stations[2]: JSBSim's c172p has no point mass 17 "
-        "(no property inertia/pointmass-weight-lbs[17])"
-    ]
+    assert result.stderr.splitlines() == [f"{path}:{where}: {message}"]
     assert result.stdout == ""
 
 
