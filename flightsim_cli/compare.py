@@ -29,7 +29,7 @@ from typing import Any
 
 import numpy as np
 
-from flightsim_cli.core.trajectory import Event, Trajectory
+from flightsim_cli.core.trajectory import Event, Trajectory, unwrap_angles
 from flightsim_cli.file_names import one_line
 from flightsim_cli.junit_report import JunitCase
 from flightsim_cli.limits import as_given, digits_beside, side_of
@@ -252,20 +252,6 @@ def as_logged(trajectory: Trajectory, item: Field, times: np.ndarray, aligned: n
     with np.errstate(invalid="ignore"):  # inf - inf: a value that is not finite has no turns to take off
         turns = aligned - unwrap_angles(logged)[before]
     return np.where(np.isfinite(turns), logged[before] + turns, aligned)
-
-
-def unwrap_angles(values: np.ndarray, turn: float = 360.0) -> np.ndarray:
-    """Angles (a ``turn`` is 360 deg, or 2 pi rad) with jumps of more than half a turn between samples removed.
-
-    A sample that is not finite is kept as it is: ``np.unwrap`` alone makes every sample after a NaN or an
-    infinity NaN (its correction is a cumulative sum). What ``compare`` and its difference figure both unwrap.
-    """
-    finite = np.isfinite(values)
-    if finite.all():
-        return np.unwrap(values, period=turn)
-    unwrapped = values.copy()
-    unwrapped[finite] = np.unwrap(values[finite], period=turn)
-    return unwrapped
 
 
 def difference(baseline: np.ndarray, candidate: np.ndarray, *, angle: bool) -> np.ndarray:

@@ -197,7 +197,8 @@ def side_of(value: float, limit: float) -> int:
     return (value > limit) - (value < limit)
 
 
-def _figures(value: float, digits: int) -> str:
+def significant_figures(value: float, digits: int) -> str:
+    """``value`` at ``digits`` significant figures (``g`` format)."""
     return f"{value:.{digits}g}"
 
 
@@ -208,7 +209,10 @@ def reads_on_its_side(size: float, band: float, size_digits: int, band_digits: i
     171.8303 written ``171.8`` beside a size written ``171.83`` reads on the right side of it, but the size
     then reads inside the true band. Where the two are equal (``side`` 0), they are written the same.
     """
-    shown_size, shown_band = float(_figures(size, size_digits)), float(_figures(band, band_digits))
+    shown_size, shown_band = (
+        float(significant_figures(size, size_digits)),
+        float(significant_figures(band, band_digits)),
+    )
     if side == 0:
         return shown_size == shown_band
     return side_of(shown_size, shown_band) == side_of(shown_size, band) == side_of(size, shown_band) == side

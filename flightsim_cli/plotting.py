@@ -30,10 +30,9 @@ from pathlib import Path
 import numpy as np
 
 from flightsim_cli.atomic_files import atomic_output
-from flightsim_cli.compare import unwrap_angles
 from flightsim_cli.core.collector import paused_collector
 from flightsim_cli.core.conversions import RAD_TO_DEG
-from flightsim_cli.core.trajectory import COLUMNS, Event, Trajectory
+from flightsim_cli.core.trajectory import COLUMNS, Event, Trajectory, unwrap_angles
 
 with paused_collector():  # matplotlib's import makes long-lived objects only (see the collector's module)
     import matplotlib.style

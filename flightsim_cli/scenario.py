@@ -64,6 +64,7 @@ from flightsim_cli.limits import (
     input_size_message,
     logged_samples,
     memory_message,
+    significant_figures,
     steps_message,
 )
 from flightsim_cli.scenario_fields import (
@@ -307,7 +308,7 @@ def scenario_from_document(
     duration = read(root, TOP, "duration")
     dt = read(root, TOP, "dt")
     if math.isfinite(duration) and math.isfinite(dt) and dt > duration > 0:
-        duration_text, dt_text = figures_apart(duration, dt, lambda x, digits: f"{x:.{digits}g}", least=6)
+        duration_text, dt_text = figures_apart(duration, dt, significant_figures, least=6)
         root.error("dt", f"must not exceed the duration ({duration_text} s), got {dt_text} s")
     _check_steps(root, duration, dt, work_limits)
     name = read(root, TOP, "name") if root.has("name") else path.stem
@@ -996,11 +997,6 @@ def _preset_candidates(name: str, scenario_path: Path) -> list[Path]:
     return [folder / f"{name}.yaml" for folder in _preset_folders(scenario_path)]
 
 
-def _is_preset_file(path: Path) -> bool:
-    """Whether ``path`` is a file a preset can be read from: a regular file (not a FIFO, nor /dev/zero)."""
-    return path.is_file()
-
-
 def _found_preset(name: str, scenario_path: Path) -> Path | None:
     """The file of preset ``name`` for the scenario at ``scenario_path`` (:func:`_preset_candidates`), or None.
 
@@ -1008,7 +1004,7 @@ def _found_preset(name: str, scenario_path: Path) -> Path | None:
     """
     if preset_name_problem(name) is not None:
         return None
-    return next((path for path in _preset_candidates(name, scenario_path) if _is_preset_file(path)), None)
+    return next((path for path in _preset_candidates(name, scenario_path) if path.is_file()), None)  # not a FIFO
 
 
 def _available_presets(scenario_path: Path) -> list[str]:
@@ -1017,7 +1013,7 @@ def _available_presets(scenario_path: Path) -> list[str]:
         path.stem
         for folder in _preset_folders(scenario_path)
         for path in folder.glob("*.yaml")
-        if preset_name_problem(path.stem) is None and _is_preset_file(path)
+        if preset_name_problem(path.stem) is None and path.is_file()
     }
     return sorted(names)
 

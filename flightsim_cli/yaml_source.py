@@ -24,7 +24,7 @@ import yaml
 
 from flightsim_cli import document_cache
 from flightsim_cli.file_names import one_line
-from flightsim_cli.limits import figures_apart
+from flightsim_cli.limits import figures_apart, significant_figures
 from flightsim_cli.units import Kind, UnitError, describe_value, has_unit, parse_degrees, parse_quantity, si_unit
 
 FieldPath = tuple[str | int, ...]
@@ -546,7 +546,7 @@ def _bound_and_value(bound: float, number: float, value: Any, unit: str) -> tupl
     """
     if isinstance(value, str):
         return f"{bound:g}", repr(value)
-    bound_text, shown = figures_apart(bound, number, lambda x, digits: f"{x:.{digits}g}", least=6)
+    bound_text, shown = figures_apart(bound, number, significant_figures, least=6)
     return bound_text, f"{shown}{unit}"
 
 
@@ -615,7 +615,7 @@ class Section:
         octal = _octal_as_written(self.document, (*self.path, key), value)
         meant = f"{number:g}" if octal is None else ("-" if number < 0 else "") + octal.lstrip("+-").lstrip("0")
         said = "" if octal is None else f" (YAML reads {octal} as an octal number)"
-        shown, bound = figures_apart(abs(number), limit, lambda x, digits: f"{x:.{max(digits, 6)}g}")
+        shown, bound = figures_apart(abs(number), limit, significant_figures, least=6)
         shown = f"-{shown}" if number < 0 else shown
         return (
             f"a number without a unit is in {unit}, and {shown} {unit}{said} is more than a turn "

@@ -96,3 +96,17 @@ class Trajectory:
     def time_s(self) -> np.ndarray:
         """Sample times (s)."""
         return self.columns["time_s"]
+
+
+def unwrap_angles(values: np.ndarray, turn: float = 360.0) -> np.ndarray:
+    """Angles (a ``turn`` is 360 deg, or 2 pi rad) with jumps of more than half a turn between samples removed.
+
+    A sample that is not finite is kept as it is: ``np.unwrap`` alone makes every sample after a NaN or an
+    infinity NaN (its correction is a cumulative sum). What ``compare`` and its difference figure both unwrap.
+    """
+    finite = np.isfinite(values)
+    if finite.all():
+        return np.unwrap(values, period=turn)
+    unwrapped = values.copy()
+    unwrapped[finite] = np.unwrap(values[finite], period=turn)
+    return unwrapped

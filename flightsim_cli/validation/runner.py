@@ -40,7 +40,7 @@ from flightsim_cli.core.atmosphere import StandardAtmosphere, calibrated_airspee
 from flightsim_cli.core.holds import HoldError
 from flightsim_cli.core.simulation import SimulationDivergedError
 from flightsim_cli.core.trajectory import Trajectory
-from flightsim_cli.limits import DEFAULT_LIMITS, Limits, digits_beside, side_of
+from flightsim_cli.limits import DEFAULT_LIMITS, Limits, digits_beside, side_of, significant_figures
 from flightsim_cli.validation.calibration import CalibrationError
 from flightsim_cli.validation.cases import JSBSIM_FLIGHT, Case, CaseFile, Tolerance, load_case_file
 from flightsim_cli.validation.figures import FIGURES, FlightExtras, difference_figures, figures_for, flight_figures
@@ -157,7 +157,7 @@ class Check:
         if tolerance.relative and not tolerance.absolute and side_of(abs(percentage), band_percentage) == side:
             # the band is its relative part alone, and the percentage is what is compared with it
             relative_digits, band_digits = digits_beside(percentage, band_percentage, relative_digits, 4, side)
-            allowed = f"{_figures(band_percentage, band_digits)}%"
+            allowed = f"{significant_figures(band_percentage, band_digits)}%"
         else:
             band = spec.to_display(tolerance.band(self.target))
             difference_digits, band_digits = digits_beside(difference, band, difference_digits, 4, side)
@@ -175,12 +175,7 @@ class Check:
 
 def _shown(value: float, digits: int = 6) -> str:
     """``value`` at ``digits`` significant figures, ``n/a`` where it is not finite (a figure not measured)."""
-    return _figures(value, digits) if math.isfinite(value) else "n/a"
-
-
-def _figures(value: float, digits: int) -> str:
-    """``value`` at ``digits`` significant figures."""
-    return f"{value:.{digits}g}"
+    return significant_figures(value, digits) if math.isfinite(value) else "n/a"
 
 
 @dataclass(frozen=True)
