@@ -302,10 +302,15 @@ def test_a_signal_stops_validate_with_nothing_written(tmp_path: Path, signum: in
     before = snapshot(tmp_path)
     outputs = ["--report", tmp_path / "report", "--json", tmp_path / "v.json", "--junit", tmp_path / "v.xml"]
     process = start("validate", case, "--update-reference", *outputs)
+    assert process.stdout is not None
+    # the mode line is flushed before the first flight: JSBSim's aircraft is read and the case loaded by then,
+    # which on a fresh machine can take more CPU than wait_until_busy waits for
+    first = process.stdout.readline()
+    assert first.startswith("mode: prediction"), first
     wait_until_busy(process)
     process.send_signal(signum)
     stdout, stderr = process.communicate(timeout=120)
-    assert process.returncode == code, stdout + stderr
+    assert process.returncode == code, first + stdout + stderr
     assert stderr == f"error: {said} after 0 of 1 cases; no reference, report or other output written\n"
     assert snapshot(tmp_path) == before  # no reference long.json, no report, no JSON or JUnit file, no temporary
 

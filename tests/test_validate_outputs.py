@@ -243,6 +243,29 @@ def test_update_reference_leaves_out_a_case_that_ended_in_error(tmp_path: Path) 
     assert not (tmp_path / "c.json").exists()
 
 
+@pytest.mark.parametrize(
+    ("stopped_in", "said"),
+    [("load_cases", "before the cases were loaded"), ("committed_references", "after 0 of 1 cases")],
+)
+def test_validate_stopped_before_its_first_flight_says_so_and_writes_nothing(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, stopped_in: str, said: str
+) -> None:
+    """A signal while the cases loaded (JSBSim's aircraft is read for them) printed only "interrupted"."""
+    from flightsim_cli.validation import cli as validation_cli
+
+    def interrupted(*_args: object, **_options: object) -> None:
+        raise KeyboardInterrupt
+
+    case = copied_case(tmp_path)
+    monkeypatch.setattr(validation_cli, stopped_in, interrupted)
+    before = unchanged(tmp_path)
+    result = invoke("validate", "-q", case, "--update-reference", "--json", tmp_path / "r.json")
+    assert result.exit_code == 130, describe(result)
+    assert result.stderr == f"error: interrupted {said}; no reference, report or other output written\n"
+    assert "mode:" not in result.stdout
+    assert unchanged(tmp_path) == before
+
+
 def test_validate_stopped_while_writing_its_report_says_what_the_folder_holds(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:

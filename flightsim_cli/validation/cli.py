@@ -269,13 +269,8 @@ def validate(
     if not paths:
         fail("no validation cases to run (a folder given holds no *.yaml files)")
     check_output_paths(report, [junit, json_file, table])
-    loaded = load_cases(paths, limits)
-    mode: Mode = "replay" if replay else "prediction"
-    check_distinct_outputs(loaded, mode, paths, report, [junit, json_file, table], update=update_reference)
-    references = committed_references(loaded, mode, update=update_reference)
-    click.echo(f"mode: {MODE_TEXT[mode]}\n")
-
     shown: list[CaseResult] = []
+    loaded: list[Case] = []
 
     def show(result: CaseResult) -> None:
         shown.append(result)
@@ -283,10 +278,16 @@ def validate(
         sys.stdout.flush()
 
     try:
+        loaded = load_cases(paths, limits)
+        mode: Mode = "replay" if replay else "prediction"
+        check_distinct_outputs(loaded, mode, paths, report, [junit, json_file, table], update=update_reference)
+        references = committed_references(loaded, mode, update=update_reference)
+        click.echo(f"mode: {MODE_TEXT[mode]}\n")
+        sys.stdout.flush()  # before the first flight: a reader of a pipe sees that the cases have begun
         suite = run_suite(loaded, references, mode, update_reference=update_reference, on_result=show, keep=thinned)
-    except KeyboardInterrupt:
-        done = f"{len(shown)} of {len(loaded)} cases"
-        fail(f"{stopped()} after {done}; no reference, report or other output written", interruption.exit_code())
+    except KeyboardInterrupt:  # while the cases load (JSBSim's aircraft is read for them) or fly: the same line
+        done = f"after {len(shown)} of {len(loaded)} cases" if loaded else "before the cases were loaded"
+        fail(f"{stopped()} {done}; no reference, report or other output written", interruption.exit_code())
     except BrokenPipeError:  # the standard output's reader has gone (| head): said nothing of, as for every command
         raise
     except OSError as error:  # --update-reference's files (a full disk): each is written whole or not at all
