@@ -37,7 +37,7 @@ from typing import Any, Literal
 import numpy as np
 
 from flightsim_cli import interruption
-from flightsim_cli.atomic_files import atomic_output, write_failure
+from flightsim_cli.atomic_files import atomic_output, remove_stale_temporaries, write_failure
 from flightsim_cli.cli_common import counted
 from flightsim_cli.compare import (
     Comparison,
@@ -54,7 +54,7 @@ from flightsim_cli.interruption import HANDLED, quiet_swallowed_interrupts
 from flightsim_cli.junit_report import JunitCase, JunitSuite
 from flightsim_cli.mcap_log import LogError, LoggedFlight, read_log
 from flightsim_cli.output_schemas import FORMATS
-from flightsim_cli.runner import run_scenario
+from flightsim_cli.runner import output_files, run_scenario
 from flightsim_cli.scenario import Scenario
 from flightsim_cli.tolerances import Tolerances
 
@@ -358,10 +358,10 @@ def _init_worker() -> None:
 def _run_in_worker(task: Task) -> Outcome:
     """:func:`run_task` in a worker process; a task queued after an interruption is not started."""
     global _busy  # noqa: PLW0603 - per worker process, read by its signal handler
-    if _interrupted:
-        raise KeyboardInterrupt
-    _busy = True
+    _busy = True  # before the check: a signal between the two would be noted only, and the task flown whole
     try:
+        if _interrupted:
+            raise KeyboardInterrupt
         return run_task(task)
     finally:
         _busy = False
@@ -431,6 +431,12 @@ def _stop_workers(pool: ProcessPoolExecutor) -> None:
             thread.join(STOP_WAIT_S)
 
 
+def _remove_temporaries(task: Task) -> None:
+    """Remove the temporaries of the task's log and baseline whose writers are gone (a worker killed outright)."""
+    for path in [*output_files(task.scenario, task.output_dir, plot=False), task.baseline]:
+        remove_stale_temporaries(path)
+
+
 def _finished(futures: Sequence[Future[Outcome]]) -> list[Outcome]:
     """The outcomes of the tasks among ``futures`` that were done (and not stopped)."""
     return [
@@ -462,6 +468,9 @@ def run_tasks(tasks: Sequence[Task], jobs: int) -> Iterator[Outcome]:
             yield outcome
     except KeyboardInterrupt:
         _stop_workers(pool)
+        with interruption.deferred():  # what a worker killed after STOP_WAIT_S was writing (none that stopped)
+            for task in tasks[given:]:
+                _remove_temporaries(task)
         raise TasksInterrupted(_finished(futures[given:])) from None
     except BaseException:  # the caller stopped early, or a task failed: the others end as they would
         pool.shutdown(wait=True)

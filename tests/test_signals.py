@@ -337,6 +337,23 @@ def stale_temporary(path: Path) -> tuple[Path, int]:
     return left[0], process.pid
 
 
+def test_a_regression_stopped_removes_what_its_killed_workers_were_writing(tmp_path: Path) -> None:
+    """A worker not gone within STOP_WAIT_S is killed outright: the temporaries it was writing were left."""
+    from flightsim_cli.regress import Task, _remove_temporaries
+    from flightsim_cli.scenario import load_scenario
+    from flightsim_cli.tolerances import Tolerances
+
+    path = tmp_path / "a.yaml"
+    path.write_text(MINIMAL_SCENARIO.replace("name: minimal", "name: a"), encoding="utf-8")
+    out, baselines = tmp_path / "out", tmp_path / "baselines"
+    task = Task(load_scenario(path), baselines / "a.mcap", out, Tolerances(), update=True)
+    stale = [stale_temporary(folder / name) for folder, name in [(out, "a.mcap"), (out, "a.partial.mcap"),
+                                                                 (baselines, "a.mcap")]]  # fmt: skip
+    other = stale_temporary(out / "b.mcap")  # another task's, given before the stop: not this one's to remove
+    _remove_temporaries(task)
+    assert temporaries(tmp_path) == [other[0]], [p for p, _ in stale]
+
+
 @pytest.mark.parametrize("command", ["run", "regress"])
 def test_the_next_run_removes_the_stale_temporaries_of_its_names_only(tmp_path: Path, command: str) -> None:
     out = tmp_path / "out"
