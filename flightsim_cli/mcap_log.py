@@ -60,8 +60,6 @@ import zstandard
 from google.protobuf import descriptor_pb2
 from mcap.exceptions import McapError
 from mcap.opcode import Opcode
-from mcap.records import Attachment, Channel, Message, Metadata
-from mcap.writer import MCAP0_MAGIC
 
 from flightsim_cli import __version__
 from flightsim_cli import foxglove_schemas as fox
@@ -653,6 +651,8 @@ def _check_integrity(path: Path, data: bytes) -> None:
     mcap's reader checks each chunk's CRC as it decompresses it, but not these: a truncated file would
     otherwise fail somewhere inside mcap with an unhelpful message.
     """
+    from mcap.writer import MCAP0_MAGIC  # noqa: PLC0415 - with mcap's records, for reading only (0.02 s)
+
     magic = MCAP0_MAGIC
     if not data:
         raise LogError(path, "empty file (0 bytes), not an MCAP log")
@@ -703,6 +703,8 @@ def chunk_headers(stream: IO[bytes]) -> Iterator[tuple[int, bytes]]:
     its body skipped, so a small file declaring gigabytes (a decompression bomb) is known before it is read.
     A compression name longer than any the MCAP specification knows is given cut to its first 64 bytes.
     """
+    from mcap.writer import MCAP0_MAGIC  # noqa: PLC0415 - as _check_integrity's
+
     stream.seek(len(MCAP0_MAGIC))
     while len(head := stream.read(9)) == 9:
         opcode, length = struct.unpack("<BQ", head)
@@ -746,7 +748,8 @@ def _read_indexed(data: bytes) -> _Contents | None:
 
 def _read_stream(data: bytes) -> _Contents:
     """The log read from start to end (no summary), CRCs checked."""
-    from mcap.stream_reader import StreamReader  # noqa: PLC0415 - as _read_indexed's
+    from mcap.records import Attachment, Channel, Message, Metadata  # noqa: PLC0415 - as _read_indexed's
+    from mcap.stream_reader import StreamReader  # noqa: PLC0415
 
     channels: dict[int, Channel] = {}
     events: list[tuple[int, bytes]] = []

@@ -112,6 +112,15 @@ def test_check_imports_no_log_figure_or_jsbsim_library(tmp_path: Path) -> None:
     assert "flightsim_cli.runner" not in modules  # nothing is simulated
 
 
+def test_a_logged_run_imports_no_figure_jsbsim_or_log_reading_library(tmp_path: Path) -> None:
+    # the log is written by Foxglove's SDK: the mcap package's records and readers are for reading logs only
+    done, modules = imported_modules(tmp_path, "run", str(CLIMB), "-o", str(tmp_path / "out"), "--no-plot", "-q")
+    assert done.returncode == 0, done.stderr
+    assert (tmp_path / "out" / "climb.mcap").is_file()
+    assert {"foxglove", "flightsim_cli.mcap_log", "numba"} <= modules
+    assert packages(modules, frozenset({"matplotlib", "jsbsim", "mcap.records", "mcap.reader"})) == set()
+
+
 def test_check_of_a_jsbsim_scenario_imports_no_jsbsim(tmp_path: Path) -> None:
     # model: jsbsim is checked (the aircraft JSBSim ships are found on disk) without importing jsbsim
     scenario = REPO / "scenarios" / "jsbsim-climb.yaml"
