@@ -18,6 +18,8 @@ import numpy as np
 import pytest
 import zstandard
 from conftest import describe, flat_trajectory, invoke, write_trajectory_log
+from mcap.opcode import Opcode
+from mcap.writer import MCAP0_MAGIC
 
 from flightsim_cli import mcap_log
 from flightsim_cli.mcap_log import LOGGED_COLUMNS, TRAJECTORY_ATTACHMENT, LogError, read_log
@@ -62,10 +64,10 @@ def test_times_not_finite_from_0_and_rising_are_refused(tmp_path: Path, times: l
 
 def chunk_header_at(data: bytes) -> int:
     """The offset of the first chunk record's uncompressed-size field."""
-    position = len(mcap_log.MCAP0_MAGIC)
+    position = len(MCAP0_MAGIC)
     while True:
         opcode, length = struct.unpack_from("<BQ", data, position)
-        if opcode == mcap_log.Opcode.CHUNK:
+        if opcode == Opcode.CHUNK:
             return position + 9 + 16
         position += 9 + length
 
@@ -80,7 +82,7 @@ def test_a_chunk_that_declares_far_more_than_its_file_is_refused_before_it_is_de
     monkeypatch.setattr(mcap_log, "MIN_BOMB_BYTES", 0)
     declared = factor * len(data)  # just inside and just outside MAX_EXPANSION (100) times the file
     struct.pack_into("<Q", data, at, declared)
-    footer = len(data) - len(mcap_log.MCAP0_MAGIC) - mcap_log._FOOTER_BYTES
+    footer = len(data) - len(MCAP0_MAGIC) - mcap_log._FOOTER_BYTES
     summary_start = struct.unpack_from("<BQQ", data, footer)[2]
     data_end = (summary_start or footer) - mcap_log._DATA_END_BYTES
     struct.pack_into("<I", data, data_end + 9, zlib.crc32(bytes(data[:data_end])))  # its CRC made good again
@@ -131,10 +133,10 @@ def test_a_log_whose_chunks_declare_more_than_the_memory_limit_is_refused_before
 
 def zero_data_crc(data: bytearray) -> None:
     """Zero the data section's CRC (the DataEnd record's): a reader then checks each chunk's own CRC only."""
-    footer = len(data) - len(mcap_log.MCAP0_MAGIC) - mcap_log._FOOTER_BYTES
+    footer = len(data) - len(MCAP0_MAGIC) - mcap_log._FOOTER_BYTES
     summary_start = struct.unpack_from("<Q", data, footer + 9)[0] or footer
     data_end = summary_start - mcap_log._DATA_END_BYTES
-    assert data[data_end] == mcap_log.Opcode.DATA_END
+    assert data[data_end] == Opcode.DATA_END
     struct.pack_into("<I", data, data_end + 9, 0)
 
 
