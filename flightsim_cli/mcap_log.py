@@ -651,7 +651,7 @@ def _check_integrity(path: Path, data: bytes) -> None:
     mcap's reader checks each chunk's CRC as it decompresses it, but not these: a truncated file would
     otherwise fail somewhere inside mcap with an unhelpful message.
     """
-    from mcap.writer import MCAP0_MAGIC  # noqa: PLC0415 - with mcap's records, for reading only (0.02 s)
+    from mcap.writer import MCAP0_MAGIC  # noqa: PLC0415 - with mcap's records: for reading only
 
     magic = MCAP0_MAGIC
     if not data:
