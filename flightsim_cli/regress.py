@@ -528,7 +528,9 @@ def summary_line(outcomes: Sequence[Outcome], *, update: bool) -> str:
 
     With ``update``: ``3 scenarios: 1 created, 1 unchanged, 1 diverged`` (``no baseline written`` when none
     was created, replaced, updated, kept or unchanged). A scenario that did not pass is counted by what it
-    was, in the same words in both modes.
+    was, in the same words in both modes, and once: ``1 diverged (1 without a baseline)`` for a run that
+    diverged and has no baseline either (the counts add up to the scenarios; it said ``1 without a baseline,
+    1 diverged`` of one scenario).
     """
     total = counted(len(outcomes), "scenario")
     if update:
@@ -539,8 +541,11 @@ def summary_line(outcomes: Sequence[Outcome], *, update: bool) -> str:
     statuses = [o.status for o in outcomes]
     passed = sum(1 for s in statuses if s in PASSED)
     detail = _counts(statuses, {"identical": "identical", "within": "within tolerance"})
-    missing = ["no_baseline" for o in outcomes if o.baseline_missing]  # diverged, and without a baseline too
-    failed = _counts(statuses + missing, _FAILED_NAMES)
+    names = dict(_FAILED_NAMES)
+    missing = sum(1 for o in outcomes if o.baseline_missing)  # diverged, and without a baseline too: counted once
+    if missing:
+        names["diverged"] += f" ({missing} without a baseline)"
+    failed = _counts(statuses, names)
     return f"{total}: {passed} passed" + (f" ({detail})" if detail else "") + (f", {failed}" if failed else "")
 
 

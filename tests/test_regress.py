@@ -182,8 +182,8 @@ def diverging_text(name: str) -> str:
 @pytest.mark.parametrize(
     ("count", "checked", "updated"),
     [
-        (1, "1 scenario: 0 passed, 1 without a baseline, 1 diverged", "1 scenario: no baseline written, 1 diverged"),
-        (2, "2 scenarios: 0 passed, 2 without a baseline, 2 diverged", "2 scenarios: no baseline written, 2 diverged"),
+        (1, "1 scenario: 0 passed, 1 diverged (1 without a baseline)", "1 scenario: no baseline written, 1 diverged"),
+        (2, "2 scenarios: 0 passed, 2 diverged (2 without a baseline)", "2 scenarios: no baseline written, 2 diverged"),
     ],
 )
 def test_the_summary_of_scenarios_that_all_diverge_is_well_formed_with_and_without_update(
@@ -212,7 +212,7 @@ def test_a_diverged_scenario_without_a_baseline_says_both_and_exits_2(tmp_path: 
     assert detail.startswith("the simulation diverged at t = ")
     missing = f"; no log written; and no baseline {baselines / 'diverging.mcap'} (run with --update to create it)"
     assert detail.endswith(missing), detail
-    assert result.stdout.splitlines()[-1] == "1 scenario: 0 passed, 1 without a baseline, 1 diverged"
+    assert result.stdout.splitlines()[-1] == "1 scenario: 0 passed, 1 diverged (1 without a baseline)"
     assert list(baselines.iterdir()) == []
 
 
@@ -224,7 +224,7 @@ def test_the_update_summary_counts_the_failures_as_a_check_does(tmp_path: Path) 
     assert result.stdout.splitlines()[-1] == "2 scenarios: 1 created, 1 diverged"
     result = invoke("regress", suite, "--baselines", baselines, "-o", out, "-j", "1")
     assert result.exit_code == 2, describe(result)  # the diverging scenario has no baseline: bad input too
-    assert result.stdout.splitlines()[-1] == "2 scenarios: 1 passed (1 identical), 1 without a baseline, 1 diverged"
+    assert result.stdout.splitlines()[-1] == "2 scenarios: 1 passed (1 identical), 1 diverged (1 without a baseline)"
 
 
 @pytest.fixture(scope="module")
