@@ -833,13 +833,18 @@ def _read_table(section: Section, key: str, kind: Kind, shape: tuple[int, ...]) 
                 section.document.error(path, str(error))
                 return math.nan
         if not isinstance(value, list) or len(value) != shape[depth]:
-            got = f"{len(value)} entries" if isinstance(value, list) else describe_value(value)
-            section.document.error(path, f"must be a list of {shape[depth]} entries (the table's shape), got {got}")
+            got = _entries(len(value)) if isinstance(value, list) else describe_value(value)
+            section.document.error(path, f"must be a list of {_entries(shape[depth])} (the table's shape), got {got}")
             return None
         rows = [read_level((*path, i), item, depth + 1) for i, item in enumerate(value)]
         return None if any(row is None for row in rows) else rows
 
     return read_level((*section.path, key), section.data.get(key), 0) or []
+
+
+def _entries(count: int) -> str:
+    """``1 entry``, ``3 entries``."""
+    return "1 entry" if count == 1 else f"{count} entries"
 
 
 _ENGINES_READ: dict[int, tuple[object, ThrustTable]] = {}  # id(engine mapping) -> (it, its table), for presets

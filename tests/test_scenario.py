@@ -996,8 +996,14 @@ AIRCRAFT_LINE = MINIMAL_SCENARIO[MINIMAL_SCENARIO.index("aircraft:") : MINIMAL_S
          "'737')"),
         ("aircraft: {preset: c172p, engine: {throttle: 1, airspeed: [0 kt, 200 kt], density: [1.2 kg/m^3], thrust: "
          "[[[0 N], [0 N]]]}}\n", "4: aircraft.engine.throttle: must be a list, got the number 1"),
+        ("aircraft: {preset: c172p, engine: {throttle: [0, 1], airspeed: [0 kt], density: [1.2 kg/m^3], thrust: "
+         "[[[0 N]], [[0 N, 0 N]]]}}\n", "4: aircraft.engine.thrust[1][0]: must be a list of 1 entry (the table's "
+         "shape), got 2 entries"),
+        ("aircraft: {preset: c172p, engine: {throttle: [0, 1], airspeed: [0 kt], density: [1.2 kg/m^3], thrust: "
+         "[[[0 N]]]}}\n", "4: aircraft.engine.thrust: must be a list of 2 entries (the table's shape), got 1 entry"),
     ],
-    ids=["a number", "missing", "a preset's name as a number", "a table's axis as a number"],
+    ids=["a number", "missing", "a preset's name as a number", "a table's axis as a number", "a row too long",
+         "too few rows"],
 )  # fmt: skip
 def test_an_aircraft_problem_is_one_line_not_one_per_field_it_lacks(
     write_scenario: WriteScenario, aircraft: str, said: str
