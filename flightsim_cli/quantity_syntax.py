@@ -3,7 +3,7 @@
 A quantity string is a number and a unit expression::
 
     quantity := [sign] number [unit]
-    unit     := ["/"] product                            "/deg" is 1/deg
+    unit     := ["/"] product                            "/deg" is 1/deg, as is "1/deg" ('5.7 1/rad')
     product  := power {("*" | "/" | "·" | nothing) power}   left to right; a space multiplies
     power    := primary [("^" | "**") integer | superscript]
     primary  := name | number | "(" unit ")"
@@ -98,13 +98,23 @@ def _tokens(text: str) -> list[_Token]:
         if match is None:
             raise QuantitySyntaxError(f"unexpected {text[position]!r} at character {position + 1}")
         kind = match.lastgroup or ""
-        if kind == "number" and tokens and tokens[-1].kind == "number":  # '1 000 ft' is not 0 ft, '1..5' not 0.5
+        if kind == "number" and tokens and tokens[-1].kind == "number" and not _reciprocal(text, match):
+            # '1 000 ft' is not 0 ft, '1..5' not 0.5
             raise QuantitySyntaxError(f"two numbers in a row at character {position + 1}: write one number")
         if kind != "space":
             tokens.append(_Token(kind, match.group(), position + 1))
         position = match.end()
     tokens.append(_Token("end", "", len(text) + 1))
     return tokens
+
+
+def _reciprocal(text: str, number: re.Match[str]) -> bool:
+    """Whether the number token ``number`` is the 1 of a reciprocal unit after the leading number: '5.7 1/rad'."""
+    return (
+        number.group() == "1"
+        and text[number.start() - 1 : number.start()].isspace()
+        and text[number.end() :][:1] == "/"
+    )
 
 
 class _Parser:

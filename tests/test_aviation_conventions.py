@@ -52,6 +52,9 @@ def errors(path: Path) -> list[str]:
         ("95 kts", "speed", 95 * KT),
         ("95 kt", "speed", 95 * KT),
         ("120 NM/h", "speed", 120 * KT),
+        ("5.7 1/rad", "lift_slope", 5.7),  # the textbooks' spelling of a reciprocal unit (it said "two numbers")
+        ("0.1 1/deg", "lift_slope", 0.1 * 180 / math.pi),
+        ("0.01 1/s", "frequency", 0.01),
     ],
 )
 def test_aviation_spellings_are_read(text: str, kind: str, si: float) -> None:
