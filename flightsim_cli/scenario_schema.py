@@ -68,8 +68,10 @@ def _group(names: tuple[str, ...]) -> str:
 def _form_pattern(form: str) -> str:
     """A unit form of :data:`~flightsim_cli.unit_spellings.FORMS` as a regular expression."""
     pattern = ""
-    for token in re.findall(r"\{\w+\}|\^-?[0-9]|[/()]", form):
-        if token == "{count}":
+    for token in re.findall(r"\{\w+\}|\^-?[0-9]|1/|[/()]", form):
+        if token == "1/":  # a reciprocal unit, '1/s': no space between the 1 and its slash, as the loader reads it
+            pattern += "1/" + _SPACE
+        elif token == "{count}":
             pattern += _NONZERO + _SPACE
         elif token.startswith("{"):
             pattern += _group(SPELLINGS[token[1:-1]])

@@ -54,9 +54,9 @@ FORMS: dict[str, tuple[str, ...]] = {
     "density": ("{mass}/{length}^3",),
     "acceleration": ("{acceleration}", "{length}/{time}^2", "{speed}/{time}"),
     "force_rate": ("{force}/{time}",),
-    "frequency": ("{frequency}", "/{time}", "{time}^-1"),
+    "frequency": ("{frequency}", "/{time}", "1/{time}", "{time}^-1"),
     "dimensionless": ("{dimensionless}",),
-    "lift_slope": ("/{angle}", "{angle}^-1"),
-    "shear": ("/{time}", "{time}^-1", "{speed}/{length}", "{speed}/({count}{length})"),
+    "lift_slope": ("/{angle}", "1/{angle}", "{angle}^-1"),
+    "shear": ("/{time}", "1/{time}", "{time}^-1", "{speed}/{length}", "{speed}/({count}{length})"),
     "temperature_difference": ("{temperature_difference}",),
 }
