@@ -245,7 +245,7 @@ def test_update_reference_leaves_out_a_case_that_ended_in_error(tmp_path: Path) 
 
 @pytest.mark.parametrize(
     ("stopped_in", "said"),
-    [("load_cases", "before the cases were loaded"), ("committed_references", "after 0 of 1 cases")],
+    [("load_cases", "before any case flew"), ("committed_references", "before any case flew")],
 )
 def test_validate_stopped_before_its_first_flight_says_so_and_writes_nothing(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch, stopped_in: str, said: str

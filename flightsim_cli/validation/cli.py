@@ -12,7 +12,7 @@ import functools
 import sys
 import time
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, NoReturn
 
 import click
 
@@ -270,24 +270,28 @@ def validate(
         fail("no validation cases to run (a folder given holds no *.yaml files)")
     check_output_paths(report, [junit, json_file, table])
     shown: list[CaseResult] = []
-    loaded: list[Case] = []
 
     def show(result: CaseResult) -> None:
         shown.append(result)
         click.echo(summary_line(result) if quiet else case_text(result) + "\n")
         sys.stdout.flush()
 
-    try:
+    def interrupted(done: str) -> NoReturn:
+        fail(f"{stopped()} {done}; no reference, report or other output written", interruption.exit_code())
+
+    try:  # the cases are loaded (JSBSim's aircraft is read for them) and checked
         loaded = load_cases(paths, limits)
         mode: Mode = "replay" if replay else "prediction"
         check_distinct_outputs(loaded, mode, paths, report, [junit, json_file, table], update=update_reference)
         references = committed_references(loaded, mode, update=update_reference)
-        click.echo(f"mode: {MODE_TEXT[mode]}\n")
-        sys.stdout.flush()  # before the first flight: a reader of a pipe sees that the cases have begun
+    except KeyboardInterrupt:
+        interrupted("before any case flew")
+    click.echo(f"mode: {MODE_TEXT[mode]}\n")
+    sys.stdout.flush()  # before the first flight: a reader of a pipe sees that the cases have begun
+    try:
         suite = run_suite(loaded, references, mode, update_reference=update_reference, on_result=show, keep=thinned)
-    except KeyboardInterrupt:  # while the cases load (JSBSim's aircraft is read for them) or fly: the same line
-        done = f"after {len(shown)} of {len(loaded)} cases" if loaded else "before the cases were loaded"
-        fail(f"{stopped()} {done}; no reference, report or other output written", interruption.exit_code())
+    except KeyboardInterrupt:
+        interrupted(f"after {len(shown)} of {len(loaded)} cases")
     except BrokenPipeError:  # the standard output's reader has gone (| head): said nothing of, as for every command
         raise
     except OSError as error:  # --update-reference's files (a full disk): each is written whole or not at all
