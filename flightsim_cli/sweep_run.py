@@ -99,17 +99,18 @@ def run_sweep(
     check_distinct(tables, _inputs(plan))
     for problem in _run_file_problems(runs, logged, run_dir):
         fail(f"{sweep_file}: --logs {logs!r}: {problem}")
-    progress = _progress(plan.run_count) if not quiet else None
     if jobs == 1 and scheduler is None:
         built_chunks = _checked(plan, runs, limits, lambda: build_all(runs, limits, keep=keep))
         _check_logged(plan, runs, (logs, logged), run_dir, limits)
-        table, interrupted = fly_all(runs, built_chunks, progress)
+        with _progress(plan.run_count, shown=not quiet) as progress:
+            table, interrupted = fly_all(runs, built_chunks, progress)
     else:
         try:
             with dask_client(jobs, scheduler) as client:
                 future_plan, built = _checked(plan, runs, limits, lambda: _built_on_dask(runs, limits, client, keep))
                 _check_logged(plan, runs, (logs, logged), run_dir, limits)
-                table, interrupted = fly_on_dask(runs, future_plan, built, client, progress)
+                with _progress(plan.run_count, shown=not quiet) as progress:
+                    table, interrupted = fly_on_dask(runs, future_plan, built, client, progress)
         except Exception as error:  # a cluster with no workers, or that lost one: one line, no traceback
             reason = f"{type(error).__name__}: {one_line(str(error))}" if str(error) else type(error).__name__
             fail(f"{sweep_file}: the Dask cluster failed, no output written: {reason}", EXIT_FAILED)
@@ -471,11 +472,18 @@ def _outputs(output_dir: Path, name: str) -> dict[str, Path]:
     }
 
 
-def _progress(total: int) -> object:
-    if not sys.stderr.isatty():
-        return None
-    bar = click.progressbar(length=total, label="runs", file=sys.stderr)
-    return lambda done: bar.update(done - bar.pos)
+@contextmanager
+def _progress(total: int, *, shown: bool) -> Iterator[Callable[[int], None] | None]:
+    """A progress bar of the ``total`` runs on stderr, when ``shown`` and stderr is a terminal; else nothing.
+
+    Left, the bar ends its line and shows the terminal's cursor again (click hides it while the bar is drawn):
+    the cursor stayed hidden after a sweep, and the line of a stopped sweep was written on the bar's line.
+    """
+    if not (shown and sys.stderr.isatty()):
+        yield None
+        return
+    with click.progressbar(length=total, label="runs", file=sys.stderr) as bar:
+        yield lambda done: bar.update(done - bar.pos)
 
 
 def _table_names(no_plot: bool) -> list[str]:

@@ -13,11 +13,14 @@ from __future__ import annotations
 import contextlib
 import csv
 import os
+import pty
 import re
+import select
 import signal
 import subprocess
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 import pytest
@@ -62,7 +65,8 @@ def gone(pid: int) -> bool:
 
 def start(*args: str | Path, **options: object) -> subprocess.Popen[str]:
     command = [sys.executable, "-m", "flightsim_cli", *map(str, args)]
-    return subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, **options)  # type: ignore[call-overload]
+    streams: dict[str, object] = {"stdout": subprocess.PIPE, "stderr": subprocess.PIPE}
+    return subprocess.Popen(command, text=True, **{**streams, **options})  # type: ignore[call-overload]
 
 
 def wait_until_busy(process: subprocess.Popen[str], pids: int = 1, cpu_s: float = 1.5) -> list[int]:
@@ -446,9 +450,48 @@ def test_a_signal_stops_any_command_with_one_line(
     assert {s: signal.getsignal(s) for s in handlers} == handlers  # the command put the handlers back
 
 
+def read_terminal(
+    master: int, process: subprocess.Popen[str], until: Callable[[str], bool] = lambda _text: False
+) -> str:
+    """What the process wrote to the terminal ``master`` (a pseudo-terminal's), up to ``until`` it, or to its end.
+
+    Polls a bounded number of times (a few minutes), never on wall-clock time.
+    """
+    text = ""
+    for _ in range(3000):
+        if until(text):
+            return text
+        ready, _, _ = select.select([master], [], [], 0.1)
+        if not ready:
+            if process.poll() is not None:
+                return text
+            continue
+        try:
+            data = os.read(master, 65536)
+        except OSError:  # EIO: the terminal's other end closed, every process that held it ended
+            return text
+        if not data:
+            return text
+        text += data.decode("utf-8", "replace")
+    raise AssertionError(f"no end of the terminal's output: {text[-300:]!r}")
+
+
+BAR = re.compile(r"\x1b\[\?25lruns  \[[#-]+\] +(\d+)%(?:  \d\d:\d\d:\d\d)?")  # click's, redrawn after a \r
+
+
+def chunks_shown(text: str) -> bool:
+    """Whether the sweep's progress bar shows runs finished (their chunk has come back to the main process)."""
+    return any(int(percent) > 0 for percent in BAR.findall(text))
+
+
 @pytest.mark.slow
 def test_ctrl_c_stops_a_dask_sweep_with_one_line_keeping_its_finished_chunks(tmp_path: Path) -> None:
-    """A terminal's Ctrl-C reaches the whole process group: the local cluster's workers must not print a word."""
+    """A terminal's Ctrl-C reaches the whole process group: the local cluster's workers must not print a word.
+
+    On a terminal (a pseudo-terminal here), as a user sees it: the progress bar, then the one line on a line of
+    its own, and the cursor the bar hid shown again (it stayed hidden, the line written on the bar's). The
+    signal comes once the bar shows a finished chunk.
+    """
     base = MINIMAL_SCENARIO.replace("duration: 10 s", "duration: 60 s").replace("speed: 50 m/s", LEVEL)
     (tmp_path / "base.yaml").write_text(base, encoding="utf-8")
     runs = 24_000  # each worker builds its half (about 3 s of CPU) before any chunk flies, then flies 10 s
@@ -459,19 +502,30 @@ def test_ctrl_c_stops_a_dask_sweep_with_one_line_keeping_its_finished_chunks(tmp
         encoding="utf-8",
     )
     out = tmp_path / "out"
-    process = start(
-        "sweep", sweep, "-j", "2", "--no-plot", "-q", "-o", out, "--max-steps", "1e9", start_new_session=True
-    )
-    pool = wait_until_busy(process, pids=2, cpu_s=7.5)  # each has flown chunks by then, and has more to fly
-    os.killpg(process.pid, signal.SIGINT)
-    stdout, stderr = process.communicate(timeout=120)
-    assert process.returncode == 130, stdout + stderr
+    master, terminal = pty.openpty()
+    try:
+        process = start(
+            "sweep", sweep, "-j", "2", "--no-plot", "-o", out, "--max-steps", "1e9", start_new_session=True,
+            stderr=terminal,
+        )  # fmt: skip
+        os.close(terminal)
+        shown = read_terminal(master, process, until=chunks_shown)
+        pool = workers(process.pid)
+        assert process.poll() is None, shown
+        os.killpg(process.pid, signal.SIGINT)
+        stdout, _ = process.communicate(timeout=120)
+        written = shown + read_terminal(master, process)
+    finally:
+        os.close(master)
+    assert process.returncode == 130, stdout + written
+    bars, _, said = written.rpartition("\x1b[?25h\r\n")  # the bar ends: the cursor shown, a new line
+    assert BAR.sub("", bars).replace("\r", "") == "", written  # nothing but the bar before the line
     kept = re.fullmatch(
         rf"error: {re.escape(str(sweep))}: interrupted after (\d+) of {runs} runs: "
-        rf"{re.escape(str(out / 'mc.partial'))}\.csv and \.parquet keep the finished ones\n",
-        stderr,
+        rf"{re.escape(str(out / 'mc.partial'))}\.csv and \.parquet keep the finished ones\r\n",
+        said,
     )
-    assert kept is not None, stderr  # one line: no worker's traceback or log line
+    assert kept is not None, written  # one line: no worker's traceback or log line
     assert stdout == ""
     with (out / "mc.partial.csv").open(newline="") as table:
         flown = [int(row["run"]) for row in csv.DictReader(table)]
@@ -482,6 +536,7 @@ def test_ctrl_c_stops_a_dask_sweep_with_one_line_keeping_its_finished_chunks(tmp
     for first in {run // chunk * chunk for run in flown}:  # whole chunks, as they came back
         assert set(range(first, min(first + chunk, runs))) <= set(flown)
     assert not (out / "mc.csv").exists()
+    assert len(pool) == 2
     for _ in range(1200):  # the workers end with the cluster the main process closed
         if all(gone(pid) for pid in pool):
             break
