@@ -69,8 +69,13 @@ def start(*args: str | Path, **options: object) -> subprocess.Popen[str]:
     return subprocess.Popen(command, text=True, **{**streams, **options})  # type: ignore[call-overload]
 
 
-def wait_until_busy(process: subprocess.Popen[str], pids: int = 1, cpu_s: float = 1.5) -> list[int]:
-    """Poll (up to a minute) until the process (or its ``pids`` workers) has used ``cpu_s`` of CPU each."""
+def wait_until_busy(process: subprocess.Popen[str], pids: int = 1, cpu_s: float = 3.0) -> list[int]:
+    """Poll (up to a minute) until the process (or its ``pids`` workers) has used ``cpu_s`` of CPU each.
+
+    A run of :data:`LONG` starts flying after well under a second of CPU on an idle machine, and flies for
+    some 12 s of CPU here: 3 s leaves room on both sides for a loaded machine, whose CPU time stretches too
+    (two processes on one core's two hyperthreads).
+    """
     busy = [process.pid]
     for _ in range(1200):
         busy = workers(process.pid) if pids > 1 else [process.pid]
