@@ -415,7 +415,7 @@ def test_ctrl_c_keeps_a_finished_partial_log_and_the_earlier_good_one(
         text=True,
     )
     for _ in range(1200):  # up to a minute of polling: wait until imports are done and the loop runs
-        if _cpu_seconds(process.pid) >= 1.5:
+        if _cpu_seconds(process.pid) >= 3.0:  # well after the flight's start, on a loaded machine too
             break
         time.sleep(0.05)
     process.send_signal(signal.SIGINT)
