@@ -24,6 +24,7 @@ import functools
 import hashlib
 import importlib.util
 import json
+import math
 import os
 from pathlib import Path
 
@@ -69,7 +70,7 @@ def stored_factors() -> dict[FactorKey, Factor]:
     try:
         entries = json.loads(path.read_text(encoding="utf-8"))
         factors = {_key(units, unit): _factor(factor) for units, unit, factor in entries}
-    except (OSError, ValueError, TypeError):  # missing, unreadable, not JSON, or not lists of the right shapes
+    except (OSError, ValueError, TypeError, OverflowError):  # missing, unreadable, not JSON, not its shapes
         return {}
     return factors if len(factors) <= MAX_ENTRIES else {}
 
@@ -106,12 +107,20 @@ def _written(factor: Factor) -> str | None:
 
 
 def _factor(written: object) -> Factor:
-    """A factor read from the file: ``float.hex`` text, or None (``TypeError`` for anything else)."""
+    """A factor read from the file: ``float.hex`` text of a positive finite number, or None.
+
+    ``TypeError`` for anything else: no factor pint gives is 0, negative, infinite or NaN, so such an entry (and
+    ``OverflowError`` for hex text beyond a float) is a damaged file, which would otherwise turn every value of
+    its unit into one that is refused.
+    """
     if written is None:
         return None
     if not isinstance(written, str):
         raise TypeError("not a cache entry")
-    return float.fromhex(written)
+    factor = float.fromhex(written)
+    if not (math.isfinite(factor) and factor > 0.0):
+        raise TypeError("not a factor pint gives")
+    return factor
 
 
 def _key(units: object, unit: object) -> FactorKey:

@@ -158,6 +158,11 @@ def test_a_sweep_files_quantity_of_a_later_kind_is_read_without_pint_the_second_
         '[[[["ft", 1]], "meter"]]',
         '[[[["ft", 1]], "meter", 0]]',  # neither a factor nor null
         '[[[["ft", 1]], "meter", true]]',
+        '[[[["ft", 1]], "meter", "0x1.0p+2000"]]',  # beyond a float: every value was refused, not finite
+        '[[[["ft", 1]], "meter", "nan"]]',  # no factor pint gives: not finite, not positive
+        '[[[["ft", 1]], "meter", "inf"]]',
+        '[[[["ft", 1]], "meter", "0x0.0p+0"]]',
+        '[[[["ft", 1]], "meter", "-0x1.0p-1"]]',
         "\udcff",
     ],
 )
