@@ -305,6 +305,16 @@ def log_origin(path: Path, metadata: Mapping[str, Mapping[str, str]]) -> tuple[f
     return latitude_deg, longitude_deg, altitude_m
 
 
+def attachment_name_of(path: Path) -> str:
+    """The name a log attaches the input file ``path`` under: its file name, as :func:`write_log` takes it.
+
+    A file named :data:`TRAJECTORY_ATTACHMENT` (``flightsim run flightsim-trajectory.npy.zst``) is attached as
+    that name with ``.yaml`` added: the log's own attachment has its name, and the reader tells them apart by it.
+    """
+    name = path.name
+    return f"{name}.yaml" if name == TRAJECTORY_ATTACHMENT else name
+
+
 def _trajectory_attachment(record: np.ndarray) -> bytes:
     """:data:`TRAJECTORY_ATTACHMENT`'s bytes: ``record`` as a ``.npy`` file, zstd-compressed (its size in the frame).
 

@@ -227,7 +227,7 @@ def _write_in_turn(
     log_path, figure_path = paths
     metadata = run_metadata(scenario, result)
     if log_path is not None:
-        from flightsim_cli.mcap_log import write_log  # noqa: PLC0415 - mcap is only needed when writing logs
+        from flightsim_cli.mcap_log import attachment_name_of, write_log  # noqa: PLC0415 - only logs need mcap
 
         write_log(
             log_path,
@@ -236,7 +236,7 @@ def _write_in_turn(
             origin_longitude_deg=scenario.origin.longitude_deg,
             origin_altitude_m=scenario.origin.altitude_m,
             metadata=metadata,
-            attachment_name=scenario.path.name,
+            attachment_name=attachment_name_of(scenario.path),
             attachment_text=scenario.text,
         )
         written.append(log_path)

@@ -40,7 +40,15 @@ from flightsim_cli.core.simulation import simulate
 from flightsim_cli.core.trajectory import COLUMN_NAMES, COLUMNS, Event, Trajectory
 from flightsim_cli.core.vehicle import Aircraft, InitialState, World
 from flightsim_cli.mcap_log import STATE_TOPIC, TRAJECTORY_ATTACHMENT, LogError, LoggedFlight, read_log, write_log
-from tests.conftest import flat_trajectory, foxglove_check, foxglove_decode, write_trajectory_log
+from tests.conftest import (
+    MINIMAL_SCENARIO,
+    describe,
+    flat_trajectory,
+    foxglove_check,
+    foxglove_decode,
+    invoke,
+    write_trajectory_log,
+)
 
 ORIGIN = {"origin_latitude_deg": 64.0, "origin_longitude_deg": -21.9, "origin_altitude_m": 30.0}
 SCENARIO_NAME = "manoeuvres.yaml"
@@ -471,6 +479,17 @@ def test_the_trajectory_attachment_name_is_reserved(tmp_path: Path, trajectory: 
     with pytest.raises(ValueError, match="the log's own"):
         _write(tmp_path / "clash.mcap", trajectory, attachment_name=TRAJECTORY_ATTACHMENT)
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_scenario_file_of_the_trajectory_attachments_name_is_attached_with_yaml_added(tmp_path: Path) -> None:
+    # `flightsim run flightsim-trajectory.npy.zst` flew, then write_log refused the name: a traceback, exit 1
+    scenario = tmp_path / TRAJECTORY_ATTACHMENT
+    scenario.write_text(MINIMAL_SCENARIO.replace("duration: 10 s", "duration: 0.1 s"), encoding="utf-8")
+    result = invoke("run", scenario, "-o", tmp_path / "out", "--no-plot", "-q")
+    assert result.exit_code == 0, describe(result)
+    flight = read_log(tmp_path / "out" / "minimal.mcap")
+    assert flight.attachments == {f"{TRAJECTORY_ATTACHMENT}.yaml": scenario.read_bytes()}
+    assert flight.trajectory.time_s[-1] == pytest.approx(0.1)
 
 
 def test_log_without_attachment(tmp_path: Path, trajectory: Trajectory) -> None:

@@ -21,7 +21,7 @@ from flightsim_cli.atomic_files import atomic_output
 from flightsim_cli.core.conversions import DEG_TO_RAD, FT_TO_M, KT_TO_MPS
 from flightsim_cli.core.trajectory import Trajectory
 from flightsim_cli.junit_report import JunitCase, JunitSuite
-from flightsim_cli.mcap_log import write_log
+from flightsim_cli.mcap_log import attachment_name_of, write_log
 from flightsim_cli.output_schemas import FORMATS
 from flightsim_cli.plotting import ErrorMap, difference_figure, error_map_figure, overlay_figure
 from flightsim_cli.units import si_unit
@@ -445,7 +445,7 @@ def write_logs(directory: Path, result: CaseResult) -> list[Path]:
             origin_longitude_deg=case.start.longitude_deg,
             origin_altitude_m=0.0,  # the ground is at sea level; WGS 84 height of sea level taken as 0
             metadata=flight_metadata(result, flight),
-            attachment_name=case.path.name,
+            attachment_name=attachment_name_of(case.path),
             attachment_text=case.text,
         )
         paths.append(path)
