@@ -22,6 +22,7 @@ and the final states (each log's last sample) agree within tolerance.
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -409,21 +410,48 @@ def compare_events(
     return tuple(sorted(found, key=_event_time))
 
 
-def align_events(
-    baseline: Sequence[Event], candidate: Sequence[Event], tolerance: Tolerance
-) -> list[tuple[Event | None, Event | None]]:
+Pair = tuple[Event | None, Event | None]
+
+# Cells of the exact alignment of two event lists (the product of their lengths): each costs about 1.4 us and 40 B
+# in Python, so 250,000 are 0.4 s and 10 MB; 10,000 differing events each (a script of 10,000 commands) took 2 min
+# and 3.9 GB, past any --max-memory, before events were aligned in time order beyond this.
+MAX_ALIGNED_CELLS = 250_000
+
+
+def align_events(baseline: Sequence[Event], candidate: Sequence[Event], tolerance: Tolerance) -> list[Pair]:
     """Pairs of events (of one kind) matched in order, None for an event without a match in the other log.
 
     The alignment with the fewest differences (an edit distance: an event missing, extra or at a time more
-    beyond ``tolerance`` (s) counts one), preferring to pair events over leaving them unmatched.
+    beyond ``tolerance`` (s) counts one), preferring to pair events over leaving them unmatched. Its cost is the
+    product of the two counts: beyond :data:`MAX_ALIGNED_CELLS`, the events that agree at the start and at the end
+    are paired first (an alignment with the fewest differences pairs them), and what is left between them, if it
+    is still beyond, is paired in time order (:func:`_aligned_in_order`).
     """
+    n, m = len(baseline), len(candidate)
+    if n * m <= MAX_ALIGNED_CELLS:
+        return _fewest_differences(baseline, candidate, tolerance)
+    start = 0
+    while start < min(n, m) and times_agree(baseline[start].time_s, candidate[start].time_s, tolerance):
+        start += 1
+    end = 0
+    while end < min(n, m) - start and times_agree(baseline[-1 - end].time_s, candidate[-1 - end].time_s, tolerance):
+        end += 1
+    ours, theirs = baseline[start : n - end], candidate[start : m - end]
+    align = _fewest_differences if len(ours) * len(theirs) <= MAX_ALIGNED_CELLS else _aligned_in_order
+    head = zip(baseline[:start], candidate[:start], strict=True)
+    tail = zip(baseline[n - end :], candidate[m - end :], strict=True)
+    return [*head, *align(ours, theirs, tolerance), *tail]
+
+
+def _fewest_differences(baseline: Sequence[Event], candidate: Sequence[Event], tolerance: Tolerance) -> list[Pair]:
+    """:func:`align_events` by the edit distance, over every pair of the two lists (their product of steps)."""
     n, m = len(baseline), len(candidate)
     cost = [[i + j if i == 0 or j == 0 else 0 for j in range(m + 1)] for i in range(n + 1)]
     for i in range(1, n + 1):
         for j in range(1, m + 1):
             moved = 0 if times_agree(baseline[i - 1].time_s, candidate[j - 1].time_s, tolerance) else 1
             cost[i][j] = min(cost[i - 1][j - 1] + moved, cost[i - 1][j] + 1, cost[i][j - 1] + 1)
-    pairs: list[tuple[Event | None, Event | None]] = []
+    pairs: list[Pair] = []
     i, j = n, m
     while i or j:
         moved = 1
@@ -439,6 +467,30 @@ def align_events(
             pairs.append((None, candidate[j - 1]))
             j -= 1
     return pairs[::-1]
+
+
+def _aligned_in_order(baseline: Sequence[Event], candidate: Sequence[Event], tolerance: Tolerance) -> list[Pair]:
+    """:func:`align_events` in one pass in time order (steps: the sum of the two counts).
+
+    An event pairs with the other log's next one where their times agree; the events between two such pairs are
+    paired in order, as moved, and those left over are unmatched.
+    """
+    pairs: list[Pair] = []
+    ours: list[Event] = []
+    theirs: list[Event] = []
+    i = j = 0
+    while i < len(baseline) and j < len(candidate):
+        if times_agree(baseline[i].time_s, candidate[j].time_s, tolerance):
+            pairs += [*itertools.zip_longest(ours, theirs), (baseline[i], candidate[j])]
+            ours, theirs = [], []
+            i, j = i + 1, j + 1
+        elif baseline[i].time_s < candidate[j].time_s:
+            ours.append(baseline[i])
+            i += 1
+        else:
+            theirs.append(candidate[j])
+            j += 1
+    return pairs + list(itertools.zip_longest([*ours, *baseline[i:]], [*theirs, *candidate[j:]]))
 
 
 def times_agree(baseline_s: float, candidate_s: float, tolerance: Tolerance) -> bool:

@@ -11,6 +11,7 @@ import io
 import json
 import math
 import re
+import tracemalloc
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -354,6 +355,23 @@ def test_an_extra_event_is_one_difference_not_a_shift_of_all() -> None:
     assert compare_events([Event(10.0, "control", "a")], moved, Tolerance(0.0, 0.01)) == (
         EventDifference("control", 10.0, 10.5, "a"),
     )
+
+
+def test_thousands_of_events_that_differ_are_aligned_without_the_product_of_their_counts() -> None:
+    # 2000 control events each, every one moved by 1 s: the edit distance over every pair of them held 4 million
+    # cells (about 150 MB; two logs of a script of 10,000 commands took 2 min and 3.9 GB to compare)
+    baseline = [Event(10.0 * k, "control", f"c{k}") for k in range(2000)]
+    moved = [Event(10.0 * k + 1.0, "control", f"c{k}") for k in range(2000)]
+    extra = [*baseline[:1000], Event(10005.0, "control", "new"), *baseline[1000:]]  # one more, between agreeing ones
+    tracemalloc.start()
+    try:
+        differences = compare_events(baseline, moved, Tolerance(1e-3)), compare_events(baseline, extra, Tolerance(1e-3))
+        peak_bytes = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert differences[0] == tuple(EventDifference("control", 10.0 * k, 10.0 * k + 1.0, f"c{k}") for k in range(2000))
+    assert differences[1] == (EventDifference("control", None, 10005.0, "new"),)
+    assert peak_bytes < 20_000_000
 
 
 def test_ranking_earliest_first_then_cause_before_effect_then_ratio() -> None:
