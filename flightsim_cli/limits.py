@@ -78,6 +78,8 @@ KEPT_FLIGHT_STEP_BYTES = 80  # per step of each flight of a case judged: kept at
 JSBSIM_DT_S = 1.0 / 120.0  # s: JSBSim's default step, which the validation flights keep; ours fly at the same
 INPUT_BASE_BYTES = 256 * 1024  # a scenario file is read only if at most this, plus COMMAND_TEXT_BYTES per command
 COMMAND_TEXT_BYTES = 100  # bytes: a generous line of YAML for a script command
+INPUT_BASE_VALUES = 100_000  # values (scalars, lists, mappings) a YAML file may expand to: 10x the 737 preset's 9330
+COMMAND_VALUES = 20  # more a scenario may hold per script command: a hold of both axes at a time is 13
 
 OPTION_NAMES = {  # the option that changes each limit
     "max_steps": "--max-steps",
@@ -104,6 +106,11 @@ class Limits:
     def max_input_bytes(self) -> float:
         """The largest scenario file that is read at all (bytes): room for ``max_commands`` commands and more."""
         return INPUT_BASE_BYTES + COMMAND_TEXT_BYTES * self.max_commands
+
+    @property
+    def max_input_values(self) -> float:
+        """The most values a scenario file may expand to (aliases counted as copies): room for ``max_commands``."""
+        return INPUT_BASE_VALUES + COMMAND_VALUES * self.max_commands
 
 
 DEFAULT_LIMITS = Limits()

@@ -56,6 +56,7 @@ from flightsim_cli.core.wind import DrydenParameters, DrydenTurbulence, Wind, mi
 from flightsim_cli.file_names import name_problem, shown_name
 from flightsim_cli.limits import (
     DEFAULT_LIMITS,
+    OPTION_NAMES,
     Limits,
     RunEstimate,
     commands_message,
@@ -284,7 +285,8 @@ def load_scenario(
     exist is bad input. ``model``: fly it with this model instead of the file's (``flightsim run --model``).
     """
     _check_file_size(path, work_limits)
-    return scenario_from_document(load_document(path), work_limits, plot=plot, compared=compared, model=model)
+    document = load_document(path, work_limits.max_input_values, OPTION_NAMES["max_commands"])
+    return scenario_from_document(document, work_limits, plot=plot, compared=compared, model=model)
 
 
 def scenario_from_document(

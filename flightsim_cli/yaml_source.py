@@ -24,7 +24,7 @@ import yaml
 
 from flightsim_cli import document_cache
 from flightsim_cli.file_names import one_line
-from flightsim_cli.limits import figures_apart, significant_figures
+from flightsim_cli.limits import INPUT_BASE_VALUES, figures_apart, format_count, significant_figures
 from flightsim_cli.units import Kind, UnitError, describe_value, has_unit, parse_degrees, parse_quantity, si_unit
 
 FieldPath = tuple[str | int, ...]
@@ -34,7 +34,7 @@ T = TypeVar("T")
 # file of nested aliases (a "billion laughs": ten lines that expand to 10^9 values) or of thousands of nested
 # brackets is refused at once with its line instead of taking minutes, gigabytes or Python's stack.
 MAX_ALIASES = 100  # aliases (*name) in one file; SnakeYAML allows 50 for collections by default
-MAX_NODES = 100_000  # values (scalars, lists, mappings) after expanding every alias: 10x the 737 preset's 9330
+MAX_NODES = INPUT_BASE_VALUES  # values (scalars, lists, mappings) after expanding every alias (a scenario: more)
 MAX_DEPTH = 50  # lists and mappings inside each other (the shipped files need 6); SnakeYAML's default is 50
 MAX_FILE_BYTES = 4_000_000  # 40x the largest shipped file (the 737 preset, 0.1 MB), read by pure-Python PyYAML too
 
@@ -132,8 +132,12 @@ def last_line(text: str) -> int:
     return max(1, text.count("\n") + (0 if text.endswith("\n") else 1))
 
 
-def load_document(path: Path) -> Document:
-    """Read and parse ``path``; an unreadable file or bad YAML raises :class:`InputFileError` with the line."""
+def load_document(path: Path, max_values: float = MAX_NODES, values_option: str = "") -> Document:
+    """Read and parse ``path``; an unreadable file or bad YAML raises :class:`InputFileError` with the line.
+
+    ``max_values``: the most values the file may expand to (a scenario's grows with its script's limit,
+    ``values_option``, which the message then names).
+    """
     try:
         text = _read_text(path)
     except FileNotFoundError:
@@ -149,27 +153,29 @@ def load_document(path: Path) -> Document:
     if text is None:
         message = f"is larger than {MAX_FILE_BYTES // 1_000_000} MB, the most flightsim reads from an input file"
         raise InputFileError([ConfigError(str(path), 0, "", message)])
-    return parse_document(path, text)
+    return parse_document(path, text, max_values, values_option)
 
 
-def parse_document(path: Path, text: str) -> Document:
+def parse_document(path: Path, text: str, max_values: float = MAX_NODES, values_option: str = "") -> Document:
     """Parse ``text`` as the YAML of a file at ``path`` (read or not); bad YAML raises :class:`InputFileError`.
 
     A large text parsed before, by any process, is read from :mod:`flightsim_cli.document_cache` instead.
+    ``max_values`` and ``values_option`` as :func:`load_document` takes them.
     """
     kept = document_cache.stored(text)
     if kept is not None:
         return Document(path, text, kept[0], kept[1])
     document = Document(path, text, None)
     stand_ins = StandIns.of(text)
+    limit = _ValueLimit(max_values, values_option)
     try:
         try:
-            _compose_into(document, _fast_loader(stand_ins))
+            _compose_into(document, _fast_loader(stand_ins, limit))
         except _LimitExceeded:  # counted by the same composer whichever parser's events it counts
             raise
         except yaml.YAMLError:  # reported as PyYAML's own parser reports it: the same words and lines as ever
             document = Document(path, text, None)
-            _compose_into(document, _BoundedLoader(stand_ins))
+            _compose_into(document, _BoundedLoader(stand_ins, limit))
     except _LimitExceeded as error:
         raise InputFileError([ConfigError(str(path), document.mark_line(error.mark), "", error.message)]) from None
     except yaml.MarkedYAMLError as error:
@@ -267,6 +273,20 @@ class _LimitExceeded(yaml.YAMLError):
 _COLLECTION_STARTS = (yaml.SequenceStartEvent, yaml.MappingStartEvent)
 
 
+@dataclass(frozen=True)
+class _ValueLimit:
+    """The most values a file may expand to, and the option that raises it (none: :data:`MAX_NODES`, fixed)."""
+
+    values: float
+    option: str = ""
+
+    def message(self) -> str:
+        """``the file expands to more than 100000 values (...)``, naming the option where there is one."""
+        shown = f"{self.values:.0f}" if not self.option else format_count(self.values)
+        raised = f"; the limit grows with {self.option}" if self.option else ""
+        return f"the file expands to more than {shown} values (an alias counts as a copy of what it names{raised})"
+
+
 class _BoundedComposer(yaml.composer.Composer):
     """PyYAML's composer, counting as it composes: aliases, values after expansion, and depth.
 
@@ -276,9 +296,10 @@ class _BoundedComposer(yaml.composer.Composer):
     of the loader it is part of (:class:`_BoundedLoader` or :class:`_BoundedCLoader`).
     """
 
-    def __init__(self, stand_ins: StandIns) -> None:
+    def __init__(self, stand_ins: StandIns, limit: _ValueLimit) -> None:
         yaml.composer.Composer.__init__(self)
         self.stand_ins = stand_ins  # of the text parsed, for :func:`_scalar` to give back what they stand for
+        self.limit = limit
         self.aliases = 0
         self.nodes = 0
         self.depth = 0
@@ -321,10 +342,8 @@ class _BoundedComposer(yaml.composer.Composer):
     def _count(self, size: int, height: int, mark: yaml.Mark) -> None:
         """Add ``size`` values at ``height`` levels below the current depth; raise beyond a limit."""
         self.nodes += size
-        if self.nodes > MAX_NODES:
-            raise _LimitExceeded(
-                mark, f"the file expands to more than {MAX_NODES} values (an alias counts as a copy of what it names)"
-            )
+        if self.nodes > self.limit.values:
+            raise _LimitExceeded(mark, self.limit.message())
         if self.depth + height > MAX_DEPTH:
             raise _LimitExceeded(mark, f"lists and mappings nested more than {MAX_DEPTH} deep")
 
@@ -332,9 +351,9 @@ class _BoundedComposer(yaml.composer.Composer):
 class _BoundedLoader(_BoundedComposer, yaml.SafeLoader):
     """PyYAML's safe loader, all in Python, within the limits: what reports a file that is not valid YAML."""
 
-    def __init__(self, stand_ins: StandIns) -> None:
+    def __init__(self, stand_ins: StandIns, limit: _ValueLimit) -> None:
         yaml.SafeLoader.__init__(self, stand_ins.text)
-        _BoundedComposer.__init__(self, stand_ins)
+        _BoundedComposer.__init__(self, stand_ins, limit)
 
 
 try:
@@ -350,21 +369,21 @@ else:
         tags of plain scalars and constructing the values are PyYAML's Python code, as in :class:`_BoundedLoader`.
         """
 
-        def __init__(self, stand_ins: StandIns) -> None:
+        def __init__(self, stand_ins: StandIns, limit: _ValueLimit) -> None:
             CParser.__init__(self, stand_ins.text)
             yaml.constructor.SafeConstructor.__init__(self)
             yaml.resolver.Resolver.__init__(self)
-            _BoundedComposer.__init__(self, stand_ins)
+            _BoundedComposer.__init__(self, stand_ins, limit)
 
 
-def _fast_loader(stand_ins: StandIns) -> _BoundedLoader | _BoundedCLoader:
+def _fast_loader(stand_ins: StandIns, limit: _ValueLimit) -> _BoundedLoader | _BoundedCLoader:
     """The loader over libyaml's parser where PyYAML has it, else the pure-Python one.
 
     A file beyond a limit is refused at once (the composer and its counts are the same); any other error
     libyaml finds :func:`load_document` reads again with :class:`_BoundedLoader`, so that every message keeps
     PyYAML's words and lines.
     """
-    return _BoundedLoader(stand_ins) if _BoundedCLoader is None else _BoundedCLoader(stand_ins)
+    return _BoundedLoader(stand_ins, limit) if _BoundedCLoader is None else _BoundedCLoader(stand_ins, limit)
 
 
 _COLLECTION_TAGS = ("tag:yaml.org,2002:map", "tag:yaml.org,2002:seq")

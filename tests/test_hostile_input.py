@@ -18,13 +18,15 @@ from pathlib import Path
 
 import pytest
 
+from flightsim_cli.limits import DEFAULT_LIMITS, format_count
 from flightsim_cli.quantity_syntax import MAX_QUANTITY_CHARS
 from flightsim_cli.runner import simulate_scenario
 from flightsim_cli.scenario import load_scenario
-from flightsim_cli.yaml_source import MAX_ALIASES, MAX_DEPTH, MAX_FILE_BYTES, MAX_NODES
+from flightsim_cli.yaml_source import MAX_ALIASES, MAX_DEPTH, MAX_FILE_BYTES
 from tests.conftest import MINIMAL_SCENARIO, REPO, SCENARIOS, describe, invoke
 
 WriteScenario = Callable[..., Path]
+SCENARIO_VALUES = format_count(DEFAULT_LIMITS.max_input_values)  # a scenario's limit: MAX_NODES and its script's
 HANG_BOUND_S = 120  # a subprocess still running after this is a hang: far above the fraction of a second it takes
 
 
@@ -53,9 +55,9 @@ def deep_alias(depth: int) -> str:
 
 # (what, YAML text, what the message says, its line)
 BAD_YAML: list[tuple[str, str, str, int]] = [
-    ("billion laughs", billion_laughs(), f"expands to more than {MAX_NODES} values", 18),
+    ("billion laughs", billion_laughs(), f"expands to more than {SCENARIO_VALUES} values", 18),
     ("billion laughs, wide", billion_laughs(levels=4, width=60), f"more than {MAX_ALIASES} aliases", 15),
-    ("laughs in mappings", mapping_laughs(), f"expands to more than {MAX_NODES} values", 21),
+    ("laughs in mappings", mapping_laughs(), f"expands to more than {SCENARIO_VALUES} values", 22),
     ("many aliases of a scalar", MINIMAL_SCENARIO + "a: &a 1\nb: [" + "*a, " * 200 + "1]\n", "aliases", 14),
     ("recursive list", MINIMAL_SCENARIO + "loop: &l [1, *l]\n", "*l is inside the node it names", 13),
     ("recursive mapping", MINIMAL_SCENARIO + "loop: &l {a: {b: *l}}\n", "*l is inside the node it names", 13),
@@ -81,8 +83,9 @@ BAD_YAML: list[tuple[str, str, str, int]] = [
     ("an alias nests a deep node deeper", deep_alias(30), f"nested more than {MAX_DEPTH}", 14),
     (
         "more values than the limit, without aliases",
-        MINIMAL_SCENARIO + "x: [" + "0," * MAX_NODES + "0]\n",
-        f"expands to more than {MAX_NODES} values",
+        MINIMAL_SCENARIO + "x: [" + "0," * int(DEFAULT_LIMITS.max_input_values) + "0]\n",
+        f"expands to more than {SCENARIO_VALUES} values (an alias counts as a copy of what it names; the limit grows "
+        "with --max-commands)",
         13,
     ),
     ("an integer of 5000 digits", MINIMAL_SCENARIO + "x: 1" + "0" * 5000 + "\n", "more than 4300 digits", 13),

@@ -424,6 +424,26 @@ def test_a_moderately_large_script_runs_with_its_option(write_scenario: WriteSce
     assert (tmp_path / "out" / "minimal.mcap").is_file()
 
 
+HELD_SCRIPT = "controls:\n  script:\n" + "".join(
+    f"    - {{at: {k / 1000:g} s, hold: {{pitch: {{altitude: 1000 m}}, bank: 0 deg}}}}\n" for k in range(10_000)
+)
+
+
+@pytest.mark.parametrize(
+    ("extra", "options"),
+    [(HELD_SCRIPT, ()), (script(20_001), ("--max-commands", "20001"))],
+    ids=["10,000 holds", "20,001 pitch rates, limit raised"],
+)
+def test_a_script_within_its_limit_is_within_the_values_a_file_may_hold(
+    write_scenario: WriteScenario, extra: str, options: tuple[str, ...]
+) -> None:
+    # Each of the 10,000 holds is 11 values of YAML: the script passed the 100,000 values any file may hold, and was
+    # refused whatever --max-commands said, as if it held aliases ('an alias counts as a copy of what it names')
+    result = invoke("check", write_scenario(scenario("30 s", extra=extra)), *options)
+    assert result.exit_code == 0, describe(result)
+    assert f"30 s at dt 0.01 s, {extra.count('at:')} script commands" in result.stdout
+
+
 def test_a_grid_runs_within_a_raised_limit_only(tmp_path: Path) -> None:
     path = case_file(tmp_path, {})  # the 20 shipped cases, refused when the limit is 10; not flown here
     result = invoke("validate", path, "--max-cases", "10")
