@@ -274,7 +274,7 @@ def non_negative_tolerance(number: float, given: object, unit: str) -> float:
     if number < 0.0:
         shown = repr(given) if isinstance(given, str) and not _is_number(given) else f"{number:g}{unit}"
         raise UnitError(f"a tolerance must not be negative, got {shown}")
-    return number
+    return number + 0.0  # -0 is 0: it was shown as '-0' in the table, the messages and the JSON
 
 
 def _named(given: object, number: float) -> object:

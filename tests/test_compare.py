@@ -1010,6 +1010,15 @@ def test_tolerance_values_and_units() -> None:
     assert [f.name for f in FIELDS][:3] == ["east_m", "north_m", "altitude_m"]
 
 
+def test_a_tolerance_of_minus_zero_is_zero(tmp_path: Path, shipped_logs: dict[str, Path]) -> None:
+    result, report = compare_json(tmp_path, shipped_logs["climb"], shipped_logs["climb"], "-t", "altitude_m=-0,-0")
+    assert result.exit_code == 0, describe(result)
+    altitude = next(f for f in report["fields"] if f["field"] == "altitude_m")
+    assert [math.copysign(1.0, altitude[key]) for key in ("abs_tolerance", "rel_tolerance")] == [1.0, 1.0]
+    row = next(line for line in result.stdout.splitlines() if line.startswith("altitude_m "))
+    assert "-0" not in row, row  # it read 'abs tol -0, rel tol -0'
+
+
 @pytest.mark.parametrize(
     ("option", "message"),
     [
