@@ -603,7 +603,8 @@ def read_log(path: Path, *, logged: bool = False) -> LoggedFlight:
     The trajectory comes from the :data:`TRAJECTORY_ATTACHMENT` (the state messages are not decoded), the
     events from ``/events``. The file's summary and indexes are used when present (else it is read as a
     stream). Chunk, summary and data-section CRCs are checked. Every failure is a :class:`LogError` naming
-    the file: missing or unreadable, not an MCAP file, truncated or corrupt, no ``/aircraft/state`` channel,
+    the file: missing or unreadable, not an MCAP file, truncated or corrupt, no ``/aircraft/state`` channel or no
+    ``flightsim`` metadata (another tool's log),
     an older log format, a trajectory attachment that is damaged or lacks one of the columns of
     :data:`COLUMNS`, or an event message that is not JSON.
     """
@@ -622,6 +623,12 @@ def read_log(path: Path, *, logged: bool = False) -> LoggedFlight:
     stored = attachments.pop(TRAJECTORY_ATTACHMENT, None)
     log_format = contents.metadata.get(METADATA_NAME, {}).get("log_format")
     if stored is None or stored[0] != TRAJECTORY_MEDIA_TYPE:
+        if METADATA_NAME not in contents.metadata:  # every flightsim log has held it, of any format
+            raise LogError(
+                path,
+                f"no {METADATA_NAME} metadata and no {TRAJECTORY_ATTACHMENT} attachment: not a flightsim log "
+                f"(another tool's {STATE_TOPIC}?)",
+            )
         if log_format != LOG_FORMAT:
             raise LogError(
                 path,

@@ -688,6 +688,17 @@ def _log_without_state(path: Path) -> Path:
     return path
 
 
+def _log_of_another_tool(path: Path) -> Path:
+    """An MCAP log of another tool that has a channel /aircraft/state: no flightsim metadata, no attachment."""
+    with path.open("wb") as stream:
+        writer = Writer(stream)
+        writer.start("other-tool", "")
+        channel = writer.register_channel(STATE_TOPIC, "json", writer.register_schema("x", "jsonschema", b"{}"))
+        writer.add_message(channel, log_time=0, data=b'{"a": 1}', publish_time=0)
+        writer.finish()
+    return path
+
+
 def _log_of_format_1(path: Path) -> Path:
     """A log as flightsim wrote it before format 2: JSON state messages, no trajectory attachment."""
     with path.open("wb") as stream:
@@ -748,6 +759,12 @@ BROKEN_LOGS: dict[str, tuple[Callable[[Path, Path], Path], str]] = {
     ),
     "flipped-summary": (lambda tmp, log: _flip_byte(log, tmp / "s.mcap", 0.995), "corrupt MCAP file: the summary"),
     "no-state": (lambda tmp, _log: _log_without_state(tmp / "other.mcap"), "no /aircraft/state channel"),
+    # it read "written in the log format 'of an early flightsim'": every flightsim log has its metadata record
+    "another-tool": (
+        lambda tmp, _log: _log_of_another_tool(tmp / "other-tool.mcap"),
+        "no flightsim metadata and no flightsim-trajectory.npy.zst attachment: not a flightsim log (another tool's "
+        "/aircraft/state?)",
+    ),
     "format-1": (
         lambda tmp, _log: _log_of_format_1(tmp / "old.mcap"),
         "written in the log format 'flightsim-mcap 1', which this flightsim ('flightsim-mcap 2') does not read: "
