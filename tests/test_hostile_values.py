@@ -87,6 +87,27 @@ def test_a_wind_of_1e155_gives_a_finite_speed_not_an_overflow(tmp_path: Path) ->
     assert trajectory["speed_mps"] == pytest.approx(np.hypot(ground, trajectory["velocity_up_mps"]), rel=1e-15)
 
 
+@pytest.mark.parametrize(("duration", "refused"), [("9.2e9 s", False), ("1e10 s", True), ("400 year", True)])
+def test_a_run_longer_than_a_log_can_stamp_is_refused_before_it_flies(
+    tmp_path: Path, duration: str, refused: bool
+) -> None:
+    # MCAP stamps times in int64 nanoseconds (292 years): 1e10 s in 10 steps flew, then its log was a traceback
+    drifting = "world: {gravity: 0, density: 1e-300 kg/m^3}\n"  # 10 steps of a flight that stays finite
+    text = MINIMAL_SCENARIO.replace("duration: 10 s", f"duration: {duration}").replace(
+        "speed: 50 m/s", "speed: 1e-9 m/s"
+    )
+    path = tmp_path / "long.yaml"
+    path.write_text(text.replace("dt: 0.01 s", "dt: 9.2e8 s") + drifting, encoding="utf-8")
+    result = quietly("run", path, "-o", tmp_path / "out", "-q", "--no-plot")
+    if refused:
+        assert result.exit_code == 2, describe(result)
+        assert result.stderr.startswith(f"{path}:2: duration: must be at most 9.2e+09 s, got '{duration}'")
+        assert not (tmp_path / "out").exists()
+    else:
+        assert result.exit_code == 0, describe(result)
+        assert read_log(tmp_path / "out" / "minimal.mcap").trajectory.time_s[-1] == 9.2e9
+
+
 @pytest.mark.parametrize(("values", "degenerate"), [([1e17, 1e17, 1e17], True), ([1e140], True), ([0.0, 1.0], False)])
 def test_a_histogram_of_values_too_close_for_its_bins_gets_a_range_that_holds_them(
     values: list[float], degenerate: bool
