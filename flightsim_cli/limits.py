@@ -78,6 +78,7 @@ KEPT_FLIGHT_STEP_BYTES = 80  # per step of each flight of a case judged: kept at
 JSBSIM_DT_S = 1.0 / 120.0  # s: JSBSim's default step, which the validation flights keep; ours fly at the same
 INPUT_BASE_BYTES = 256 * 1024  # a scenario file is read only if at most this, plus COMMAND_TEXT_BYTES per command
 COMMAND_TEXT_BYTES = 100  # bytes: a generous line of YAML for a script command
+MAX_LOGGED_DURATION_S = 9.2e9  # s: a log stamps its times in int64 nanoseconds, 2^63 ns = 9.22e9 s (292 years)
 INPUT_BASE_VALUES = 100_000  # values (scalars, lists, mappings) a YAML file may expand to: 10x the 737 preset's 9330
 COMMAND_VALUES = 20  # more a scenario may hold per script command: a hold of both axes at a time is 13
 

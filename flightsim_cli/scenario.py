@@ -56,6 +56,7 @@ from flightsim_cli.core.wind import DrydenParameters, DrydenTurbulence, Wind, mi
 from flightsim_cli.file_names import name_problem, shown_name
 from flightsim_cli.limits import (
     DEFAULT_LIMITS,
+    MAX_LOGGED_DURATION_S,
     OPTION_NAMES,
     Limits,
     RunEstimate,
@@ -391,9 +392,18 @@ def _check_file_size(path: Path, limits: Limits) -> None:
 
 
 def _check_steps(root: Section, duration_s: float, dt_s: float, limits: Limits) -> None:
-    """Refuse a run of more integration steps than ``limits`` allow, at ``duration``."""
+    """Refuse a run of more steps than ``limits`` allow, or longer than a log's times reach, at ``duration``.
+
+    A run past :data:`~flightsim_cli.limits.MAX_LOGGED_DURATION_S` in few steps (1e10 s at dt 1e9 s) flew to its end
+    and then failed writing its log.
+    """
     if math.isfinite(duration_s) and math.isfinite(dt_s) and duration_s > 0.0 and dt_s > 0.0:
         message = steps_message(flight_steps(duration_s, dt_s), dt_s, limits)
+        if message is None and duration_s > MAX_LOGGED_DURATION_S:
+            message = (
+                f"the run would last {duration_s:.6g} s, longer than a log's times reach: {MAX_LOGGED_DURATION_S:g} s "
+                "(292 years of nanoseconds in 64 bits)"
+            )
         if message is not None:
             root.error("duration", message)
 

@@ -78,9 +78,6 @@ KEYS = ("W", "S", "A", "D")
 PAPER_AERO = "paper; point-mass with aerodynamics: fixed"
 POLAR = "point-mass"
 OUR_MODELS = "paper, point-mass; model jsbsim takes JSBSim's own"
-# s: the longest run: MCAP stamps a log's times in int64 nanoseconds, 2^63 ns = 9.22e9 s (292 years); a run past
-# it (duration 1e10 s at dt 1000 s, within --max-steps) flew to its end and then failed with a traceback
-MAX_DURATION_S = 9.2e9
 
 TOP = _specs(
     FieldSpec(
@@ -90,15 +87,7 @@ TOP = _specs(
         "without .yaml)",
     ),
     FieldSpec("description", "string", "free text, shown in the summary and the log", ""),
-    FieldSpec(
-        "duration",
-        "time",
-        "simulated time to run (at most 292 years: a log's times are nanoseconds in 64 bits)",
-        required=True,
-        exclusive_minimum=0.0,
-        maximum=MAX_DURATION_S,
-        example="2 min",
-    ),
+    FieldSpec("duration", "time", "simulated time to run", required=True, exclusive_minimum=0.0, example="2 min"),
     FieldSpec("dt", "time", "integration step", 0.01, exclusive_minimum=0.0, example="0.01 s"),
     FieldSpec("integrator", "choice", "fixed-step integrator", "rk4", choices=INTEGRATOR_NAMES),
     FieldSpec("model", "mapping", "the flight model and its options (or just its name)", "paper"),

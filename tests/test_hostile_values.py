@@ -101,7 +101,10 @@ def test_a_run_longer_than_a_log_can_stamp_is_refused_before_it_flies(
     result = quietly("run", path, "-o", tmp_path / "out", "-q", "--no-plot")
     if refused:
         assert result.exit_code == 2, describe(result)
-        assert result.stderr.startswith(f"{path}:2: duration: must be at most 9.2e+09 s, got '{duration}'")
+        assert result.stderr.startswith(f"{path}:2: duration: the run would last "), result.stderr
+        assert result.stderr.endswith(
+            " s, longer than a log's times reach: 9.2e+09 s (292 years of nanoseconds in 64 bits)\n"
+        )
         assert not (tmp_path / "out").exists()
     else:
         assert result.exit_code == 0, describe(result)

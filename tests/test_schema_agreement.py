@@ -171,9 +171,7 @@ CASES = [
     case("duration missing", "paper", "duration", DELETE, False),
     case("duration in minutes", "paper", "duration", "0.5 min", True),
     case("duration of a mass", "paper", "duration", "10 kg", False),
-    case("duration infinite", "paper", "duration", math.inf, False),  # beyond the maximum, as .inf is to JSON
-    case("duration past what a log stamps", "paper", "duration", 1e10, False),
-    case("duration '1e10 s'", "paper", "duration", "1e10 s", False, "string bound"),
+    case("duration infinite", "paper", "duration", math.inf, False, "non-finite"),
     case("dt 0", "paper", "dt", 0, False),
     case("dt '0 s'", "paper", "dt", "0 s", False),
     case("dt '0.0e5 s'", "paper", "dt", "0.0e5 s", False),
