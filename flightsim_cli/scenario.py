@@ -745,7 +745,7 @@ def _read_aircraft(
         return unknown
 
     def get(key: str) -> float:
-        owner = preset if preset is not None and key not in section.data and key in preset.data else section
+        owner = preset if preset is not None and not section.has(key) and key in preset.data else section
         if key in OUR_MODEL_FIELDS and not owner.has(key):  # model jsbsim: JSBSim's own (NaN: not ours to give)
             if model_name != "jsbsim":
                 owner.error(key, "is required")
@@ -766,8 +766,9 @@ def _read_aircraft(
             POLAR_FIELDS[:3] + POLAR_FIELDS[4:], "the point-mass model (or model.aerodynamics: fixed)"
         )
     name = section.data.get("name") or (preset.data.get("name") or preset.document.path.stem if preset else "aircraft")
-    jsbsim_owner = preset if preset is not None and "jsbsim" not in section.data else section
-    engine_owner = preset if preset is not None and "engine" not in section.data else section
+    # a field null in the scenario is not given (README: Editor schema), so the preset's is taken
+    jsbsim_owner = preset if preset is not None and not section.has("jsbsim") else section
+    engine_owner = preset if preset is not None and not section.has("engine") else section
     aircraft = Aircraft(
         name=str(name),
         mass_kg=get("mass"),

@@ -66,6 +66,19 @@ def test_every_shipped_preset_loads_with_its_engine(preset: str, tmp_path: Path)
     assert aircraft.frontal_area_m2 == aircraft.wing_area_m2  # C_D referred to S
 
 
+def test_a_field_null_in_an_override_is_the_presets(tmp_path: Path) -> None:
+    # null is "not given" (README: Editor schema, which accepts it): it read 'aircraft.mass: is required', and
+    # 'engine: null' dropped the preset's engine ('initial.throttle: needs an aircraft with an engine')
+    scenario = tmp_path / "s.yaml"
+    scenario.write_text(
+        "duration: 1 s\nmodel: point-mass\naircraft: {preset: c172p, mass: null, engine: null, jsbsim: null, "
+        "lift_slope: null}\ninitial: {altitude: 1000 m, speed: 50 m/s, throttle: 0.5}\n",
+        encoding="utf-8",
+    )
+    loaded = load_scenario(scenario)
+    assert (loaded.aircraft, loaded.jsbsim_aircraft) == load_aircraft_preset(SCENARIOS / "aircraft" / "c172p.yaml")
+
+
 @pytest.mark.parametrize("preset", PRESETS)
 def test_every_shipped_preset_loads_by_its_path(preset: str) -> None:
     """``flightsim validate`` reads a preset by its path (load_aircraft_preset), not by a name looked up."""
