@@ -88,7 +88,7 @@ def remember(key: FactorKey, factor: Factor) -> None:
     """
     factors = stored_factors()
     path = cache_file()
-    if path is None or len(factors) >= MAX_ENTRIES:
+    if path is None or len(factors) >= MAX_ENTRIES or not _keepable(factor):
         return
     factors[key] = factor
     entries = [[[list(part) for part in units], unit, _written(value)] for (units, unit), value in factors.items()]
@@ -100,6 +100,15 @@ def remember(key: FactorKey, factor: Factor) -> None:
     except OSError:  # a cache folder that cannot be written: pint is asked in every process
         with contextlib.suppress(OSError):
             temporary.unlink(missing_ok=True)
+
+
+def _keepable(factor: Factor) -> bool:
+    """Whether ``factor`` is one :func:`_factor` reads back: None, or positive and finite.
+
+    pint's product of large powers can overflow or underflow (``m (((m/pc)^4)^4)^4`` is 0); kept, it would make
+    every later read of the file ignore it whole.
+    """
+    return factor is None or (math.isfinite(factor) and factor > 0.0)
 
 
 def _written(factor: Factor) -> str | None:
@@ -118,8 +127,8 @@ def _factor(written: object) -> Factor:
     if not isinstance(written, str):
         raise TypeError("not a cache entry")
     factor = float.fromhex(written)
-    if not (math.isfinite(factor) and factor > 0.0):
-        raise TypeError("not a factor pint gives")
+    if not _keepable(factor):
+        raise TypeError("not a factor that is kept")
     return factor
 
 

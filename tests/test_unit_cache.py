@@ -174,6 +174,16 @@ def test_a_damaged_file_is_ignored_and_written_again(cache_file: Path, content: 
     assert json.loads(cache_file.read_text(encoding="utf-8")) == [[[["ft", 1]], "meter", factor.hex()]]
 
 
+def test_a_factor_that_underflows_is_not_kept(cache_file: Path) -> None:
+    # pint's factor of m (((m/pc)^4)^4)^4 to metres underflows to 0: kept, it made every later read ignore the file
+    assert parse_quantity("1 m (((m/pc)^4)^4)^4", "length") == 0.0
+    assert parse_quantity("10 ft", "length") == pytest.approx(3.048, rel=1e-15)
+    kept = json.loads(cache_file.read_text(encoding="utf-8"))
+    assert [units for units, _, _ in kept] == [[["ft", 1]]]
+    clear_memory()
+    assert len(unit_cache.stored_factors()) == 1  # the file is read
+
+
 def test_a_file_larger_than_its_limit_is_ignored(cache_file: Path) -> None:
     cache_file.parent.mkdir()
     entries = [[[[f"unit{i}", 1]], "meter", "0x1.0p-1"] for i in range(unit_cache.MAX_ENTRIES + 1)]
