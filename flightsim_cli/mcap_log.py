@@ -303,6 +303,16 @@ def log_origin(path: Path, metadata: Mapping[str, Mapping[str, str]]) -> tuple[f
     return latitude_deg, longitude_deg, altitude_m
 
 
+def attachment_name_of(path: Path) -> str:
+    """The name a log attaches the input file ``path`` under: its file name, as :func:`write_log` takes it.
+
+    A file named :data:`TRAJECTORY_ATTACHMENT` (``flightsim run flightsim-trajectory.npy.zst``) is attached as
+    that name with ``.yaml`` added: the log's own attachment has its name, and the reader tells them apart by it.
+    """
+    name = path.name
+    return f"{name}.yaml" if name == TRAJECTORY_ATTACHMENT else name
+
+
 def _trajectory_attachment(record: np.ndarray) -> bytes:
     """:data:`TRAJECTORY_ATTACHMENT`'s bytes: ``record`` as a ``.npy`` file, zstd-compressed (its size in the frame).
 
@@ -591,7 +601,8 @@ def read_log(path: Path, *, logged: bool = False) -> LoggedFlight:
     The trajectory comes from the :data:`TRAJECTORY_ATTACHMENT` (the state messages are not decoded), the
     events from ``/events``. The file's summary and indexes are used when present (else it is read as a
     stream). Chunk, summary and data-section CRCs are checked. Every failure is a :class:`LogError` naming
-    the file: missing or unreadable, not an MCAP file, truncated or corrupt, no ``/aircraft/state`` channel,
+    the file: missing or unreadable, not an MCAP file, truncated or corrupt, no ``/aircraft/state`` channel or no
+    ``flightsim`` metadata (another tool's log),
     an older log format, a trajectory attachment that is damaged or lacks one of the columns of
     :data:`COLUMNS`, or an event message that is not JSON.
     """
@@ -610,6 +621,12 @@ def read_log(path: Path, *, logged: bool = False) -> LoggedFlight:
     stored = attachments.pop(TRAJECTORY_ATTACHMENT, None)
     log_format = contents.metadata.get(METADATA_NAME, {}).get("log_format")
     if stored is None or stored[0] != TRAJECTORY_MEDIA_TYPE:
+        if METADATA_NAME not in contents.metadata:  # every flightsim log has held it, of any format
+            raise LogError(
+                path,
+                f"no {METADATA_NAME} metadata and no {TRAJECTORY_ATTACHMENT} attachment: not a flightsim log "
+                f"(another tool's {STATE_TOPIC}?)",
+            )
         if log_format != LOG_FORMAT:
             raise LogError(
                 path,

@@ -56,6 +56,8 @@ from flightsim_cli.core.wind import DrydenParameters, DrydenTurbulence, Wind, mi
 from flightsim_cli.file_names import name_problem, shown_name
 from flightsim_cli.limits import (
     DEFAULT_LIMITS,
+    MAX_LOGGED_DURATION_S,
+    OPTION_NAMES,
     Limits,
     RunEstimate,
     commands_message,
@@ -284,7 +286,8 @@ def load_scenario(
     exist is bad input. ``model``: fly it with this model instead of the file's (``flightsim run --model``).
     """
     _check_file_size(path, work_limits)
-    return scenario_from_document(load_document(path), work_limits, plot=plot, compared=compared, model=model)
+    document = load_document(path, work_limits.max_input_values, OPTION_NAMES["max_commands"])
+    return scenario_from_document(document, work_limits, plot=plot, compared=compared, model=model)
 
 
 def scenario_from_document(
@@ -389,9 +392,18 @@ def _check_file_size(path: Path, limits: Limits) -> None:
 
 
 def _check_steps(root: Section, duration_s: float, dt_s: float, limits: Limits) -> None:
-    """Refuse a run of more integration steps than ``limits`` allow, at ``duration``."""
+    """Refuse a run of more steps than ``limits`` allow, or longer than a log's times reach, at ``duration``.
+
+    A run past :data:`~flightsim_cli.limits.MAX_LOGGED_DURATION_S` in few steps (1e10 s at dt 1e9 s) flew to its end
+    and then failed writing its log.
+    """
     if math.isfinite(duration_s) and math.isfinite(dt_s) and duration_s > 0.0 and dt_s > 0.0:
         message = steps_message(flight_steps(duration_s, dt_s), dt_s, limits)
+        if message is None and duration_s > MAX_LOGGED_DURATION_S:
+            message = (
+                f"the run would last {duration_s:.6g} s, longer than a log's times reach: {MAX_LOGGED_DURATION_S:g} s "
+                "(292 years of nanoseconds in 64 bits)"
+            )
         if message is not None:
             root.error("duration", message)
 
@@ -733,7 +745,7 @@ def _read_aircraft(
         return unknown
 
     def get(key: str) -> float:
-        owner = preset if preset is not None and key not in section.data and key in preset.data else section
+        owner = preset if preset is not None and not section.has(key) and key in preset.data else section
         if key in OUR_MODEL_FIELDS and not owner.has(key):  # model jsbsim: JSBSim's own (NaN: not ours to give)
             if model_name != "jsbsim":
                 owner.error(key, "is required")
@@ -754,8 +766,9 @@ def _read_aircraft(
             POLAR_FIELDS[:3] + POLAR_FIELDS[4:], "the point-mass model (or model.aerodynamics: fixed)"
         )
     name = section.data.get("name") or (preset.data.get("name") or preset.document.path.stem if preset else "aircraft")
-    jsbsim_owner = preset if preset is not None and "jsbsim" not in section.data else section
-    engine_owner = preset if preset is not None and "engine" not in section.data else section
+    # a field null in the scenario is not given (README: Editor schema), so the preset's is taken
+    jsbsim_owner = preset if preset is not None and not section.has("jsbsim") else section
+    engine_owner = preset if preset is not None and not section.has("engine") else section
     aircraft = Aircraft(
         name=str(name),
         mass_kg=get("mass"),

@@ -40,7 +40,15 @@ from flightsim_cli.core.simulation import simulate
 from flightsim_cli.core.trajectory import COLUMN_NAMES, COLUMNS, Event, Trajectory
 from flightsim_cli.core.vehicle import Aircraft, InitialState, World
 from flightsim_cli.mcap_log import STATE_TOPIC, TRAJECTORY_ATTACHMENT, LogError, LoggedFlight, read_log, write_log
-from tests.conftest import flat_trajectory, foxglove_check, foxglove_decode, write_trajectory_log
+from tests.conftest import (
+    MINIMAL_SCENARIO,
+    describe,
+    flat_trajectory,
+    foxglove_check,
+    foxglove_decode,
+    invoke,
+    write_trajectory_log,
+)
 
 ORIGIN = {"origin_latitude_deg": 64.0, "origin_longitude_deg": -21.9, "origin_altitude_m": 30.0}
 SCENARIO_NAME = "manoeuvres.yaml"
@@ -473,6 +481,17 @@ def test_the_trajectory_attachment_name_is_reserved(tmp_path: Path, trajectory: 
     assert list(tmp_path.iterdir()) == []
 
 
+def test_a_scenario_file_of_the_trajectory_attachments_name_is_attached_with_yaml_added(tmp_path: Path) -> None:
+    # `flightsim run flightsim-trajectory.npy.zst` flew, then write_log refused the name: a traceback, exit 1
+    scenario = tmp_path / TRAJECTORY_ATTACHMENT
+    scenario.write_text(MINIMAL_SCENARIO.replace("duration: 10 s", "duration: 0.1 s"), encoding="utf-8")
+    result = invoke("run", scenario, "-o", tmp_path / "out", "--no-plot", "-q")
+    assert result.exit_code == 0, describe(result)
+    flight = read_log(tmp_path / "out" / "minimal.mcap")
+    assert flight.attachments == {f"{TRAJECTORY_ATTACHMENT}.yaml": scenario.read_bytes()}
+    assert flight.trajectory.time_s[-1] == pytest.approx(0.1)
+
+
 def test_log_without_attachment(tmp_path: Path, trajectory: Trajectory) -> None:
     path = _write(tmp_path / "bare.mcap", trajectory, attachment_name=None, attachment_text=None)
     assert read_log(path).attachments == {}
@@ -669,6 +688,17 @@ def _log_without_state(path: Path) -> Path:
     return path
 
 
+def _log_of_another_tool(path: Path) -> Path:
+    """An MCAP log of another tool that has a channel /aircraft/state: no flightsim metadata, no attachment."""
+    with path.open("wb") as stream:
+        writer = Writer(stream)
+        writer.start("other-tool", "")
+        channel = writer.register_channel(STATE_TOPIC, "json", writer.register_schema("x", "jsonschema", b"{}"))
+        writer.add_message(channel, log_time=0, data=b'{"a": 1}', publish_time=0)
+        writer.finish()
+    return path
+
+
 def _log_of_format_1(path: Path) -> Path:
     """A log as flightsim wrote it before format 2: JSON state messages, no trajectory attachment."""
     with path.open("wb") as stream:
@@ -729,6 +759,12 @@ BROKEN_LOGS: dict[str, tuple[Callable[[Path, Path], Path], str]] = {
     ),
     "flipped-summary": (lambda tmp, log: _flip_byte(log, tmp / "s.mcap", 0.995), "corrupt MCAP file: the summary"),
     "no-state": (lambda tmp, _log: _log_without_state(tmp / "other.mcap"), "no /aircraft/state channel"),
+    # it read "written in the log format 'of an early flightsim'": every flightsim log has its metadata record
+    "another-tool": (
+        lambda tmp, _log: _log_of_another_tool(tmp / "other-tool.mcap"),
+        "no flightsim metadata and no flightsim-trajectory.npy.zst attachment: not a flightsim log (another tool's "
+        "/aircraft/state?)",
+    ),
     "format-1": (
         lambda tmp, _log: _log_of_format_1(tmp / "old.mcap"),
         "written in the log format 'flightsim-mcap 1', which this flightsim ('flightsim-mcap 2') does not read: "

@@ -158,6 +158,11 @@ def test_a_sweep_files_quantity_of_a_later_kind_is_read_without_pint_the_second_
         '[[[["ft", 1]], "meter"]]',
         '[[[["ft", 1]], "meter", 0]]',  # neither a factor nor null
         '[[[["ft", 1]], "meter", true]]',
+        '[[[["ft", 1]], "meter", "0x1.0p+2000"]]',  # beyond a float: every value was refused, not finite
+        '[[[["ft", 1]], "meter", "nan"]]',  # no factor pint gives: not finite, not positive
+        '[[[["ft", 1]], "meter", "inf"]]',
+        '[[[["ft", 1]], "meter", "0x0.0p+0"]]',
+        '[[[["ft", 1]], "meter", "-0x1.0p-1"]]',
         "\udcff",
     ],
 )
@@ -167,6 +172,16 @@ def test_a_damaged_file_is_ignored_and_written_again(cache_file: Path, content: 
     assert parse_quantity("10 ft", "length") == pytest.approx(3.048, rel=1e-15)
     factor = units._pint_factor((("ft", 1),), "meter")
     assert json.loads(cache_file.read_text(encoding="utf-8")) == [[[["ft", 1]], "meter", factor.hex()]]
+
+
+def test_a_factor_that_underflows_is_not_kept(cache_file: Path) -> None:
+    # pint's factor of m (((m/pc)^4)^4)^4 to metres underflows to 0: kept, it made every later read ignore the file
+    assert parse_quantity("1 m (((m/pc)^4)^4)^4", "length") == 0.0
+    assert parse_quantity("10 ft", "length") == pytest.approx(3.048, rel=1e-15)
+    kept = json.loads(cache_file.read_text(encoding="utf-8"))
+    assert [units for units, _, _ in kept] == [[["ft", 1]]]
+    clear_memory()
+    assert len(unit_cache.stored_factors()) == 1  # the file is read
 
 
 def test_a_file_larger_than_its_limit_is_ignored(cache_file: Path) -> None:
