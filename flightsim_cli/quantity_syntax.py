@@ -4,7 +4,7 @@ A quantity string is a number and a unit expression::
 
     quantity := [sign] number [unit]
     unit     := ["/"] product                            "/deg" is 1/deg, as is "1/deg" ('5.7 1/rad')
-    product  := power {("*" | "/" | "·" | nothing) power}   left to right; a space multiplies
+    product  := power {("*" | "/" | "·" | nothing) power}   left to right; a space multiplies (not a number)
     power    := primary [("^" | "**") integer | superscript]
     primary  := name | number | "(" unit ")"
     number   := digits ["." [digits]] | "." digits, then [("e" | "E") [sign] digits]
@@ -181,7 +181,11 @@ class _Parser:
                 other_factor, other_powers = self.power()
                 if token.text == "/":
                     other_factor, other_powers = _power(other_factor, other_powers, -1)
-            elif token.kind in ("name", "number") or token.text == "(":
+            elif token.kind == "number":  # '3000 ft 2' read as 6000 ft
+                raise self.fail(
+                    f"a number after a unit at character {token.position}: write one number, before the unit"
+                )
+            elif token.kind == "name" or token.text == "(":
                 other_factor, other_powers = self.power()  # a space (or nothing) multiplies
             else:
                 return factor, powers

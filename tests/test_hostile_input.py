@@ -242,6 +242,8 @@ BAD_QUANTITIES: list[tuple[str, str, str, str]] = [
     ("a number in two parts", "initial.altitude", "1 000 ft", "two numbers in a row"),
     ("a number in two parts before a slash", "world.wind.shear.east", "1 500 kt/ft", "two numbers in a row"),
     ("a reciprocal's 1 spaced from its slash", "world.wind.shear.east", "2 1 /s", "two numbers in a row"),
+    ("a number after the unit", "initial.altitude", "3000 ft 2", "a number after a unit at character 9"),
+    ("a number after a group", "world.wind.shear.east", "2 kt/(1000 ft) 3", "a number after a unit at character 16"),
     ("two decimal points", "duration", "1..5 s", "two numbers in a row at character 3"),
     ("hexadecimal", "duration", "0x10 s", "'x10' is not defined"),
     ("two decimal points, spaced", "initial.altitude", "1. .5 ft", "two numbers in a row"),
