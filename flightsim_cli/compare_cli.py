@@ -191,8 +191,8 @@ def compare(
     _check_figure_path(plot_path)
     check_outputs([json_path, junit_path])
     check_outputs([plot_path], files_only="--plot also writes a second figure beside it (NAME-difference)")
-    check_outputs([None if plot_path is None else difference_path(plot_path)])
     figures = [plot_path, None if plot_path is None else difference_path(plot_path)]
+    check_outputs(figures[1:], files_only="--plot writes its difference figure here")  # a FIFO there hung compare
     check_distinct([json_path, junit_path, *figures], [baseline, candidate, tolerance_file])
     check_logs_fit([baseline, candidate], limits, figure=plot_path is not None)
     started = time.perf_counter()

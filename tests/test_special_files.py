@@ -234,6 +234,14 @@ ROWS = [
     Row("compare-junit-link-full", compare_args("--junit"), "special/c.xml", "link-full", 1, (ENOSPC,)),
     Row("compare-plot-link-null", compare_args("--plot"), "special/c.png", "link-null", 2, ("not a regular file",)),
     Row("compare-plot-fifo", compare_args("--plot"), "special/c.png", "fifo", 2, ("second figure beside it",)),
+    Row(
+        "compare-difference-fifo",
+        lambda i: ["compare", i.log(), i.log(), "--plot", i.root / "special" / "c.png"],
+        "special/c-difference.png",
+        "fifo",
+        2,
+        ("not a regular file: --plot writes its difference figure here",),
+    ),
     # flightsim regress: --json, --junit, the new logs in -o, the baselines
     Row("regress-json-dev-full", regress_args("--json", "{target}"), "", "dev-full", 1, ("cannot write", ENOSPC)),
     Row("regress-junit-fifo", regress_args("--junit", "{target}"), "special/r.xml", "fifo", 0, written=b"<?xml"),
