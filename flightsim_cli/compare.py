@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import itertools
 import math
+import sys
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -660,8 +661,20 @@ def describe_worst(f: FieldComparison) -> str:
     if f.nan_time_s is not None:
         text = f"{f.field}: {describe_nan(f)}"
     else:
-        text = f"{f.field}: max |Δ| {_number(f.max_abs)} {f.unit}, {ratio_text(f)}x its tolerance"
+        text = f"{f.field}: max |Δ| {_number(f.max_abs)} {f.unit}, {_times_tolerance(f)}"
     return text + (f", first beyond at t = {f.first_beyond_s:.6g} s" if f.first_beyond_s is not None else "")
+
+
+def _times_tolerance(f: FieldComparison) -> str:
+    """``290x its tolerance``; for a tolerance of 0 (or one the difference is beyond any float's ratio to) no ratio.
+
+    It read ``infx its tolerance``.
+    """
+    if not math.isinf(f.worst_ratio):
+        return f"{ratio_text(f)}x its tolerance"
+    if f.tolerance.abs_tol == 0.0 and f.tolerance.rel_tol == 0.0:
+        return "beyond its tolerance of 0"
+    return f"more than {sys.float_info.max:.3g}x its tolerance"
 
 
 def difference_text(final: FinalValue, tolerance: Tolerance) -> str:

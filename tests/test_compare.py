@@ -1294,3 +1294,23 @@ def test_a_difference_and_its_tolerance_read_apart_when_they_differ(tolerance: f
         assert (figure > limit) == (not within), (message, row)
         assert figure != limit, (message, row)
     assert band == tolerance == abs_tol  # the tolerance as given, each of its figures
+
+
+@pytest.mark.parametrize(
+    ("tolerance", "ratio", "said"),
+    [
+        ((0.0, 0.0), math.inf, "max |Δ| 3 m, beyond its tolerance of 0, first beyond at t = 1 s"),
+        ((0.0, 1e-6), math.inf, "max |Δ| 3 m, more than 1.8e+308x its tolerance, first beyond at t = 1 s"),
+        ((0.01, 0.0), 300.0, "max |Δ| 3 m, 300x its tolerance, first beyond at t = 1 s"),
+    ],
+    ids=["a tolerance of 0", "a relative tolerance of a baseline of 0", "a ratio"],
+)
+def test_a_difference_beyond_a_tolerance_of_0_is_said_without_a_ratio(
+    tolerance: tuple[float, float], ratio: float, said: str
+) -> None:
+    """It read ``infx its tolerance`` (a helper's fuzzing)."""
+    from flightsim_cli.compare import FieldComparison, describe_worst
+    from flightsim_cli.tolerances import Tolerance
+
+    field = FieldComparison("altitude_m", "m", Tolerance(*tolerance), 3.0, math.inf, 1.0, ratio, 1.0, 1.0)
+    assert describe_worst(field) == f"altitude_m: {said}"
