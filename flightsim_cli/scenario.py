@@ -645,7 +645,7 @@ def _read_turbulence(section: Section, initial: InitialState, duration_s: float)
     step = read(section, TURBULENCE, "step")
     if severity is None and len({"sigma_u", "sigma_v", "sigma_w"} & set(given)) < 3:
         section.error("severity", "is required unless sigma_u, sigma_v and sigma_w are all given")
-    values = [seed, height, airspeed, step, duration_s, *given.values()]
+    values = [height, airspeed, step, duration_s, *given.values()]  # not the seed: a whole number of any size
     if section.document.errors or not all(math.isfinite(v) for v in values):
         return None
     defaults = mil_f_8785c_parameters(severity or "light", height, airspeed)  # scales do not depend on severity

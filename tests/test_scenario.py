@@ -125,6 +125,15 @@ world:
     assert type(s.model()).__name__ == "PointMassModel"
 
 
+def test_a_turbulence_seed_beyond_the_largest_float_seeds_the_gusts(write_scenario: WriteScenario) -> None:
+    """A seed is a whole number of any size (PCG64 takes it): it is not tested as a float (an OverflowError)."""
+    seed = 10**400
+    path = write_scenario(MINIMAL_SCENARIO + f"world:\n  wind:\n    turbulence: {{severity: light, seed: {seed}}}\n")
+    turbulence = load_scenario(path).world.wind.turbulence
+    assert turbulence is not None
+    assert turbulence.seed == seed
+
+
 @pytest.mark.parametrize(
     ("value", "expected"),
     [
