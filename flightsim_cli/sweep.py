@@ -420,5 +420,18 @@ def run_document_text(runs: SweepRuns, run: int, name: str) -> str:
 
 
 def numeric(values: Sequence[Any]) -> list[float]:
-    """``values`` as floats, NaN where a value is not a number (a diverged run's empty figure)."""
-    return [float(v) if isinstance(v, int | float) and not isinstance(v, bool) else math.nan for v in values]
+    """``values`` as floats, NaN where a value is not a number (a diverged run's empty figure).
+
+    A whole number beyond the largest float (a grid of huge seeds: ``10**400``) has no place on an axis: NaN.
+    """
+    return [_as_float(v) for v in values]
+
+
+def _as_float(value: Any) -> float:
+    """``value`` as a float; NaN for what is not a number or a whole number beyond the largest float."""
+    if not isinstance(value, int | float) or isinstance(value, bool):
+        return math.nan
+    try:
+        return float(value)
+    except OverflowError:
+        return math.nan

@@ -125,8 +125,8 @@ def picked(pick: Pick, table: SweepTable) -> list[int]:
     pairs = list(zip(table.column("run"), table.column(pick.column), strict=True))
     if pick.kind == "equals":
         return [run for run, value in pairs if matches(value, pick.value)]
-    numbers = [(run, float(value)) for run, value in pairs if _is_number(value) and not math.isnan(value)]
-    if not numbers:
+    numbers = [(run, value) for run, value in pairs if _is_number(value) and not _is_nan(value)]
+    if not numbers:  # (compared as they are: an int beyond the largest float has no float)
         return []
     best = (min if pick.kind == "min" else max)(value for _, value in numbers)
     return [next(run for run, value in numbers if value == best)]
@@ -135,11 +135,23 @@ def picked(pick: Pick, table: SweepTable) -> list[int]:
 def matches(value: Any, written: str) -> bool:
     """Whether a table's ``value`` is what ``written`` says: the same float for a number, else the same text."""
     if _is_number(value):
-        try:
-            return float(written) == float(value)
-        except ValueError:
-            return False
+        return _number(written) == value  # Python compares an int and a float exactly, whatever their size
     return ("" if value is None else str(value)) == written
+
+
+def _number(written: str) -> int | float | None:
+    """``written`` as a whole number (``46``, of any size) or a float (``46.0``, ``1e3``); None if it is neither."""
+    for kind in (int, float):
+        try:
+            return kind(written)
+        except ValueError:
+            continue
+    return None
+
+
+def _is_nan(value: int | float) -> bool:
+    """Whether a number of the table is NaN (an int never is, however large: math.isnan cannot take it)."""
+    return isinstance(value, float) and math.isnan(value)
 
 
 def _is_number(value: Any) -> bool:

@@ -574,6 +574,20 @@ def test_whole_numbers_past_int64_are_text_in_the_parquet_table_as_in_the_csv(tm
     assert table.column("final_speed_mps").to_pylist()[1] == pytest.approx(50.0 + 2000.0 * 10.0 / 1000.0)
 
 
+def test_seeds_beyond_the_largest_float_are_drawn_chosen_and_matched(tmp_path: Path) -> None:
+    """A grid of whole numbers past any float (seeds): the figure passes them over, --logs compares them exactly."""
+    huge = 10**400
+    base = FREE_FLIGHT.replace("world: {", "world: {wind: {turbulence: {severity: light}}, ")
+    path = write_sweep(tmp_path, f"vary:\n  world.wind.turbulence.seed: [1, {huge}]\n", base)
+    logs = f"max:world.wind.turbulence.seed,world.wind.turbulence.seed={huge},min:world.wind.turbulence.seed"
+    result = invoke("sweep", path, "-o", tmp_path / "out", "--logs", logs)
+    assert result.exit_code == 0, describe(result)
+    assert [row["world.wind.turbulence.seed"] for row in read_csv(tmp_path / "out" / "sweep.csv")] == ["1", str(huge)]
+    assert (tmp_path / "out" / "sweep.png").is_file()
+    assert logged_runs(tmp_path / "out" / "sweep-runs") == [0, 1]
+    assert f"sweep-1.mcap\n  {tmp_path / 'out' / 'sweep-runs' / 'sweep-0.mcap'}" in result.stdout  # max first
+
+
 def flights_forbidden(monkeypatch: pytest.MonkeyPatch) -> None:
     """Make any flight of a sweep fail the test: what is refused must be refused before the runs fly."""
 
