@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import re
 from pathlib import Path
 
 import numpy as np
@@ -450,11 +451,23 @@ def test_unusable_references(tmp_path: Path) -> None:
         (header + '"cases": {"c": {"flights": []}}}', "cases.c.flights must map"),
         (
             header + '"cases": {"c": {"flights": {"jsbsim": {"climb_rate": "x"}}}}}',
-            "cases.c.flights.jsbsim.climb_rate must be a number or null",
+            "cases.c.flights.jsbsim.climb_rate must be a finite number or null, got the string 'x'",
+        ),
+        *(
+            (
+                header + f'"cases": {{"c": {{"flights": {{"jsbsim": {{"climb_rate": {number}}}}}}}}}}}',
+                f"cases.c.flights.jsbsim.climb_rate must be a finite number or null, got the number {shown}",
+            )
+            for number, shown in [
+                ("NaN", "nan"),
+                ("-Infinity", "-inf"),
+                ("1e400", "inf"),
+                ("1" + "0" * 400, "10000000000000000000000000000000... (401 digits)"),
+            ]
         ),
     ]:
         path.write_text(text, encoding="utf-8")
-        with pytest.raises(ReferenceError, match=message):
+        with pytest.raises(ReferenceError, match=re.escape(message)):
             read_references(path)
 
 

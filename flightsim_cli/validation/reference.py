@@ -21,7 +21,7 @@ from pathlib import Path
 from typing import Any
 
 from flightsim_cli.atomic_files import atomic_output
-from flightsim_cli.units import si_unit
+from flightsim_cli.units import describe_value, si_unit
 from flightsim_cli.validation.figures import FIGURES
 
 REFERENCE_FORMAT = "flightsim validation reference 2"
@@ -121,12 +121,31 @@ def _flights(path: Path, case: str, data: Any) -> dict[str, dict[str, float]]:
             raise ReferenceError(f"{path}: cases.{case}.flights.{flight} must map figures to numbers")
         parsed[flight] = {}
         for name, value in figures.items():
-            if value is not None and (isinstance(value, bool) or not isinstance(value, int | float)):
+            number = _figure_value(value)
+            if number is None:
                 raise ReferenceError(
-                    f"{path}: cases.{case}.flights.{flight}.{name} must be a number or null, got {value!r}"
+                    f"{path}: cases.{case}.flights.{flight}.{name} must be a finite number or null, "
+                    f"got {describe_value(value)}"
                 )
-            parsed[flight][name] = math.nan if value is None else float(value)
+            parsed[flight][name] = number
     return parsed
+
+
+def _figure_value(value: Any) -> float | None:
+    """A reference figure as the float it is in SI (NaN for null, not measured); None if it is no such figure.
+
+    JSON has no NaN or infinity, and the writer writes none: Python's reader takes ``NaN``, ``Infinity`` and
+    ``1e400`` (an infinity) all the same, and a whole number of 400 digits that no float holds.
+    """
+    if value is None:
+        return math.nan
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        return None
+    try:
+        number = float(value)
+    except OverflowError:
+        return None
+    return number if math.isfinite(number) else None
 
 
 @dataclass(frozen=True)
