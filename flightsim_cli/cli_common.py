@@ -20,7 +20,7 @@ from typing import Any, Literal, NoReturn, Protocol, TypeVar, cast
 import click
 
 from flightsim_cli.atomic_files import STANDARD_OUTPUT, destination_kind, is_standard_output, output_problem
-from flightsim_cli.file_names import one_line, same_file, same_file_key
+from flightsim_cli.file_names import folder_ending, one_line, same_file, same_file_key
 from flightsim_cli.limits import (
     MAX_CASES,
     MAX_COMMANDS,
@@ -67,22 +67,10 @@ class PathParameter(click.Path):
                 return STANDARD_OUTPUT
             what = "a folder" if self.kind == "folder" else "a file to read"
             self.fail(f"'-' (a standard stream) cannot be {what} here; ./- names a file or folder '-'", param, ctx)
-        ending = _folder_ending(value) if self.kind == "output" else ""
+        ending = folder_ending(os.fsdecode(value)) if self.kind == "output" and isinstance(value, str | bytes) else ""
         if ending and not Path(os.fsdecode(value)).is_dir():
             self.fail(f"{os.fsdecode(value)!r} names a folder (it ends in {ending!r}); give a file name", param, ctx)
         return super().convert(value, param, ctx)
-
-
-def _folder_ending(value: Any) -> str:
-    """How a path as given names a folder by its form: its ending ``/`` (``out/``) or ``/.`` (``out/.``), else ''."""
-    if not isinstance(value, str | bytes):
-        return ""
-    text = os.fsdecode(value)
-    for separator in (s for s in (os.sep, os.altsep) if s):
-        for ending in (separator, separator + "."):
-            if text.endswith(ending):
-                return ending
-    return ""
 
 
 InputFile = PathParameter("input")  # a file read; a folder is refused by the reader, in one line with the rest

@@ -25,6 +25,7 @@ Letters of any script, digits, spaces inside, and ``_ - + = , ; ( ) [ ] { } ' ! 
 
 from __future__ import annotations
 
+import os
 import unicodedata
 from typing import TYPE_CHECKING
 
@@ -149,6 +150,18 @@ def utf8_text(text: str) -> str:
             return text.encode("utf-8", "backslashreplace").decode("utf-8")
         return raw.decode("utf-8", "backslashreplace")
     return text
+
+
+def folder_ending(text: str) -> str:
+    """How a path as written names a folder by its form: its ending ``/`` (``out/``) or ``/.`` (``out/.``), else ''.
+
+    A Path drops that ending: ``Path('out/')`` is ``out``, and a file ``out`` would be written.
+    """
+    for separator in (s for s in (os.sep, os.altsep) if s):
+        for ending in (separator, separator + "."):
+            if text.endswith(ending):
+                return ending
+    return ""
 
 
 def one_line(text: str) -> str:

@@ -36,7 +36,7 @@ from types import MappingProxyType
 from typing import Any, Literal
 
 from flightsim_cli.core.conversions import DEG_TO_RAD, FT_TO_M
-from flightsim_cli.file_names import name_problem, same_file_key, shown_name
+from flightsim_cli.file_names import folder_ending, name_problem, same_file_key, shown_name
 from flightsim_cli.limits import (
     DEFAULT_LIMITS,
     Limits,
@@ -485,8 +485,8 @@ def _read_case(
     fidelity = _fidelity(root.section("fidelity"), manoeuvre.kind, flown, list(models))
     replay_fidelity = _fidelity(root.section("replay_fidelity"), manoeuvre.kind, flown, list(models))
     properties = _jsbsim_properties(root.section("jsbsim_properties"))
-    reference = Path(os.path.normpath(path.parent / root.string("reference", f"{path.stem}.reference.json")))
-    replay = root.string("replay_reference", "")
+    reference = Path(os.path.normpath(path.parent / _file_name(root, "reference", f"{path.stem}.reference.json")))
+    replay = _file_name(root, "replay_reference", "")
     replay_path = (
         Path(os.path.normpath(path.parent / replay)) if replay else reference.parent / "replay" / reference.name
     )
@@ -512,6 +512,25 @@ def _read_case(
         jsbsim_properties=MappingProxyType(properties),
         grid_point=grid_point,
     )
+
+
+def _file_name(root: Section, key: str, default: str) -> str:
+    """The reference file that ``key`` names, relative to the case file (``default`` when it is not given).
+
+    A name that is a folder by its form (``''``, ``.``, ``..``, ``refs/``) is refused at its line, ``default``
+    returned: a Path drops the ``/``, so ``--update-reference`` wrote a file ``refs``, and a folder was read
+    as the reference and named alone in the message.
+    """
+    written = root.string(key, default)
+    if not isinstance(root.data.get(key), str):  # not given (or not a string: root.string said so)
+        return written
+    if written == "" and not default:  # replay_reference: '' is its default, beside the reference
+        return written
+    if Path(os.path.normpath(written)).name in ("", "..") or folder_ending(written):
+        what = "is empty" if not written else f"{written!r} names a folder"
+        root.error(key, f"{what}: give the file's name, e.g. {root.document.path.stem}.reference.json")
+        return default
+    return written
 
 
 def _jsbsim_properties(section: Section) -> dict[str, float]:
