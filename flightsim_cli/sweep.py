@@ -23,6 +23,7 @@ import yaml
 
 from flightsim_cli.atomic_files import atomic_output
 from flightsim_cli.core.simulation import SimulationDivergedError
+from flightsim_cli.file_names import one_line
 from flightsim_cli.limits import (
     FIGURE_BYTES,
     KEPT_COMMAND_BYTES,
@@ -412,10 +413,13 @@ def _arrow_array(pa: Any, values: list[Any]) -> Any:
 
 
 def run_document_text(runs: SweepRuns, run: int, name: str) -> str:
-    """The YAML of run ``run``'s scenario as a file of its own, named ``name`` (for its log)."""
+    """The YAML of run ``run``'s scenario as a file of its own, named ``name`` (for its log).
+
+    Its first line is a comment of one line, whatever the sweep file's name holds (a newline: escaped).
+    """
     data = dict(runs.document(run).data)
     data["name"] = name
-    header = f"# run {run} of the sweep {runs.plan.path.name}: {runs.describe(run)}\n"
+    header = f"# run {run} of the sweep {one_line(runs.plan.path.name)}: {runs.describe(run)}\n"
     return header + yaml.safe_dump(data, sort_keys=False, allow_unicode=True, width=100)
 
 

@@ -682,6 +682,16 @@ def test_a_logged_run_that_cannot_fly_from_its_own_file_is_refused_before_the_ru
     assert not (tmp_path / "out").exists()
 
 
+def test_a_logged_runs_file_says_in_one_comment_line_which_sweep_it_is_of(tmp_path: Path) -> None:
+    """A sweep file's name may hold a newline (its name: names the outputs): the run's file keeps it in its comment."""
+    path = write_sweep(tmp_path, "name: nl\nvary:\n  aircraft.mass: [800 kg, 900 kg]\n", name="a\nb: 1")
+    result = invoke("sweep", path, "-o", tmp_path / "out", "--no-plot", "--logs", "1")
+    assert result.exit_code == 0, describe(result)
+    text = (tmp_path / "out" / "nl-runs" / "nl-1.yaml").read_text(encoding="utf-8")
+    assert text.startswith("# run 1 of the sweep a\\nb: 1.yaml: aircraft.mass = '900 kg'\nname: nl-1\n")
+    assert (tmp_path / "out" / "nl-runs" / "nl-1.mcap").is_file()
+
+
 def test_a_logged_runs_file_name_is_checked_before_the_runs_fly(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
