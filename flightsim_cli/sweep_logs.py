@@ -133,7 +133,13 @@ def picked(pick: Pick, table: SweepTable) -> list[int]:
 
 
 def matches(value: Any, written: str) -> bool:
-    """Whether a table's ``value`` is what ``written`` says: the same float for a number, else the same text."""
+    """Whether a table's ``value`` is what ``written`` says: the same float for a number, else the same text.
+
+    A boolean (``outputs.log: [true, false]``) is ``true`` or ``false`` in any case: the sweep file writes
+    ``true``, the CSV ``True``.
+    """
+    if isinstance(value, bool):
+        return written.lower() == str(value).lower()
     if _is_number(value):
         return _number(written) == value  # Python compares an int and a float exactly, whatever their size
     return ("" if value is None else str(value)) == written

@@ -1202,6 +1202,12 @@ def test_a_pick_chooses_from_numbers_and_text_as_the_table_holds_them() -> None:
     assert chosen_runs(parse_logs("termination=landed", columns, numeric, 5), table) == []
 
 
+def test_a_pick_matches_a_boolean_as_the_sweep_file_and_the_csv_write_it() -> None:
+    table = SweepTable(("run", "outputs.log"), ((0, True), (1, False), (2, True)))
+    for written, runs in [("true", [0, 2]), ("True", [0, 2]), ("FALSE", [1]), ("1", []), ("yes", [])]:
+        assert chosen_runs(parse_logs(f"outputs.log={written}", table.columns, ["run"], 3), table) == runs, written
+
+
 def test_a_uniform_range_just_within_the_largest_float_is_drawn(tmp_path: Path) -> None:
     """[-8e307, 8e307] spans 1.6e308, within the largest float (1.8e308): drawn, not refused."""
     path = write_sweep(tmp_path, "samples: 2\nseed: 1\nvary:\n  initial.thrust: {uniform: [-8e307 N, 8e307 N]}\n")
