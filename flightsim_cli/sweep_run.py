@@ -101,14 +101,18 @@ def run_sweep(
         fail(f"{sweep_file}: --logs {logs!r}: {problem}")
     progress = _progress(plan.run_count) if not quiet else None
     if jobs == 1 and scheduler is None:
-        built_chunks = _checked(plan, runs, limits, lambda: build_all(runs, limits, keep=keep))
-        _check_logged(plan, runs, (logs, logged), run_dir, limits)
+        with _stopped_before_flights(sweep_file, plan):
+            built_chunks = _checked(plan, runs, limits, lambda: build_all(runs, limits, keep=keep))
+            _check_logged(plan, runs, (logs, logged), run_dir, limits)
         table, interrupted = fly_all(runs, built_chunks, progress)
     else:
         try:
             with dask_client(jobs, scheduler) as client:
-                future_plan, built = _checked(plan, runs, limits, lambda: _built_on_dask(runs, limits, client, keep))
-                _check_logged(plan, runs, (logs, logged), run_dir, limits)
+                with _stopped_before_flights(sweep_file, plan):
+                    future_plan, built = _checked(
+                        plan, runs, limits, lambda: _built_on_dask(runs, limits, client, keep)
+                    )
+                    _check_logged(plan, runs, (logs, logged), run_dir, limits)
                 table, interrupted = fly_on_dask(runs, future_plan, built, client, progress)
         except Exception as error:  # a cluster with no workers, or that lost one: one line, no traceback
             reason = f"{type(error).__name__}: {one_line(str(error))}" if str(error) else type(error).__name__
@@ -505,11 +509,27 @@ def _write_runs(
     return written
 
 
+@contextmanager
+def _stopped_before_flights(sweep_file: Path, plan: SweepPlan) -> Iterator[None]:
+    """A stop (Ctrl-C, SIGTERM) while the runs are built and checked, before any flies: one line, nothing written.
+
+    Building a large sweep's runs takes seconds (40,000 runs: 10 s); a stop then said only ``interrupted``.
+    """
+    try:
+        yield
+    except KeyboardInterrupt:
+        _stopped_before_any_run(sweep_file, plan)
+
+
+def _stopped_before_any_run(sweep_file: Path, plan: SweepPlan) -> NoReturn:
+    fail(f"{sweep_file}: {stopped()} before any of the {plan.run_count} runs finished; nothing written",
+         interruption.exit_code())  # fmt: skip
+
+
 def _keep_finished(sweep_file: Path, output_dir: Path, plan: SweepPlan, table: SweepTable) -> NoReturn:
     """After a stop: the finished runs as ``NAME.partial.csv`` and ``.parquet`` (none finished: nothing), then exit."""
     if not table.rows:  # tables of a header alone would keep nothing
-        fail(f"{sweep_file}: {stopped()} before any of the {plan.run_count} runs finished; nothing written",
-             interruption.exit_code())  # fmt: skip
+        _stopped_before_any_run(sweep_file, plan)
     stem = f"{plan.name}{PARTIAL_SUFFIX}"
     with interruption.deferred():  # a second Ctrl-C does not lose the finished runs
         try:

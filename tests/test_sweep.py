@@ -346,6 +346,22 @@ def test_ctrl_c_before_any_run_finished_writes_no_tables(tmp_path: Path, monkeyp
     assert not out.exists() or list(out.iterdir()) == []
 
 
+def test_ctrl_c_while_the_runs_are_built_says_nothing_was_written(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Building a large sweep's runs takes seconds: a Ctrl-C then said only 'error: interrupted' (fuzzing)."""
+
+    def interrupt(*_: object, **__: object) -> object:
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(sweep_module, "build_chunk", interrupt)
+    path = write_sweep(tmp_path, "samples: 3\nvary:\n  aircraft.mass: {uniform: [800 kg, 900 kg]}\n", FREE_FLIGHT)
+    result = invoke("sweep", path, "-o", tmp_path / "out")
+    assert result.exit_code == 130, describe(result)
+    assert result.stderr == f"error: {path}: interrupted before any of the 3 runs finished; nothing written\n"
+    assert not (tmp_path / "out").exists()
+
+
 def test_ctrl_c_inside_a_flight_stops_the_sweep_not_the_flight_alone(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
