@@ -580,6 +580,8 @@ def _figure(path: Path, plan: SweepPlan, runs: SweepRuns, table: SweepTable, out
         for v, column in zip(plan.variations, runs.columns, strict=True)
         if _numbers(column)
     ]
+    if not varied and not plan.draws:  # a grid of text alone (world.atmosphere: [isa, constant]): by run number
+        varied = [("run", numeric(table.column("run")))]
     title = f"{plan.name}: {outcome} over {counted(plan.run_count, 'run')}"
     sweep_figure(path, (outcome, numeric(table.column(outcome))), varied, drawn=bool(plan.draws), title=title)
 

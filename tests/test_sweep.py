@@ -670,6 +670,19 @@ def test_outputs_that_cannot_be_written_are_refused_before_the_runs_fly(
     assert len(result.stderr.splitlines()) == 1
 
 
+def test_a_grid_of_text_alone_draws_the_outcome_by_run(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """A grid with no numeric field (world.atmosphere: [isa, constant]) drew empty axes of 0 to 1 (fuzzing)."""
+    from flightsim_cli import plotting
+
+    drawn: list[object] = []
+    monkeypatch.setattr(plotting, "sweep_figure", lambda _path, outcome, varied, **_: drawn.append((outcome, varied)))
+    path = write_sweep(tmp_path, "vary:\n  world.atmosphere: [isa, constant]\n", FREE_FLIGHT)
+    result = invoke("sweep", path, "-o", tmp_path / "out")
+    assert result.exit_code == 0, describe(result)
+    altitudes = [float(row["final_altitude_m"]) for row in read_csv(tmp_path / "out" / "sweep.csv")]
+    assert drawn == [(("final_altitude_m", altitudes), [("run", [0.0, 1.0])])]
+
+
 def test_a_figure_path_that_is_a_folder_is_no_matter_without_the_figure(tmp_path: Path) -> None:
     path = write_sweep(tmp_path, "vary:\n  aircraft.mass: [800 kg, 900 kg]\n")
     (tmp_path / "out" / "sweep.png").mkdir(parents=True)
