@@ -490,23 +490,43 @@ def _table_names(no_plot: bool) -> list[str]:
 def _write_runs(
     sweep_file: Path, runs: SweepRuns, chosen: list[int], run_dir: Path, limits: Limits, tables: list[Path]
 ) -> dict[int, Path | str | None]:
-    """:func:`_write_run` of each chosen run, in turn; an interruption says which runs' files are this sweep's."""
+    """:func:`_write_run` of each chosen run, in turn; a stop or a write error says which runs' files are new."""
     written: dict[int, Path | str | None] = {}
+    files: list[Path] = []  # the files of the run being written, once each is in place
     try:
         for run in chosen:
-            written[run] = _write_run(runs, run, run_dir, limits)
+            files = []
+            written[run] = _write_run(runs, run, run_dir, limits, files)
     except KeyboardInterrupt:
-        parts = [this_runs(tables)]
-        if written:
-            parts.append(f"so are the files of run {', '.join(map(str, written))} in {run_dir}")
-        stopped_at, *rest = chosen[len(written) :]
+        stopped_at = chosen[len(written)]
         partial = run_dir / f"{runs.plan.name}-{stopped_at}{PARTIAL_SUFFIX}.mcap"
         flown = f" ({partial} may hold its flight up to the interruption)" if partial.exists() else ""
-        parts.append(f"run {stopped_at}'s scenario file and log may be this sweep's or earlier ones{flown}")
-        if rest:
-            parts.append(f"run {', '.join(map(str, rest))} not written (earlier files, if any, are kept)")
-        fail(f"{sweep_file}: {stopped()} while writing the logs: {'; '.join(parts)}", interruption.exit_code())
+        now = f"run {stopped_at}'s scenario file and log may be this sweep's or earlier ones{flown}"
+        left = _runs_left(tables, list(written), now, chosen[len(written) + 1 :], run_dir)
+        fail(f"{sweep_file}: {stopped()} while writing the logs: {left}", interruption.exit_code())
+    except OSError as error:  # a full disk: the run's scenario file, then its log, each written whole or not at all
+        failed = chosen[len(written)]
+        what, path = (f"run {failed}'s log", ".mcap") if files else (f"run {failed}'s scenario file", ".yaml")
+        now = f"run {failed}'s scenario file is this sweep's, its log" if files else f"run {failed}'s files"
+        now += " not written (earlier files, if any, are kept)"
+        left = _runs_left(tables, list(written), now, chosen[len(written) + 1 :], run_dir)
+        fail(f"{sweep_file}: {write_failure(error, what, run_dir / f'{runs.plan.name}-{failed}{path}')}; {left}",
+             EXIT_FAILED)  # fmt: skip
     return written
+
+
+def _runs_left(tables: list[Path], done: list[int], now: str, rest: list[int], run_dir: Path) -> str:
+    """What writing the runs' logs left when it stopped at a run (``now`` says what of that run's files).
+
+    The tables are this sweep's, so are the files of the runs ``done``; those of ``rest`` were not written.
+    """
+    parts = [this_runs(tables)]
+    if done:
+        parts.append(f"so are the files of run {', '.join(map(str, done))} in {run_dir}")
+    parts.append(now)
+    if rest:
+        parts.append(f"run {', '.join(map(str, rest))} not written (earlier files, if any, are kept)")
+    return "; ".join(parts)
 
 
 @contextmanager
@@ -586,12 +606,13 @@ def _figure(path: Path, plan: SweepPlan, runs: SweepRuns, table: SweepTable, out
     sweep_figure(path, (outcome, numeric(table.column(outcome))), varied, drawn=bool(plan.draws), title=title)
 
 
-def _write_run(runs: SweepRuns, run: int, run_dir: Path, limits: Limits) -> Path | str | None:
+def _write_run(runs: SweepRuns, run: int, run_dir: Path, limits: Limits, files: list[Path]) -> Path | str | None:
     """Run ``run``'s scenario as a file of its own, then ``flightsim run`` of it (log only) into ``run_dir``.
 
-    Its files were checked before (:func:`_run_file_problems`). Returns the log's path (None if the scenario
-    asks for no log), or for a run whose simulation diverges (no log, as ``flightsim run`` writes none) what
-    happened, its scenario file kept to fly it again.
+    Its files were checked before (:func:`_run_file_problems`); each is appended to ``files`` once written (an
+    ``OSError`` is raised: a full disk). Returns the log's path (None if the scenario asks for no log), or for a
+    run whose simulation diverges (no log, as ``flightsim run`` writes none) what happened, its scenario file
+    kept to fly it again.
     """
     from flightsim_cli.core.simulation import SimulationDivergedError  # noqa: PLC0415 - as the runner has it
 
@@ -601,6 +622,7 @@ def _write_run(runs: SweepRuns, run: int, run_dir: Path, limits: Limits) -> Path
         run_dir.mkdir(parents=True, exist_ok=True)
         with atomic_output(scenario_path, "w") as stream:  # an earlier file there is replaced only when complete
             stream.write(run_document_text(runs, run, name))
+        files.append(scenario_path)
         outcome = run_scenario(load_scenario(scenario_path, limits, plot=False), run_dir, plot=False)
         if outcome.result.termination == "interrupted":  # its partial log written, as flightsim run writes it
             raise KeyboardInterrupt
@@ -608,8 +630,6 @@ def _write_run(runs: SweepRuns, run: int, run_dir: Path, limits: Limits) -> Path
         return f"({scenario_path}): {error}"
     except InputFileError as error:  # checked before (_own_file_problems): its preset changed since
         fail(f"run {run} cannot be flown from a file of its own: {one_line(str(error))}")
-    except OSError as error:
-        fail(f"run {run}: {write_failure(error, 'its scenario file or log', scenario_path)}", EXIT_FAILED)
     return outcome.log_path
 
 

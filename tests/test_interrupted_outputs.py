@@ -126,6 +126,43 @@ def test_a_sweep_stopped_while_writing_its_logs_says_which_runs_are_new(
     assert sorted(p.name for p in (out / "s-runs").iterdir()) == ["s-0.mcap", "s-0.yaml", "s-1.yaml"]
 
 
+@pytest.mark.parametrize("failing", ["log", "scenario file"])
+def test_a_sweep_whose_log_cannot_be_written_says_which_runs_are_new(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, failing: str
+) -> None:
+    """A full disk at run 1's files said only 'error: run 1: cannot write its scenario file or log ...'."""
+    sweep = small_sweep(tmp_path, "900 kg, 950 kg, 1000 kg")
+    out = tmp_path / "out"
+    runs = out / "s-runs"
+    flown, atomic = sweep_run.run_scenario, sweep_run.atomic_output
+
+    def full_at_run_1_log(scenario: object, *args: object, **kwargs: object) -> object:
+        if str(getattr(scenario, "name", "")).endswith("-1"):
+            raise OSError(errno.ENOSPC, "No space left on device", str(runs / "s-1.mcap"))
+        return flown(scenario, *args, **kwargs)
+
+    def full_at_run_1_file(path: Path, *args: object) -> object:
+        if path.name == "s-1.yaml":
+            raise OSError(errno.ENOSPC, "No space left on device")
+        return atomic(path, *args)  # type: ignore[arg-type]
+
+    if failing == "log":
+        monkeypatch.setattr(sweep_run, "run_scenario", full_at_run_1_log)
+        left, files = "run 1's scenario file is this sweep's, its log", ["s-0.mcap", "s-0.yaml", "s-1.yaml"]
+    else:
+        monkeypatch.setattr(sweep_run, "atomic_output", full_at_run_1_file)
+        left, files = "run 1's files", ["s-0.mcap", "s-0.yaml"]
+    result = invoke("sweep", sweep, "-o", out, "--no-plot", "-q", "--logs", "0,1,2")
+    suffix = ".mcap" if failing == "log" else ".yaml"
+    assert result.exit_code == 1, describe(result)
+    assert result.stderr == (
+        f"error: {sweep}: cannot write run 1's {failing} {runs / ('s-1' + suffix)}: No space left on device; "
+        f"{out / 's.csv'} and {out / 's.parquet'} are this run's; so are the files of run 0 in {runs}; {left} not "
+        "written (earlier files, if any, are kept); run 2 not written (earlier files, if any, are kept)\n"
+    )
+    assert sorted(p.name for p in runs.iterdir()) == files
+
+
 def test_a_second_ctrl_c_while_a_stopped_sweep_keeps_its_runs_does_not_lose_them(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
