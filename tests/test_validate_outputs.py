@@ -9,6 +9,7 @@ table step of 0.001 kt ran for hours. All are refused before anything flies (exi
 
 from __future__ import annotations
 
+import errno
 import json
 import os
 import shutil
@@ -286,6 +287,31 @@ def test_validate_stopped_while_writing_its_report_says_what_the_folder_holds(
     )
     assert list(folder.glob("*.png"))
     assert not (folder / "report.md").exists()
+    assert not results.exists()
+
+
+def test_validate_whose_report_cannot_be_written_says_which_outputs_are_this_runs(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A full disk at the report said only 'cannot write PATH: REASON' where the table before it was new."""
+    from flightsim_cli.validation import report as report_module
+
+    folder = tmp_path / "rep"
+
+    def full(*_args: object) -> None:
+        raise OSError(errno.ENOSPC, "No space left on device", str(folder / "c172p-turn-30-jsbsim.mcap"))
+
+    case = copied_case(tmp_path)
+    monkeypatch.setattr(report_module, "write_logs", full)  # the figures are written, then the logs
+    table, results = tmp_path / "t.md", tmp_path / "r.json"
+    result = invoke("validate", "-q", case, "--table", table, "--report", folder, "--json", results)  # flies
+    assert result.exit_code == 1, describe(result)
+    assert result.stderr == (
+        f"error: cannot write {folder / 'c172p-turn-30-jsbsim.mcap'}: No space left on device; {folder} may hold "
+        f"some of this run's figures and logs beside earlier ones (report.md is not this run's); {table} is this "
+        f"run's; {results} was not written (an earlier file, if any, is kept)\n"
+    )
+    assert table.exists()
     assert not results.exists()
 
 

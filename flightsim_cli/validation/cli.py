@@ -17,7 +17,14 @@ from typing import TYPE_CHECKING
 import click
 
 from flightsim_cli import interruption
-from flightsim_cli.atomic_files import OutputsInterrupted, not_written, outputs_in_turn, this_runs, write_failure
+from flightsim_cli.atomic_files import (
+    OutputsInterrupted,
+    OutputWriteError,
+    not_written,
+    outputs_in_turn,
+    this_runs,
+    write_failure,
+)
 from flightsim_cli.cli_common import (
     EXIT_FAILED,
     FolderPath,
@@ -174,6 +181,9 @@ def write_outputs(
     except OutputsInterrupted as stop:
         said = _interrupted_outputs(stop, report_file)
         fail(f"{stopped()} while writing outputs: {said}", interruption.exit_code())
+    except OutputWriteError as failure:  # a full disk: which outputs are this run's, as for an interruption
+        reason = write_failure(failure, "" if failure.filename else "an output")
+        fail(f"{reason}; {_interrupted_outputs(failure, report_file)}", EXIT_FAILED)
     except OSError as error:
         fail(write_failure(error, "" if error.filename else "an output"), EXIT_FAILED)
     except ValueError as error:
@@ -181,8 +191,8 @@ def write_outputs(
     return written
 
 
-def _interrupted_outputs(stop: OutputsInterrupted, report_file: Path | None) -> str:
-    """What an interruption between the outputs left.
+def _interrupted_outputs(stop: OutputsInterrupted | OutputWriteError, report_file: Path | None) -> str:
+    """What an interruption (or a failure to write one) between the outputs left.
 
     A report (``report_file``, in its folder) stopped while it was written is partly this run's.
     """
