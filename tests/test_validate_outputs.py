@@ -93,6 +93,39 @@ def test_update_reference_that_fails_to_write_is_one_line_exit_1(tmp_path: Path)
     assert result.stderr == "error: cannot write the reference results /dev/full: No space left on device\n"
 
 
+@pytest.mark.parametrize("stop", ["full", "interrupted"])
+def test_update_reference_stopped_between_its_files_says_which_are_new(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, stop: str
+) -> None:
+    """A full disk or a Ctrl-C at the second reference file did not say the first was written (it said none was)."""
+    from flightsim_cli.validation import runner
+
+    first = copied_case(tmp_path)
+    second = tmp_path / "second.yaml"
+    second.write_text(first.read_text(encoding="utf-8").replace("c172p-turn-30.json", "second.json"), encoding="utf-8")
+    written = runner.write_json
+
+    def second_fails(path: Path, document: object) -> None:
+        if path.name == "second.json":
+            if stop == "full":
+                raise OSError(errno.ENOSPC, "No space left on device", str(path))
+            raise KeyboardInterrupt
+        written(path, document)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(runner, "write_json", second_fails)
+    result = invoke("validate", "-q", first, second, "--update-reference")  # flies both (a few seconds)
+    kept = f"{tmp_path / 'c172p-turn-30.json'} is this run's; {tmp_path / 'second.json'} was not written (an earlier"
+    expected = {
+        "full": f"error: cannot write the reference results {tmp_path / 'second.json'}: No space left on device; "
+        f"{kept} file, if any, is kept)\n",
+        "interrupted": f"error: interrupted while writing the reference results: {kept} file, if any, is kept); no "
+        "report or other output written\n",
+    }
+    assert result.exit_code == (1 if stop == "full" else 130), describe(result)
+    assert result.stderr == expected[stop]
+    assert not (tmp_path / "second.json").exists()
+
+
 @pytest.mark.parametrize("kind", ["device", "fifo", "deep"])
 def test_a_reference_that_is_not_a_file_of_json_is_one_line_before_flying(tmp_path: Path, kind: str) -> None:
     if kind == "device":

@@ -295,13 +295,17 @@ def validate(
         click.echo(f"mode: {MODE_TEXT[mode]}\n")
         sys.stdout.flush()  # before the first flight: a reader of a pipe sees that the cases have begun
         suite = run_suite(loaded, references, mode, update_reference=update_reference, on_result=show, keep=thinned)
-    except KeyboardInterrupt:  # while the cases load (JSBSim's aircraft is read for them) or fly: the same line
+    except KeyboardInterrupt as stop:  # while the cases load (JSBSim's aircraft is read for them) or fly: one line
+        if isinstance(stop, OutputsInterrupted) and stop.written:  # between --update-reference's files
+            said = f"while writing the reference results: {stop.describe()}; no report or other output written"
+            fail(f"{stopped()} {said}", interruption.exit_code())
         done = f"after {len(shown)} of {len(loaded)} cases" if loaded else "before the cases were loaded"
         fail(f"{stopped()} {done}; no reference, report or other output written", interruption.exit_code())
     except BrokenPipeError:  # the standard output's reader has gone (| head): said nothing of, as for every command
         raise
     except OSError as error:  # --update-reference's files (a full disk): each is written whole or not at all
-        fail(write_failure(error, "the reference results"), EXIT_FAILED)
+        written = error.describe() if isinstance(error, OutputWriteError) and error.written else ""
+        fail(f"{write_failure(error, 'the reference results')}{'; ' if written else ''}{written}", EXIT_FAILED)
     for path in suite.references_written:
         click.echo(f"reference written: {path}")
     started = time.perf_counter()

@@ -36,6 +36,7 @@ from typing import Literal
 
 import numpy as np
 
+from flightsim_cli.atomic_files import outputs_in_turn
 from flightsim_cli.core.atmosphere import StandardAtmosphere, calibrated_airspeed_mps
 from flightsim_cli.core.holds import HoldError
 from flightsim_cli.core.simulation import SimulationDivergedError
@@ -430,7 +431,8 @@ def write_references(results: Sequence[CaseResult], mode: Mode) -> list[Path]:
     """Write the reference file of every case file run (all its compared cases), one per file and mode.
 
     A case that ended in error (JSBSim failed, a model's flight failed, JSBSim's autopilot did not settle) is
-    left out: its figures are no reference.
+    left out: its figures are no reference. Each file is written whole or not at all; a stop or a failure
+    between them is :func:`~flightsim_cli.atomic_files.outputs_in_turn`'s, which says which files are new.
     """
     by_path: dict[Path, dict[str, CaseReference]] = {}
     files: dict[Path, str] = {}
@@ -440,8 +442,10 @@ def write_references(results: Sequence[CaseResult], mode: Mode) -> list[Path]:
         path = reference_path(result.case, mode)
         by_path.setdefault(path, {})[result.case.name] = case_reference(result)
         files[path] = result.case.path.stem
-    for path, cases in by_path.items():
-        write_json(path, reference_document(files[path], mode, jsbsim_version(), cases))
+    with outputs_in_turn(list(by_path)) as written:  # a stop or a failure between them says which are new
+        for path, cases in by_path.items():
+            write_json(path, reference_document(files[path], mode, jsbsim_version(), cases))
+            written.append(path)
     return list(by_path)
 
 
