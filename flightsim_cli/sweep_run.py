@@ -551,11 +551,15 @@ def _keep_finished(sweep_file: Path, output_dir: Path, plan: SweepPlan, table: S
     if not table.rows:  # tables of a header alone would keep nothing
         _stopped_before_any_run(sweep_file, plan)
     stem = f"{plan.name}{PARTIAL_SUFFIX}"
+    partial = [output_dir / f"{stem}.csv", output_dir / f"{stem}.parquet"]
     with interruption.deferred():  # a second Ctrl-C does not lose the finished runs
         try:
-            _write_tables(output_dir / f"{stem}.csv", output_dir / f"{stem}.parquet", table)
-        except OSError as error:
-            fail(write_failure(error, "the sweep's table"), EXIT_FAILED)
+            with outputs_in_turn(partial) as written:
+                _write_tables(*partial, table, written)
+        except OSError as error:  # a full disk: which of the two is this sweep's (outputs_in_turn's error)
+            what = f"{stopped()} after {len(table.rows)} of {plan.run_count} runs, and cannot keep the finished ones"
+            left = f"; {error.describe()}" if isinstance(error, OutputWriteError) else ""
+            fail(f"{sweep_file}: {what}: {write_failure(error, '')}{left}", EXIT_FAILED)
     fail(
         f"{sweep_file}: {stopped()} after {len(table.rows)} of {plan.run_count} runs: "
         f"{output_dir / stem}.csv and .parquet keep the finished ones",

@@ -163,6 +163,29 @@ def test_a_sweep_whose_log_cannot_be_written_says_which_runs_are_new(
     assert sorted(p.name for p in runs.iterdir()) == files
 
 
+def test_a_stopped_sweep_that_cannot_keep_its_runs_says_it_was_stopped_and_what_it_wrote(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A full disk at the partial Parquet said only 'cannot write the sweep's table ...', not the stop or the CSV."""
+    sweep = small_sweep(tmp_path, "900 kg, 1000 kg")
+    out = tmp_path / "out"
+    flown = sweep_run.fly_all
+    monkeypatch.setattr(sweep_run, "fly_all", lambda *args: (flown(*args)[0], True))  # a Ctrl-C after the runs
+
+    def full(path: Path, _table: object) -> None:
+        raise OSError(errno.ENOSPC, "No space left on device", str(path))
+
+    monkeypatch.setattr(sweep_run, "write_parquet", full)
+    result = invoke("sweep", sweep, "-o", out, "-q")
+    assert result.exit_code == 1, describe(result)
+    assert result.stderr == (
+        f"error: {sweep}: interrupted after 2 of 2 runs, and cannot keep the finished ones: cannot write "
+        f"{out / 's.partial.parquet'}: No space left on device; {out / 's.partial.csv'} is this run's; "
+        f"{out / 's.partial.parquet'} was not written (an earlier file, if any, is kept)\n"
+    )
+    assert sorted(p.name for p in out.iterdir()) == ["s.partial.csv"]
+
+
 def test_a_second_ctrl_c_while_a_stopped_sweep_keeps_its_runs_does_not_lose_them(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
