@@ -123,7 +123,19 @@ def _byte_unit(size: float) -> tuple[str, float]:
 def format_bytes(size: float, digits: int = 3) -> str:
     """``412 MB``, ``3.6 GB``, ``850 B``: ``digits`` significant figures in the largest SI unit that fits."""
     unit, factor = _byte_unit(size)
-    return f"{size / factor:.{digits}g} {unit}"
+    try:
+        number: float | Decimal = size / factor
+    except OverflowError:  # a whole number of bytes beyond the largest float (a sweep of 10**400 runs)
+        number = (Decimal(size) / Decimal(factor)).normalize()
+    return f"{_general(number, digits)} {unit}"
+
+
+def _general(number: float | Decimal, digits: int) -> str:
+    """``number`` at ``digits`` significant figures (``g``), a whole number past the largest float too (``1e+400``)."""
+    try:
+        return f"{number:.{digits}g}"
+    except OverflowError:  # an int that no float holds: Decimal writes it as a float would be written
+        return f"{Decimal(number).normalize():.{digits}g}"
 
 
 def size_digits(size: float) -> int:
@@ -143,8 +155,8 @@ def format_count(count: float, digits: int = 3) -> str:
     Beyond :data:`EXACT_COUNT`, or not finite, ``digits`` significant figures (``3.6e+17``); a limit that is not
     whole (``--max-steps 2.5``) as Python writes it, with separators.
     """
-    if not math.isfinite(count) or abs(count) > EXACT_COUNT:
-        return f"{count:.{digits}g}"
+    if abs(count) > EXACT_COUNT or not math.isfinite(count):  # abs first: an int of any size compares exactly
+        return _general(count, digits)
     return f"{int(count):,}" if count == int(count) else f"{count:,}"
 
 

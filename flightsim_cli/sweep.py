@@ -33,6 +33,7 @@ from flightsim_cli.limits import (
     SWEEP_RUN_BYTES,
     Limits,
     format_bytes,
+    format_count,
 )
 from flightsim_cli.runner import flown_summary
 from flightsim_cli.scenario import Scenario, scenario_from_document
@@ -108,7 +109,7 @@ def sweep_memory(plan: SweepPlan, *, figure: bool, keep: bool) -> tuple[float, s
     kept = kept_bytes(plan) if keep else 0
     parts = (
         f"{format_bytes(fixed)} for the process{' and its figure' if figure else ''}, "
-        f"then {plan.run_count:,} runs at {format_bytes(SWEEP_RUN_BYTES)}"
+        f"then {format_count(plan.run_count)} runs at {format_bytes(SWEEP_RUN_BYTES)}"
         + (f" and their scenarios kept, {format_bytes(kept)}" if kept else "")
     )
     return fixed + plan.run_count * SWEEP_RUN_BYTES + kept, parts

@@ -33,7 +33,7 @@ from flightsim_cli.atomic_files import (
 from flightsim_cli.cli_common import EXIT_FAILED, check_distinct, check_outputs, counted, fail, input_replaced
 from flightsim_cli.file_names import PARTIAL_SUFFIX, name_problem, one_line, shown_name
 from flightsim_cli.interruption import stopped
-from flightsim_cli.limits import OPTION_NAMES, Limits, too_large, too_many
+from flightsim_cli.limits import OPTION_NAMES, Limits, format_count, too_large, too_many
 from flightsim_cli.runner import run_scenario
 from flightsim_cli.scenario import load_scenario, scenario_from_document
 from flightsim_cli.sweep import (
@@ -335,7 +335,7 @@ def _check_steps_early(plan: SweepPlan, runs: SweepRuns, limits: Limits) -> None
 def _refuse_steps(plan: SweepPlan, total_steps: float, limits: Limits) -> None:
     """Exit 2 if the sweep's ``total_steps`` are past ``--max-steps``."""
     if total_steps > limits.max_steps:
-        runs = f"its {plan.run_count:,} runs"
+        runs = f"its {format_count(plan.run_count)} runs"
         steps = too_many(
             lambda n: f"{runs} would take {n} integration steps",
             total_steps,

@@ -147,6 +147,7 @@ def message_line(stderr: str, path: Path, where: str) -> str:
         (3.6e17, 1e8, ("3.6e+17", "100,000,000")),  # past 2**53 a float holds no exact count: 3 figures
         (1.0004e16, 1e16, ("1.0004e+16", "1e+16")),  # ... or as many as it takes to tell them apart
         (math.inf, 1e8, ("inf", "100,000,000")),
+        (10**400, 1e5, ("1e+400", "100,000")),  # a sweep of samples: 10**400, past the largest float
     ],
 )
 def test_a_count_and_its_limit_never_read_the_same(count: float, limit: float, expected: tuple[str, str]) -> None:
@@ -473,6 +474,7 @@ def test_the_estimate_adds_its_parts() -> None:
     )
     assert format_bytes(412_345_678) == "412 MB"
     assert format_bytes(850) == "850 B"
+    assert format_bytes(3 * 10**400) == "3e+388 TB"  # a whole number past the largest float (a sweep's 10**397 runs)
     assert Limits(1e8, 500e6, 1e4, 1e3) == DEFAULT_LIMITS
 
 

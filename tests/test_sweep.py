@@ -882,6 +882,21 @@ def test_a_limit_is_written_exactly(tmp_path: Path, sweep: str, args: list[str],
     assert not (tmp_path / "out").exists()
 
 
+def test_a_sweep_of_more_runs_than_a_float_holds_is_refused_by_its_limits(tmp_path: Path) -> None:
+    """samples: 10**400 was a traceback (OverflowError) in the message of --max-runs, or of the memory without it."""
+    path = write_sweep(tmp_path, f"samples: {10**400}\nvary:\n  aircraft.mass: {{uniform: [800 kg, 900 kg]}}\n")
+    result = invoke("sweep", path, "-o", tmp_path / "out")
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr == f"{path}:2: samples: the sweep has 1e+400 runs, more than the limit 100,000 (--max-runs)\n"
+    unlimited = invoke("sweep", path, "-o", tmp_path / "out", "--max-runs", "inf")
+    assert unlimited.exit_code == 2, describe(unlimited)
+    assert unlimited.stderr == (
+        f"error: {path}: the sweep would need about 3e+391 TB of memory, more than the limit 500 MB (--max-memory): "
+        "380 MB for the process and its figure, then 1e+400 runs at 3 kB\n"
+    )
+    assert not (tmp_path / "out").exists()
+
+
 @pytest.mark.parametrize(
     ("sweep", "line"),
     [
