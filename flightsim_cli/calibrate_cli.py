@@ -58,6 +58,8 @@ def _quantities(texts: tuple[str, ...], kind: Kind, option: str, *, zero: bool =
 
 def _settings(texts: tuple[str, ...]) -> dict[str, float]:
     """``--set PROPERTY=VALUE`` options as a mapping (a one-line error for one that is not of that form)."""
+    from flightsim_cli.validation.cases import property_name_problem
+
     settings = {}
     for text in texts:
         name, equals, value = text.partition("=")
@@ -67,6 +69,8 @@ def _settings(texts: tuple[str, ...]) -> dict[str, float]:
             number = math.nan
         if not (equals and name.strip() and math.isfinite(number)):
             fail(f"--set: expected PROPERTY=VALUE with a number, e.g. fcs/advance-cmd-norm=0, got {text!r}")
+        if (problem := property_name_problem(name.strip())) is not None:
+            fail(f"--set {text!r}: {name.strip()!r} {problem}")
         settings[name.strip()] = number
     return settings
 

@@ -369,6 +369,8 @@ def test_flightsim_calibrate_prints_the_fit_and_writes_a_preset(tmp_path: Path) 
         (("c172p", "--altitude", "-3 ft"), 2, "error: --altitude: must be positive, got '-3 ft'"),
         (("c172p", "--set", "fcs/advance-cmd-norm"), 2, "error: --set: expected PROPERTY=VALUE with a number"),
         (("c172p", "--set", "fcs/no-such-thing=1"), 2, "JSBSim's c172p has no property 'fcs/no-such-thing'"),
+        (("c172p", "--set", "a b=1"), 2, "JSBSim's c172p has no property 'a b'"),  # a traceback of JSBSim's
+        (("c172p", "--set", "fcs/=1"), 2, "error: --set 'fcs/=1': 'fcs/' is not a property's name"),  # was set
         (("c172p", "--weight", "1000 lb"), 2, "cannot load 1000.0 lb by payload"),
         (
             ("c172p", "--reference-speed", "20 kt"),

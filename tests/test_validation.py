@@ -613,13 +613,23 @@ def test_an_aircraft_without_a_preset_cannot_be_predicted(tmp_path: Path, monkey
             "12: jsbsim_properties.fcs/no-such-thing",
             "JSBSim's c172p has no property 'fcs/no-such-thing' (JSBSim would create it, and ignore it)",
         ),
+        (  # a name JSBSim refuses was a traceback of JSBSim's (RuntimeError: name may contain only ._- and ...)
+            ("models: [point_mass]\n", "models: [point_mass]\njsbsim_properties: {a b: 1}\n"),
+            "11: jsbsim_properties.a b",
+            "JSBSim's c172p has no property 'a b' (JSBSim would create it, and ignore it)",
+        ),
+        (  # '' and 'fcs/' name nodes of JSBSim's property tree (the root, fcs): set, and ignored
+            ("models: [point_mass]\n", "models: [point_mass]\njsbsim_properties: {fcs/: 1}\n"),
+            "11: jsbsim_properties.fcs/",
+            "is not a property's name: names joined by '/', none of them empty, e.g. fcs/advance-cmd-norm",
+        ),
         (  # was found only by a flight that needed payload; stations 1 and 2, which it has, are taken
             ("  weight: 2000 lb\n", "  weight: 2000 lb\n  payload_stations: [1, 2, 17]\n"),
             "7: start.payload_stations[2]",
             "JSBSim's c172p has no point mass 17 (no property inertia/pointmass-weight-lbs[17])",
         ),
     ],
-    ids=["property", "payload-station"],
+    ids=["property", "bad-name", "empty-name", "payload-station"],
 )
 def test_what_the_jsbsim_aircraft_lacks_is_bad_input_at_its_line_before_anything_flies(
     tmp_path: Path, added: tuple[str, str], where: str, message: str

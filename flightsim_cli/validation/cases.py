@@ -537,11 +537,23 @@ def _jsbsim_properties(section: Section) -> dict[str, float]:
     """``property: number`` pairs to set on JSBSim before it trims (numbers in JSBSim's own units)."""
     properties = {}
     for key, value in section.data.items():
-        if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+        if (problem := property_name_problem(str(key))) is not None:
+            section.error(key, problem)
+        elif isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
             section.error(key, f"must be a number (in the property's own unit), got {describe_value(value)}")
         else:
             properties[key] = float(value)
     return properties
+
+
+def property_name_problem(name: str) -> str | None:
+    """Why ``name`` names no JSBSim property (``''``, ``/``, ``fcs/``: a name in it is empty), or None.
+
+    JSBSim takes such a name as a node of its property tree (the root, ``fcs``), sets it and ignores it.
+    """
+    if all(name.split("/")):
+        return None
+    return "is not a property's name: names joined by '/', none of them empty, e.g. fcs/advance-cmd-norm"
 
 
 def _frozen(tables: dict[str, dict[str, Tolerance]]) -> Mapping[str, Mapping[str, Tolerance]]:

@@ -502,9 +502,20 @@ def apply_settings(fdm: jsbsim.FGFDMExec, settings: Mapping[str, float]) -> None
     """
     manager = fdm.get_property_manager()
     for name, value in settings.items():
-        if not manager.hasNode(name):
+        if not has_property(manager, name):
             raise SetupError(f"JSBSim's {fdm.get_model_name()} has no property {name!r}")
         fdm[name] = value
+
+
+def has_property(manager: jsbsim.FGPropertyManager, name: str) -> bool:
+    """Whether JSBSim's property ``manager`` has the property ``name``; a name JSBSim refuses (``a b``) it has not.
+
+    JSBSim raises a ``RuntimeError`` for such a name ("name may contain only ._- and alphanumeric characters").
+    """
+    try:
+        return bool(manager.hasNode(name))
+    except RuntimeError:
+        return False
 
 
 @lru_cache(maxsize=16)
@@ -520,7 +531,7 @@ def missing_properties(aircraft: str, names: tuple[str, ...]) -> tuple[str, ...]
         except JsbsimError:
             return ()
         manager = fdm.get_property_manager()
-        missing = tuple(name for name in names if not manager.hasNode(name))
+        missing = tuple(name for name in names if not has_property(manager, name))
         del fdm  # JSBSim's destructors may print too: inside the quiet block
     return missing
 
