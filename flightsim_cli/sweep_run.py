@@ -99,12 +99,12 @@ def run_sweep(
     check_distinct(tables, _inputs(plan))
     for problem in _run_file_problems(runs, logged, run_dir):
         fail(f"{sweep_file}: --logs {logs!r}: {problem}")
-    progress = _progress(plan.run_count) if not quiet else None
     if jobs == 1 and scheduler is None:
         with _stopped_before_flights(sweep_file, plan):
             built_chunks = _checked(plan, runs, limits, lambda: build_all(runs, limits, keep=keep))
             _check_logged(plan, runs, (logs, logged), run_dir, limits)
-        table, interrupted = fly_all(runs, built_chunks, progress)
+        with _progress(plan.run_count, quiet) as progress:
+            table, interrupted = fly_all(runs, built_chunks, progress)
     else:
         try:
             with dask_client(jobs, scheduler) as client:
@@ -113,7 +113,8 @@ def run_sweep(
                         plan, runs, limits, lambda: _built_on_dask(runs, limits, client, keep)
                     )
                     _check_logged(plan, runs, (logs, logged), run_dir, limits)
-                table, interrupted = fly_on_dask(runs, future_plan, built, client, progress)
+                with _progress(plan.run_count, quiet) as progress:
+                    table, interrupted = fly_on_dask(runs, future_plan, built, client, progress)
         except Exception as error:  # a cluster with no workers, or that lost one: one line, no traceback
             reason = f"{type(error).__name__}: {one_line(str(error))}" if str(error) else type(error).__name__
             fail(f"{sweep_file}: the Dask cluster failed, no output written: {reason}", EXIT_FAILED)
@@ -475,11 +476,19 @@ def _outputs(output_dir: Path, name: str) -> dict[str, Path]:
     }
 
 
-def _progress(total: int) -> object:
-    if not sys.stderr.isatty():
-        return None
-    bar = click.progressbar(length=total, label="runs", file=sys.stderr)
-    return lambda done: bar.update(done - bar.pos)
+@contextmanager
+def _progress(total: int, quiet: bool) -> Iterator[Callable[[int], None] | None]:
+    """A progress bar of ``total`` runs on a terminal's stderr while the block flies them: its update, else None.
+
+    The bar is finished when the block ends, however it ends: its line ended and the terminal's cursor, which it
+    hides while it draws, shown again (without, the summary followed the bar on its line, and the cursor stayed
+    hidden after the command).
+    """
+    if quiet or not sys.stderr.isatty():
+        yield None
+        return
+    with click.progressbar(length=total, label="runs", file=sys.stderr) as bar:
+        yield lambda done: bar.update(done - bar.pos)
 
 
 def _table_names(no_plot: bool) -> list[str]:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import contextlib
 import csv
+import io
 import json
 import logging
 import math
@@ -285,6 +286,25 @@ def test_a_diverging_run_is_a_row_and_the_sweep_goes_on(tmp_path: Path, monkeypa
     assert [row["model"] for row in rows] == ["paper", "paper"]  # a diverged row still says which model flew
     assert rows[1]["final_altitude_m"] == ""
     assert f"{path}: 2 runs (1 diverged, 1 flew the duration)\n" in result.stdout
+
+
+def test_the_progress_bar_on_a_terminal_ends_its_line_and_shows_the_cursor_again(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """It hid the terminal's cursor and never showed it again, and the summary followed the bar on its line."""
+
+    class Terminal(io.StringIO):
+        def isatty(self) -> bool:
+            return True
+
+    terminal = Terminal()
+    monkeypatch.setattr(sweep_run.sys, "stderr", terminal)
+    with sweep_run._progress(3, quiet=False) as update:
+        assert update is not None
+        update(3)
+    assert terminal.getvalue().endswith("runs  [####################################]  100%\x1b[?25h\n")
+    with sweep_run._progress(3, quiet=True) as update:
+        assert update is None
 
 
 def test_a_sweep_of_one_run_says_1_run(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
