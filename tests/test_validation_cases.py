@@ -256,6 +256,18 @@ BAD_CASES = [
     ("model twice", GOOD.replace("[paper]", "[paper, paper]"), "11: models[1]: model 'paper' is listed twice"),
     ("no models", GOOD.replace("[paper]", "[]"), "11: models: must list at least one model"),
     ("latitude", GOOD.replace("  weight", "  latitude: 95 deg\n  weight"), "start.latitude: must be within +-89 deg"),
+    (  # 45 rad: it said only "got 2578.31 deg", of a latitude written 45
+        "latitude without a unit",
+        GOOD.replace("  weight", "  latitude: 45\n  weight"),
+        "5: start.latitude: must be within +-89 deg, got 2578.31 deg (a number without a unit is in rad: write the "
+        "unit, e.g. '45 deg')",
+    ),
+    (  # flown as 7 rad (41 deg), where a scenario's initial.heading: 7 is refused so
+        "heading without a unit",
+        GOOD.replace("  weight", "  heading: 7\n  weight"),
+        "5: start.heading: a number without a unit is in rad, and 7 rad is more than a turn (6.28319 rad either way): "
+        "write the unit, e.g. '7 deg'",
+    ),
     (
         "stations with fuel",
         GOOD.replace("  weight: 2400 lb", "  weight: 2400 lb\n  loading: fuel\n  payload_stations: [1]"),

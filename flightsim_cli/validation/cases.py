@@ -45,6 +45,7 @@ from flightsim_cli.limits import (
     cases_message,
     validation_messages,
 )
+from flightsim_cli.scenario_fields import ONE_TURN_RAD
 from flightsim_cli.tolerances import non_negative_tolerance, parse_relative
 from flightsim_cli.units import Kind, UnitError, describe_value, parse_quantity, si_unit
 from flightsim_cli.validation.autopilot import GAIN_UNITS, SETTLE_FIELDS, Gains, SettleLimits
@@ -593,7 +594,7 @@ def _start(section: Section) -> Start:
     weight = section.quantity("weight", "mass", exclusive_minimum=0.0)
     loading: Loading = section.string("loading", "payload", choices=LOADINGS)  # type: ignore[assignment]
     stations = _stations(section, loading)
-    heading = section.quantity("heading", "angle", 0.0)
+    heading = section.quantity("heading", "angle", 0.0, unitless_limit=ONE_TURN_RAD)  # 7 is 7 rad: as a scenario
     latitude = _degrees(section, "latitude", limit=MAX_LATITUDE_DEG)
     longitude = _degrees(section, "longitude", limit=MAX_LONGITUDE_DEG)
     return Start(
@@ -633,10 +634,11 @@ def _degrees(section: Section, key: str, *, limit: float) -> float:
     """An angle field returned in degrees (JSBSim's ``ic/lat-geod-deg`` etc.), within +-``limit`` deg."""
     radians = section.quantity(key, "angle", 0.0)
     degrees = radians / DEG_TO_RAD
+    hint = unitless_angle_hint(section.data.get(key), "rad")  # latitude: 45 is 45 rad, 2578 deg
     if math.isfinite(radians) and not math.isfinite(degrees):  # 1e307 (a number is radians): inf in degrees
-        section.error(key, f"must be within +-{limit:g} deg, got {radians:g} rad")
+        section.error(key, f"must be within +-{limit:g} deg, got {radians:g} rad{hint}")
     elif math.isfinite(degrees) and abs(degrees) > limit:
-        section.error(key, f"must be within +-{limit:g} deg, got {degrees:g} deg")
+        section.error(key, f"must be within +-{limit:g} deg, got {degrees:g} deg{hint}")
     return degrees
 
 
