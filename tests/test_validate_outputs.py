@@ -47,20 +47,28 @@ def unchanged(folder: Path) -> dict[str, bytes]:
         (["--table", "{case}"], "{case}: is an input of this command"),
         (["--json", "{dir}/r.out", "--junit", "{dir}/r.out"], "{dir}/r.out: is given for two outputs"),
         (["--report", "{dir}/rr", "--json", "{dir}/rr/report.md"], "{dir}/rr/report.md: is given for two outputs"),
+        (["--table", "{preset}"], "{preset}: is an input of this command"),  # the preset the prediction flies
     ],
-    ids=["json-over-case", "junit-over-reference", "table-over-case", "two-on-one", "json-over-report"],
+    ids=["json-over-case", "junit-over-reference", "table-over-case", "two-on-one", "json-over-report", "over-preset"],
 )
 def test_an_output_on_an_input_or_on_another_output_is_refused_before_flying(
-    tmp_path: Path, options: list[str], message: str
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, options: list[str], message: str
 ) -> None:
+    from flightsim_cli.validation import prediction
+
+    presets = tmp_path / "aircraft"  # the shipped presets, copied: a failing test must not write over them
+    shutil.copytree(prediction.SHIPPED_PRESETS, presets)
+    monkeypatch.setattr(prediction, "SHIPPED_PRESETS", presets)
     case = copied_case(tmp_path)
     names = {"case": case, "reference": tmp_path / "c172p-turn-30.json", "dir": tmp_path}
+    names["preset"] = presets / "c172p.yaml"
     before = unchanged(tmp_path)
     result = invoke("validate", "-q", case, *(option.format(**names) for option in options))
     assert result.exit_code == 2, describe(result)
     assert result.stderr.startswith("error: " + message.format(**names)), result.stderr
     assert "mode:" not in result.stdout  # nothing flew
     assert unchanged(tmp_path) == before
+    assert unchanged(presets) == unchanged(REPO / "scenarios" / "aircraft")
 
 
 @pytest.mark.parametrize(

@@ -104,14 +104,17 @@ def check_distinct_outputs(
 ) -> None:
     """Exit 2 before flying anything if an output is an input or another output (as ``regress`` refuses them).
 
-    The inputs are the case files and, unless ``update`` rewrites them, their reference files; the outputs
-    are ``files``, the report's files in ``report`` (its ``report.md``, each case's figures and logs) and,
-    with ``update``, the reference files, checked as any output is (a folder, a path inside a file).
+    The inputs are the case files, the aircraft presets a prediction flies from (``--json`` on
+    ``scenarios/aircraft/c172p.yaml`` replaced it) and, unless ``update`` rewrites them, their reference files;
+    the outputs are ``files``, the report's files in ``report`` (its ``report.md``, each case's figures and logs)
+    and, with ``update``, the reference files, checked as any output is (a folder, a path inside a file).
     """
+    from flightsim_cli.validation.prediction import preset_path
     from flightsim_cli.validation.report import REPORT_NAME, case_files, log_name
     from flightsim_cli.validation.runner import reference_path
 
     references = list(dict.fromkeys(reference_path(case, mode) for case in cases))
+    presets = list(dict.fromkeys(preset_path(case.aircraft) for case in cases)) if mode == "prediction" else []
     more: list[Path] = []  # the outputs check_output_paths has not checked yet
     if report is not None:
         more.append(report / REPORT_NAME)
@@ -121,7 +124,7 @@ def check_distinct_outputs(
     if update:
         more.extend(references)
     check_outputs(more)
-    check_distinct([*files, *more], [*paths, *([] if update else references)])
+    check_distinct([*files, *more], [*paths, *presets, *([] if update else references)])
     check_own_references(cases, mode, update=update)
 
 
