@@ -389,6 +389,11 @@ BAD_CASES = [
     ("reference a folder", GOOD + "reference: refs/\n", "12: reference: 'refs/' names a folder: give the file's name"),
     ("reference ..", GOOD + "reference: ../..\n", "12: reference: '../..' names a folder: give the file's name"),
     ("replay reference a folder", GOOD + "replay_reference: r/.\n", "12: replay_reference: 'r/.' names a folder"),
+    (  # --update-reference --replay replaced the prediction's references with the replay's, and the other way
+        "one file for both modes",
+        GOOD + "reference: r.json\nreplay_reference: ./r.json\n",
+        "13: replay_reference: is the file of reference too, './r.json': give each mode a file of its own",
+    ),
     ("bad YAML", GOOD + "window: [\n", "invalid YAML"),
     ("duplicate key", GOOD + "duration: 30 s\n", "12: duration: duplicate key"),
     ("not a mapping", "- a\n- b\n", "1: a validation case file must be a YAML mapping of fields, not a list"),

@@ -36,7 +36,7 @@ from types import MappingProxyType
 from typing import Any, Literal
 
 from flightsim_cli.core.conversions import DEG_TO_RAD, FT_TO_M
-from flightsim_cli.file_names import folder_ending, name_problem, same_file_key, shown_name
+from flightsim_cli.file_names import folder_ending, name_problem, same_file, same_file_key, shown_name
 from flightsim_cli.limits import (
     DEFAULT_LIMITS,
     Limits,
@@ -491,6 +491,8 @@ def _read_case(
     replay_path = (
         Path(os.path.normpath(path.parent / replay)) if replay else reference.parent / "replay" / reference.name
     )
+    if replay and same_file(replay_path, reference):  # each mode's update would replace the other's references
+        root.error("replay_reference", f"is the file of reference too, {replay!r}: give each mode a file of its own")
     point_text = ", ".join(f"{key.rsplit('.', 1)[-1]} {value}" for key, value in grid_point)
     return Case(
         path=path,
