@@ -649,7 +649,7 @@ def _write_run(runs: SweepRuns, run: int, run_dir: Path, limits: Limits, files: 
 def _report(plan: SweepPlan, table: SweepTable, paths: dict[str, Path], no_plot: bool, logs: list[Path]) -> None:
     terminations = table.column("termination")
     counts = ", ".join(f"{terminations.count(t)} {_ENDINGS.get(t, t)}" for t in sorted(set(terminations)))
-    click.echo(f"{plan.path}: {counted(len(table.rows), 'run')} ({counts})")
+    click.echo(f"{one_line(str(plan.path))}: {counted(len(table.rows), 'run')} ({counts})")  # one line, as check's
     shown = [paths["csv"], paths["parquet"], *([] if no_plot else [paths["figure"]]), *logs]
     for path in shown:
-        click.echo(f"  {path}")
+        click.echo(f"  {one_line(str(path))}")

@@ -736,6 +736,7 @@ def test_a_logged_runs_file_says_in_one_comment_line_which_sweep_it_is_of(tmp_pa
     path = write_sweep(tmp_path, "name: nl\nvary:\n  aircraft.mass: [800 kg, 900 kg]\n", name="a\nb: 1")
     result = invoke("sweep", path, "-o", tmp_path / "out", "--no-plot", "--logs", "1")
     assert result.exit_code == 0, describe(result)
+    assert result.stdout.splitlines()[0] == f"{tmp_path}/a\\nb: 1.yaml: 2 runs (2 flew the duration)"  # one line
     text = (tmp_path / "out" / "nl-runs" / "nl-1.yaml").read_text(encoding="utf-8")
     assert text.startswith("# run 1 of the sweep a\\nb: 1.yaml: aircraft.mass = '900 kg'\nname: nl-1\n")
     assert (tmp_path / "out" / "nl-runs" / "nl-1.mcap").is_file()
