@@ -48,6 +48,7 @@ from flightsim_cli.yaml_source import ConfigError, Document, FieldPath, InputFil
 DISTRIBUTIONS = ("uniform", "normal", "choice", "integers")  # in the order the messages list them
 INT64_MIN, INT64_MAX = -(2**63), 2**63 - 1  # what integers draws (numpy's generator, in int64)
 SWEEP_KEYS = ("name", "description", "scenario", "samples", "seed", "vary")
+NORMAL_REACH_SD = 10.0  # sd: how far from its mean a normal's draws must stay finite (beyond: 1.5e-23 of them)
 MAX_GRID_VALUES = 100_000  # values of one grid axis or choice: beyond any sweep's need, bounds what is read
 _PATH = re.compile(r"(?:^|\.)([A-Za-z_][A-Za-z0-9_]*)|\[([0-9]+)\]")  # ASCII digits: not [１]
 
@@ -368,6 +369,12 @@ def _normal(data: Any, path: FieldPath) -> tuple[Any, ...]:
         )
     if sd < 0.0:
         raise _SpecError("sd", f"a standard deviation must not be negative, got {_shown(data['sd'])}")
+    if not math.isfinite(abs(mean) + NORMAL_REACH_SD * sd):  # a draw of inf was refused as "cannot read 'inf kg'"
+        raise _SpecError(
+            None,
+            f"normal of mean {_shown(data['mean'])} and sd {_shown(data['sd'])} draws past the largest float "
+            f"(within {NORMAL_REACH_SD:g} sd of the mean)",
+        )
     return mean, sd
 
 

@@ -454,6 +454,12 @@ BAD_SWEEPS = [
     ),
     ("normal without sd", "samples: 2\nvary:\n  aircraft.mass: {normal: {mean: 1 kg}}\n", 4, "normal takes {mean"),
     ("a negative sd", "samples: 2\nvary:\n  aircraft.mass: {normal: {mean: 1 kg, sd: -1 kg}}\n", 4, "not be negative"),
+    (  # its draws of inf were refused as runs: "cannot read 'inf kg' as a quantity: write a number and a unit"
+        "normal past the largest float",
+        "samples: 2\nvary:\n  aircraft.mass: {normal: {mean: 1.7e308 kg, sd: 1e307 kg}}\n",
+        4,
+        "normal of mean '1.7e308 kg' and sd '1e307 kg' draws past the largest float (within 10 sd of the mean)",
+    ),
     ("integers of floats", "samples: 2\nvary:\n  dt: {integers: [1, 2.5]}\n", 4, "whole numbers"),
     ("an unknown distribution", "samples: 2\nvary:\n  aircraft.mass: {gauss: 1}\n", 4, "one distribution: uniform"),
     ("samples without draws", "samples: 3\nvary:\n  aircraft.mass: [1 kg]\n", 2, "samples has nothing to count"),
