@@ -23,6 +23,7 @@ import yaml
 
 from flightsim_cli.atomic_files import atomic_output
 from flightsim_cli.core.simulation import SimulationDivergedError
+from flightsim_cli.file_names import one_line
 from flightsim_cli.limits import (
     FIGURE_BYTES,
     KEPT_COMMAND_BYTES,
@@ -32,6 +33,7 @@ from flightsim_cli.limits import (
     SWEEP_RUN_BYTES,
     Limits,
     format_bytes,
+    format_count,
 )
 from flightsim_cli.runner import flown_summary
 from flightsim_cli.scenario import Scenario, scenario_from_document
@@ -107,7 +109,7 @@ def sweep_memory(plan: SweepPlan, *, figure: bool, keep: bool) -> tuple[float, s
     kept = kept_bytes(plan) if keep else 0
     parts = (
         f"{format_bytes(fixed)} for the process{' and its figure' if figure else ''}, "
-        f"then {plan.run_count:,} runs at {format_bytes(SWEEP_RUN_BYTES)}"
+        f"then {format_count(plan.run_count)} runs at {format_bytes(SWEEP_RUN_BYTES)}"
         + (f" and their scenarios kept, {format_bytes(kept)}" if kept else "")
     )
     return fixed + plan.run_count * SWEEP_RUN_BYTES + kept, parts
@@ -412,13 +414,29 @@ def _arrow_array(pa: Any, values: list[Any]) -> Any:
 
 
 def run_document_text(runs: SweepRuns, run: int, name: str) -> str:
-    """The YAML of run ``run``'s scenario as a file of its own, named ``name`` (for its log)."""
+    """The YAML of run ``run``'s scenario as a file of its own, named ``name`` (for its log).
+
+    Its first line is a comment of one line, whatever the sweep file's name holds (a newline: escaped).
+    """
     data = dict(runs.document(run).data)
     data["name"] = name
-    header = f"# run {run} of the sweep {runs.plan.path.name}: {runs.describe(run)}\n"
+    header = f"# run {run} of the sweep {one_line(runs.plan.path.name)}: {runs.describe(run)}\n"
     return header + yaml.safe_dump(data, sort_keys=False, allow_unicode=True, width=100)
 
 
 def numeric(values: Sequence[Any]) -> list[float]:
-    """``values`` as floats, NaN where a value is not a number (a diverged run's empty figure)."""
-    return [float(v) if isinstance(v, int | float) and not isinstance(v, bool) else math.nan for v in values]
+    """``values`` as floats, NaN where a value is not a number (a diverged run's empty figure).
+
+    A whole number beyond the largest float (a grid of huge seeds: ``10**400``) has no place on an axis: NaN.
+    """
+    return [_as_float(v) for v in values]
+
+
+def _as_float(value: Any) -> float:
+    """``value`` as a float; NaN for what is not a number or a whole number beyond the largest float."""
+    if not isinstance(value, int | float) or isinstance(value, bool):
+        return math.nan
+    try:
+        return float(value)
+    except OverflowError:
+        return math.nan

@@ -33,7 +33,7 @@ from flightsim_cli.atomic_files import (
 from flightsim_cli.cli_common import EXIT_FAILED, check_distinct, check_outputs, counted, fail, input_replaced
 from flightsim_cli.file_names import PARTIAL_SUFFIX, name_problem, one_line, shown_name
 from flightsim_cli.interruption import stopped
-from flightsim_cli.limits import OPTION_NAMES, Limits, too_large, too_many
+from flightsim_cli.limits import OPTION_NAMES, Limits, format_count, too_large, too_many
 from flightsim_cli.runner import run_scenario
 from flightsim_cli.scenario import load_scenario, scenario_from_document
 from flightsim_cli.sweep import (
@@ -100,16 +100,20 @@ def run_sweep(
     for problem in _run_file_problems(runs, logged, run_dir):
         fail(f"{sweep_file}: --logs {logs!r}: {problem}")
     if jobs == 1 and scheduler is None:
-        built_chunks = _checked(plan, runs, limits, lambda: build_all(runs, limits, keep=keep))
-        _check_logged(plan, runs, (logs, logged), run_dir, limits)
-        with _progress(plan.run_count, shown=not quiet) as progress:
+        with _stopped_before_flights(sweep_file, plan):
+            built_chunks = _checked(plan, runs, limits, lambda: build_all(runs, limits, keep=keep))
+            _check_logged(plan, runs, (logs, logged), run_dir, limits)
+        with _progress(plan.run_count, quiet) as progress:
             table, interrupted = fly_all(runs, built_chunks, progress)
     else:
         try:
             with dask_client(jobs, scheduler) as client:
-                future_plan, built = _checked(plan, runs, limits, lambda: _built_on_dask(runs, limits, client, keep))
-                _check_logged(plan, runs, (logs, logged), run_dir, limits)
-                with _progress(plan.run_count, shown=not quiet) as progress:
+                with _stopped_before_flights(sweep_file, plan):
+                    future_plan, built = _checked(
+                        plan, runs, limits, lambda: _built_on_dask(runs, limits, client, keep)
+                    )
+                    _check_logged(plan, runs, (logs, logged), run_dir, limits)
+                with _progress(plan.run_count, quiet) as progress:
                     table, interrupted = fly_on_dask(runs, future_plan, built, client, progress)
         except Exception as error:  # a cluster with no workers, or that lost one: one line, no traceback
             reason = f"{type(error).__name__}: {one_line(str(error))}" if str(error) else type(error).__name__
@@ -332,7 +336,7 @@ def _check_steps_early(plan: SweepPlan, runs: SweepRuns, limits: Limits) -> None
 def _refuse_steps(plan: SweepPlan, total_steps: float, limits: Limits) -> None:
     """Exit 2 if the sweep's ``total_steps`` are past ``--max-steps``."""
     if total_steps > limits.max_steps:
-        runs = f"its {plan.run_count:,} runs"
+        runs = f"its {format_count(plan.run_count)} runs"
         steps = too_many(
             lambda n: f"{runs} would take {n} integration steps",
             total_steps,
@@ -473,13 +477,14 @@ def _outputs(output_dir: Path, name: str) -> dict[str, Path]:
 
 
 @contextmanager
-def _progress(total: int, *, shown: bool) -> Iterator[Callable[[int], None] | None]:
-    """A progress bar of the ``total`` runs on stderr, when ``shown`` and stderr is a terminal; else nothing.
+def _progress(total: int, quiet: bool) -> Iterator[Callable[[int], None] | None]:
+    """A progress bar of ``total`` runs on a terminal's stderr while the block flies them: its update, else None.
 
-    Left, the bar ends its line and shows the terminal's cursor again (click hides it while the bar is drawn):
-    the cursor stayed hidden after a sweep, and the line of a stopped sweep was written on the bar's line.
+    The bar is finished when the block ends, however it ends: its line ended and the terminal's cursor, which it
+    hides while it draws, shown again (without, the summary followed the bar on its line, and the cursor stayed
+    hidden after the command).
     """
-    if not (shown and sys.stderr.isatty()):
+    if quiet or not sys.stderr.isatty():
         yield None
         return
     with click.progressbar(length=total, label="runs", file=sys.stderr) as bar:
@@ -494,36 +499,76 @@ def _table_names(no_plot: bool) -> list[str]:
 def _write_runs(
     sweep_file: Path, runs: SweepRuns, chosen: list[int], run_dir: Path, limits: Limits, tables: list[Path]
 ) -> dict[int, Path | str | None]:
-    """:func:`_write_run` of each chosen run, in turn; an interruption says which runs' files are this sweep's."""
+    """:func:`_write_run` of each chosen run, in turn; a stop or a write error says which runs' files are new."""
     written: dict[int, Path | str | None] = {}
+    files: list[Path] = []  # the files of the run being written, once each is in place
     try:
         for run in chosen:
-            written[run] = _write_run(runs, run, run_dir, limits)
+            files = []
+            written[run] = _write_run(runs, run, run_dir, limits, files)
     except KeyboardInterrupt:
-        parts = [this_runs(tables)]
-        if written:
-            parts.append(f"so are the files of run {', '.join(map(str, written))} in {run_dir}")
-        stopped_at, *rest = chosen[len(written) :]
+        stopped_at = chosen[len(written)]
         partial = run_dir / f"{runs.plan.name}-{stopped_at}{PARTIAL_SUFFIX}.mcap"
         flown = f" ({partial} may hold its flight up to the interruption)" if partial.exists() else ""
-        parts.append(f"run {stopped_at}'s scenario file and log may be this sweep's or earlier ones{flown}")
-        if rest:
-            parts.append(f"run {', '.join(map(str, rest))} not written (earlier files, if any, are kept)")
-        fail(f"{sweep_file}: {stopped()} while writing the logs: {'; '.join(parts)}", interruption.exit_code())
+        now = f"run {stopped_at}'s scenario file and log may be this sweep's or earlier ones{flown}"
+        left = _runs_left(tables, list(written), now, chosen[len(written) + 1 :], run_dir)
+        fail(f"{sweep_file}: {stopped()} while writing the logs: {left}", interruption.exit_code())
+    except OSError as error:  # a full disk: the run's scenario file, then its log, each written whole or not at all
+        failed = chosen[len(written)]
+        what, path = (f"run {failed}'s log", ".mcap") if files else (f"run {failed}'s scenario file", ".yaml")
+        now = f"run {failed}'s scenario file is this sweep's, its log" if files else f"run {failed}'s files"
+        now += " not written (earlier files, if any, are kept)"
+        left = _runs_left(tables, list(written), now, chosen[len(written) + 1 :], run_dir)
+        fail(f"{sweep_file}: {write_failure(error, what, run_dir / f'{runs.plan.name}-{failed}{path}')}; {left}",
+             EXIT_FAILED)  # fmt: skip
     return written
+
+
+def _runs_left(tables: list[Path], done: list[int], now: str, rest: list[int], run_dir: Path) -> str:
+    """What writing the runs' logs left when it stopped at a run (``now`` says what of that run's files).
+
+    The tables are this sweep's, so are the files of the runs ``done``; those of ``rest`` were not written.
+    """
+    parts = [this_runs(tables)]
+    if done:
+        parts.append(f"so are the files of run {', '.join(map(str, done))} in {run_dir}")
+    parts.append(now)
+    if rest:
+        parts.append(f"run {', '.join(map(str, rest))} not written (earlier files, if any, are kept)")
+    return "; ".join(parts)
+
+
+@contextmanager
+def _stopped_before_flights(sweep_file: Path, plan: SweepPlan) -> Iterator[None]:
+    """A stop (Ctrl-C, SIGTERM) while the runs are built and checked, before any flies: one line, nothing written.
+
+    Building a large sweep's runs takes seconds (40,000 runs: 10 s); a stop then said only ``interrupted``.
+    """
+    try:
+        yield
+    except KeyboardInterrupt:
+        _stopped_before_any_run(sweep_file, plan)
+
+
+def _stopped_before_any_run(sweep_file: Path, plan: SweepPlan) -> NoReturn:
+    fail(f"{sweep_file}: {stopped()} before any of the {plan.run_count} runs finished; nothing written",
+         interruption.exit_code())  # fmt: skip
 
 
 def _keep_finished(sweep_file: Path, output_dir: Path, plan: SweepPlan, table: SweepTable) -> NoReturn:
     """After a stop: the finished runs as ``NAME.partial.csv`` and ``.parquet`` (none finished: nothing), then exit."""
     if not table.rows:  # tables of a header alone would keep nothing
-        fail(f"{sweep_file}: {stopped()} before any of the {plan.run_count} runs finished; nothing written",
-             interruption.exit_code())  # fmt: skip
+        _stopped_before_any_run(sweep_file, plan)
     stem = f"{plan.name}{PARTIAL_SUFFIX}"
+    partial = [output_dir / f"{stem}.csv", output_dir / f"{stem}.parquet"]
     with interruption.deferred():  # a second Ctrl-C does not lose the finished runs
         try:
-            _write_tables(output_dir / f"{stem}.csv", output_dir / f"{stem}.parquet", table)
-        except OSError as error:
-            fail(write_failure(error, "the sweep's table"), EXIT_FAILED)
+            with outputs_in_turn(partial) as written:
+                _write_tables(*partial, table, written)
+        except OSError as error:  # a full disk: which of the two is this sweep's (outputs_in_turn's error)
+            what = f"{stopped()} after {len(table.rows)} of {plan.run_count} runs, and cannot keep the finished ones"
+            left = f"; {error.describe()}" if isinstance(error, OutputWriteError) else ""
+            fail(f"{sweep_file}: {what}: {write_failure(error, '')}{left}", EXIT_FAILED)
     fail(
         f"{sweep_file}: {stopped()} after {len(table.rows)} of {plan.run_count} runs: "
         f"{output_dir / stem}.csv and .parquet keep the finished ones",
@@ -568,16 +613,19 @@ def _figure(path: Path, plan: SweepPlan, runs: SweepRuns, table: SweepTable, out
         for v, column in zip(plan.variations, runs.columns, strict=True)
         if _numbers(column)
     ]
+    if not varied and not plan.draws:  # a grid of text alone (world.atmosphere: [isa, constant]): by run number
+        varied = [("run", numeric(table.column("run")))]
     title = f"{plan.name}: {outcome} over {counted(plan.run_count, 'run')}"
     sweep_figure(path, (outcome, numeric(table.column(outcome))), varied, drawn=bool(plan.draws), title=title)
 
 
-def _write_run(runs: SweepRuns, run: int, run_dir: Path, limits: Limits) -> Path | str | None:
+def _write_run(runs: SweepRuns, run: int, run_dir: Path, limits: Limits, files: list[Path]) -> Path | str | None:
     """Run ``run``'s scenario as a file of its own, then ``flightsim run`` of it (log only) into ``run_dir``.
 
-    Its files were checked before (:func:`_run_file_problems`). Returns the log's path (None if the scenario
-    asks for no log), or for a run whose simulation diverges (no log, as ``flightsim run`` writes none) what
-    happened, its scenario file kept to fly it again.
+    Its files were checked before (:func:`_run_file_problems`); each is appended to ``files`` once written (an
+    ``OSError`` is raised: a full disk). Returns the log's path (None if the scenario asks for no log), or for a
+    run whose simulation diverges (no log, as ``flightsim run`` writes none) what happened, its scenario file
+    kept to fly it again.
     """
     from flightsim_cli.core.simulation import SimulationDivergedError  # noqa: PLC0415 - as the runner has it
 
@@ -587,6 +635,7 @@ def _write_run(runs: SweepRuns, run: int, run_dir: Path, limits: Limits) -> Path
         run_dir.mkdir(parents=True, exist_ok=True)
         with atomic_output(scenario_path, "w") as stream:  # an earlier file there is replaced only when complete
             stream.write(run_document_text(runs, run, name))
+        files.append(scenario_path)
         outcome = run_scenario(load_scenario(scenario_path, limits, plot=False), run_dir, plot=False)
         if outcome.result.termination == "interrupted":  # its partial log written, as flightsim run writes it
             raise KeyboardInterrupt
@@ -594,15 +643,13 @@ def _write_run(runs: SweepRuns, run: int, run_dir: Path, limits: Limits) -> Path
         return f"({scenario_path}): {error}"
     except InputFileError as error:  # checked before (_own_file_problems): its preset changed since
         fail(f"run {run} cannot be flown from a file of its own: {one_line(str(error))}")
-    except OSError as error:
-        fail(f"run {run}: {write_failure(error, 'its scenario file or log', scenario_path)}", EXIT_FAILED)
     return outcome.log_path
 
 
 def _report(plan: SweepPlan, table: SweepTable, paths: dict[str, Path], no_plot: bool, logs: list[Path]) -> None:
     terminations = table.column("termination")
     counts = ", ".join(f"{terminations.count(t)} {_ENDINGS.get(t, t)}" for t in sorted(set(terminations)))
-    click.echo(f"{plan.path}: {counted(len(table.rows), 'run')} ({counts})")
+    click.echo(f"{one_line(str(plan.path))}: {counted(len(table.rows), 'run')} ({counts})")  # one line, as check's
     shown = [paths["csv"], paths["parquet"], *([] if no_plot else [paths["figure"]]), *logs]
     for path in shown:
-        click.echo(f"  {path}")
+        click.echo(f"  {one_line(str(path))}")

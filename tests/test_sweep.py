@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import contextlib
 import csv
+import io
 import json
 import logging
 import math
@@ -287,6 +288,25 @@ def test_a_diverging_run_is_a_row_and_the_sweep_goes_on(tmp_path: Path, monkeypa
     assert f"{path}: 2 runs (1 diverged, 1 flew the duration)\n" in result.stdout
 
 
+def test_the_progress_bar_on_a_terminal_ends_its_line_and_shows_the_cursor_again(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """It hid the terminal's cursor and never showed it again, and the summary followed the bar on its line."""
+
+    class Terminal(io.StringIO):
+        def isatty(self) -> bool:
+            return True
+
+    terminal = Terminal()
+    monkeypatch.setattr(sweep_run.sys, "stderr", terminal)
+    with sweep_run._progress(3, quiet=False) as update:
+        assert update is not None
+        update(3)
+    assert terminal.getvalue().endswith("runs  [####################################]  100%\x1b[?25h\n")
+    with sweep_run._progress(3, quiet=True) as update:
+        assert update is None
+
+
 def test_a_sweep_of_one_run_says_1_run(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     def diverge(_scenario: object) -> object:
         raise sweep_module.SimulationDivergedError(1.0, {"altitude_m": math.inf})
@@ -344,6 +364,22 @@ def test_ctrl_c_before_any_run_finished_writes_no_tables(tmp_path: Path, monkeyp
     assert result.exit_code == 130, describe(result)
     assert result.stderr == f"error: {path}: interrupted before any of the 3 runs finished; nothing written\n"
     assert not out.exists() or list(out.iterdir()) == []
+
+
+def test_ctrl_c_while_the_runs_are_built_says_nothing_was_written(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Building a large sweep's runs takes seconds: a Ctrl-C then said only 'error: interrupted' (fuzzing)."""
+
+    def interrupt(*_: object, **__: object) -> object:
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(sweep_module, "build_chunk", interrupt)
+    path = write_sweep(tmp_path, "samples: 3\nvary:\n  aircraft.mass: {uniform: [800 kg, 900 kg]}\n", FREE_FLIGHT)
+    result = invoke("sweep", path, "-o", tmp_path / "out")
+    assert result.exit_code == 130, describe(result)
+    assert result.stderr == f"error: {path}: interrupted before any of the 3 runs finished; nothing written\n"
+    assert not (tmp_path / "out").exists()
 
 
 def test_ctrl_c_inside_a_flight_stops_the_sweep_not_the_flight_alone(
@@ -418,6 +454,12 @@ BAD_SWEEPS = [
     ),
     ("normal without sd", "samples: 2\nvary:\n  aircraft.mass: {normal: {mean: 1 kg}}\n", 4, "normal takes {mean"),
     ("a negative sd", "samples: 2\nvary:\n  aircraft.mass: {normal: {mean: 1 kg, sd: -1 kg}}\n", 4, "not be negative"),
+    (  # its draws of inf were refused as runs: "cannot read 'inf kg' as a quantity: write a number and a unit"
+        "normal past the largest float",
+        "samples: 2\nvary:\n  aircraft.mass: {normal: {mean: 1.7e308 kg, sd: 1e307 kg}}\n",
+        4,
+        "normal of mean '1.7e308 kg' and sd '1e307 kg' draws past the largest float (within 10 sd of the mean)",
+    ),
     ("integers of floats", "samples: 2\nvary:\n  dt: {integers: [1, 2.5]}\n", 4, "whole numbers"),
     ("an unknown distribution", "samples: 2\nvary:\n  aircraft.mass: {gauss: 1}\n", 4, "one distribution: uniform"),
     ("samples without draws", "samples: 3\nvary:\n  aircraft.mass: [1 kg]\n", 2, "samples has nothing to count"),
@@ -574,6 +616,20 @@ def test_whole_numbers_past_int64_are_text_in_the_parquet_table_as_in_the_csv(tm
     assert table.column("final_speed_mps").to_pylist()[1] == pytest.approx(50.0 + 2000.0 * 10.0 / 1000.0)
 
 
+def test_seeds_beyond_the_largest_float_are_drawn_chosen_and_matched(tmp_path: Path) -> None:
+    """A grid of whole numbers past any float (seeds): the figure passes them over, --logs compares them exactly."""
+    huge = 10**400
+    base = FREE_FLIGHT.replace("world: {", "world: {wind: {turbulence: {severity: light}}, ")
+    path = write_sweep(tmp_path, f"vary:\n  world.wind.turbulence.seed: [1, {huge}]\n", base)
+    logs = f"max:world.wind.turbulence.seed,world.wind.turbulence.seed={huge},min:world.wind.turbulence.seed"
+    result = invoke("sweep", path, "-o", tmp_path / "out", "--logs", logs)
+    assert result.exit_code == 0, describe(result)
+    assert [row["world.wind.turbulence.seed"] for row in read_csv(tmp_path / "out" / "sweep.csv")] == ["1", str(huge)]
+    assert (tmp_path / "out" / "sweep.png").is_file()
+    assert logged_runs(tmp_path / "out" / "sweep-runs") == [0, 1]
+    assert f"sweep-1.mcap\n  {tmp_path / 'out' / 'sweep-runs' / 'sweep-0.mcap'}" in result.stdout  # max first
+
+
 def flights_forbidden(monkeypatch: pytest.MonkeyPatch) -> None:
     """Make any flight of a sweep fail the test: what is refused must be refused before the runs fly."""
 
@@ -640,6 +696,19 @@ def test_outputs_that_cannot_be_written_are_refused_before_the_runs_fly(
     assert len(result.stderr.splitlines()) == 1
 
 
+def test_a_grid_of_text_alone_draws_the_outcome_by_run(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """A grid with no numeric field (world.atmosphere: [isa, constant]) drew empty axes of 0 to 1 (fuzzing)."""
+    from flightsim_cli import plotting
+
+    drawn: list[object] = []
+    monkeypatch.setattr(plotting, "sweep_figure", lambda _path, outcome, varied, **_: drawn.append((outcome, varied)))
+    path = write_sweep(tmp_path, "vary:\n  world.atmosphere: [isa, constant]\n", FREE_FLIGHT)
+    result = invoke("sweep", path, "-o", tmp_path / "out")
+    assert result.exit_code == 0, describe(result)
+    altitudes = [float(row["final_altitude_m"]) for row in read_csv(tmp_path / "out" / "sweep.csv")]
+    assert drawn == [(("final_altitude_m", altitudes), [("run", [0.0, 1.0])])]
+
+
 def test_a_figure_path_that_is_a_folder_is_no_matter_without_the_figure(tmp_path: Path) -> None:
     path = write_sweep(tmp_path, "vary:\n  aircraft.mass: [800 kg, 900 kg]\n")
     (tmp_path / "out" / "sweep.png").mkdir(parents=True)
@@ -666,6 +735,17 @@ def test_a_logged_run_that_cannot_fly_from_its_own_file_is_refused_before_the_ru
     assert result.stderr.startswith(f"error: {path}: --logs '1': run 1 cannot be flown from a file of its own in ")
     assert "aircraft.preset: no aircraft preset 'mine'" in result.stderr
     assert not (tmp_path / "out").exists()
+
+
+def test_a_logged_runs_file_says_in_one_comment_line_which_sweep_it_is_of(tmp_path: Path) -> None:
+    """A sweep file's name may hold a newline (its name: names the outputs): the run's file keeps it in its comment."""
+    path = write_sweep(tmp_path, "name: nl\nvary:\n  aircraft.mass: [800 kg, 900 kg]\n", name="a\nb: 1")
+    result = invoke("sweep", path, "-o", tmp_path / "out", "--no-plot", "--logs", "1")
+    assert result.exit_code == 0, describe(result)
+    assert result.stdout.splitlines()[0] == f"{tmp_path}/a\\nb: 1.yaml: 2 runs (2 flew the duration)"  # one line
+    text = (tmp_path / "out" / "nl-runs" / "nl-1.yaml").read_text(encoding="utf-8")
+    assert text.startswith("# run 1 of the sweep a\\nb: 1.yaml: aircraft.mass = '900 kg'\nname: nl-1\n")
+    assert (tmp_path / "out" / "nl-runs" / "nl-1.mcap").is_file()
 
 
 def test_a_logged_runs_file_name_is_checked_before_the_runs_fly(
@@ -826,6 +906,21 @@ def test_a_limit_is_written_exactly(tmp_path: Path, sweep: str, args: list[str],
     result = invoke("sweep", path, "-o", tmp_path / "out", *args)
     assert result.exit_code == 2, describe(result)
     assert result.stderr == message.format(path=path) + "\n"
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_sweep_of_more_runs_than_a_float_holds_is_refused_by_its_limits(tmp_path: Path) -> None:
+    """samples: 10**400 was a traceback (OverflowError) in the message of --max-runs, or of the memory without it."""
+    path = write_sweep(tmp_path, f"samples: {10**400}\nvary:\n  aircraft.mass: {{uniform: [800 kg, 900 kg]}}\n")
+    result = invoke("sweep", path, "-o", tmp_path / "out")
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr == f"{path}:2: samples: the sweep has 1e+400 runs, more than the limit 100,000 (--max-runs)\n"
+    unlimited = invoke("sweep", path, "-o", tmp_path / "out", "--max-runs", "inf")
+    assert unlimited.exit_code == 2, describe(unlimited)
+    assert unlimited.stderr == (
+        f"error: {path}: the sweep would need about 3e+391 TB of memory, more than the limit 500 MB (--max-memory): "
+        "380 MB for the process and its figure, then 1e+400 runs at 3 kB\n"
+    )
     assert not (tmp_path / "out").exists()
 
 
@@ -1176,6 +1271,12 @@ def test_a_pick_chooses_from_numbers_and_text_as_the_table_holds_them() -> None:
     assert chosen_runs(parse_logs("max:final_altitude_m", columns, numeric, 5), table) == [1]  # NaN and None passed
     assert chosen_runs(parse_logs("final_altitude_m=", columns, numeric, 5), table) == [0]  # an empty figure
     assert chosen_runs(parse_logs("termination=landed", columns, numeric, 5), table) == []
+
+
+def test_a_pick_matches_a_boolean_as_the_sweep_file_and_the_csv_write_it() -> None:
+    table = SweepTable(("run", "outputs.log"), ((0, True), (1, False), (2, True)))
+    for written, runs in [("true", [0, 2]), ("True", [0, 2]), ("FALSE", [1]), ("1", []), ("yes", [])]:
+        assert chosen_runs(parse_logs(f"outputs.log={written}", table.columns, ["run"], 3), table) == runs, written
 
 
 def test_a_uniform_range_just_within_the_largest_float_is_drawn(tmp_path: Path) -> None:

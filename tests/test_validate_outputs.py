@@ -9,6 +9,7 @@ table step of 0.001 kt ran for hours. All are refused before anything flies (exi
 
 from __future__ import annotations
 
+import errno
 import json
 import os
 import shutil
@@ -46,20 +47,28 @@ def unchanged(folder: Path) -> dict[str, bytes]:
         (["--table", "{case}"], "{case}: is an input of this command"),
         (["--json", "{dir}/r.out", "--junit", "{dir}/r.out"], "{dir}/r.out: is given for two outputs"),
         (["--report", "{dir}/rr", "--json", "{dir}/rr/report.md"], "{dir}/rr/report.md: is given for two outputs"),
+        (["--table", "{preset}"], "{preset}: is an input of this command"),  # the preset the prediction flies
     ],
-    ids=["json-over-case", "junit-over-reference", "table-over-case", "two-on-one", "json-over-report"],
+    ids=["json-over-case", "junit-over-reference", "table-over-case", "two-on-one", "json-over-report", "over-preset"],
 )
 def test_an_output_on_an_input_or_on_another_output_is_refused_before_flying(
-    tmp_path: Path, options: list[str], message: str
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, options: list[str], message: str
 ) -> None:
+    from flightsim_cli.validation import prediction
+
+    presets = tmp_path / "aircraft"  # the shipped presets, copied: a failing test must not write over them
+    shutil.copytree(prediction.SHIPPED_PRESETS, presets)
+    monkeypatch.setattr(prediction, "SHIPPED_PRESETS", presets)
     case = copied_case(tmp_path)
     names = {"case": case, "reference": tmp_path / "c172p-turn-30.json", "dir": tmp_path}
+    names["preset"] = presets / "c172p.yaml"
     before = unchanged(tmp_path)
     result = invoke("validate", "-q", case, *(option.format(**names) for option in options))
     assert result.exit_code == 2, describe(result)
     assert result.stderr.startswith("error: " + message.format(**names)), result.stderr
     assert "mode:" not in result.stdout  # nothing flew
     assert unchanged(tmp_path) == before
+    assert unchanged(presets) == unchanged(REPO / "scenarios" / "aircraft")
 
 
 @pytest.mark.parametrize(
@@ -90,6 +99,39 @@ def test_update_reference_that_fails_to_write_is_one_line_exit_1(tmp_path: Path)
     result = invoke("validate", "-q", case, "--update-reference")  # flies the case (a second or two)
     assert result.exit_code == 1, describe(result)
     assert result.stderr == "error: cannot write the reference results /dev/full: No space left on device\n"
+
+
+@pytest.mark.parametrize("stop", ["full", "interrupted"])
+def test_update_reference_stopped_between_its_files_says_which_are_new(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, stop: str
+) -> None:
+    """A full disk or a Ctrl-C at the second reference file did not say the first was written (it said none was)."""
+    from flightsim_cli.validation import runner
+
+    first = copied_case(tmp_path)
+    second = tmp_path / "second.yaml"
+    second.write_text(first.read_text(encoding="utf-8").replace("c172p-turn-30.json", "second.json"), encoding="utf-8")
+    written = runner.write_json
+
+    def second_fails(path: Path, document: object) -> None:
+        if path.name == "second.json":
+            if stop == "full":
+                raise OSError(errno.ENOSPC, "No space left on device", str(path))
+            raise KeyboardInterrupt
+        written(path, document)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(runner, "write_json", second_fails)
+    result = invoke("validate", "-q", first, second, "--update-reference")  # flies both (a few seconds)
+    kept = f"{tmp_path / 'c172p-turn-30.json'} is this run's; {tmp_path / 'second.json'} was not written (an earlier"
+    expected = {
+        "full": f"error: cannot write the reference results {tmp_path / 'second.json'}: No space left on device; "
+        f"{kept} file, if any, is kept)\n",
+        "interrupted": f"error: interrupted while writing the reference results: {kept} file, if any, is kept); no "
+        "report or other output written\n",
+    }
+    assert result.exit_code == (1 if stop == "full" else 130), describe(result)
+    assert result.stderr == expected[stop]
+    assert not (tmp_path / "second.json").exists()
 
 
 @pytest.mark.parametrize("kind", ["device", "fifo", "deep"])
@@ -286,6 +328,31 @@ def test_validate_stopped_while_writing_its_report_says_what_the_folder_holds(
     )
     assert list(folder.glob("*.png"))
     assert not (folder / "report.md").exists()
+    assert not results.exists()
+
+
+def test_validate_whose_report_cannot_be_written_says_which_outputs_are_this_runs(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A full disk at the report said only 'cannot write PATH: REASON' where the table before it was new."""
+    from flightsim_cli.validation import report as report_module
+
+    folder = tmp_path / "rep"
+
+    def full(*_args: object) -> None:
+        raise OSError(errno.ENOSPC, "No space left on device", str(folder / "c172p-turn-30-jsbsim.mcap"))
+
+    case = copied_case(tmp_path)
+    monkeypatch.setattr(report_module, "write_logs", full)  # the figures are written, then the logs
+    table, results = tmp_path / "t.md", tmp_path / "r.json"
+    result = invoke("validate", "-q", case, "--table", table, "--report", folder, "--json", results)  # flies
+    assert result.exit_code == 1, describe(result)
+    assert result.stderr == (
+        f"error: cannot write {folder / 'c172p-turn-30-jsbsim.mcap'}: No space left on device; {folder} may hold "
+        f"some of this run's figures and logs beside earlier ones (report.md is not this run's); {table} is this "
+        f"run's; {results} was not written (an earlier file, if any, is kept)\n"
+    )
+    assert table.exists()
     assert not results.exists()
 
 

@@ -256,6 +256,18 @@ BAD_CASES = [
     ("model twice", GOOD.replace("[paper]", "[paper, paper]"), "11: models[1]: model 'paper' is listed twice"),
     ("no models", GOOD.replace("[paper]", "[]"), "11: models: must list at least one model"),
     ("latitude", GOOD.replace("  weight", "  latitude: 95 deg\n  weight"), "start.latitude: must be within +-89 deg"),
+    (  # 45 rad: it said only "got 2578.31 deg", of a latitude written 45
+        "latitude without a unit",
+        GOOD.replace("  weight", "  latitude: 45\n  weight"),
+        "5: start.latitude: must be within +-89 deg, got 2578.31 deg (a number without a unit is in rad: write the "
+        "unit, e.g. '45 deg')",
+    ),
+    (  # flown as 7 rad (41 deg), where a scenario's initial.heading: 7 is refused so
+        "heading without a unit",
+        GOOD.replace("  weight", "  heading: 7\n  weight"),
+        "5: start.heading: a number without a unit is in rad, and 7 rad is more than a turn (6.28319 rad either way): "
+        "write the unit, e.g. '7 deg'",
+    ),
     (
         "stations with fuel",
         GOOD.replace("  weight: 2400 lb", "  weight: 2400 lb\n  loading: fuel\n  payload_stations: [1]"),
@@ -369,6 +381,19 @@ BAD_CASES = [
         "13: autopilot.bank_pp: unknown field; did you mean 'bank_p'?",
     ),
     ("negative gain", GOOD + "autopilot:\n  bank_p: -0.1\n", "13: autopilot.bank_p: a gain must not be negative"),
+    (
+        "empty reference",
+        GOOD + "reference: ''\n",
+        "12: reference: is empty: give the file's name, e.g. case.reference.json",
+    ),
+    ("reference a folder", GOOD + "reference: refs/\n", "12: reference: 'refs/' names a folder: give the file's name"),
+    ("reference ..", GOOD + "reference: ../..\n", "12: reference: '../..' names a folder: give the file's name"),
+    ("replay reference a folder", GOOD + "replay_reference: r/.\n", "12: replay_reference: 'r/.' names a folder"),
+    (  # --update-reference --replay replaced the prediction's references with the replay's, and the other way
+        "one file for both modes",
+        GOOD + "reference: r.json\nreplay_reference: ./r.json\n",
+        "13: replay_reference: is the file of reference too, './r.json': give each mode a file of its own",
+    ),
     ("bad YAML", GOOD + "window: [\n", "invalid YAML"),
     ("duplicate key", GOOD + "duration: 30 s\n", "12: duration: duplicate key"),
     ("not a mapping", "- a\n- b\n", "1: a validation case file must be a YAML mapping of fields, not a list"),

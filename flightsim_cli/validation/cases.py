@@ -36,7 +36,7 @@ from types import MappingProxyType
 from typing import Any, Literal
 
 from flightsim_cli.core.conversions import DEG_TO_RAD, FT_TO_M
-from flightsim_cli.file_names import name_problem, same_file_key, shown_name
+from flightsim_cli.file_names import folder_ending, name_problem, same_file, same_file_key, shown_name
 from flightsim_cli.limits import (
     DEFAULT_LIMITS,
     Limits,
@@ -45,6 +45,7 @@ from flightsim_cli.limits import (
     cases_message,
     validation_messages,
 )
+from flightsim_cli.scenario_fields import ONE_TURN_RAD
 from flightsim_cli.tolerances import non_negative_tolerance, parse_relative
 from flightsim_cli.units import Kind, UnitError, describe_value, parse_quantity, si_unit
 from flightsim_cli.validation.autopilot import GAIN_UNITS, SETTLE_FIELDS, Gains, SettleLimits
@@ -485,11 +486,13 @@ def _read_case(
     fidelity = _fidelity(root.section("fidelity"), manoeuvre.kind, flown, list(models))
     replay_fidelity = _fidelity(root.section("replay_fidelity"), manoeuvre.kind, flown, list(models))
     properties = _jsbsim_properties(root.section("jsbsim_properties"))
-    reference = Path(os.path.normpath(path.parent / root.string("reference", f"{path.stem}.reference.json")))
-    replay = root.string("replay_reference", "")
+    reference = Path(os.path.normpath(path.parent / _file_name(root, "reference", f"{path.stem}.reference.json")))
+    replay = _file_name(root, "replay_reference", "")
     replay_path = (
         Path(os.path.normpath(path.parent / replay)) if replay else reference.parent / "replay" / reference.name
     )
+    if replay and same_file(replay_path, reference):  # each mode's update would replace the other's references
+        root.error("replay_reference", f"is the file of reference too, {replay!r}: give each mode a file of its own")
     point_text = ", ".join(f"{key.rsplit('.', 1)[-1]} {value}" for key, value in grid_point)
     return Case(
         path=path,
@@ -514,15 +517,46 @@ def _read_case(
     )
 
 
+def _file_name(root: Section, key: str, default: str) -> str:
+    """The reference file that ``key`` names, relative to the case file (``default`` when it is not given).
+
+    A name that is a folder by its form (``''``, ``.``, ``..``, ``refs/``) is refused at its line, ``default``
+    returned: a Path drops the ``/``, so ``--update-reference`` wrote a file ``refs``, and a folder was read
+    as the reference and named alone in the message.
+    """
+    written = root.string(key, default)
+    if not isinstance(root.data.get(key), str):  # not given (or not a string: root.string said so)
+        return written
+    if written == "" and not default:  # replay_reference: '' is its default, beside the reference
+        return written
+    if Path(os.path.normpath(written)).name in ("", "..") or folder_ending(written):
+        what = "is empty" if not written else f"{written!r} names a folder"
+        root.error(key, f"{what}: give the file's name, e.g. {root.document.path.stem}.reference.json")
+        return default
+    return written
+
+
 def _jsbsim_properties(section: Section) -> dict[str, float]:
     """``property: number`` pairs to set on JSBSim before it trims (numbers in JSBSim's own units)."""
     properties = {}
     for key, value in section.data.items():
-        if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+        if (problem := property_name_problem(str(key))) is not None:
+            section.error(key, problem)
+        elif isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
             section.error(key, f"must be a number (in the property's own unit), got {describe_value(value)}")
         else:
             properties[key] = float(value)
     return properties
+
+
+def property_name_problem(name: str) -> str | None:
+    """Why ``name`` names no JSBSim property (``''``, ``/``, ``fcs/``: a name in it is empty), or None.
+
+    JSBSim takes such a name as a node of its property tree (the root, ``fcs``), sets it and ignores it.
+    """
+    if all(name.split("/")):
+        return None
+    return "is not a property's name: names joined by '/', none of them empty, e.g. fcs/advance-cmd-norm"
 
 
 def _frozen(tables: dict[str, dict[str, Tolerance]]) -> Mapping[str, Mapping[str, Tolerance]]:
@@ -562,7 +596,7 @@ def _start(section: Section) -> Start:
     weight = section.quantity("weight", "mass", exclusive_minimum=0.0)
     loading: Loading = section.string("loading", "payload", choices=LOADINGS)  # type: ignore[assignment]
     stations = _stations(section, loading)
-    heading = section.quantity("heading", "angle", 0.0)
+    heading = section.quantity("heading", "angle", 0.0, unitless_limit=ONE_TURN_RAD)  # 7 is 7 rad: as a scenario
     latitude = _degrees(section, "latitude", limit=MAX_LATITUDE_DEG)
     longitude = _degrees(section, "longitude", limit=MAX_LONGITUDE_DEG)
     return Start(
@@ -602,10 +636,11 @@ def _degrees(section: Section, key: str, *, limit: float) -> float:
     """An angle field returned in degrees (JSBSim's ``ic/lat-geod-deg`` etc.), within +-``limit`` deg."""
     radians = section.quantity(key, "angle", 0.0)
     degrees = radians / DEG_TO_RAD
+    hint = unitless_angle_hint(section.data.get(key), "rad")  # latitude: 45 is 45 rad, 2578 deg
     if math.isfinite(radians) and not math.isfinite(degrees):  # 1e307 (a number is radians): inf in degrees
-        section.error(key, f"must be within +-{limit:g} deg, got {radians:g} rad")
+        section.error(key, f"must be within +-{limit:g} deg, got {radians:g} rad{hint}")
     elif math.isfinite(degrees) and abs(degrees) > limit:
-        section.error(key, f"must be within +-{limit:g} deg, got {degrees:g} deg")
+        section.error(key, f"must be within +-{limit:g} deg, got {degrees:g} deg{hint}")
     return degrees
 
 

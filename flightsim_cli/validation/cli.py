@@ -17,7 +17,14 @@ from typing import TYPE_CHECKING, NoReturn
 import click
 
 from flightsim_cli import interruption
-from flightsim_cli.atomic_files import OutputsInterrupted, not_written, outputs_in_turn, this_runs, write_failure
+from flightsim_cli.atomic_files import (
+    OutputsInterrupted,
+    OutputWriteError,
+    not_written,
+    outputs_in_turn,
+    this_runs,
+    write_failure,
+)
 from flightsim_cli.cli_common import (
     EXIT_FAILED,
     FolderPath,
@@ -97,14 +104,17 @@ def check_distinct_outputs(
 ) -> None:
     """Exit 2 before flying anything if an output is an input or another output (as ``regress`` refuses them).
 
-    The inputs are the case files and, unless ``update`` rewrites them, their reference files; the outputs
-    are ``files``, the report's files in ``report`` (its ``report.md``, each case's figures and logs) and,
-    with ``update``, the reference files, checked as any output is (a folder, a path inside a file).
+    The inputs are the case files, the aircraft presets a prediction flies from (``--json`` on
+    ``scenarios/aircraft/c172p.yaml`` replaced it) and, unless ``update`` rewrites them, their reference files;
+    the outputs are ``files``, the report's files in ``report`` (its ``report.md``, each case's figures and logs)
+    and, with ``update``, the reference files, checked as any output is (a folder, a path inside a file).
     """
+    from flightsim_cli.validation.prediction import preset_path
     from flightsim_cli.validation.report import REPORT_NAME, case_files, log_name
     from flightsim_cli.validation.runner import reference_path
 
     references = list(dict.fromkeys(reference_path(case, mode) for case in cases))
+    presets = list(dict.fromkeys(preset_path(case.aircraft) for case in cases)) if mode == "prediction" else []
     more: list[Path] = []  # the outputs check_output_paths has not checked yet
     if report is not None:
         more.append(report / REPORT_NAME)
@@ -114,7 +124,7 @@ def check_distinct_outputs(
     if update:
         more.extend(references)
     check_outputs(more)
-    check_distinct([*files, *more], [*paths, *([] if update else references)])
+    check_distinct([*files, *more], [*paths, *presets, *([] if update else references)])
     check_own_references(cases, mode, update=update)
 
 
@@ -174,6 +184,9 @@ def write_outputs(
     except OutputsInterrupted as stop:
         said = _interrupted_outputs(stop, report_file)
         fail(f"{stopped()} while writing outputs: {said}", interruption.exit_code())
+    except OutputWriteError as failure:  # a full disk: which outputs are this run's, as for an interruption
+        reason = write_failure(failure, "" if failure.filename else "an output")
+        fail(f"{reason}; {_interrupted_outputs(failure, report_file)}", EXIT_FAILED)
     except OSError as error:
         fail(write_failure(error, "" if error.filename else "an output"), EXIT_FAILED)
     except ValueError as error:
@@ -181,8 +194,8 @@ def write_outputs(
     return written
 
 
-def _interrupted_outputs(stop: OutputsInterrupted, report_file: Path | None) -> str:
-    """What an interruption between the outputs left.
+def _interrupted_outputs(stop: OutputsInterrupted | OutputWriteError, report_file: Path | None) -> str:
+    """What an interruption (or a failure to write one) between the outputs left.
 
     A report (``report_file``, in its folder) stopped while it was written is partly this run's.
     """
@@ -290,12 +303,16 @@ def validate(
     sys.stdout.flush()  # before the first flight: a reader of a pipe sees that the cases have begun
     try:
         suite = run_suite(loaded, references, mode, update_reference=update_reference, on_result=show, keep=thinned)
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as stop:
+        if isinstance(stop, OutputsInterrupted) and stop.written:  # between --update-reference's files
+            said = f"while writing the reference results: {stop.describe()}; no report or other output written"
+            fail(f"{stopped()} {said}", interruption.exit_code())
         interrupted(f"after {len(shown)} of {len(loaded)} cases")
     except BrokenPipeError:  # the standard output's reader has gone (| head): said nothing of, as for every command
         raise
     except OSError as error:  # --update-reference's files (a full disk): each is written whole or not at all
-        fail(write_failure(error, "the reference results"), EXIT_FAILED)
+        written = error.describe() if isinstance(error, OutputWriteError) and error.written else ""
+        fail(f"{write_failure(error, 'the reference results')}{'; ' if written else ''}{written}", EXIT_FAILED)
     for path in suite.references_written:
         click.echo(f"reference written: {path}")
     started = time.perf_counter()
