@@ -307,6 +307,7 @@ def run(
     Each run is estimated first (steps, memory, script) and refused past the limits, before anything runs.
     """
     from flightsim_cli.runner import output_files
+    from flightsim_cli.scenario import scenario_inputs
     from flightsim_cli.summary import write_summary_json
 
     loaded = load_all(scenarios, limits, plot=not no_plot, model=model)
@@ -316,7 +317,7 @@ def run(
         loaded = [replace(s, outputs=replace(s.outputs, plot_format=plot_format)) for s in loaded]
     outputs = [p for s in loaded for p in output_files(s, output_dir, log=not no_log, plot=not no_plot)]
     check_outputs([*outputs, summary_json])
-    check_distinct([summary_json, *outputs], [s.path for s in loaded])
+    check_distinct([summary_json, *outputs], scenario_inputs(loaded))
     check_jsbsim_runs(loaded)
     summaries: list[RunSummary] = []  # a run's trajectory is let go once it is written and printed
     stop, code, diverged = "", 0, 0

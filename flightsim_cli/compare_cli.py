@@ -380,6 +380,7 @@ def regress(
         summary_line,
     )
     from flightsim_cli.runner import output_files
+    from flightsim_cli.scenario import scenario_inputs
 
     tolerances = build_tolerances(tolerance_file, tolerance_options)
     scenarios = _load_scenarios(scenario_dir, limits)
@@ -393,7 +394,7 @@ def regress(
     tasks = [Task(s, baseline_path(baselines, s), output_dir, tolerances, update) for s in scenarios]
     check_outputs([json_path, junit_path])
     logs = [path for s in scenarios for path in output_files(s, output_dir, plot=False)]
-    inputs = [*(s.path for s in scenarios), *(task.baseline for task in tasks), tolerance_file]
+    inputs = [*scenario_inputs(scenarios), *(task.baseline for task in tasks), tolerance_file]
     check_distinct([json_path, junit_path, *logs], inputs)
     check_outputs([task.baseline for task in tasks], files_only="a baseline is read, and rewritten by --update")
     check_outputs(logs, files_only="regress reads each new log back to compare it with its baseline")

@@ -12,6 +12,7 @@ import functools
 import importlib.util
 import json
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -167,6 +168,7 @@ class Scenario:
     script_commands: int = 0  # the entries of controls.script, holds included: what --max-commands counts
     trim: TrimmedFlight | None = None  # the trim of initial.trim, if the scenario asks for one
     jsbsim_aircraft: str = ""  # the JSBSim aircraft of the preset or aircraft.jsbsim ('' when none is named)
+    preset_path: Path | None = None  # the file of the aircraft preset it names (None: its aircraft is its own)
 
     def flight_world(self) -> World:
         """The world to fly in: :attr:`world` with its turbulence series generated (the loader only describes it).
@@ -374,6 +376,7 @@ def scenario_from_document(
         script_commands=len(script) if isinstance(script := controls.data.get("script"), list) else 0,
         trim=trimmed,
         jsbsim_aircraft=jsbsim_name,
+        preset_path=_named_preset(document),
     )
     _check_memory(root, scenario.estimate(figure=plot, compared=compared, logged=logged), work_limits)
     document.raise_if_errors()
@@ -704,15 +707,32 @@ def _aircraft_key(
         written = json.dumps(value, sort_keys=True)  # 1000 and 1000.0, true and "true" stay apart
     except (TypeError, ValueError):  # a YAML date, a key that is not text
         return None
-    name = value if isinstance(value, str) else value.get("preset") if isinstance(value, dict) else None
     preset = None
-    if name is not None:
-        found = _found_preset(name, document.path) if isinstance(name, str) else None
+    if _preset_name(document) is not None:
+        found = _named_preset(document)
         if found is None:
             return None
         status = found.stat()
         preset = (str(found), status.st_mtime_ns, status.st_size)
     return written, model_name, aerodynamics, preset
+
+
+def scenario_inputs(scenarios: Sequence[Scenario]) -> list[Path]:
+    """The files the scenarios were read from, their aircraft presets too: what no output may replace."""
+    paths = [path for s in scenarios for path in (s.path, s.preset_path) if path is not None]
+    return list(dict.fromkeys(paths))
+
+
+def _preset_name(document: Document) -> object:
+    """What the scenario's ``aircraft`` names as its preset (``aircraft: c172p`` or ``{preset: ...}``), else None."""
+    value = document.data.get("aircraft") if isinstance(document.data, dict) else None
+    return value if isinstance(value, str) else value.get("preset") if isinstance(value, dict) else None
+
+
+def _named_preset(document: Document) -> Path | None:
+    """The file of the aircraft preset the scenario names (:func:`_found_preset`), or None."""
+    name = _preset_name(document)
+    return _found_preset(name, document.path) if isinstance(name, str) else None
 
 
 def _read_aircraft(

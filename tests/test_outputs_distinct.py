@@ -76,3 +76,32 @@ def test_distinct_outputs_beside_the_inputs_are_written(folder: Path, monkeypatc
     assert result.exit_code == 1, describe(result)  # the logs differ by 0.2 m: beyond the default tolerance
     assert (folder / "o.json").is_file()
     assert (folder / "o.xml").is_file()
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["run", "sc/level.yaml", "-o", "out", "--summary-json", "sc/aircraft/c172p.yaml"],
+        ["regress", "sc", "--baselines", "bl", "--update", "--json", "sc/aircraft/c172p.yaml"],
+        ["regress", "sc", "--baselines", "bl", "--update", "--junit", "sc/aircraft/c172p.yaml"],
+    ],
+    ids=["run --summary-json", "regress --json", "regress --junit"],
+)
+def test_an_output_that_would_replace_the_aircraft_preset_read_is_refused(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, args: list[str]
+) -> None:
+    """``run --summary-json`` over the preset the scenario reads replaced it with JSON, exit 0 (a helper's fuzzing)."""
+    (tmp_path / "sc" / "aircraft").mkdir(parents=True)
+    (tmp_path / "sc" / "level.yaml").write_text(
+        (SCENARIOS / "level.yaml").read_text(encoding="utf-8"), encoding="utf-8"
+    )
+    preset = SCENARIOS / "aircraft" / "c172p.yaml"  # a copy: a failure must not replace the committed preset
+    (tmp_path / "sc" / "aircraft" / "c172p.yaml").write_bytes(preset.read_bytes())
+    monkeypatch.chdir(tmp_path)
+    before = digest(tmp_path)
+    result = invoke(*args)
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr.splitlines() == [
+        "error: sc/aircraft/c172p.yaml: is an input of this command: writing it would replace it; give another path"
+    ]
+    assert digest(tmp_path) == before
