@@ -558,15 +558,39 @@ def unitless_angle_hint(value: Any, unit: str) -> str:
 
 
 def _bound_and_value(bound: float, number: float, value: Any, unit: str) -> tuple[str, str]:
-    """A bound and the value that passes it, for a message: the value as written where it is a string.
+    """A bound and the value that passes it, for a message, each with its unit (``unit``, with its space).
 
     A number is written with the figures that set it apart from the bound (6 or more: ``must be at most 90
-    deg, got 90.0000001 deg``, never ``got 90 deg``); ``unit`` (with its space) follows it.
+    deg, got 90.0000001 deg``, never ``got 90 deg``). A string is shown as written, and the bound also in the
+    string's unit where that is not ``unit``: ``must be at most 1.5708 rad (90 deg), got '91 deg'``.
     """
     if isinstance(value, str):
-        return f"{bound:g}", repr(value)
+        written = _in_written_unit(bound, number, value, unit) if bound != 0.0 else ""  # 0 is 0 in any unit
+        return f"{bound:g}{unit}{written}", repr(value)
     bound_text, shown = figures_apart(bound, number, significant_figures, least=6)
-    return bound_text, f"{shown}{unit}"
+    return f"{bound_text}{unit}", f"{shown}{unit}"
+
+
+_LEADING_NUMBER = re.compile(r"\s*[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")
+
+
+def _in_written_unit(bound: float, number: float, value: str, unit: str) -> str:
+    """`` (90 deg)``: ``bound`` in the unit of ``value`` (a quantity string whose SI value is ``number``), or ''.
+
+    '' where the string's unit is the SI unit (``/rad`` for ``1/rad`` too), it has none, or its number is 0
+    (no factor to tell).
+    """
+    match = _LEADING_NUMBER.match(value)
+    written = value[match.end() :].strip() if match else ""
+    if not match or not written or f" {written}" == unit:
+        return ""
+    try:
+        per_unit = number / float(match.group())  # the SI value of one of the written unit
+    except ZeroDivisionError:
+        return ""
+    if not (math.isfinite(per_unit) and per_unit > 0.0) or math.isclose(per_unit, 1.0, rel_tol=1e-12):
+        return ""
+    return f" ({bound / per_unit:g} {written})"
 
 
 MISSING: Any = object()  # marks a required field
@@ -681,7 +705,7 @@ class Section:
         ):
             if bound is not None and passed(bound):
                 bound_text, shown = _bound_and_value(bound, number, value, unit)
-                self.error(key, f"must be {relation} {bound_text}{unit}, got {shown}{hint}")
+                self.error(key, f"must be {relation} {bound_text}, got {shown}{hint}")
                 break
         return number
 
