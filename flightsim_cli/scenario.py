@@ -1308,11 +1308,14 @@ def _check_initial_against_limits(root: Section, initial: InitialState, thrust: 
     initial_section = root.section("initial")
     # Angles outside +-90 deg (pitch) and +-180 deg (bank) were reported already.
     if limits.pitch_limit_rad < abs(initial.pitch_rad) <= math.pi / 2:
-        initial_section.error("pitch", "is beyond controls.limits.pitch")
+        said = f"{math.degrees(initial.pitch_rad):g} deg is beyond controls.limits.pitch"
+        initial_section.error("pitch", f"{said} ({math.degrees(limits.pitch_limit_rad):g} deg)")
     if limits.bank_limit_rad < abs(initial.bank_rad) <= math.pi:
-        initial_section.error("bank", "is beyond controls.limits.bank")
+        said = f"{math.degrees(initial.bank_rad):g} deg is beyond controls.limits.bank"
+        initial_section.error("bank", f"{said} ({math.degrees(limits.bank_limit_rad):g} deg)")
     if thrust > limits.max_thrust_n:
-        initial_section.error("thrust", "is above controls.limits.max_thrust")
+        shown, limit = figures_apart(thrust, limits.max_thrust_n, significant_figures, least=6)
+        initial_section.error("thrust", f"{shown} N is above controls.limits.max_thrust ({limit} N)")
 
 
 def _read_script(

@@ -477,7 +477,17 @@ BAD_SCENARIOS: list[tuple[str, str, str]] = [
     (
         "initial bank beyond limit",
         MINIMAL_SCENARIO + "  bank: 50 deg\ncontrols:\n  limits: {bank: 30 deg}\n",
-        "13: initial.bank: is beyond controls.limits.bank",
+        "13: initial.bank: 50 deg is beyond controls.limits.bank (30 deg)",
+    ),
+    (
+        "initial pitch beyond limit",
+        MINIMAL_SCENARIO + "  pitch: -20 deg\ncontrols:\n  limits: {pitch: 15 deg}\n",
+        "13: initial.pitch: -20 deg is beyond controls.limits.pitch (15 deg)",
+    ),
+    (
+        "initial thrust above limit",
+        MINIMAL_SCENARIO + "  thrust: 2 kN\ncontrols:\n  limits: {max_thrust: 1500 N}\n",
+        "13: initial.thrust: 2000 N is above controls.limits.max_thrust (1500 N)",
     ),
     (
         "pitch number in radians out of range",
