@@ -41,6 +41,7 @@ from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import IO, Any, Literal
 
+from flightsim_cli.file_names import same_file
 from flightsim_cli.process import CLOSED_AT_START, discard_standard_output
 
 TEMPORARY_SUFFIX = ".partial"
@@ -369,6 +370,17 @@ def remove_stale_temporaries(path: Path) -> list[Path]:
             Path(entry.path).unlink()
             removed.append(Path(entry.path))
     return removed
+
+
+def remove_outdated(paths: Sequence[Path], inputs: Sequence[Path]) -> None:
+    """Remove the regular files of ``paths``: the outputs of an earlier, stopped run that a complete one outdates.
+
+    A link, a folder, one of ``inputs`` or a file that cannot be removed is left alone.
+    """
+    for path in paths:
+        with contextlib.suppress(OSError):
+            if stat.S_ISREG(path.lstat().st_mode) and not any(same_file(path, given) for given in inputs):
+                path.unlink()
 
 
 # --- writing -----------------------------------------------------------------------------------------------

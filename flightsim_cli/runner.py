@@ -2,16 +2,14 @@
 
 from __future__ import annotations
 
-import contextlib
 import math
-import stat
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
-from flightsim_cli.atomic_files import outputs_in_turn, remove_stale_temporaries
+from flightsim_cli.atomic_files import outputs_in_turn, remove_outdated, remove_stale_temporaries
 from flightsim_cli.core.channels import InputChannels
 from flightsim_cli.core.controls import (
     Command,
@@ -26,7 +24,7 @@ from flightsim_cli.core.controls import (
 )
 from flightsim_cli.core.simulation import SimulationResult, simulate, simulate_outcome
 from flightsim_cli.core.trajectory import Event
-from flightsim_cli.file_names import PARTIAL_SUFFIX, same_file, shown_name
+from flightsim_cli.file_names import PARTIAL_SUFFIX, shown_name
 from flightsim_cli.scenario import Scenario
 from flightsim_cli.scenario_fields import PLOT_FORMATS
 from flightsim_cli.scenario_holds import describe_hold
@@ -214,10 +212,7 @@ def remove_stale_partials(scenario: Scenario, output_dir: Path) -> None:
     For a complete run that has written its log: an earlier interrupted run's partial log would otherwise stay
     beside it, outdated. A link, a folder, the scenario file itself or a file that cannot be removed is left alone.
     """
-    for path in stale_partials(scenario, output_dir):
-        with contextlib.suppress(OSError):
-            if stat.S_ISREG(path.lstat().st_mode) and not same_file(path, scenario.path):
-                path.unlink()
+    remove_outdated(stale_partials(scenario, output_dir), [scenario.path])
 
 
 def _write_in_turn(

@@ -27,6 +27,7 @@ from flightsim_cli.atomic_files import (
     folder_problem,
     output_problem,
     outputs_in_turn,
+    remove_outdated,
     this_runs,
     write_failure,
 )
@@ -121,6 +122,7 @@ def run_sweep(
     if interrupted:
         _keep_finished(sweep_file, output_dir, plan, table)
     _write_outputs(sweep_file, paths, no_plot, table, lambda: _figure(paths["figure"], plan, runs, table, outcome))
+    remove_outdated(_partial_tables(output_dir, plan.name), _inputs(plan))  # a stopped sweep's, of this name
     chosen = _chosen(sweep_file, logs, items, table, limits, paths["csv"])
     for note in [] if quiet else unmatched(items, table):
         click.echo(f"note: {sweep_file}: --logs {note}, so it writes no log", err=True)
@@ -555,12 +557,17 @@ def _stopped_before_any_run(sweep_file: Path, plan: SweepPlan) -> NoReturn:
          interruption.exit_code())  # fmt: skip
 
 
+def _partial_tables(output_dir: Path, name: str) -> list[Path]:
+    """``NAME.partial.csv`` and ``NAME.partial.parquet``: the finished runs a stopped sweep keeps."""
+    return [output_dir / f"{name}{PARTIAL_SUFFIX}.{suffix}" for suffix in ("csv", "parquet")]
+
+
 def _keep_finished(sweep_file: Path, output_dir: Path, plan: SweepPlan, table: SweepTable) -> NoReturn:
     """After a stop: the finished runs as ``NAME.partial.csv`` and ``.parquet`` (none finished: nothing), then exit."""
     if not table.rows:  # tables of a header alone would keep nothing
         _stopped_before_any_run(sweep_file, plan)
     stem = f"{plan.name}{PARTIAL_SUFFIX}"
-    partial = [output_dir / f"{stem}.csv", output_dir / f"{stem}.parquet"]
+    partial = _partial_tables(output_dir, plan.name)
     with interruption.deferred():  # a second Ctrl-C does not lose the finished runs
         try:
             with outputs_in_turn(partial) as written:

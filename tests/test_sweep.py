@@ -400,6 +400,30 @@ def test_ctrl_c_inside_a_flight_stops_the_sweep_not_the_flight_alone(
     sweep_stopped_in_second_chunk(tmp_path)
 
 
+def test_a_complete_sweep_removes_the_partial_tables_a_stopped_one_of_its_name_left(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """They stayed beside the complete tables, outdated (a helper's fuzzing); ``run`` removes its partial log alike."""
+    flown = sweep_module.fly
+    calls = []
+
+    def interrupt_in_second_chunk(scenario: object) -> object:
+        calls.append(1)
+        if len(calls) == CHUNK_RUNS + 3:
+            raise KeyboardInterrupt
+        return flown(scenario)  # type: ignore[arg-type]
+
+    with monkeypatch.context() as patched:
+        patched.setattr(sweep_module, "fly", interrupt_in_second_chunk)
+        sweep_stopped_in_second_chunk(tmp_path)
+    out = tmp_path / "out"
+    (out / "other.partial.csv").write_text("another sweep's\n", encoding="utf-8")
+    result = invoke("sweep", tmp_path / "sweep.yaml", "-o", out, "--no-plot")
+    assert result.exit_code == 0, describe(result)
+    assert sorted(p.name for p in out.iterdir()) == ["other.partial.csv", "sweep.csv", "sweep.parquet"]
+    assert len(read_csv(out / "sweep.csv")) == 100
+
+
 def sweep_stopped_in_second_chunk(tmp_path: Path) -> None:
     """Sweep 100 short runs, whose Ctrl-C (patched in by the caller) comes in the second chunk's fourth run.
 
