@@ -129,6 +129,7 @@ def run_sweep(
     _check_chosen(sweep_file, logs, runs, [k for k in chosen if k not in logged], run_dir, limits, paths["csv"])
     written = _write_runs(sweep_file, runs, chosen, run_dir, limits, tables)
     if not quiet:
+        _note_unlogged(sweep_file, written)
         _report(plan, table, paths, no_plot, [log for log in written.values() if isinstance(log, Path)])
     diverged = [f"run {k} {problem}" for k, problem in written.items() if isinstance(problem, str)]
     if diverged:
@@ -651,6 +652,14 @@ def _write_run(runs: SweepRuns, run: int, run_dir: Path, limits: Limits, files: 
     except InputFileError as error:  # checked before (_own_file_problems): its preset changed since
         fail(f"run {run} cannot be flown from a file of its own: {one_line(str(error))}")
     return outcome.log_path
+
+
+def _note_unlogged(sweep_file: Path, written: dict[int, Path | str | None]) -> None:
+    """A note of the runs of ``--logs`` whose scenario asks for no log (``outputs.log: false``): it wrote none."""
+    unlogged = [str(run) for run, log in written.items() if log is None]
+    if unlogged:
+        said = f"run {', '.join(unlogged)}: the scenario says outputs.log: false, so only its scenario file is written"
+        click.echo(f"note: {sweep_file}: --logs {said}", err=True)
 
 
 def _report(plan: SweepPlan, table: SweepTable, paths: dict[str, Path], no_plot: bool, logs: list[Path]) -> None:

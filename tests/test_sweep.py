@@ -400,6 +400,19 @@ def test_ctrl_c_inside_a_flight_stops_the_sweep_not_the_flight_alone(
     sweep_stopped_in_second_chunk(tmp_path)
 
 
+def test_logs_asked_of_runs_whose_scenario_writes_none_are_noted(tmp_path: Path) -> None:
+    """``--logs`` of a base with ``outputs.log: false`` wrote the runs' scenario files and no log, saying nothing."""
+    base = FREE_FLIGHT.replace("duration: 10 s", "duration: 0.2 s") + "outputs: {log: false}\n"
+    path = write_sweep(tmp_path, "vary:\n  aircraft.mass: [800 kg, 900 kg]\n", base)
+    out = tmp_path / "out"
+    result = invoke("sweep", path, "-o", out, "--logs", "0,1", "--no-plot")
+    assert result.exit_code == 0, describe(result)
+    assert result.stderr == (
+        f"note: {path}: --logs run 0, 1: the scenario says outputs.log: false, so only its scenario file is written\n"
+    )
+    assert sorted(p.name for p in (out / "sweep-runs").iterdir()) == ["sweep-0.yaml", "sweep-1.yaml"]
+
+
 def test_a_complete_sweep_removes_the_partial_tables_a_stopped_one_of_its_name_left(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
