@@ -13,7 +13,7 @@ import socket
 import tempfile
 import textwrap
 import threading
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import numpy as np
@@ -336,17 +336,22 @@ def test_runs_fly_without_logs_and_only_logged_runs_are_checked_with_theirs(tmp_
     assert not (tmp_path / "logged").exists()
 
 
-def test_ctrl_c_keeps_the_finished_chunks(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+def interrupted_in_second_chunk() -> Callable[[object], object]:
+    """The sweep's ``fly``, raising Ctrl-C's ``KeyboardInterrupt`` at the second chunk's fourth run."""
     flown = sweep_module.fly
     calls = []
 
-    def interrupt_in_second_chunk(scenario: object) -> object:
+    def fly(scenario: object) -> object:
         calls.append(1)
         if len(calls) == CHUNK_RUNS + 3:
             raise KeyboardInterrupt
         return flown(scenario)  # type: ignore[arg-type]
 
-    monkeypatch.setattr(sweep_module, "fly", interrupt_in_second_chunk)
+    return fly
+
+
+def test_ctrl_c_keeps_the_finished_chunks(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(sweep_module, "fly", interrupted_in_second_chunk())
     sweep_stopped_in_second_chunk(tmp_path)
 
 
@@ -417,17 +422,8 @@ def test_a_complete_sweep_removes_the_partial_tables_a_stopped_one_of_its_name_l
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     """They stayed beside the complete tables, outdated (a helper's fuzzing); ``run`` removes its partial log alike."""
-    flown = sweep_module.fly
-    calls = []
-
-    def interrupt_in_second_chunk(scenario: object) -> object:
-        calls.append(1)
-        if len(calls) == CHUNK_RUNS + 3:
-            raise KeyboardInterrupt
-        return flown(scenario)  # type: ignore[arg-type]
-
     with monkeypatch.context() as patched:
-        patched.setattr(sweep_module, "fly", interrupt_in_second_chunk)
+        patched.setattr(sweep_module, "fly", interrupted_in_second_chunk())
         sweep_stopped_in_second_chunk(tmp_path)
     out = tmp_path / "out"
     (out / "other.partial.csv").write_text("another sweep's\n", encoding="utf-8")
