@@ -89,6 +89,25 @@ def parse_quantity_text(text: str) -> ParsedQuantity:
     return _Parser(_tokens(text)).quantity()
 
 
+def number_and_unit(text: str) -> tuple[float, str] | None:
+    """The number a quantity string starts with (its sign included) and the unit written after it (maybe '').
+
+    None if ``text`` does not start as a quantity does. For messages that give a figure in the unit a value
+    was written in (:mod:`flightsim_cli.yaml_source`).
+    """
+    text = text.strip()
+    try:
+        tokens = _tokens(text)
+    except QuantitySyntaxError:
+        return None
+    signed = tokens[0].text in ("+", "-")
+    number = tokens[1] if signed else tokens[0]
+    if number.kind != "number":
+        return None
+    value = -float(number.text) if tokens[0].text == "-" else float(number.text)
+    return value, text[number.position - 1 + len(number.text) :].strip()
+
+
 def _tokens(text: str) -> list[_Token]:
     """The tokens of ``text``, spaces dropped; two numbers in a row are refused (no thousands separators)."""
     tokens: list[_Token] = []

@@ -168,7 +168,14 @@ class Scenario:
     script_commands: int = 0  # the entries of controls.script, holds included: what --max-commands counts
     trim: TrimmedFlight | None = None  # the trim of initial.trim, if the scenario asks for one
     jsbsim_aircraft: str = ""  # the JSBSim aircraft of the preset or aircraft.jsbsim ('' when none is named)
-    preset_path: Path | None = None  # the file of the aircraft preset it names (None: its aircraft is its own)
+    preset_name: str | None = None  # the aircraft preset it names (None: its aircraft is its own); see preset_path
+
+    def preset_path(self) -> Path | None:
+        """The file of the aircraft preset the scenario names, where the scenario's folder leads (None if none).
+
+        Looked up when asked (a sweep builds thousands of scenarios, and needs none of them).
+        """
+        return None if self.preset_name is None else _found_preset(self.preset_name, self.path)
 
     def flight_world(self) -> World:
         """The world to fly in: :attr:`world` with its turbulence series generated (the loader only describes it).
@@ -376,7 +383,7 @@ def scenario_from_document(
         script_commands=len(script) if isinstance(script := controls.data.get("script"), list) else 0,
         trim=trimmed,
         jsbsim_aircraft=jsbsim_name,
-        preset_path=_named_preset(document),
+        preset_name=_preset_of(root.data.get("aircraft")),
     )
     _check_memory(root, scenario.estimate(figure=plot, compared=compared, logged=logged), work_limits)
     document.raise_if_errors()
@@ -708,8 +715,9 @@ def _aircraft_key(
     except (TypeError, ValueError):  # a YAML date, a key that is not text
         return None
     preset = None
-    if _preset_name(document) is not None:
-        found = _named_preset(document)
+    name = _preset_of(value)  # a name that is not text is an error: such a read is not kept
+    if name is not None:
+        found = _found_preset(name, document.path)
         if found is None:
             return None
         status = found.stat()
@@ -719,20 +727,14 @@ def _aircraft_key(
 
 def scenario_inputs(scenarios: Sequence[Scenario]) -> list[Path]:
     """The files the scenarios were read from, their aircraft presets too: what no output may replace."""
-    paths = [path for s in scenarios for path in (s.path, s.preset_path) if path is not None]
+    paths = [path for s in scenarios for path in (s.path, s.preset_path()) if path is not None]
     return list(dict.fromkeys(paths))
 
 
-def _preset_name(document: Document) -> object:
-    """What the scenario's ``aircraft`` names as its preset (``aircraft: c172p`` or ``{preset: ...}``), else None."""
-    value = document.data.get("aircraft") if isinstance(document.data, dict) else None
-    return value if isinstance(value, str) else value.get("preset") if isinstance(value, dict) else None
-
-
-def _named_preset(document: Document) -> Path | None:
-    """The file of the aircraft preset the scenario names (:func:`_found_preset`), or None."""
-    name = _preset_name(document)
-    return _found_preset(name, document.path) if isinstance(name, str) else None
+def _preset_of(aircraft: object) -> str | None:
+    """The preset an ``aircraft`` field names (``aircraft: c172p`` or ``{preset: c172p, ...}``), else None."""
+    name = aircraft if isinstance(aircraft, str) else aircraft.get("preset") if isinstance(aircraft, dict) else None
+    return name if isinstance(name, str) else None
 
 
 def _read_aircraft(

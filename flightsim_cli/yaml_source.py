@@ -25,6 +25,7 @@ import yaml
 from flightsim_cli import document_cache
 from flightsim_cli.file_names import one_line
 from flightsim_cli.limits import INPUT_BASE_VALUES, figures_apart, format_count, significant_figures
+from flightsim_cli.quantity_syntax import number_and_unit
 from flightsim_cli.units import Kind, UnitError, describe_value, has_unit, parse_degrees, parse_quantity, si_unit
 
 FieldPath = tuple[str | int, ...]
@@ -159,7 +160,9 @@ def load_document(path: Path, max_values: float = MAX_NODES, values_option: str 
 def parse_document(path: Path, text: str, max_values: float = MAX_NODES, values_option: str = "") -> Document:
     """Parse ``text`` as the YAML of a file at ``path`` (read or not); bad YAML raises :class:`InputFileError`.
 
-    A large text parsed before, by any process, is read from :mod:`flightsim_cli.document_cache` instead.
+    A large text parsed before, by any process, is read from :mod:`flightsim_cli.document_cache` instead; only a
+    text within :data:`MAX_NODES` values is kept there, so that one read from it is within every limit (a text
+    parsed under a raised ``--max-commands`` was read back later without its values counted).
     ``max_values`` and ``values_option`` as :func:`load_document` takes them.
     """
     kept = document_cache.stored(text)
@@ -170,12 +173,12 @@ def parse_document(path: Path, text: str, max_values: float = MAX_NODES, values_
     limit = _ValueLimit(max_values, values_option)
     try:
         try:
-            _compose_into(document, _fast_loader(stand_ins, limit))
+            values = _compose_into(document, _fast_loader(stand_ins, limit))
         except _LimitExceeded:  # counted by the same composer whichever parser's events it counts
             raise
         except yaml.YAMLError:  # reported as PyYAML's own parser reports it: the same words and lines as ever
             document = Document(path, text, None)
-            _compose_into(document, _BoundedLoader(stand_ins, limit))
+            values = _compose_into(document, _BoundedLoader(stand_ins, limit))
     except _LimitExceeded as error:
         raise InputFileError([ConfigError(str(path), document.mark_line(error.mark), "", error.message)]) from None
     except yaml.MarkedYAMLError as error:
@@ -196,17 +199,22 @@ def parse_document(path: Path, text: str, max_values: float = MAX_NODES, values_
         message = f"invalid YAML: {stand_ins.restore_message(first)}"
         raise InputFileError([ConfigError(str(path), 1, "", message)]) from None
     document.raise_if_errors()
-    document_cache.store(text, document.data, document.lines)
+    if values <= MAX_NODES:
+        document_cache.store(text, document.data, document.lines)
     return document
 
 
-def _compose_into(document: Document, loader: _BoundedLoader | _BoundedCLoader) -> None:
-    """Compose ``document.text`` with ``loader`` within the limits, and build its data with every field's line."""
+def _compose_into(document: Document, loader: _BoundedLoader | _BoundedCLoader) -> int:
+    """Compose ``document.text`` with ``loader`` within the limits, and build its data with every field's line.
+
+    Returns the values it expanded to (aliases counted as copies).
+    """
     try:
         node = loader.get_single_node()
         document.data = _construct(loader, node, (), document) if node is not None else None
     finally:
         loader.dispose()
+    return loader.nodes
 
 
 def _read_text(path: Path) -> str | None:
@@ -571,23 +579,17 @@ def _bound_and_value(bound: float, number: float, value: Any, unit: str) -> tupl
     return f"{bound_text}{unit}", f"{shown}{unit}"
 
 
-_LEADING_NUMBER = re.compile(r"\s*[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")
-
-
 def _in_written_unit(bound: float, number: float, value: str, unit: str) -> str:
     """`` (90 deg)``: ``bound`` in the unit of ``value`` (a quantity string whose SI value is ``number``), or ''.
 
     '' where the string's unit is the SI unit (``/rad`` for ``1/rad`` too), it has none, or its number is 0
     (no factor to tell).
     """
-    match = _LEADING_NUMBER.match(value)
-    written = value[match.end() :].strip() if match else ""
-    if not match or not written or f" {written}" == unit:
+    split = number_and_unit(value)
+    if split is None or not split[1] or f" {split[1]}" == unit or split[0] == 0.0:
         return ""
-    try:
-        per_unit = number / float(match.group())  # the SI value of one of the written unit
-    except ZeroDivisionError:
-        return ""
+    written_number, written = split
+    per_unit = number / written_number  # the SI value of one of the written unit
     if not (math.isfinite(per_unit) and per_unit > 0.0) or math.isclose(per_unit, 1.0, rel_tol=1e-12):
         return ""
     return f" ({bound / per_unit:g} {written})"

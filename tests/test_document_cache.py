@@ -151,3 +151,14 @@ def test_a_special_file_in_the_cache_is_not_read(cache: Path, special: str) -> N
     assert document_cache.stored(LARGE) is None
     again = parse_document(Path("a.yaml"), LARGE)
     assert again.lines == expected.lines
+
+
+def test_a_document_beyond_the_fixed_value_limit_is_not_kept(cache: Path, tmp_path: Path) -> None:
+    """One parsed within a limit raised by --max-commands was read back later, under the default, uncounted."""
+    values = yaml_source.MAX_NODES + 1000
+    path = tmp_path / "s.yaml"
+    path.write_text(f"name: s\nx: [{','.join('0' * values)}]\n", encoding="utf-8")
+    assert parse_document(path, path.read_text(encoding="utf-8"), 2 * values).data["x"] == [0] * values
+    assert not cache.exists() or list(cache.iterdir()) == []
+    with pytest.raises(InputFileError, match=f"expands to more than {yaml_source.MAX_NODES} values"):
+        parse_document(path, path.read_text(encoding="utf-8"))
