@@ -13,7 +13,9 @@ at dt 0.01 s with RK4. Measured, in this order:
    of ``--repeats`` after a warm-up (which also compiles whatever is compiled). Against JSBSim's c172p
    trimmed straight and level at 3000 ft, 95 KCAS: ``fdm.run()`` alone for 10 minutes at its dt of 1/120 s,
    72 000 steps, from a fresh trim each repeat; best of ``--repeats`` after a warm-up. JSBSim and the two
-   models take turns, repeat by repeat, so that a busy spell of the machine slows them alike;
+   models take turns, repeat by repeat, so that a busy spell of the machine slows them alike. Taking turns
+   with them: the point-mass model's floor (:func:`floor_timer`), and each model's bare RK4 step for one
+   flight alone and for four flights in turn in one loop (:func:`in_turn_timers`);
 2. the paper's 10-minute flight logged every step (60 001 samples), a whole ``flightsim run`` without and
    with its PNG figure; best of ``--runs``. Every command of the benchmark runs with caches of its own
    (``XDG_CACHE_HOME``, ``NUMBA_CACHE_DIR`` and ``PYTHONPYCACHEPREFIX`` in a temporary folder): the first run
@@ -499,6 +501,71 @@ def math_floor_note(floor_steps_per_s: float, jsbsim_steps_per_s: float) -> str:
     )
 
 
+IN_TURN = 4  # flights stepped in turn in one compiled loop (:func:`in_turn_timers`)
+IN_TURN_STEPS = 400_000  # aircraft-steps of each timed call of :func:`in_turn_timers`
+
+
+def in_turn_timers(folder: Path) -> dict[str, Callable[[], tuple[int, float]]]:
+    """Timers of each model's bare RK4 step: one flight alone, and :data:`IN_TURN` flights in turn in one loop.
+
+    The benchmark flight's equations and its trim's inputs, held (no script, no checks, no log): what a batched
+    engine that steps aircraft together gains from the CPU running independent flights' work side by side,
+    without vector instructions. Each returns (aircraft-steps, CPU s); they take turns with JSBSim as the
+    models do.
+    """
+    import numpy as np  # noqa: PLC0415
+
+    from flightsim_cli.benchmark_loops import steps_alone, steps_in_turn  # noqa: PLC0415
+    from flightsim_cli.core.jit import compiled  # noqa: PLC0415
+    from flightsim_cli.core.simulation import initial_state_vector  # noqa: PLC0415
+    from flightsim_cli.scenario import load_scenario  # noqa: PLC0415
+
+    timers = {}
+    for model in SOURCES:
+        scenario = load_scenario(flight_scenario(folder, model, SHORT_S, 0.1 / SHORT_S))
+        dynamics = scenario.model().prepare(scenario.initial.heading_rad)
+        inputs = scenario.inputs()
+        pitch = float(inputs.pitch_rad(0.0))
+        u = (0.0, float(inputs.thrust_n(0.0)), math.sin(pitch), math.cos(pitch), 0.0, 1.0)
+        start = np.array(initial_state_vector(scenario.initial), dtype=float)
+        for name, loop, flights in (("alone", steps_alone, 1), ("in turn", steps_in_turn, IN_TURN)):
+            timers[f"{model} {name}"] = _in_turn_timer(
+                compiled(loop), (dynamics.constants, dynamics.gusts, u), start, flights
+            )
+    return timers
+
+
+def _in_turn_timer(
+    loop: Callable[..., None], flight: tuple[Any, ...], start: Any, flights: int
+) -> Callable[[], tuple[int, float]]:
+    """A timer of ``loop`` (:mod:`flightsim_cli.benchmark_loops`) flying ``flights`` copies of ``start``."""
+    import numpy as np  # noqa: PLC0415
+
+    def run() -> tuple[int, float]:
+        states = np.tile(start, (IN_TURN, 1))
+        began = time.process_time()
+        loop(*flight, DT_S, IN_TURN_STEPS // flights, states)
+        cpu_s = time.process_time() - began
+        if not np.isfinite(states).all():
+            raise RuntimeError("a flight of the stepping benchmark diverged")
+        return IN_TURN_STEPS, cpu_s
+
+    return run
+
+
+def in_turn_note(speeds: dict[str, float]) -> str:
+    """The note of :func:`in_turn_timers`: each model's CPU per aircraft-step alone and in turn, and the ratio."""
+    parts = []
+    for model in SOURCES:
+        alone, in_turn = speeds[f"{model} alone"], speeds[f"{model} in turn"]
+        parts.append(f"{model} {1e9 / alone:.0f} ns alone, {1e9 / in_turn:.0f} ns in turn ({in_turn / alone:.2f}x)")
+    return (
+        f"Aircraft stepped together, without vector instructions: each model's bare RK4 step (its trim's inputs "
+        f"held), one flight alone and {IN_TURN} independent flights in turn in one compiled loop, CPU per "
+        f"aircraft-step: {'; '.join(parts)}."
+    )
+
+
 def cache_contents(cache: Path) -> str:
     """What each folder of ``cache`` holds: ``pint 1 file (0.2 MB), matplotlib 1 file (0.1 MB)``, or ``nothing``."""
     held = []
@@ -570,9 +637,11 @@ def integration_rows(repeats: int, folder: Path) -> tuple[list[Row], list[str], 
         "jsbsim": jsbsim_timer(folder),
         **{model: model_timer(model, folder) for model in SOURCES},
         "floor": floor_timer(),
+        **in_turn_timers(folder),
     }
     speeds = interleaved_speeds(repeats, timers)
     jsbsim, floor = speeds.pop("jsbsim"), speeds.pop("floor")
+    in_turn = in_turn_note({name: speeds.pop(name) for name in list(speeds) if name.endswith(("alone", "in turn"))})
     rows = [
         Row(INTEGRATION[model], ours / jsbsim, f"{ours:,.0f} steps/s", f"{jsbsim:,.0f} steps/s")
         for model, ours in speeds.items()
@@ -582,7 +651,7 @@ def integration_rows(repeats: int, folder: Path) -> tuple[list[Row], list[str], 
         f"after a warm-up; JSBSim {SHORT_S * 120:,.0f} steps per repeat (10 minutes at 1/120 s), the same; "
         "JSBSim and the two models take turns, repeat by repeat."
     )
-    return rows, [note, math_floor_note(floor, jsbsim)], jsbsim, speeds
+    return rows, [note, math_floor_note(floor, jsbsim), in_turn], jsbsim, speeds
 
 
 def logged_rows(bench: Bench, logged: Path) -> tuple[list[Row], list[str]]:
@@ -749,7 +818,7 @@ def measure(repeats: int, runs: int) -> Report:
     """Measure everything (the module's docstring says what and how) and return the rows and notes."""
     with tempfile.TemporaryDirectory(prefix="flightsim-bench-") as tmp:
         bench = Bench(Path(tmp), runs)
-        integration, (note, floor), jsbsim, speeds = integration_rows(repeats, bench.folder)
+        integration, (note, floor, in_turn), jsbsim, speeds = integration_rows(repeats, bench.folder)
         logged = flight_scenario(bench.folder, "paper", SHORT_S, 1 / DT_S)
         parts = [
             logged_rows(bench, logged),
@@ -763,7 +832,7 @@ def measure(repeats: int, runs: int) -> Report:
     where = ", ".join(f"{name} {seconds:.2f} s" for name, seconds in stage_times.items())
     notes = [note, *(n for _, part_notes in parts for n in part_notes)]
     notes.append(f"Where the logged 10-minute run goes, in one process: {where}.")
-    notes.extend([*start, floor])
+    notes.extend([*start, floor, in_turn])
     return Report(tuple(rows[target] for target in TARGETS), tuple(notes))
 
 

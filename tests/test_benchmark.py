@@ -33,3 +33,37 @@ def test_a_childs_peak_memory_is_its_own_not_the_benchmarks(tmp_path: Path) -> N
     assert small.peak_rss_bytes < 100 * 2**20 < 120 * 2**20 < large.peak_rss_bytes < 250 * 2**20
     assert small.cpu_s > 0.0
     del ballast
+
+
+def test_the_stepping_loops_fly_the_simulations_steps(tmp_path: Path) -> None:
+    """The stepping note's loops fly the simulation's RK4 steps: in turn as alone, bit for bit, and as ``simulate``.
+
+    The benchmark flight has no script, so its inputs are held, as the loops hold them (time enters only a
+    wind, and it is calm). ``simulate``'s steps are the differences of its step times, ``(i + 1) dt - i dt``,
+    which differ from dt in the last bits: so its state agrees to rounding, not bit for bit.
+    """
+    import numpy as np
+
+    from flightsim_cli.benchmark import IN_TURN, in_turn_timers
+    from flightsim_cli.benchmark_loops import steps_alone, steps_in_turn
+    from flightsim_cli.core.jit import compiled
+    from flightsim_cli.core.simulation import initial_state_vector
+    from flightsim_cli.runner import simulate_scenario
+    from flightsim_cli.scenario import load_scenario
+
+    scenario = load_scenario(flight_scenario(tmp_path, "point-mass", 1.0, 1.0))
+    dynamics = scenario.model().prepare(scenario.initial.heading_rad)
+    inputs = scenario.inputs()
+    pitch = float(inputs.pitch_rad(0.0))
+    u = (0.0, float(inputs.thrust_n(0.0)), np.sin(pitch), np.cos(pitch), 0.0, 1.0)
+    start = np.array(initial_state_vector(scenario.initial), dtype=float)
+    alone, in_turn = np.tile(start, (IN_TURN, 1)), np.tile(start, (IN_TURN, 1))
+    compiled(steps_alone)(dynamics.constants, dynamics.gusts, u, scenario.dt_s, 100, alone)
+    compiled(steps_in_turn)(dynamics.constants, dynamics.gusts, u, scenario.dt_s, 100, in_turn)
+    flown = simulate_scenario(scenario).trajectory
+    final = [flown[name][-1] for name in ("east_m", "north_m", "altitude_m")]
+    final += [flown[name][-1] for name in ("velocity_east_mps", "velocity_north_mps", "velocity_up_mps")]
+    assert not np.array_equal(alone[0], start)
+    np.testing.assert_allclose(alone[0], final, rtol=1e-12, atol=1e-9)
+    assert in_turn.tolist() == [alone[0].tolist()] * IN_TURN
+    assert set(in_turn_timers(tmp_path)) == {f"{m} {w}" for m in ("paper", "point-mass") for w in ("alone", "in turn")}
