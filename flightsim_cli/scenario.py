@@ -45,7 +45,7 @@ from flightsim_cli.core.controls import (
 )
 from flightsim_cli.core.dynamics import FlightModel
 from flightsim_cli.core.engine import EngineTableError, ThrustTable, thrust_table
-from flightsim_cli.core.gravity import ConstantGravity, Gravity, NormalGravity
+from flightsim_cli.core.gravity import NORMAL_GRAVITY_TOP_M, ConstantGravity, Gravity, NormalGravity
 from flightsim_cli.core.holds import Controller, HoldCommand
 from flightsim_cli.core.integrators import INTEGRATORS, StepFn
 from flightsim_cli.core.paper_model import PaperModel
@@ -335,6 +335,7 @@ def scenario_from_document(
     initial, thrust, throttle = _read_initial(initial_section, world)
     _check_paper_speed(initial_section, model_name, initial)
     _check_altitude_in_atmosphere(root, world, initial)
+    _check_altitude_in_gravity(root, world, initial)
     controls = root.section("controls")
     controls.check_keys(CONTROLS)
     limits = _read_limits(controls.section("limits"))
@@ -624,6 +625,18 @@ def _check_altitude_in_atmosphere(root: Section, world: World, initial: InitialS
         root.section("initial").error(
             "altitude", f"is above the standard atmosphere's top (86 km MSL): {ground + initial.height_m:g} m MSL"
         )
+
+
+def _check_altitude_in_gravity(root: Section, world: World, initial: InitialState) -> None:
+    """WGS 84 normal gravity's series is used up to 100 km above mean sea level: the flight must start below."""
+    if not isinstance(world.gravity, NormalGravity):
+        return
+    top = f"the top of WGS 84 normal gravity's series ({NORMAL_GRAVITY_TOP_M / 1000:g} km MSL)"
+    ground = world.ground_altitude_m
+    if ground > NORMAL_GRAVITY_TOP_M:
+        root.section("world").section("origin").error("altitude", f"is above {top}: {ground:g} m")
+    elif ground + initial.height_m > NORMAL_GRAVITY_TOP_M:
+        root.section("initial").error("altitude", f"is above {top}: {ground + initial.height_m:g} m MSL")
 
 
 def _with_turbulence(world: World, wind: Section, initial: InitialState, duration_s: float) -> World:

@@ -134,7 +134,7 @@ WORLD = _specs(
         "gravity",
         "acceleration",
         "gravity g: a constant acceleration, or wgs84 (WGS 84 normal gravity at world.origin.latitude_deg, "
-        "falling with the MSL altitude)",
+        "falling with the MSL altitude, up to 100 km)",
         STANDARD_GRAVITY_MPS2,
         choices=GRAVITY_MODELS,
         minimum=0.0,

@@ -16,6 +16,7 @@ import pytest
 
 from flightsim_cli.core.channels import Channel, InputChannels
 from flightsim_cli.core.gravity import (
+    NORMAL_GRAVITY_TOP_M,
     WGS84,
     ArrayOrFloat,
     ConstantGravity,
@@ -304,3 +305,80 @@ def test_a_wgs84_scenario_runs_and_logs_m_g_of_h(tmp_path: Path) -> None:
     g = somigliana(64.13) * (1.0 - 2.0 / A * (1.0 + F + M - 2.0 * F * s2) * msl + 3.0 * msl**2 / A**2)
     assert flight["weight_n"] == pytest.approx(1000.0 * g, rel=SOMIGLIANA_REL)
     assert len(set(flight["weight_n"].tolist())) == len(flight)  # m g(h), not a constant
+
+
+# --- the series' top ---------------------------------------------------------------------------------------
+
+
+def test_normal_gravity_ends_at_its_top_instead_of_growing_again() -> None:
+    """The series is the decrease up to 100 km, NaN above: far above, it would grow again (its minimum at a/3)."""
+    gravity = NormalGravity(45.0)
+    gamma, c1, c2 = gravity.coefficients
+    at_top = gamma * (1.0 - c1 * NORMAL_GRAVITY_TOP_M + c2 * NORMAL_GRAVITY_TOP_M**2)
+    assert NORMAL_GRAVITY_TOP_M == 100_000.0
+    assert gravity.gravity_mps2(NORMAL_GRAVITY_TOP_M) == at_top
+    assert math.isnan(gravity.gravity_mps2(math.nextafter(NORMAL_GRAVITY_TOP_M, math.inf)))
+    assert c1 / (2.0 * c2) == pytest.approx(A / 3.0, rel=0.01)  # where the series would turn: 2,126 km
+    heights = np.array([[0.0, NORMAL_GRAVITY_TOP_M], [NORMAL_GRAVITY_TOP_M + 1.0, 3.0e6]])
+    values = gravity.gravity_mps2(heights)
+    assert values[0].tolist() == [gamma, at_top]
+    assert np.isnan(values[1]).all()
+
+
+def _climb_out(tmp_path: Path, world: str, altitude: str) -> Path:
+    """A climb at 300 m/s from ``altitude``, nearly without air (constant) or in the standard atmosphere."""
+    text = MINIMAL_SCENARIO.replace("altitude: 1000 m", f"altitude: {altitude}\n  vertical_speed: 300 m/s")
+    path = tmp_path / "climb-out.yaml"
+    path.write_text(text.replace("duration: 10 s", "duration: 60 s") + world, encoding="utf-8")
+    return path
+
+
+@pytest.mark.parametrize(
+    ("world", "altitude", "edge"),
+    [
+        ("world:\n  gravity: wgs84\n  density: 1e-15 kg/m^3\n", "99900 m", "of WGS 84 normal gravity's series (100 km"),
+        ("world:\n  atmosphere: isa\n", "85800 m", "of the standard atmosphere (86 km"),
+    ],
+)
+def test_a_flight_that_climbs_past_a_models_top_diverges_naming_it(
+    tmp_path: Path, world: str, altitude: str, edge: str
+) -> None:
+    result = invoke("run", _climb_out(tmp_path, world, altitude), "-o", tmp_path / "out", "--no-plot")
+    assert result.exit_code == 1, describe(result)
+    message = result.stderr.strip()
+    assert "the simulation diverged at t = " in message
+    assert f"m from the top {edge} MSL), beyond which it is not defined; no output written" in message
+    began = float(message.split("the step began at ")[1].split(" m above mean sea level")[0])
+    top = 100_000.0 if "gravity" in edge else 86_000.0
+    assert top - 2.0 * 0.01 * 301.0 < began < top  # within a step's reach below the top
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_divergence_far_from_any_top_names_no_edge(tmp_path: Path) -> None:
+    text = MINIMAL_SCENARIO.replace("speed: 50 m/s", "speed: 50 m/s\n  thrust: 1e300 N") + "world:\n  gravity: wgs84\n"
+    path = tmp_path / "thrust.yaml"
+    path.write_text(text, encoding="utf-8")
+    result = invoke("run", path, "-o", tmp_path / "out", "--no-plot")
+    assert result.exit_code == 1, describe(result)
+    assert "the simulation diverged at t = " in result.stderr
+    assert "the step began" not in result.stderr
+
+
+@pytest.mark.parametrize(
+    ("origin", "altitude", "line", "field", "shown"),
+    [
+        ("", "100.5 km", 11, "initial.altitude", "100500 m MSL"),
+        ("  origin: {altitude: 60 km}\n", "41 km", 11, "initial.altitude", "101000 m MSL"),
+        ("  origin: {altitude: 101 km}\n", "1 km", 16, "world.origin.altitude", "101000 m"),
+    ],
+)
+def test_a_flight_starting_above_normal_gravitys_top_is_refused(
+    tmp_path: Path, origin: str, altitude: str, line: int, field: str, shown: str
+) -> None:
+    text = MINIMAL_SCENARIO.replace("altitude: 1000 m", f"altitude: {altitude}")
+    path = tmp_path / "high.yaml"
+    path.write_text(text + "world:\n  gravity: wgs84\n  density: 1e-9 kg/m^3\n" + origin, encoding="utf-8")
+    result = invoke("check", path)
+    assert result.exit_code == 2, describe(result)
+    top = "the top of WGS 84 normal gravity's series (100 km MSL)"
+    assert result.stderr.strip() == f"{path}:{line}: {field}: is above {top}: {shown}"

@@ -8,7 +8,8 @@ so a model never needs to know which one it flies with.
   acceleration of gravity g_n = 9.80665 m/s^2 (3rd CGPM, 1901).
 * :class:`NormalGravity`: WGS 84 normal gravity (NIMA TR8350.2, *Department of Defense World Geodetic System
   1984*, 3rd ed., 2000, ch. 4): Somigliana's closed formula on the ellipsoid at the geodetic latitude
-  (eq. 4-1) and its decrease with the height above the ellipsoid (the second-order series, eq. 4-3).
+  (eq. 4-1) and its decrease with the height above the ellipsoid (the second-order series, eq. 4-3), up to
+  :data:`NORMAL_GRAVITY_TOP_M` (100 km above mean sea level) and NaN above it.
 
 Normal gravity is the gravity of the level ellipsoid, which rotates with the Earth: the gravitation of its mass
 *plus the centrifugal acceleration of Earth's rotation*. It is therefore the effective g a body at rest on the
@@ -155,13 +156,36 @@ class NormalGravity:
         return float(surface_normal_gravity_mps2(latitude, self.ellipsoid)), c1, c2
 
     def gravity_mps2(self, altitude_msl_m: ArrayOrFloat) -> ArrayOrFloat:
-        """Normal gravity (m/s^2) at ``altitude_msl_m`` (m): eq. (4-3) at the latitude; floats or arrays."""
-        return normal_gravity_mps2(*self._coefficients, altitude_msl_m)
+        """Normal gravity (m/s^2) at ``altitude_msl_m`` (m): eq. (4-3) at the latitude; floats or arrays.
+
+        NaN above :data:`NORMAL_GRAVITY_TOP_M` (:func:`bounded_normal_gravity_mps2`).
+        """
+        if isinstance(altitude_msl_m, np.ndarray):
+            values = [self.gravity_mps2(float(h)) for h in altitude_msl_m.ravel()]
+            return np.array(values, dtype=float).reshape(altitude_msl_m.shape)
+        return bounded_normal_gravity_mps2(*self._coefficients, altitude_msl_m)
 
     @property
     def coefficients(self) -> tuple[float, float, float]:
         """The ellipsoid's gamma (m/s^2) at the latitude, c1 (1/m) and c2 (1/m^2), for :func:`normal_gravity_mps2`."""
         return self._coefficients
+
+
+NORMAL_GRAVITY_TOP_M = 100_000.0  # m above mean sea level: where normal gravity's series (eq. 4-3) stops here
+
+
+@kernel
+def bounded_normal_gravity_mps2(gamma_mps2: float, c1_per_m: float, c2_per_m2: float, altitude_msl_m: float) -> float:
+    """:func:`normal_gravity_mps2` (m/s^2) up to :data:`NORMAL_GRAVITY_TOP_M`, NaN above it (a float).
+
+    The series is of second order in h / a: its neglected term, about 4 gamma (h/a)^3, is 1.5e-4 m/s^2 at
+    100 km, the Karman line, where flightsim's aircraft end. It is not gravity far above that: at about a/3
+    (2,100 km) it stops falling and grows again. Above the top a flight gets NaN, as the standard atmosphere
+    gives above its own top: the flight stops as diverged, its message naming the top.
+    """
+    if altitude_msl_m > NORMAL_GRAVITY_TOP_M:
+        return math.nan
+    return normal_gravity_mps2(gamma_mps2, c1_per_m, c2_per_m2, altitude_msl_m)
 
 
 @kernel

@@ -42,7 +42,7 @@ from flightsim_cli.core.holds import (
 from flightsim_cli.core.integrators import State, StepFn, integrator_code, step
 from flightsim_cli.core.jit import compiled, inlined_kernel, kernel
 from flightsim_cli.core.trajectory import Trajectory
-from flightsim_cli.core.vehicle import InitialState
+from flightsim_cli.core.vehicle import AirConstants, InitialState, defined_altitudes
 from flightsim_cli.core.wind import CALM, Wind
 
 Termination = Literal["duration", "ground_contact", "interrupted"]
@@ -50,13 +50,17 @@ STATE_NAMES = ("east_m", "north_m", "altitude_m", "velocity_east_mps", "velocity
 
 
 class SimulationDivergedError(ArithmeticError):
-    """The state became non-finite at ``time_s`` (s); ``quantities`` names the offending state components."""
+    """The state became non-finite at ``time_s`` (s); ``quantities`` names the offending state components.
 
-    def __init__(self, time_s: float, quantities: dict[str, float]) -> None:
+    ``cause``, where known, says why (the step began at the edge of a model's altitudes: :func:`edge_note`).
+    """
+
+    def __init__(self, time_s: float, quantities: dict[str, float], cause: str = "") -> None:
         self.time_s = time_s
         self.quantities = quantities
         names = ", ".join(f"{name}={value}" for name, value in quantities.items())
-        super().__init__(f"the simulation diverged at t = {time_s:.6g} s: non-finite {names}")
+        message = f"the simulation diverged at t = {time_s:.6g} s: non-finite {names}"
+        super().__init__(f"{message}; {cause}" if cause else message)
 
 
 @dataclass(frozen=True)
@@ -230,7 +234,8 @@ class _Record:
     counts them); ``status`` the steps done, the samples logged, the simulated time (s) of ``state``, the loop's
     status (:data:`RUNNING`, ...), at a ground contact the fraction of the last step, and the rates logged.
     ``controls`` is the controller's state (:data:`flightsim_cli.core.holds.STATE_SIZE`), the inputs with it;
-    ``climb`` the largest and the smallest climb rate (m/s) of the samples logged. Without ``keep_log`` the log
+    ``climb`` the largest and the smallest climb rate (m/s) of the samples logged; ``diverged_from``, at a divergence,
+    the state the diverging step began from. Without ``keep_log`` the log
     holds the start only (one column): the loop counts the samples and keeps ``climb`` but writes no column.
     All are updated in place, so a signal that stops the loop between two chunks finds them consistent.
     """
@@ -242,6 +247,7 @@ class _Record:
         self.status = np.array([0.0, 1.0, 0.0, RUNNING, 0.0, 0.0])
         self.controls = controls
         self.climb = np.array([state[5], state[5]], dtype=float)
+        self.diverged_from = np.array(state, dtype=float)
         self.keep_log = keep_log
 
     @staticmethod
@@ -315,6 +321,7 @@ class _Flight:
             r.log,
             r.status,
             r.climb,
+            r.diverged_from,
             r.keep_log,
         )
         return int(r.status[STATUS])
@@ -335,7 +342,8 @@ def _integrate(
         for first, last in _chunks(n_steps, report_every):
             status = flight.fly(first, last)
             if status == DIVERGED:
-                raise diverged(float(record.status[TIME]), tuple(record.state.tolist()))
+                cause = edge_note(flight.dynamics.constants.air, tuple(record.diverged_from.tolist()), span[1])
+                raise diverged(float(record.status[TIME]), tuple(record.state.tolist()), cause)
             if status == GROUND_CONTACT:
                 termination = "ground_contact"
                 break
@@ -347,10 +355,32 @@ def _integrate(
     return termination, int(record.status[STEPS])
 
 
-def diverged(time_s: float, state: tuple[float, ...]) -> SimulationDivergedError:
+def diverged(time_s: float, state: tuple[float, ...], cause: str = "") -> SimulationDivergedError:
     """The error of a state (x, y, z, vx, vy, vz) found non-finite at ``time_s`` (s), naming what is not finite."""
     bad = {name: v for name, v in zip(STATE_NAMES, state, strict=True) if not math.isfinite(v)}
-    return SimulationDivergedError(time_s, bad)
+    return SimulationDivergedError(time_s, bad, cause)
+
+
+def edge_note(air: AirConstants, start: State, dt_s: float) -> str:
+    """Where the diverging step from ``start`` began, if a model's top or bottom altitude was within its reach.
+
+    The step's stages reach at most about dt |v| from the start (m, m/s); twice that, and a metre, is taken
+    as its reach. Above the standard atmosphere's top, or normal gravity's, the equations give NaN
+    (:func:`~flightsim_cli.core.vehicle.defined_altitudes`). "" where no such edge was in reach.
+    """
+    altitude_msl_m = air.ground_altitude_m + start[2]
+    reach_m = 2.0 * dt_s * math.sqrt(start[3] ** 2 + start[4] ** 2 + start[5] ** 2) + 1.0
+    for name, bottom_m, top_m in defined_altitudes(air):
+        for edge, edge_m, distance_m in (
+            ("top", top_m, top_m - altitude_msl_m),
+            ("bottom", bottom_m, altitude_msl_m - bottom_m),
+        ):
+            if distance_m < reach_m:
+                return (
+                    f"the step began at {altitude_msl_m:.6g} m above mean sea level, {distance_m:.3g} m from the "
+                    f"{edge} of {name} ({edge_m / 1000:g} km MSL), beyond which it is not defined"
+                )
+    return ""
 
 
 def _chunks(n_steps: int, report_every: int) -> list[tuple[int, int]]:
@@ -396,6 +426,7 @@ def _run_steps(
     log: np.ndarray,
     status: np.ndarray,
     climb: np.ndarray,
+    diverged_from: np.ndarray,
     keep_log: bool,
 ) -> None:
     """The compiled loop: steps ``first`` to ``last`` of ``n_steps`` from ``state``, logging every n-th into ``log``.
@@ -404,9 +435,9 @@ def _run_steps(
     controller's laws reading the air at the step's start), the controller's state in ``controls``. ``state``,
     ``log``, ``status`` and ``climb`` (the logged climb rates' extremes) are a :class:`_Record`'s, updated in
     place; without ``keep_log`` the samples are counted and ``climb`` kept, but ``log`` is not written. Stops
-    at a non-finite state (status :data:`DIVERGED`, the state as it came out) or at a ground contact
-    (:data:`GROUND_CONTACT`: the state, the time and the inputs interpolated linearly to altitude 0 within the
-    step, and the fraction of the step).
+    at a non-finite state (status :data:`DIVERGED`, the state as it came out, the one before in
+    ``diverged_from``) or at a ground contact (:data:`GROUND_CONTACT`: the state, the time and the inputs
+    interpolated linearly to altitude 0 within the step, and the fraction of the step).
     """
     n, rates = int(status[LOGGED]), int(status[RATES])
     thrust0, pitch0, bank0 = controls[THRUST], controls[PITCH], controls[BANK]
@@ -436,6 +467,8 @@ def _run_steps(
         for j in range(6):
             state[j] = s[j]
         if not math.isfinite(0.0 + s[0] + s[1] + s[2] + s[3] + s[4] + s[5]):
+            for j in range(6):
+                diverged_from[j] = previous[j]
             status[STATUS] = DIVERGED
             return
         if s[2] <= 0.0:

@@ -6,9 +6,23 @@ import math
 from dataclasses import dataclass, field
 from typing import NamedTuple
 
-from flightsim_cli.core.atmosphere import Atmosphere, ConstantAtmosphere, StandardAtmosphere, deviated_density
+from flightsim_cli.core.atmosphere import (
+    BOTTOM_GEOMETRIC_M,
+    TOP_GEOMETRIC_M,
+    Atmosphere,
+    ConstantAtmosphere,
+    StandardAtmosphere,
+    deviated_density,
+)
 from flightsim_cli.core.engine import ThrustTable
-from flightsim_cli.core.gravity import STANDARD_GRAVITY, ConstantGravity, Gravity, NormalGravity, normal_gravity_mps2
+from flightsim_cli.core.gravity import (
+    NORMAL_GRAVITY_TOP_M,
+    STANDARD_GRAVITY,
+    ConstantGravity,
+    Gravity,
+    NormalGravity,
+    bounded_normal_gravity_mps2,
+)
 from flightsim_cli.core.jit import kernel
 from flightsim_cli.core.wind import CALM, Wind
 
@@ -194,6 +208,20 @@ def air_constants(world: World) -> AirConstants:
     return AirConstants(air[0], air[1], float(world.ground_altitude_m), *g, air[2])
 
 
+def defined_altitudes(air: AirConstants) -> list[tuple[str, float, float]]:
+    """The world's models that end at an altitude: each one's name and its lowest and highest altitude (m MSL).
+
+    The standard atmosphere is defined from -5 km to 86 km, WGS 84 normal gravity's series up to 100 km
+    (:data:`~flightsim_cli.core.gravity.NORMAL_GRAVITY_TOP_M`); beyond them the equations give NaN.
+    """
+    ranges = []
+    if air.atmosphere == ATMOSPHERE_ISA:
+        ranges.append(("the standard atmosphere", BOTTOM_GEOMETRIC_M, TOP_GEOMETRIC_M))
+    if air.gravity == GRAVITY_NORMAL:
+        ranges.append(("WGS 84 normal gravity's series", -math.inf, NORMAL_GRAVITY_TOP_M))
+    return ranges
+
+
 @kernel
 def density_at(air: AirConstants, height_m: float) -> float:
     """The air's density (kg/m^3) at ``height_m`` (m above the ground): the constant one, or the 1976 standard's."""
@@ -204,7 +232,10 @@ def density_at(air: AirConstants, height_m: float) -> float:
 
 @kernel
 def gravity_at(air: AirConstants, height_m: float) -> float:
-    """The acceleration of gravity (m/s^2) at ``height_m`` (m above the ground): a constant, or normal gravity."""
+    """The acceleration of gravity (m/s^2) at ``height_m`` (m above the ground): a constant, or normal gravity.
+
+    Normal gravity is NaN above its top (:func:`~flightsim_cli.core.gravity.bounded_normal_gravity_mps2`).
+    """
     if air.gravity == GRAVITY_CONSTANT:
         return air.g_mps2
-    return normal_gravity_mps2(air.g_mps2, air.c1_per_m, air.c2_per_m2, air.ground_altitude_m + height_m)
+    return bounded_normal_gravity_mps2(air.g_mps2, air.c1_per_m, air.c2_per_m2, air.ground_altitude_m + height_m)
