@@ -134,6 +134,31 @@ def progress_reporter(scenario: Scenario) -> Iterator[Callable[[float], None] | 
         yield update
 
 
+class UsageLineError(click.ClickException):
+    """A usage error (an unknown option, a bad value, a missing argument) as one line on stderr, exit 2.
+
+    click prints four: its usage line, a hint, a blank line and the error. As every other error, this is
+    ``error: COMMAND: MESSAGE`` (``error: flightsim run: No such option '--frob'``); ``-h`` gives the usage.
+    """
+
+    exit_code = 2
+
+    def __init__(self, error: click.UsageError) -> None:
+        super().__init__(error.format_message())
+        self.command_path = error.ctx.command_path if error.ctx is not None else "flightsim"
+
+    def show(self, file: Any = None) -> None:
+        """Print the line to stderr (``file``, click's argument, is not used: errors go to stderr)."""
+        del file
+        click.echo(f"error: {self.command_path}: {one_line(self.message).removesuffix('.')}", err=True)
+
+
+def _usage_line(error: click.UsageError) -> click.ClickException:
+    """``error`` as :class:`UsageLineError`, except a bare command whose usage is its help (click shows it)."""
+    no_args_is_help = getattr(click.exceptions, "NoArgsIsHelpError", ())
+    return error if isinstance(error, no_args_is_help) else UsageLineError(error)
+
+
 class LazyGroup(click.Group):
     """A group whose heavier commands are imported only when used (``flightsim run`` needs no jsbsim)."""
 
@@ -165,14 +190,21 @@ class LazyGroup(click.Group):
             raise SystemExit(unwritten_output(error, EXIT_FAILED)) from None
 
     def make_context(self, *args: Any, **kwargs: Any) -> click.Context:
-        """The arguments parsed (click's); a Ctrl-C meanwhile is one line and 130 (click said 'Aborted!', 1)."""
+        """The arguments parsed (click's); a Ctrl-C meanwhile is one line and 130 (click said 'Aborted!', 1).
+
+        A usage error is one line too (:class:`UsageLineError`).
+        """
         try:
             return super().make_context(*args, **kwargs)
         except KeyboardInterrupt:
             fail(stopped(), interruption.exit_code())
+        except click.UsageError as error:
+            raise _usage_line(error) from None
 
     def invoke(self, ctx: click.Context) -> Any:
         """Run the command; SIGTERM stops it as Ctrl-C does, with one line and exit 130 or 143 (interruption).
+
+        A usage error of the command (its options and arguments are parsed here) is one line (:class:`UsageLineError`).
 
         Also a Ctrl-C that comes out wrapped (a ``RuntimeError`` of an import it stopped), or that a library
         swallowed ("Exception ignored in ..."), so that the command does not go on, or end 0, as if not stopped.
@@ -182,6 +214,8 @@ class LazyGroup(click.Group):
                 done = super().invoke(ctx)
             except KeyboardInterrupt:
                 fail(stopped(), interruption.exit_code())
+            except click.UsageError as error:
+                raise _usage_line(error) from None
             except Exception as error:
                 if not interruption.caused_by_interrupt(error):
                     raise

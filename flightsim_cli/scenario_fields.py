@@ -418,7 +418,7 @@ HOLD = _specs(
     FieldSpec(
         "bank",
         "angle",
-        "the bank angle held; or {heading: ANGLE} to hold a heading through the bank (point-mass)",
+        "the bank angle held; or {heading: ANGLE} to hold a heading through the bank (not in the paper's model)",
         minimum=-math.pi,
         maximum=math.pi,
         example="25 deg",
@@ -455,7 +455,7 @@ HOLD_BANK = _specs(
     FieldSpec(
         "heading",
         "angle",
-        "heading held through the bank (at most 25 deg; point-mass only: the paper has no yaw)",
+        "heading held through the bank (at most 25 deg; point-mass and jsbsim: the paper's model has no yaw)",
         unitless_limit=ONE_TURN_RAD,
     ),
 )

@@ -7,7 +7,7 @@ Read like the rest of a scenario (:mod:`flightsim_cli.scenario`): every problem 
   to the end of the run, and a later script command on that axis is an error (a later ``hold`` retargets);
 * the thrust axis flies by thrust (N) or, with an engine, by throttle, not both; W and S change thrust, so
   they need a scenario that flies by thrust;
-* calibrated airspeed and Mach need the standard atmosphere, a heading hold a model that turns (point-mass).
+* calibrated airspeed and Mach need the standard atmosphere, a heading hold a model that turns (point-mass, jsbsim).
 """
 
 from __future__ import annotations

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
+from flightsim_cli import interruption
 from flightsim_cli.atomic_files import atomic_output
 from flightsim_cli.core.conversions import FPM_TO_MPS, FT_TO_M, KT_TO_MPS
 from flightsim_cli.core.trajectory import Trajectory
@@ -147,8 +148,8 @@ def _climb_text(rate_mps: float) -> str:
 def _termination_text(summary: RunSummary) -> str:
     if summary.termination == "ground_contact":
         return f"GROUND CONTACT at t = {summary.simulated_time_s:.2f} s"
-    if summary.termination == "interrupted":
-        return f"interrupted at t = {summary.simulated_time_s:.2f} s (partial result)"
+    if summary.termination == "interrupted":  # by Ctrl-C, or SIGTERM: the signal that stopped it
+        return f"{interruption.stopped()} at t = {summary.simulated_time_s:.2f} s (partial result)"
     return "end of the duration"
 
 

@@ -113,7 +113,7 @@ def foxglove_decode(path: Path) -> dict[str, list[dict[str, Any]]]:
 
 def invoke(*args: str | Path) -> Result:
     """Run ``flightsim ARGS`` in-process with click's runner; asserts that no traceback came out."""
-    result = CliRunner().invoke(main, [str(a) for a in args])
+    result = CliRunner().invoke(main, [str(a) for a in args], prog_name="flightsim")
     assert "Traceback" not in result.output + result.stderr, result.output + result.stderr
     return result
 

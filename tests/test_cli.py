@@ -452,6 +452,37 @@ def test_a_folder_for_a_file_or_a_file_for_a_folder_is_one_line_not_a_usage_dump
     assert result.stderr.splitlines() == [line.format(**names)]  # click's "Usage: ..." was four lines
 
 
+@pytest.mark.parametrize(
+    ("args", "line"),
+    [
+        (["frob"], "error: {p}: No such command 'frob'"),
+        (["--frob"], "error: {p}: No such option '--frob'"),
+        (["run"], "error: {p} run: Missing argument 'SCENARIOS...'"),
+        (["run", "--frob", "x.yaml"], "error: {p} run: No such option '--frob'"),
+        (["check", "--max-steps", "1.5", "x.yaml"], "error: {p} check: Invalid value for '--max-steps': '1.5' is "
+         "not a whole number: a count of steps, commands, cases, runs or logs"),
+    ],
+    ids=["command", "group option", "argument", "option", "value"],
+)  # fmt: skip
+def test_a_usage_error_is_one_line_as_every_error(args: list[str], line: str) -> None:
+    """click printed four lines (its usage, a hint, a blank line and the error); ``-h`` gives the usage."""
+    program = [sys.executable, "-m", "flightsim_cli"]
+    result = subprocess.run([*program, *args], capture_output=True, text=True, check=False, timeout=300)
+    assert result.returncode == 2
+    assert result.stdout == ""
+    assert result.stderr == line.format(p="python -m flightsim_cli") + "\n"
+
+
+def test_flightsim_alone_prints_its_usage_and_commands() -> None:
+    """Not an error line: a bare ``flightsim`` shows what it can do (click's help, exit 2)."""
+    result = subprocess.run([sys.executable, "-m", "flightsim_cli"], capture_output=True, text=True, check=False)
+    assert result.returncode == 2
+    output = result.stdout + result.stderr
+    assert output.startswith("Usage: python -m flightsim_cli [OPTIONS] COMMAND [ARGS]...")
+    assert "  run " in output
+    assert "  sweep " in output
+
+
 EMPTY_PATHS = {
     "run": ["run", "{s}/climb.yaml", "-o", ""],
     "run-summary-json": ["run", "{s}/climb.yaml", "--summary-json", ""],

@@ -204,10 +204,11 @@ def test_an_infinite_max_memory_is_refused_as_a_nan_one_is(size: str) -> None:
     result = invoke("check", SCENARIOS / "climb.yaml", "--max-memory", size)
     assert result.exit_code == 2, describe(result)
     assert result.stdout == ""
-    assert f"Error: Invalid value for '--max-memory': '{size}' is not a finite size (e.g. 400MB, 2GB, 1.5GiB)" in (
-        result.stderr
+    assert result.stderr.endswith(
+        f" check: Invalid value for '--max-memory': '{size}' is not a finite size (e.g. 400MB, 2GB, 1.5GiB)\n"
     )
-    assert "Traceback" not in result.stderr
+    assert result.stderr.startswith("error: ")
+    assert result.stderr.count("\n") == 1
 
 
 @pytest.mark.parametrize(
@@ -223,7 +224,9 @@ def test_a_limit_that_is_no_count_or_under_a_byte_is_refused(option: str, value:
     result = invoke("check", SCENARIOS / "climb.yaml", option, value)
     assert result.exit_code == 2, describe(result)
     assert result.stdout == ""
-    assert f"Error: Invalid value for '{option}': {message}" in result.stderr
+    assert result.stderr.startswith("error: ")
+    assert f" check: Invalid value for '{option}': {message}" in result.stderr
+    assert result.stderr.count("\n") == 1
 
 
 @pytest.mark.parametrize(("option", "value"), [("--max-steps", "1e9"), ("--max-steps", "6000"), ("--max-memory", "1")])

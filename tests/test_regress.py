@@ -473,7 +473,7 @@ def test_bad_invocations_exit_2(tmp_path: Path, setup: str, message: str) -> Non
 def test_jobs_must_be_positive(tmp_path: Path) -> None:
     result = invoke("regress", tmp_path, "--baselines", tmp_path, "-j", "0")
     assert result.exit_code == 2, describe(result)
-    assert "Invalid value for '-j' / '--jobs': 0 is not in the range x>=1." in result.stderr
+    assert "Invalid value for '-j' / '--jobs': 0 is not in the range x>=1\n" in result.stderr
 
 
 def test_help_names_the_rule_and_the_update_policy() -> None:

@@ -86,8 +86,14 @@ def wait_until_busy(process: subprocess.Popen[str], pids: int = 1, cpu_s: float 
     return busy
 
 
-@pytest.mark.parametrize(("signum", "code"), [(signal.SIGTERM, 143), (signal.SIGHUP, 129)])
-def test_sigterm_or_a_hang_up_stops_a_run_with_its_partial_log(tmp_path: Path, signum: int, code: int) -> None:
+@pytest.mark.parametrize(
+    ("signum", "code", "said"),
+    [(signal.SIGTERM, 143, "terminated (SIGTERM)"), (signal.SIGHUP, 129, "hung up (SIGHUP)")],
+)
+def test_sigterm_or_a_hang_up_stops_a_run_with_its_partial_log(
+    tmp_path: Path, signum: int, code: int, said: str
+) -> None:
+    """The summary says which signal stopped the run (it said "interrupted" for every signal)."""
     out = tmp_path / "out"
     short = tmp_path / "minimal.yaml"
     short.write_text(MINIMAL_SCENARIO, encoding="utf-8")
@@ -101,7 +107,7 @@ def test_sigterm_or_a_hang_up_stops_a_run_with_its_partial_log(tmp_path: Path, s
     stdout, stderr = process.communicate(timeout=120)
     assert process.returncode == code, stdout + stderr
     assert "Traceback" not in stdout + stderr
-    assert "interrupted at t = " in stdout
+    assert re.search(rf"^  stopped by +{re.escape(said)} at t = \d+\.\d\d s \(partial result\)$", stdout, re.M), stdout
     assert (out / "minimal.mcap").read_bytes() == good
     partial = read_log(out / "minimal.partial.mcap")
     assert partial.events[-1].kind == "interrupted"
@@ -135,7 +141,7 @@ def test_a_stopped_run_says_how_it_stopped_and_what_holds_its_flight(
                         rf"{re.escape(kept.format(out=out))}; 1 later scenario not flown\n", stderr)  # fmt: skip
     assert said is not None, stderr
     assert 0.0 < float(said.group(1)) < 900000.0
-    assert ("interrupted at t = " in stdout) == ("-q" not in options)  # the summary table, unless quiet
+    assert ("terminated (SIGTERM) at t = " in stdout) == ("-q" not in options)  # the summary table, unless quiet
 
 
 def test_a_sigterm_ignored_by_the_parent_stays_ignored(tmp_path: Path) -> None:

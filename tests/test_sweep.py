@@ -1152,7 +1152,8 @@ def test_a_scheduler_address_that_is_not_one_is_a_usage_error(tmp_path: Path, ad
     result = invoke("sweep", path, "-o", tmp_path / "out", "--scheduler", address)
     assert result.exit_code == 2, describe(result)
     joined = f" {problem}" if problem.startswith("is ") else f": {problem}"
-    assert result.stderr.splitlines()[-1].startswith(f"Error: Invalid value for '--scheduler': {address!r}{joined}")
+    assert result.stderr.count("\n") == 1
+    assert result.stderr.startswith(f"error: flightsim sweep: Invalid value for '--scheduler': {address!r}{joined}")
     assert "unpack" not in result.stderr
     assert "Traceback" not in result.stderr
     assert not (tmp_path / "out").exists()
