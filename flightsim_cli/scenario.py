@@ -102,6 +102,7 @@ from flightsim_cli.scenario_fields import (
 from flightsim_cli.scenario_holds import (
     NEEDS_STANDARD_AIR,
     AxisUse,
+    ChosenModel,
     command_axes,
     engage,
     read_hold,
@@ -340,8 +341,9 @@ def scenario_from_document(
     limits = _read_limits(controls.section("limits"))
     keyboard = _read_keyboard(controls.section("keyboard"))
     use = AxisUse()
-    holds = _read_controls_hold(controls, world, model_name, limits, use)
-    flight = (world, model_name, limits)
+    chosen = ChosenModel(model_name, by_option=model is not None)
+    holds = _read_controls_hold(controls, world, chosen, limits, use)
+    flight = (world, chosen, limits)
     fits = _script_fits(controls, work_limits)
     commands, script_holds = _read_script(controls, duration, keyboard, use, flight) if fits else ([], [])
     holds += script_holds
@@ -1277,12 +1279,12 @@ def _jsbsim_trim(
 
 
 def _read_controls_hold(
-    controls: Section, world: World, model_name: str, limits: ControlLimits, use: AxisUse
+    controls: Section, world: World, model: ChosenModel, limits: ControlLimits, use: AxisUse
 ) -> list[HoldCommand]:
     """``controls.hold``: the holds engaged at t = 0."""
     if not controls.has("hold"):
         return []
-    hold = read_hold(controls.section("hold"), 0.0, world, model_name, limits.bank_limit_rad)
+    hold = read_hold(controls.section("hold"), 0.0, world, model, limits.bank_limit_rad)
     if hold is None:
         return []
     engage(use, hold, "controls.hold")
@@ -1325,7 +1327,7 @@ def _read_script(
     duration_s: float,
     keyboard: Keyboard,
     use: AxisUse,
-    flight: tuple[World, str, ControlLimits],
+    flight: tuple[World, ChosenModel, ControlLimits],
 ) -> tuple[list[Command], list[HoldCommand]]:
     """The script's commands and its hold commands, checked for time order and the axes' rules."""
     commands: list[Command] = []
@@ -1353,8 +1355,8 @@ def _read_script(
             continue
         action = actions[0]
         if action == "hold":
-            world, model_name, limits = flight
-            hold = read_hold(item.section("hold"), time_s, world, model_name, limits.bank_limit_rad)
+            world, model, limits = flight
+            hold = read_hold(item.section("hold"), time_s, world, model, limits.bank_limit_rad)
             if hold is not None:
                 engage(use, hold, format_path(path))
                 holds.append(hold)

@@ -46,6 +46,18 @@ AXES = ("pitch", "bank", "thrust")
 NEEDS_STANDARD_AIR = "needs world.atmosphere: isa (the standard atmosphere's pressure and temperature)"
 
 
+@dataclass(frozen=True)
+class ChosenModel:
+    """The model a scenario flies, and whether the command line chose it (``--model``) or the file (``model``)."""
+
+    name: str
+    by_option: bool = False
+
+    def instead(self, name: str) -> str:
+        """How to fly model ``name`` instead, where this one was chosen: ``--model NAME`` or ``model: NAME``."""
+        return f"--model {name}" if self.by_option else f"model: {name}"
+
+
 @dataclass
 class AxisUse:
     """Who flies each axis: where a hold engaged it (time and field), and how the thrust axis is set."""
@@ -95,9 +107,12 @@ def _one_of(section: Section, specs: dict[str, FieldSpec], world: World) -> tupl
 
 
 def read_hold(
-    section: Section, time_s: float, world: World, model_name: str, bank_limit_rad: float
+    section: Section, time_s: float, world: World, model: ChosenModel, bank_limit_rad: float
 ) -> HoldCommand | None:
-    """A ``hold`` mapping (``controls.hold`` or a script command's) as a :class:`HoldCommand` at ``time_s``."""
+    """A ``hold`` mapping (``controls.hold`` or a script command's) as a :class:`HoldCommand` at ``time_s``.
+
+    ``model``: the model that flies it, and where it was chosen (a refusal's advice names the same place).
+    """
     section.check_keys(HOLD)
     if not any(section.has(axis) for axis in AXES):
         section.error(None, f"give at least one of {', '.join(AXES)}")
@@ -107,21 +122,22 @@ def read_hold(
         held = _one_of(section.section("pitch"), HOLD_PITCH, world)
         pitch = PitchHold(held[0], held[1]) if held else None  # type: ignore[arg-type]
     if section.has("bank"):
-        bank = _read_bank(section, model_name, bank_limit_rad)
+        bank = _read_bank(section, model, bank_limit_rad)
     if section.has("thrust"):
         held = _one_of(section.section("thrust"), HOLD_THRUST, world)
         thrust = ThrustHold(held[0], held[1]) if held else None  # type: ignore[arg-type]
     return HoldCommand(time_s, pitch, bank, thrust)
 
 
-def _read_bank(section: Section, model_name: str, bank_limit_rad: float) -> BankHold | None:
+def _read_bank(section: Section, model: ChosenModel, bank_limit_rad: float) -> BankHold | None:
     """``bank: ANGLE`` (the bank held) or ``bank: {heading: ANGLE}`` (a heading, through the bank)."""
     if isinstance(section.data["bank"], dict):
         inner = section.section("bank")
         inner.check_keys(HOLD_BANK)
         heading = inner.quantity("heading", "angle", **HOLD_BANK["heading"].bounds)
-        if model_name == "paper":
-            inner.error("heading", "the paper's model cannot hold a heading: it has no yaw (use model: point-mass)")
+        if model.name == "paper":
+            advice = model.instead("point-mass")
+            inner.error("heading", f"the paper's model cannot hold a heading: it has no yaw (use {advice})")
         return BankHold("heading", normalised_heading_rad(heading)) if math.isfinite(heading) else None
     bank = section.quantity("bank", "angle", **HOLD["bank"].bounds)
     if math.isfinite(bank) and abs(bank) > bank_limit_rad:

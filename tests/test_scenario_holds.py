@@ -15,7 +15,7 @@ from flightsim_cli.core.holds import BankHold, HoldCommand, PitchHold, ThrustHol
 from flightsim_cli.runner import simulate_scenario
 from flightsim_cli.scenario import load_scenario
 from flightsim_cli.yaml_source import InputFileError
-from tests.conftest import MINIMAL_SCENARIO
+from tests.conftest import MINIMAL_SCENARIO, describe, invoke
 
 WriteScenario = Callable[..., Path]
 KT = 1852.0 / 3600.0  # m/s
@@ -199,3 +199,17 @@ def test_bad_hold_throttle_or_trim_message(case: str, text: str, message: str, w
         load_scenario(path)
     lines = str(caught.value).splitlines()
     assert f"{path}:{message}" in lines, f"{case}: got {lines}"
+
+
+def test_a_heading_refused_to_the_paper_model_of_model_option_advises_the_option(
+    write_scenario: WriteScenario, tmp_path: Path
+) -> None:
+    path = write_scenario(POINT_MASS + "controls:\n  hold: {bank: {heading: 90 deg}}\n")
+    out = tmp_path / "out"
+    result = invoke("run", path, "--model", "paper", "-o", out)
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr == (
+        f"{path}:23: controls.hold.bank.heading: the paper's model cannot hold a heading: it has no yaw "
+        "(use --model point-mass)\n"
+    )
+    assert not out.exists()
