@@ -246,18 +246,32 @@ def check_given_once(paths: Sequence[Path]) -> None:
 def check_distinct_names(
     named: Sequence[tuple[str, Path]], what: str = "name", hint: str = "give one a different 'name'"
 ) -> None:
-    """Exit 2 if two inputs have one name, or names that differ only in case (one file on macOS and Windows)."""
-    seen: dict[str, tuple[str, Path]] = {}
+    """Exit 2 if two inputs have one name, or names that differ only in case (one file on macOS and Windows).
+
+    Every such group of inputs is reported, one line each, in the order of their first inputs.
+    """
+    groups: dict[str, list[tuple[str, Path]]] = {}
     for name, path in named:
-        key = same_file_key(name)
-        if key in seen:
-            other, other_path = seen[key]
-            same = "is also the" if other == name else f"differs only in case from {other!r}, the"
-            fail(
-                f"{path}: {what} {name!r} {same} {what} of {other_path}: "
-                f"their outputs would overwrite each other ({hint})"
-            )
-        seen[key] = (name, path)
+        groups.setdefault(same_file_key(name), []).append((name, path))
+    clashes = [group for group in groups.values() if len(group) > 1]
+    if clashes:
+        bad_input([one_line(_name_clash(group, what, hint)) for group in clashes], "error: ")
+
+
+def _name_clash(group: Sequence[tuple[str, Path]], what: str, hint: str) -> str:
+    """The line of inputs whose ``what`` (names) is one: a pair names the second against the first."""
+    overwrite = f"their outputs would overwrite each other ({hint})"
+    (first, first_path), *others = group
+    if len(others) == 1:
+        name, path = others[0]
+        same = "is also the" if first == name else f"differs only in case from {first!r}, the"
+        return f"{path}: {what} {name!r} {same} {what} of {first_path}: {overwrite}"
+    paths = ", ".join(str(path) for _, path in group)
+    names = {name for name, _ in group}
+    if len(names) == 1:
+        return f"{paths}: {what} {first!r} is the {what} of each of these {len(group)}: {overwrite}"
+    shown = ", ".join(repr(name) for name, _ in group)
+    return f"{paths}: their {what}s {shown} are one {what} but for case: {overwrite}"
 
 
 def check_outputs(paths: Iterable[Path | None], *, files_only: str = "", binary: str = "") -> None:

@@ -438,6 +438,26 @@ def test_bad_scenario_stops_everything_before_running(tmp_path: Path) -> None:
     assert not (tmp_path / "baselines").exists()
 
 
+def test_every_group_of_scenarios_of_one_name_is_reported_once_in_file_order(tmp_path: Path) -> None:
+    # only the first clash was reported (c.yaml against a.yaml): the others came one by one, a run at a time
+    names = {"a": "x", "b": "y", "c": "x", "d": "y", "e": "X", "f": "z", "g": "w", "h": "w", "i": "w"}
+    suite = write_suite(tmp_path / "scenarios", {file: scenario_text(name) for file, name in names.items()})
+    out, baselines = tmp_path / "out", tmp_path / "baselines"
+    result = invoke("regress", suite, "--baselines", baselines, "-o", out, "--update")
+    assert result.exit_code == 2, describe(result)
+    overwrite = "their outputs would overwrite each other (give one a different 'name')"
+    assert result.stderr.splitlines() == [
+        f"error: {suite / 'a.yaml'}, {suite / 'c.yaml'}, {suite / 'e.yaml'}: their names 'x', 'x', 'X' are one name "
+        f"but for case: {overwrite}",
+        f"error: {suite / 'd.yaml'}: name 'y' is also the name of {suite / 'b.yaml'}: {overwrite}",
+        f"error: {suite / 'g.yaml'}, {suite / 'h.yaml'}, {suite / 'i.yaml'}: name 'w' is the name of each of these 3: "
+        f"{overwrite}",
+    ]
+    assert result.stdout == ""
+    assert not out.exists()
+    assert not baselines.exists()
+
+
 @pytest.mark.parametrize(
     ("setup", "message"),
     [
