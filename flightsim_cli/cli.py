@@ -31,6 +31,7 @@ from flightsim_cli import interruption
 from flightsim_cli.atomic_files import OutputsInterrupted, OutputWriteError, write_failure
 from flightsim_cli.cli_common import (
     EXIT_FAILED,
+    F,
     InputFile,
     OutputFile,
     check_distinct,
@@ -265,6 +266,20 @@ def _model_name(_ctx: click.Context, _param: click.Parameter, value: str | None)
     return value
 
 
+def model_option(does: str) -> Callable[[F], F]:
+    """``--model NAME``: every scenario is flown by this model instead of its own (run's, and check's as run's).
+
+    ``does``: what the command does with every scenario (``Fly every scenario``).
+    """
+    return click.option(
+        "--model",
+        default=None,
+        callback=_model_name,
+        help=f"{does} with this model instead of its own: a name of model.name (jsbsim: JSBSim's model of the "
+        "aircraft, which must name a JSBSim aircraft).",
+    )
+
+
 @main.command()
 @click.argument("scenarios", nargs=-1, required=True, type=InputFile)
 @output_dir_option("the logs and figures")
@@ -283,13 +298,7 @@ def _model_name(_ctx: click.Context, _param: click.Parameter, value: str | None)
     help="Also write the summary figures of every run to this JSON file.",
 )
 @click.option("-q", "--quiet", is_flag=True, help="Print only errors.")
-@click.option(
-    "--model",
-    default=None,
-    callback=_model_name,
-    help="Fly every scenario with this model instead of its own: a name of model.name (jsbsim: JSBSim's model "
-    "of the aircraft, which must name a JSBSim aircraft).",
-)
+@model_option("Fly every scenario")
 @limit_options(*RUN_LIMITS)
 def run(
     scenarios: tuple[Path, ...],
@@ -430,14 +439,16 @@ def _stop_line(outcome: RunOutcome) -> str:
 
 @main.command()
 @click.argument("scenarios", nargs=-1, required=True, type=InputFile)
+@model_option("Check every scenario as run would fly it")
 @limit_options(*RUN_LIMITS)
-def check(scenarios: tuple[Path, ...], limits: Limits) -> None:
+def check(scenarios: tuple[Path, ...], model: str | None, limits: Limits) -> None:
     """Validate SCENARIOS without running them (exit 0 if all are valid, 2 otherwise).
 
     Nothing is simulated (a trim asked for is computed: a trim that does not exist is bad input). Each run is
-    estimated as `flightsim run` estimates it, and refused past the same limits.
+    estimated as `flightsim run` estimates it, and refused past the same limits; with --model, as `flightsim
+    run --model` would fly it.
     """
-    for scenario in load_all(scenarios, limits):
+    for scenario in load_all(scenarios, limits, model=model):
         estimate = scenario.estimate()
         click.echo(
             f"{one_line(str(scenario.path))}: ok ({scenario.name}: {scenario.duration_s:g} s at dt "

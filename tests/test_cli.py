@@ -315,6 +315,25 @@ def test_check_command(write_scenario: WriteScenario) -> None:
     assert "13: controls.scrpt: unknown field; did you mean 'script'?" in bad.stderr
 
 
+def test_check_with_model_checks_the_scenario_as_run_with_model_flies_it(write_scenario: WriteScenario) -> None:
+    # check had no --model: what run --model X refuses (or flies) could not be checked beforehand
+    held = SCENARIOS / "held-climb-turn.yaml"  # model point-mass, turning to a heading at 90 s
+    refused = invoke("check", held, "--model", "paper")
+    assert refused.exit_code == 2, describe(refused)
+    assert refused.stderr == (
+        f"{held}:24: controls.script[1].hold.bank.heading: the paper's model cannot hold a heading: it has no yaw "
+        "(use --model point-mass)\n"
+    )
+    paper = write_scenario(held.read_text(encoding="utf-8").replace("model: point-mass", "model: paper"))
+    assert invoke("check", paper).exit_code == 2
+    flown = invoke("check", paper, "--model", "point-mass")
+    assert flown.exit_code == 0, describe(flown)
+    assert flown.stdout.startswith(f"{paper}: ok (held-climb-turn: 240 s at dt 0.01 s, 2 script commands)")
+    unknown = invoke("check", held, "--model", "six-dof")
+    assert unknown.exit_code == 2, describe(unknown)
+    assert "'six-dof' is not one of paper, point-mass, jsbsim" in unknown.stderr
+
+
 def test_schema_validates_the_shipped_scenarios_and_rejects_a_typo() -> None:
     import jsonschema
     import yaml

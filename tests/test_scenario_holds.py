@@ -206,10 +206,11 @@ def test_a_heading_refused_to_the_paper_model_of_model_option_advises_the_option
 ) -> None:
     path = write_scenario(POINT_MASS + "controls:\n  hold: {bank: {heading: 90 deg}}\n")
     out = tmp_path / "out"
-    result = invoke("run", path, "--model", "paper", "-o", out)
-    assert result.exit_code == 2, describe(result)
-    assert result.stderr == (
-        f"{path}:23: controls.hold.bank.heading: the paper's model cannot hold a heading: it has no yaw "
-        "(use --model point-mass)\n"
-    )
+    for command in (["run", path, "-o", out], ["check", path]):  # the commands with --model
+        result = invoke(*command, "--model", "paper")
+        assert result.exit_code == 2, describe(result)
+        assert result.stderr == (
+            f"{path}:23: controls.hold.bank.heading: the paper's model cannot hold a heading: it has no yaw "
+            "(use --model point-mass)\n"
+        )
     assert not out.exists()
