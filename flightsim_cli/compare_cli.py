@@ -10,14 +10,21 @@ from __future__ import annotations
 
 import json
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, TypeVar
 
 import click
 
 from flightsim_cli import interruption
-from flightsim_cli.atomic_files import OutputsInterrupted, atomic_output, outputs_in_turn, write_failure
+from flightsim_cli.atomic_files import (
+    OutputsInterrupted,
+    OutputWriteError,
+    atomic_output,
+    outputs_in_turn,
+    write_failure,
+)
 from flightsim_cli.cli import RUN_LIMITS, check_jsbsim_runs, check_logs_fit, load_all
 from flightsim_cli.cli_common import (
     EXIT_FAILED,
@@ -107,13 +114,29 @@ def _check_figure_path(path: Path | None) -> None:
 
 
 def _write_text(path: Path, text: str | bytes) -> None:
-    """Write an output file atomically; exit 1 naming the file if it cannot be written."""
+    """Write an output file atomically; an ``OSError`` naming the file if it cannot be written."""
     data = text.encode("utf-8") if isinstance(text, str) else text
+    with atomic_output(path) as stream:
+        stream.write(data)
+
+
+@contextmanager
+def _outputs_or_exit(paths: Sequence[Path | None], figures: Sequence[Path | None] = ()) -> Iterator[list[Path]]:
+    """Write ``paths`` (those given) in turn, as :func:`outputs_in_turn` does; a stop ends the command in one line.
+
+    Interrupted: exit 130 (143); one not written (a full disk): exit 1, naming it (``the figure`` if it is one
+    of ``figures``). Either says which outputs are this run's and which were not written (of more than one).
+    """
+    given = [path for path in paths if path is not None]
     try:
-        with atomic_output(path) as stream:
-            stream.write(data)
-    except OSError as error:
-        fail(write_failure(error, "", path), EXIT_FAILED)
+        with outputs_in_turn(given) as written:
+            yield written
+    except OutputsInterrupted as stop:
+        fail(f"{stopped()} while writing outputs: {stop.describe()}", interruption.exit_code())
+    except OutputWriteError as failure:
+        what = "the figure" if failure.unwritten[:1] and failure.unwritten[0] in figures else ""
+        left = f"; {failure.describe()}" if len(given) > 1 else ""
+        fail(f"{write_failure(failure, what)}{left}", EXIT_FAILED)
 
 
 def _json_text(data: dict[str, Any]) -> str:
@@ -207,30 +230,26 @@ def compare(
     click.echo(f"rule       a field passes where {TOLERANCE_RULE} at every compared time")
     click.echo()
     click.echo(format_table(comparison))
-    outputs = [json_path, junit_path, *([] if plot_path is None else [plot_path, difference_path(plot_path)])]
-    try:
-        with outputs_in_turn([path for path in outputs if path is not None]) as written:
-            if json_path is not None:
-                data = {
-                    "format": FORMATS["compare"],
-                    "baseline": str(baseline),
-                    "candidate": str(candidate),
-                    **comparison_dict(comparison),
-                }
-                _write_text(json_path, _json_text(data))
-                written.append(json_path)
-                click.echo(f"json       {json_path}")
-            if junit_path is not None:
-                properties = {"baseline": str(baseline), "candidate": str(candidate), "rule": TOLERANCE_RULE}
-                cases = junit_cases(comparison, f"compare.{candidate.stem}")
-                suite = JunitSuite(candidate.stem, cases, elapsed_s, properties)
-                _write_text(junit_path, junit_xml([suite], "flightsim compare"))
-                written.append(junit_path)
-                click.echo(f"junit      {junit_path}")
-            if plot_path is not None:
-                _plot(plot_path, base, other, comparison, title=f"{candidate} against {baseline}", written=written)
-    except OutputsInterrupted as stop:
-        fail(f"{stopped()} while writing outputs: {stop.describe()}", interruption.exit_code())
+    with _outputs_or_exit([json_path, junit_path, *figures], figures) as written:
+        if json_path is not None:
+            data = {
+                "format": FORMATS["compare"],
+                "baseline": str(baseline),
+                "candidate": str(candidate),
+                **comparison_dict(comparison),
+            }
+            _write_text(json_path, _json_text(data))
+            written.append(json_path)
+            click.echo(f"json       {json_path}")
+        if junit_path is not None:
+            properties = {"baseline": str(baseline), "candidate": str(candidate), "rule": TOLERANCE_RULE}
+            cases = junit_cases(comparison, f"compare.{candidate.stem}")
+            suite = JunitSuite(candidate.stem, cases, elapsed_s, properties)
+            _write_text(junit_path, junit_xml([suite], "flightsim compare"))
+            written.append(junit_path)
+            click.echo(f"junit      {junit_path}")
+        if plot_path is not None:
+            _plot(plot_path, base, other, comparison, title=f"{candidate} against {baseline}", written=written)
     if not comparison.passed:
         raise SystemExit(EXIT_FAILED)
 
@@ -284,22 +303,22 @@ def _label(role: str, flight: LoggedFlight) -> str:
 def _plot(
     plot_path: Path, base: LoggedFlight, other: LoggedFlight, comparison: Comparison, *, title: str, written: list[Path]
 ) -> None:
-    """The overlay figure into ``plot_path`` and the difference figure beside it, each appended to ``written``."""
+    """The overlay figure into ``plot_path`` and the difference figure beside it, each appended to ``written``.
+
+    An ``OSError`` naming the figure if one cannot be written.
+    """
     from flightsim_cli.plotting import difference_figure, overlay_figure  # slow import
     from flightsim_cli.tolerances import field_named
 
     flights = [(_label("baseline", base), base.trajectory), (_label("candidate", other), other.trajectory)]
     columns = [field_named(name).column for name in plotted_fields(comparison)]
     differences = difference_path(plot_path)
-    try:
-        overlay_figure(flights, plot_path, title=title)
-        written.append(plot_path)
-        click.echo(f"figure     {plot_path}")
-        difference_figure(flights[0], flights[1:], differences, title=f"{title}: differences", fields=columns)
-        written.append(differences)
-        click.echo(f"figure     {differences}")
-    except OSError as error:
-        fail(write_failure(error, "the figure", plot_path), EXIT_FAILED)
+    overlay_figure(flights, plot_path, title=title)
+    written.append(plot_path)
+    click.echo(f"figure     {plot_path}")
+    difference_figure(flights[0], flights[1:], differences, title=f"{title}: differences", fields=columns)
+    written.append(differences)
+    click.echo(f"figure     {differences}")
 
 
 # --- regress ---
@@ -456,7 +475,10 @@ def _write_regress_reports(
     from flightsim_cli.junit_report import junit_xml
     from flightsim_cli.regress import junit_suites, results_dict
 
-    if json_path is not None:
-        _write_text(json_path, _json_text(results_dict(outcomes, update=update)))
-    if junit_path is not None:
-        _write_text(junit_path, junit_xml(junit_suites(outcomes, update=update), "flightsim regress"))
+    with _outputs_or_exit([json_path, junit_path]) as written:
+        if json_path is not None:
+            _write_text(json_path, _json_text(results_dict(outcomes, update=update)))
+            written.append(json_path)
+        if junit_path is not None:
+            _write_text(junit_path, junit_xml(junit_suites(outcomes, update=update), "flightsim regress"))
+            written.append(junit_path)

@@ -1314,3 +1314,18 @@ def test_a_difference_beyond_a_tolerance_of_0_is_said_without_a_ratio(
 
     field = FieldComparison("altitude_m", "m", Tolerance(*tolerance), 3.0, math.inf, 1.0, ratio, 1.0, 1.0)
     assert describe_worst(field) == f"altitude_m: {said}"
+
+
+@pytest.mark.skipif(not Path("/dev/full").exists(), reason="needs Linux's /dev/full")
+def test_an_output_not_written_says_which_outputs_were(shipped_logs: dict[str, Path], tmp_path: Path) -> None:
+    # the JSON was written before the JUnit report failed, and the line said only "cannot write /dev/full: ..."
+    json_path, plot_path = tmp_path / "c.json", tmp_path / "c.png"
+    level = shipped_logs["level"]
+    result = invoke("compare", level, level, "--json", json_path, "--junit", "/dev/full", "--plot", plot_path)
+    assert result.exit_code == 1, describe(result)
+    assert result.stderr == (
+        f"error: cannot write /dev/full: No space left on device; {json_path} is this run's; /dev/full and "
+        f"{plot_path} and {tmp_path / 'c-difference.png'} were not written (an earlier file, if any, is kept)\n"
+    )
+    assert json.loads(json_path.read_text(encoding="utf-8"))["passed"] is True
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["c.json"]

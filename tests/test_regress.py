@@ -361,6 +361,27 @@ def test_logs_are_the_same_bytes_wherever_the_scenario_is_and_whoever_runs_it(tm
         assert metadata[key], key
 
 
+@pytest.mark.skipif(not Path("/dev/full").exists(), reason="needs Linux's /dev/full")
+def test_a_report_not_written_says_that_the_json_was(tmp_path: Path) -> None:
+    # the JSON was written before the JUnit report failed, and the line said only "cannot write /dev/full: ..."
+    suite, baselines, out = (
+        write_suite(tmp_path / "scenarios", {"one": scenario_text("one")}),
+        tmp_path / "b",
+        tmp_path / "o",
+    )
+    assert invoke("regress", suite, "--baselines", baselines, "-o", out, "--update", "-j", "1").exit_code == 0
+    report = tmp_path / "regress.json"
+    result = invoke(
+        "regress", suite, "--baselines", baselines, "-o", out, "-j", "1", "--json", report, "--junit", "/dev/full"
+    )
+    assert result.exit_code == 1, describe(result)
+    assert result.stderr == (
+        f"error: cannot write /dev/full: No space left on device; {report} is this run's; /dev/full was not written "
+        "(an earlier file, if any, is kept)\n"
+    )
+    assert json.loads(report.read_text(encoding="utf-8"))["passed"] is True
+
+
 def test_junit_and_json_reports(tmp_path: Path) -> None:
     suite, baselines, out = tmp_path / "scenarios", tmp_path / "baselines", tmp_path / "out"
     write_suite(
