@@ -96,11 +96,11 @@ def check_logs_fit(
     ``also_samples``: logs that are not written yet but will be read with them (a regression's new log);
     ``extra_bytes``: what the command needs besides (an export's library, :data:`~flightsim_cli.limits.PARQUET_BYTES`).
 
-    A log's samples come from its summary's statistics (read without reading the log), else from its size at
-    the best compression (:data:`~flightsim_cli.limits.READ_FILE_SAMPLE_BYTES`); a path that cannot be read is
-    left for the reader to report.
+    A log's samples and events come from its summary's statistics (read without reading the log), else its
+    samples from its size at the best compression (:data:`~flightsim_cli.limits.READ_FILE_SAMPLE_BYTES`); a
+    path that cannot be read is left for the reader to report.
     """
-    from flightsim_cli.mcap_log import decompressed_bytes, logged_sample_count  # mcap is only needed for logs
+    from flightsim_cli.mcap_log import decompressed_bytes, logged_event_count, logged_sample_count  # only for logs
 
     def samples(path: Path) -> float:
         count = logged_sample_count(path)
@@ -112,7 +112,8 @@ def check_logs_fit(
             return 0.0
 
     counts = [*(samples(path) for path in paths), *also_samples]
-    message = read_message(counts, limits, figure=figure, extra_bytes=extra_bytes)
+    events = [float(logged_event_count(path)) for path in paths]  # not of also_samples: a few, one a command
+    message = read_message(counts, limits, events, figure=figure, extra_bytes=extra_bytes)
     if message is not None:
         fail(f"{', '.join(str(path) for path in paths)}: {message}")
     for path in paths:  # what the chunks declare, whatever the statistics say (a decompression bomb)

@@ -70,6 +70,9 @@ MAX_KEPT_BYTES = 100 * MB  # the most a sweep keeps of its runs' built scenarios
 READ_SAMPLE_BYTES = 1_000  # per sample of a log read back, at the peak: the file, its trajectory attachment
 #   decompressed, the columns (measured 790 B)
 HELD_SAMPLE_BYTES = 400  # per sample of a log read before, its trajectory held (40 float64 columns: 320 B)
+READ_EVENT_BYTES = 2_000  # per event of a log read back, at the peak: its /events message, its JSON decoded, the
+#   Event (measured 1.8 kB: compare, plot and export of a log of 1,001 samples and 0, 100,000, 200,000 events)
+HELD_EVENT_BYTES = 400  # per event of a log read before, its events held (measured 300 B: compare of two such logs)
 READ_FILE_SAMPLE_BYTES = 100  # per sample of a log on disk, at the best compression: sizes a log without statistics
 VALIDATION_BASE_BYTES = 150 * MB  # flightsim validate: JSBSim, the models, matplotlib (measured 96 MB, no report)
 CASE_FLIGHT_STEP_BYTES = 1_000  # per step of each flight of the case flying: JSBSim's records, the prediction's
@@ -403,33 +406,48 @@ def input_size_message(size_bytes: int, limits: Limits) -> str | None:
 # --- logs read back (compare, plot, regress) -------------------------------------------------------------------
 
 
-def read_memory_bytes(samples: Sequence[float], *, figure: bool = False, extra_bytes: float = 0.0) -> float:
-    """The estimated peak memory (bytes) of reading logs of ``samples`` samples each, one after the other.
+def read_memory_bytes(
+    samples: Sequence[float], events: Sequence[float] = (), *, figure: bool = False, extra_bytes: float = 0.0
+) -> float:
+    """The estimated peak memory (bytes) of reading logs of ``samples`` samples and ``events`` events each, in turn.
 
-    The largest is read at the peak (:data:`READ_SAMPLE_BYTES`) while the others are held as arrays (a
-    trajectory's columns, :data:`HELD_SAMPLE_BYTES`). Two logs of 60,001 samples: 164 MB (``make bench``
-    prints ``compare``'s measured peak on two such logs). ``extra_bytes``: what the command needs besides (an
-    export's library).
+    ``events``: the events of each log, in the order of ``samples`` (those not given: none). The costliest is
+    read at the peak (:data:`READ_SAMPLE_BYTES`, :data:`READ_EVENT_BYTES`) while the others are held (a
+    trajectory's columns and events, :data:`HELD_SAMPLE_BYTES`, :data:`HELD_EVENT_BYTES`). Two logs of 60,001
+    samples: 164 MB (``make bench`` prints ``compare``'s measured peak on two such logs). ``extra_bytes``: what
+    the command needs besides (an export's library).
     """
     if not samples:
         return BASE_BYTES + extra_bytes
-    largest = max(samples)
-    held = (sum(samples) - largest) * HELD_SAMPLE_BYTES
+    counts = [(n, events[i] if i < len(events) else 0.0) for i, n in enumerate(samples)]
+    read = [n * READ_SAMPLE_BYTES + e * READ_EVENT_BYTES for n, e in counts]
+    held = [n * HELD_SAMPLE_BYTES + e * HELD_EVENT_BYTES for n, e in counts]
+    peak = sum(held) + max(r - h for r, h in zip(read, held, strict=True))  # the worst log read, the others held
     drawn = FIGURE_BYTES + FIGURE_SAMPLE_BYTES * sum(samples) if figure else 0
-    return BASE_BYTES + largest * READ_SAMPLE_BYTES + held + drawn + extra_bytes
+    return BASE_BYTES + peak + drawn + extra_bytes
 
 
 def read_message(
-    samples: Sequence[float], limits: Limits, *, figure: bool = False, extra_bytes: float = 0.0
+    samples: Sequence[float],
+    limits: Limits,
+    events: Sequence[float] = (),
+    *,
+    figure: bool = False,
+    extra_bytes: float = 0.0,
 ) -> str | None:
-    """The refusal of reading logs of ``samples`` samples (a comparison, a figure), or None within the limit."""
-    need = read_memory_bytes(samples, figure=figure, extra_bytes=extra_bytes)
+    """The refusal of reading logs of ``samples`` samples and ``events`` events (a comparison, a figure), or None.
+
+    None within the limit; the events are named only where a log has some.
+    """
+    need = read_memory_bytes(samples, events, figure=figure, extra_bytes=extra_bytes)
     if need <= limits.max_memory_bytes:
         return None
     counts = " and ".join(f"{n:.3g}" for n in samples)
-    return too_large(
-        lambda n: f"reading {counts} logged samples would need about {n} of memory", need, limits.max_memory_bytes
-    )
+    if any(events):
+        counts += f" logged samples ({' and '.join(f'{n:.3g}' for n in events)} events)"
+    else:
+        counts += " logged samples"
+    return too_large(lambda n: f"reading {counts} would need about {n} of memory", need, limits.max_memory_bytes)
 
 
 # --- validation --------------------------------------------------------------------------------------------------

@@ -885,6 +885,20 @@ def logged_sample_count(path: Path) -> int | None:
     :mod:`flightsim_cli.limits`). None when the file cannot be opened or read so, or keeps no statistics, and
     for anything but a regular file (opening a FIFO would wait for a writer; its reader says what is wrong).
     """
+    return _logged_message_count(path, STATE_TOPIC)
+
+
+def logged_event_count(path: Path) -> int:
+    """How many events (``/events`` messages) the log at ``path`` holds, by its summary's statistics.
+
+    Read as :func:`logged_sample_count` reads the samples; 0 where the statistics do not tell (a log without
+    them is sized by its file instead, :data:`~flightsim_cli.limits.READ_FILE_SAMPLE_BYTES`).
+    """
+    return _logged_message_count(path, EVENTS_TOPIC) or 0
+
+
+def _logged_message_count(path: Path, topic: str) -> int | None:
+    """How many messages on ``topic`` the log at ``path`` holds, by its summary's statistics (None: unknown)."""
     if not Path(path).is_file():
         return None
     from mcap.reader import SeekingReader  # noqa: PLC0415 - as _read_indexed's
@@ -896,7 +910,7 @@ def logged_sample_count(path: Path) -> int | None:
         return None
     if summary is None or summary.statistics is None:
         return None
-    ids = [channel.id for channel in summary.channels.values() if channel.topic == STATE_TOPIC]
+    ids = [channel.id for channel in summary.channels.values() if channel.topic == topic]
     counts = summary.statistics.channel_message_counts
     return sum(counts.get(channel_id, 0) for channel_id in ids) if ids else None
 

@@ -20,9 +20,11 @@ from pathlib import Path
 from typing import NamedTuple
 from xml.etree import ElementTree as ET
 
+import numpy as np
 import pytest
 
 from flightsim_cli import limits
+from flightsim_cli.core.trajectory import Event
 from flightsim_cli.limits import (
     DEFAULT_LIMITS,
     Limits,
@@ -38,7 +40,15 @@ from flightsim_cli.limits import (
 )
 from flightsim_cli.mcap_log import read_log
 from flightsim_cli.scenario import load_scenario
-from tests.conftest import MINIMAL_SCENARIO, REPO, SCENARIOS, describe, invoke
+from tests.conftest import (
+    MINIMAL_SCENARIO,
+    REPO,
+    SCENARIOS,
+    describe,
+    flat_trajectory,
+    invoke,
+    write_trajectory_log,
+)
 
 WriteScenario = Callable[..., Path]
 MB = 1_000_000  # bytes
@@ -376,13 +386,41 @@ def test_compare_and_plot_refuse_logs_too_large_to_read(tmp_path: Path) -> None:
     result = invoke("compare", log, log, "--max-memory", "50MB", "--json", tmp_path / "c.json")
     assert result.exit_code == 2, describe(result)
     assert result.stderr == (
-        f"error: {log}, {log}: reading 1.2e+03 and 1.2e+03 logged samples would need about 81.7 MB of memory, "
-        "more than the limit 50 MB (--max-memory)\n"
+        f"error: {log}, {log}: reading 1.2e+03 and 1.2e+03 logged samples (5 and 5 events) would need about 81.7 MB "
+        "of memory, more than the limit 50 MB (--max-memory)\n"
     )
     result = invoke("plot", log, "-o", tmp_path / "climb.png", "--max-memory", "50MB")
     assert result.exit_code == 2, describe(result)
-    assert "reading 1.2e+03 logged samples would need about 131 MB of memory" in result.stderr
+    assert "reading 1.2e+03 logged samples (5 events) would need about 131 MB of memory" in result.stderr
     assert list(tmp_path.iterdir()) == []
+
+
+def test_compare_and_plot_count_the_events_of_the_logs_they_read(tmp_path: Path) -> None:
+    # the estimate counted the samples only: a log of few samples and 50,000 events (100 MB read) passed 150 MB
+    time_s = np.linspace(0.0, 100.0, 1001)
+    many = [Event(float(t), "control", "throttle set to 0.5") for t in np.repeat(time_s, 50)]  # 50,050 events
+    crowded = write_trajectory_log(tmp_path / "logs" / "crowded.mcap", flat_trajectory(time_s, many))
+    plain = write_trajectory_log(tmp_path / "logs" / "plain.mcap", flat_trajectory(time_s))
+    assert limits.read_memory_bytes([1001, 1001], figure=True) < 150 * MB  # its samples alone pass, drawn or not
+    out = tmp_path / "out"
+    result = invoke(
+        "compare", crowded, plain, "--max-memory", "150MB", "--json", out / "c.json", "--plot", out / "c.png"
+    )
+    assert result.exit_code == 2, describe(result)
+    need = 80 * MB + 50 * MB + 2 * 1001 * 120 + 1001 * 1_000 + 1001 * 400 + 50_050 * 2_000  # figure; crowded read
+    assert result.stderr == (
+        f"error: {crowded}, {plain}: reading 1e+03 and 1e+03 logged samples (5e+04 and 0 events) would need about "
+        f"{format_bytes(need)} of memory, more than the limit 150 MB (--max-memory)\n"
+    )
+    result = invoke("plot", crowded, "-o", out / "crowded.png", "--max-memory", "150MB")
+    assert result.exit_code == 2, describe(result)
+    need = 80 * MB + 50 * MB + 1001 * 120 + 1001 * 1_000 + 50_050 * 2_000
+    assert result.stderr == (
+        f"error: {crowded}: reading 1e+03 logged samples (5e+04 events) would need about {format_bytes(need)} of "
+        "memory, more than the limit 150 MB (--max-memory)\n"
+    )
+    assert not out.exists()
+    assert invoke("plot", plain, "-o", out / "plain.png", "--max-memory", "150MB").exit_code == 0
 
 
 def test_a_large_file_without_statistics_is_sized_by_its_bytes(tmp_path: Path) -> None:
@@ -391,7 +429,9 @@ def test_a_large_file_without_statistics_is_sized_by_its_bytes(tmp_path: Path) -
         stream.truncate(60_000_000)  # 60 MB of zeros, sparse: at the best compression 6e5 samples
     result = invoke("compare", big, SCENARIOS / "baselines" / "climb.mcap")
     assert result.exit_code == 2, describe(result)
-    assert "reading 6e+05 and 1.2e+03 logged samples would need about 680 MB of memory" in result.stderr
+    assert (
+        "reading 6e+05 and 1.2e+03 logged samples (0 and 5 events) would need about 680 MB of memory" in result.stderr
+    )
     assert MEMORY in result.stderr
 
 
