@@ -14,12 +14,14 @@ import unicodedata
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, NoReturn
 
 import click
 
-from flightsim_cli.atomic_files import atomic_output, write_failure
+from flightsim_cli import interruption
+from flightsim_cli.atomic_files import OutputsInterrupted, atomic_output, not_written, outputs_in_turn, write_failure
 from flightsim_cli.cli_common import EXIT_FAILED, OutputFile, check_outputs, fail
+from flightsim_cli.interruption import stopped
 from flightsim_cli.units import Kind, UnitError, parse_quantity
 
 if TYPE_CHECKING:
@@ -250,21 +252,42 @@ def calibrate(
     started = time.perf_counter()
     try:
         result = calibrate_aircraft(aircraft, envelope)
+    except KeyboardInterrupt:
+        _interrupted("during the calibration", output)
     except TrimSetupError as error:
         fail(str(error))
     except CalibrationError as error:
         fail(str(error), EXIT_FAILED)
     except JsbsimError as error:
         fail(f"{aircraft}: {error}")
-    click.echo(summary_text(result, time.perf_counter() - started))
+    try:
+        click.echo(summary_text(result, time.perf_counter() - started))
+        named = name or PRESET_NAMES.get(aircraft) or result.jsbsim_name
+        text = "" if output is None else preset_yaml(result, named)
+    except KeyboardInterrupt:
+        _interrupted("after the calibration", output)
     if output is not None:
-        text = preset_yaml(result, name or PRESET_NAMES.get(aircraft) or result.jsbsim_name)
-        try:
+        _write_preset(output, text)
+
+
+def _interrupted(when: str, output: Path | None) -> NoReturn:
+    """Exit 130 (143) for a calibration stopped ``when`` (before its preset): saying that ``output`` was not written."""
+    left = not_written([output]) if output is not None else "nothing written"
+    fail(f"{stopped()} {when}; {left}", interruption.exit_code())
+
+
+def _write_preset(output: Path, text: str) -> None:
+    """Write the preset ``text`` to ``output`` atomically, and say so; exit 1 (130, 143 if stopped) if it is not."""
+    try:
+        with outputs_in_turn([output]) as written:
             with atomic_output(output, "w") as file:
                 file.write(text)
-        except OSError as error:
-            fail(write_failure(error, "the preset", output), EXIT_FAILED)
-        click.echo(f"preset: {output}")
+            written.append(output)
+            click.echo(f"preset: {output}")
+    except OutputsInterrupted as stop:
+        fail(f"{stopped()} while writing the preset: {stop.describe()}", interruption.exit_code())
+    except OSError as error:
+        fail(write_failure(error, "the preset", output), EXIT_FAILED)
 
 
 def _name_problem(name: str) -> str | None:

@@ -25,6 +25,7 @@ from flightsim_cli.core.gravity import ConstantGravity
 from flightsim_cli.core.point_mass_model import PointMassModel, trim
 from flightsim_cli.core.vehicle import Aircraft, LiftDragPolar, World
 from flightsim_cli.scenario import load_scenario
+from flightsim_cli.validation import calibration_report
 from flightsim_cli.validation.calibration import STALL_SPEED_RESOLUTION_MPS, CalibrationError, TrimFn, TrimSample
 from flightsim_cli.validation.calibration_report import preset_yaml
 from flightsim_cli.validation.envelope import (
@@ -335,6 +336,25 @@ def test_flightsim_calibrate_prints_the_fit_and_writes_a_preset(tmp_path: Path) 
     assert loaded.name == NAME
     assert loaded.engine is not None
     assert loaded.engine.airspeed_mps[1] == pytest.approx(20 * KT_TO_MPS)
+
+
+def test_calibrate_stopped_after_its_trims_says_that_its_preset_was_not_written(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # it said only "error: interrupted" (the signal itself, in test_signals.py: during the trims)
+    def interrupt(*_args: object) -> str:
+        raise KeyboardInterrupt
+
+    out = tmp_path / "small.yaml"
+    out.write_text("# an earlier preset\n", encoding="utf-8")
+    monkeypatch.setattr(calibration_report, "summary_text", interrupt)  # the calibration done, its results next
+    result = invoke("calibrate", "c172p", *SMALL, "--table-speed-step", "20 kt", "-o", out)
+    assert result.exit_code == 130, describe(result)
+    assert result.stderr == (
+        f"error: interrupted after the calibration; {out} was not written (an earlier file, if any, is kept)\n"
+    )
+    assert out.read_text(encoding="utf-8") == "# an earlier preset\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["small.yaml"]
 
 
 @pytest.mark.parametrize(

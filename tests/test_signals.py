@@ -324,6 +324,28 @@ def test_a_signal_stops_validate_with_nothing_written(tmp_path: Path, signum: in
     assert snapshot(tmp_path) == before  # no reference long.json, no report, no JSON or JUnit file, no temporary
 
 
+@pytest.mark.slow
+@pytest.mark.parametrize(("signum", "code", "said"), SIGNALS)
+def test_a_signal_stops_calibrate_saying_that_the_preset_was_not_written(
+    tmp_path: Path, signum: int, code: int, said: str
+) -> None:
+    # it said only "error: interrupted"
+    preset = tmp_path / "c172p.yaml"
+    preset.write_text("# an earlier preset\n", encoding="utf-8")
+    before = snapshot(tmp_path)
+    # a thrust table every 1 kt: some 19 s of CPU here, so that it still calibrates when signalled
+    process = start("calibrate", "c172p", "-o", preset, "--table-speed-step", "1 kt")
+    wait_until_busy(process)
+    process.send_signal(signum)
+    stdout, stderr = process.communicate(timeout=120)
+    assert process.returncode == code, stdout + stderr
+    assert stderr == (
+        f"error: {said} during the calibration; {preset} was not written (an earlier file, if any, is kept)\n"
+    )
+    assert stdout == ""
+    assert snapshot(tmp_path) == before  # the earlier preset whole, no temporary
+
+
 # --- kill -9: the stale temporaries of the next run's names are removed, and nothing else ---
 
 KILLED_WRITER = """
