@@ -13,6 +13,8 @@
 from __future__ import annotations
 
 import math
+import re
+import shlex
 from collections.abc import Callable
 from pathlib import Path
 
@@ -336,6 +338,34 @@ def test_flightsim_calibrate_prints_the_fit_and_writes_a_preset(tmp_path: Path) 
     assert loaded.name == NAME
     assert loaded.engine is not None
     assert loaded.engine.airspeed_mps[1] == pytest.approx(20 * KT_TO_MPS)
+
+
+def header_command(preset: str) -> str:
+    """The command in a preset's first comment paragraph, its lines joined with a space as a reader would."""
+    paragraph = preset.split("\n#\n", 1)[0].splitlines()
+    text = " ".join([paragraph[0].removeprefix("# "), *(line.removeprefix("#   ") for line in paragraph[1:])])
+    found = re.search(r"`([^`]*)`", text)
+    assert found is not None, paragraph
+    return found[1]
+
+
+def test_the_presets_command_unwrapped_reads_back_as_the_command(tmp_path: Path) -> None:
+    # the header was wrapped at hyphens too: '--reference-' ending one line, 'weight' starting the next
+    first, again = tmp_path / "first.yaml", tmp_path / "again.yaml"
+    result = invoke("calibrate", "c172p", *SMALL, "--table-speed-step", "20 kt", "--name", "Small", "-o", first)
+    assert result.exit_code == 0, describe(result)
+    preset = first.read_text(encoding="utf-8")
+    words = shlex.split(header_command(preset))
+    assert words == [
+        *("flightsim", "calibrate", "c172p", "--altitude", "3000 ft", "--weight", "1880 lb", "--loading", "payload"),
+        *("--speed", "80 kt", "--speed", "90 kt", "--speed", "100 kt", "--reference-altitude", "3000 ft"),
+        *("--reference-weight", "1880 lb", "--reference-speed", "95 kt", "--reference-airspeed", "true"),
+        *("--table-speed-step", "20 kt", "--name", "Small"),
+    ]
+    assert preset.split("\n#\n", 1)[0].count("\n") >= 2  # the command does wrap
+    rerun = invoke(*words[1:], "-o", again)  # the command read back calibrates the same preset
+    assert rerun.exit_code == 0, describe(rerun)
+    assert again.read_text(encoding="utf-8") == preset
 
 
 def test_calibrate_stopped_after_its_trims_says_that_its_preset_was_not_written(

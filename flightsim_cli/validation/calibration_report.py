@@ -272,11 +272,22 @@ def summary_text(result: AircraftCalibration, seconds: float) -> str:
 
 
 def _comment(lines: Iterable[str], indent: str = "") -> list[str]:
+    """``lines`` as YAML comments, each wrapped at its spaces to :data:`WIDTH` under a hanging indent.
+
+    Only at spaces: a command's ``--reference-airspeed`` or a path stays whole, so that the header's command,
+    its lines joined with a space, reads back as the command (a hyphen break read ``--reference- airspeed``).
+    """
     out = []
     for line in lines:
         hanging = len(line) - len(line.lstrip()) + 2
-        wrapped = textwrap.wrap(line, WIDTH - len(indent), subsequent_indent=" " * hanging) or [""]
-        out += [f"# {indent}{part}".rstrip() for part in wrapped]
+        wrapped = textwrap.wrap(
+            line,
+            WIDTH - len(indent),
+            subsequent_indent=" " * hanging,
+            break_on_hyphens=False,
+            break_long_words=False,
+        )
+        out += [f"# {indent}{part}".rstrip() for part in wrapped or [""]]
     return out
 
 
