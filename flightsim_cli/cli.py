@@ -31,6 +31,7 @@ from flightsim_cli import interruption
 from flightsim_cli.atomic_files import OutputsInterrupted, OutputWriteError, write_failure
 from flightsim_cli.cli_common import (
     EXIT_FAILED,
+    F,
     InputFile,
     OutputFile,
     check_distinct,
@@ -95,11 +96,11 @@ def check_logs_fit(
     ``also_samples``: logs that are not written yet but will be read with them (a regression's new log);
     ``extra_bytes``: what the command needs besides (an export's library, :data:`~flightsim_cli.limits.PARQUET_BYTES`).
 
-    A log's samples come from its summary's statistics (read without reading the log), else from its size at
-    the best compression (:data:`~flightsim_cli.limits.READ_FILE_SAMPLE_BYTES`); a path that cannot be read is
-    left for the reader to report.
+    A log's samples and events come from its summary's statistics (read without reading the log), else its
+    samples from its size at the best compression (:data:`~flightsim_cli.limits.READ_FILE_SAMPLE_BYTES`); a
+    path that cannot be read is left for the reader to report.
     """
-    from flightsim_cli.mcap_log import decompressed_bytes, logged_sample_count  # mcap is only needed for logs
+    from flightsim_cli.mcap_log import decompressed_bytes, logged_event_count, logged_sample_count  # only for logs
 
     def samples(path: Path) -> float:
         count = logged_sample_count(path)
@@ -111,7 +112,8 @@ def check_logs_fit(
             return 0.0
 
     counts = [*(samples(path) for path in paths), *also_samples]
-    message = read_message(counts, limits, figure=figure, extra_bytes=extra_bytes)
+    events = [float(logged_event_count(path)) for path in paths]  # not of also_samples: a few, one a command
+    message = read_message(counts, limits, events, figure=figure, extra_bytes=extra_bytes)
     if message is not None:
         fail(f"{', '.join(str(path) for path in paths)}: {message}")
     for path in paths:  # what the chunks declare, whatever the statistics say (a decompression bomb)
@@ -299,6 +301,20 @@ def _model_name(_ctx: click.Context, _param: click.Parameter, value: str | None)
     return value
 
 
+def model_option(does: str) -> Callable[[F], F]:
+    """``--model NAME``: every scenario is flown by this model instead of its own (run's, and check's as run's).
+
+    ``does``: what the command does with every scenario (``Fly every scenario``).
+    """
+    return click.option(
+        "--model",
+        default=None,
+        callback=_model_name,
+        help=f"{does} with this model instead of its own: a name of model.name (jsbsim: JSBSim's model of the "
+        "aircraft, which must name a JSBSim aircraft).",
+    )
+
+
 @main.command()
 @click.argument("scenarios", nargs=-1, required=True, type=InputFile)
 @output_dir_option("the logs and figures")
@@ -317,13 +333,7 @@ def _model_name(_ctx: click.Context, _param: click.Parameter, value: str | None)
     help="Also write the summary figures of every run to this JSON file.",
 )
 @click.option("-q", "--quiet", is_flag=True, help="Print only errors.")
-@click.option(
-    "--model",
-    default=None,
-    callback=_model_name,
-    help="Fly every scenario with this model instead of its own: a name of model.name (jsbsim: JSBSim's model "
-    "of the aircraft, which must name a JSBSim aircraft).",
-)
+@model_option("Fly every scenario")
 @limit_options(*RUN_LIMITS)
 def run(
     scenarios: tuple[Path, ...],
@@ -464,14 +474,16 @@ def _stop_line(outcome: RunOutcome) -> str:
 
 @main.command()
 @click.argument("scenarios", nargs=-1, required=True, type=InputFile)
+@model_option("Check every scenario as run would fly it")
 @limit_options(*RUN_LIMITS)
-def check(scenarios: tuple[Path, ...], limits: Limits) -> None:
+def check(scenarios: tuple[Path, ...], model: str | None, limits: Limits) -> None:
     """Validate SCENARIOS without running them (exit 0 if all are valid, 2 otherwise).
 
     Nothing is simulated (a trim asked for is computed: a trim that does not exist is bad input). Each run is
-    estimated as `flightsim run` estimates it, and refused past the same limits.
+    estimated as `flightsim run` estimates it, and refused past the same limits; with --model, as `flightsim
+    run --model` would fly it.
     """
-    for scenario in load_all(scenarios, limits):
+    for scenario in load_all(scenarios, limits, model=model):
         estimate = scenario.estimate()
         click.echo(
             f"{one_line(str(scenario.path))}: ok ({scenario.name}: {scenario.duration_s:g} s at dt "

@@ -361,6 +361,27 @@ def test_logs_are_the_same_bytes_wherever_the_scenario_is_and_whoever_runs_it(tm
         assert metadata[key], key
 
 
+@pytest.mark.skipif(not Path("/dev/full").exists(), reason="needs Linux's /dev/full")
+def test_a_report_not_written_says_that_the_json_was(tmp_path: Path) -> None:
+    # the JSON was written before the JUnit report failed, and the line said only "cannot write /dev/full: ..."
+    suite, baselines, out = (
+        write_suite(tmp_path / "scenarios", {"one": scenario_text("one")}),
+        tmp_path / "b",
+        tmp_path / "o",
+    )
+    assert invoke("regress", suite, "--baselines", baselines, "-o", out, "--update", "-j", "1").exit_code == 0
+    report = tmp_path / "regress.json"
+    result = invoke(
+        "regress", suite, "--baselines", baselines, "-o", out, "-j", "1", "--json", report, "--junit", "/dev/full"
+    )
+    assert result.exit_code == 1, describe(result)
+    assert result.stderr == (
+        f"error: cannot write /dev/full: No space left on device; {report} is this run's; /dev/full was not written "
+        "(an earlier file, if any, is kept)\n"
+    )
+    assert json.loads(report.read_text(encoding="utf-8"))["passed"] is True
+
+
 def test_junit_and_json_reports(tmp_path: Path) -> None:
     suite, baselines, out = tmp_path / "scenarios", tmp_path / "baselines", tmp_path / "out"
     write_suite(
@@ -436,6 +457,26 @@ def test_bad_scenario_stops_everything_before_running(tmp_path: Path) -> None:
     assert result.stdout == ""
     assert not out.exists()
     assert not (tmp_path / "baselines").exists()
+
+
+def test_every_group_of_scenarios_of_one_name_is_reported_once_in_file_order(tmp_path: Path) -> None:
+    # only the first clash was reported (c.yaml against a.yaml): the others came one by one, a run at a time
+    names = {"a": "x", "b": "y", "c": "x", "d": "y", "e": "X", "f": "z", "g": "w", "h": "w", "i": "w"}
+    suite = write_suite(tmp_path / "scenarios", {file: scenario_text(name) for file, name in names.items()})
+    out, baselines = tmp_path / "out", tmp_path / "baselines"
+    result = invoke("regress", suite, "--baselines", baselines, "-o", out, "--update")
+    assert result.exit_code == 2, describe(result)
+    overwrite = "their outputs would overwrite each other (give one a different 'name')"
+    assert result.stderr.splitlines() == [
+        f"error: {suite / 'a.yaml'}, {suite / 'c.yaml'}, {suite / 'e.yaml'}: their names 'x', 'x', 'X' are one name "
+        f"but for case: {overwrite}",
+        f"error: {suite / 'd.yaml'}: name 'y' is also the name of {suite / 'b.yaml'}: {overwrite}",
+        f"error: {suite / 'g.yaml'}, {suite / 'h.yaml'}, {suite / 'i.yaml'}: name 'w' is the name of each of these 3: "
+        f"{overwrite}",
+    ]
+    assert result.stdout == ""
+    assert not out.exists()
+    assert not baselines.exists()
 
 
 @pytest.mark.parametrize(
