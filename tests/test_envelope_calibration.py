@@ -27,6 +27,7 @@ from flightsim_cli.core.gravity import ConstantGravity
 from flightsim_cli.core.point_mass_model import PointMassModel, trim
 from flightsim_cli.core.vehicle import Aircraft, LiftDragPolar, World
 from flightsim_cli.scenario import load_scenario
+from flightsim_cli.units import parse_quantity
 from flightsim_cli.validation import calibration_report
 from flightsim_cli.validation.calibration import STALL_SPEED_RESOLUTION_MPS, CalibrationError, TrimFn, TrimSample
 from flightsim_cli.validation.calibration_report import preset_yaml
@@ -42,6 +43,7 @@ from flightsim_cli.validation.jsbsim_calibration import (
     AircraftCalibration,
     Envelope,
     Reference,
+    table_altitudes_m,
 )
 from flightsim_cli.validation.thrust import (
     ThrustGrid,
@@ -356,12 +358,19 @@ def test_the_presets_command_unwrapped_reads_back_as_the_command(tmp_path: Path)
     assert result.exit_code == 0, describe(result)
     preset = first.read_text(encoding="utf-8")
     words = shlex.split(header_command(preset))
-    assert words == [
+    table = words.index("--table-altitude")
+    assert words[:table] == [
         *("flightsim", "calibrate", "c172p", "--altitude", "3000 ft", "--weight", "1880 lb", "--loading", "payload"),
         *("--speed", "80 kt", "--speed", "90 kt", "--speed", "100 kt", "--reference-altitude", "3000 ft"),
         *("--reference-weight", "1880 lb", "--reference-speed", "95 kt", "--reference-airspeed", "true"),
-        *("--table-speed-step", "20 kt", "--name", "Small"),
     ]
+    assert words[-4:] == ["--table-speed-step", "20 kt", "--name", "Small"]
+    # the default table altitudes, written out (so that the command gives this table after the defaults change),
+    # each as text that reads back as the very float the table was sampled at
+    given = words[table:-4]
+    assert given[::2] == ["--table-altitude"] * (len(given) // 2)
+    written = [parse_quantity(text, "length") for text in given[1::2]]
+    assert written == list(table_altitudes_m((parse_quantity("3000 ft", "length"),)))
     assert preset.split("\n#\n", 1)[0].count("\n") >= 2  # the command does wrap
     rerun = invoke(*words[1:], "-o", again)  # the command read back calibrates the same preset
     assert rerun.exit_code == 0, describe(rerun)

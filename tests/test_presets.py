@@ -12,7 +12,9 @@ preset cannot leave them off trim unnoticed.
 
 from __future__ import annotations
 
+import itertools
 import math
+import shlex
 from pathlib import Path
 from typing import Any
 
@@ -24,7 +26,7 @@ from flightsim_cli.scenario import load_aircraft_preset, load_scenario
 from flightsim_cli.validation.calibration_report import preset_yaml
 from flightsim_cli.validation.jsbsim_calibration import AircraftCalibration
 from flightsim_cli.yaml_source import InputFileError
-from tests.conftest import SCENARIOS
+from tests.conftest import SCENARIOS, describe, invoke
 
 PRESETS = sorted(p.stem for p in (SCENARIOS / "aircraft").glob("*.yaml"))
 
@@ -194,3 +196,19 @@ def test_an_aircraft_read_in_a_document_with_another_problem_is_not_kept(
     with pytest.raises(InputFileError, match="duration"):  # its engine table is not built: the file has a problem
         load_scenario(tmp_path / "bad.yaml")
     assert load_scenario(tmp_path / "good.yaml").aircraft.engine is not None  # read again, with its engine
+
+
+@pytest.mark.parametrize("preset", ["J3Cub", "A4", "T37", "t6texan2"])  # the quickest to calibrate
+def test_a_shipped_preset_is_what_its_header_command_calibrates(preset: str, tmp_path: Path) -> None:
+    """The header's command gives back the preset byte for byte (it omitted the thrust table's altitudes, and
+    the default altitudes had changed since: ten of the twelve presets got other tables)."""
+    committed = (SCENARIOS / "aircraft" / f"{preset}.yaml").read_text(encoding="utf-8")
+    comments = itertools.takewhile(lambda line: line.startswith("#"), committed.splitlines())
+    header = " ".join(line[1:].strip() for line in comments)
+    command = shlex.split(header.split("calibrated by `", 1)[1].split("`", 1)[0])
+    assert command[:2] == ["flightsim", "calibrate"]
+    assert "--table-altitude" in command
+    assert "--table-speed-step" in command
+    result = invoke(*command[1:], "-o", tmp_path / "again.yaml")
+    assert result.exit_code == 0, describe(result)
+    assert (tmp_path / "again.yaml").read_text(encoding="utf-8") == committed

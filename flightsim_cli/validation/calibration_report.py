@@ -18,6 +18,7 @@ from itertools import pairwise
 import yaml
 
 from flightsim_cli.core.conversions import DEG_TO_RAD, FT_TO_M, KT_TO_MPS, LB_TO_KG
+from flightsim_cli.units import Kind, parse_quantity
 from flightsim_cli.validation.envelope import (
     EnvelopeCalibration,
     Sweep,
@@ -31,7 +32,7 @@ from flightsim_cli.validation.jsbsim_calibration import (
     describe_condition,
     describe_speed,
 )
-from flightsim_cli.validation.thrust import SampledThrust, TrimThrustCheck
+from flightsim_cli.validation.thrust import SampledThrust, ThrustGrid, TrimThrustCheck
 
 WIDTH = 116  # characters of a wrapped comment line in the preset
 
@@ -53,8 +54,24 @@ def _sweep_speeds(envelope: Envelope) -> str:
     return f"{_list(_kt(v) for v in speeds)} KCAS"
 
 
-def command_line(aircraft: str, envelope: Envelope, name: str) -> str:
-    """The ``flightsim calibrate`` command that calibrates ``aircraft`` over ``envelope`` again."""
+def _exact(value: float, kind: Kind, factor: float, unit: str, si_unit: str) -> str:
+    """``value`` (SI) as text that reads back as the same float.
+
+    In ``unit`` (``factor`` SI per unit) where its six digits do, else in the SI unit with every digit (a
+    table altitude a third of a spacing up).
+    """
+    short = f"{value / factor:g} {unit}"
+    return short if parse_quantity(short, kind) == value else f"{value!r} {si_unit}"
+
+
+def command_line(aircraft: str, envelope: Envelope, name: str, grid: ThrustGrid | None = None) -> str:
+    """The ``flightsim calibrate`` command that calibrates ``aircraft`` over ``envelope`` again.
+
+    ``grid``: the thrust table's grid the calibration used. Its altitudes and speed step are written out where
+    the envelope left them to the defaults (:func:`~flightsim_cli.validation.jsbsim_calibration.table_grid`),
+    so that the command gives the same table after the defaults change (an aircraft's default envelope is its
+    name alone: a test keeps the c172p's preset what ``flightsim calibrate c172p`` computes).
+    """
     words = ["flightsim", "calibrate", aircraft]
     if envelope == ENVELOPES.get(aircraft):
         return shlex.join(words)
@@ -67,10 +84,11 @@ def command_line(aircraft: str, envelope: Envelope, name: str) -> str:
     words += ["--reference-weight", f"{ref.weight_kg / LB_TO_KG:g} lb"]
     words += ["--reference-speed", f"{_kt(ref.airspeed_mps)} kt", "--reference-airspeed", ref.airspeed_kind]
     words += [w for key, value in envelope.settings.items() for w in ("--set", f"{key}={value:g}")]
-    if envelope.table_altitudes_m:
-        words += [w for h in envelope.table_altitudes_m for w in ("--table-altitude", f"{h / FT_TO_M:g} ft")]
-    if envelope.table_speed_step_mps:
-        words += ["--table-speed-step", f"{_kt(envelope.table_speed_step_mps)} kt"]
+    altitudes = envelope.table_altitudes_m or (grid.altitude_m if grid is not None else ())
+    words += [w for h in altitudes for w in ("--table-altitude", _exact(h, "length", FT_TO_M, "ft", "m"))]
+    step = envelope.table_speed_step_mps or (grid.airspeed_mps[1] if grid is not None else None)
+    if step:
+        words += ["--table-speed-step", _exact(step, "speed", KT_TO_MPS, "kt", "m/s")]
     words += ["--name", name]
     return shlex.join(words)
 
@@ -327,7 +345,8 @@ def preset_yaml(result: AircraftCalibration, name: str) -> str:
     fit, ref = result.fit, result.fit.reference
     header = [
         f"{name}: JSBSim's {result.aircraft} ({result.jsbsim_name}), calibrated by "
-        f"`{command_line(result.aircraft, result.envelope, name)}` with JSBSim {result.jsbsim_version}. "
+        f"`{command_line(result.aircraft, result.envelope, name, result.thrust.grid)}` "
+        f"with JSBSim {result.jsbsim_version}. "
         "Run it again (with -o) rather than edit this file.",
         "",
         f"Point-mass aerodynamics: least squares over {where_trimmed(result)}.",

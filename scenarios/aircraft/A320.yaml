@@ -3,8 +3,9 @@
 #   kt' --speed '200 kt' --speed '210 kt' --speed '220 kt' --speed '230 kt' --speed '240 kt' --speed '250 kt' --speed
 #   '260 kt' --speed '270 kt' --speed '280 kt' --speed '290 kt' --speed '300 kt' --speed '310 kt' --speed '320 kt'
 #   --speed '330 kt' --speed '340 kt' --reference-altitude '10000 ft' --reference-weight '141000 lb' --reference-speed
-#   '260 kt' --reference-airspeed calibrated --name A320-200` with JSBSim 1.3.3. Run it again (with -o) rather than
-#   edit this file.
+#   '260 kt' --reference-airspeed calibrated --table-altitude '0 ft' --table-altitude '10000 ft' --table-altitude
+#   '20000 ft' --table-altitude '30000 ft' --table-altitude '40000 ft' --table-speed-step '30 kt' --name A320-200`
+#   with JSBSim 1.3.3. Run it again (with -o) rather than edit this file.
 #
 # Point-mass aerodynamics: least squares over 70 straight-and-level trims at 10000, 20000, 30000 ft x 141000, 120000
 #   lb (weight by fuel), 180-340 KCAS every 10 kt where they trim.

@@ -2,7 +2,8 @@
 #   '13250 lb' --weight '12000 lb' --loading fuel --speed '150 kt' --speed '170 kt' --speed '190 kt' --speed '210 kt'
 #   --speed '230 kt' --speed '250 kt' --speed '270 kt' --speed '290 kt' --speed '310 kt' --speed '330 kt' --speed '350
 #   kt' --reference-altitude '5000 ft' --reference-weight '13250 lb' --reference-speed '250 kt' --reference-airspeed
-#   calibrated --name A-4` with JSBSim 1.3.3. Run it again (with -o) rather than edit this file.
+#   calibrated --table-altitude '0 ft' --table-altitude '5000 ft' --table-altitude '15000 ft' --table-altitude '25000
+#   ft' --table-speed-step '30 kt' --name A-4` with JSBSim 1.3.3. Run it again (with -o) rather than edit this file.
 #
 # Point-mass aerodynamics: least squares over 44 straight-and-level trims at 5000, 15000 ft x 13250, 12000 lb (weight
 #   by fuel), 150-350 KCAS every 20 kt where they trim.

@@ -2,7 +2,8 @@
 #   --weight '10114 lb' --weight '9000 lb' --loading fuel --speed '70 kt' --speed '80 kt' --speed '90 kt' --speed '100
 #   kt' --speed '110 kt' --speed '120 kt' --speed '130 kt' --speed '140 kt' --speed '150 kt' --speed '160 kt'
 #   --reference-altitude '3000 ft' --reference-weight '10114 lb' --reference-speed '120 kt' --reference-airspeed
-#   calibrated --name DHC-6` with JSBSim 1.3.3. Run it again (with -o) rather than edit this file.
+#   calibrated --table-altitude '0 ft' --table-altitude '3000 ft' --table-altitude '8000 ft' --table-altitude '13000
+#   ft' --table-speed-step '15 kt' --name DHC-6` with JSBSim 1.3.3. Run it again (with -o) rather than edit this file.
 #
 # Point-mass aerodynamics: least squares over 26 straight-and-level trims at 3000, 8000 ft x 10114, 9000 lb (weight by
 #   fuel), 70-160 KCAS every 10 kt where they trim.

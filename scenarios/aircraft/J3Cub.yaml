@@ -2,7 +2,8 @@
 #   --weight '967 lb' --weight '930 lb' --loading fuel --speed '35 kt' --speed '40 kt' --speed '45 kt' --speed '50 kt'
 #   --speed '55 kt' --speed '60 kt' --speed '65 kt' --speed '70 kt' --speed '75 kt' --speed '80 kt'
 #   --reference-altitude '1000 ft' --reference-weight '967 lb' --reference-speed '60 kt' --reference-airspeed
-#   calibrated --name J3Cub` with JSBSim 1.3.3. Run it again (with -o) rather than edit this file.
+#   calibrated --table-altitude '0 ft' --table-altitude '1000 ft' --table-altitude '4000 ft' --table-altitude '7000
+#   ft' --table-speed-step '10 kt' --name J3Cub` with JSBSim 1.3.3. Run it again (with -o) rather than edit this file.
 #
 # Point-mass aerodynamics: least squares over 40 straight-and-level trims at 1000, 4000 ft x 967, 930 lb (weight by
 #   fuel), 35-80 KCAS every 5 kt where they trim.

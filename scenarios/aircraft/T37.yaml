@@ -2,8 +2,9 @@
 #   '4756 lb' --weight '4400 lb' --loading fuel --speed '100 kt' --speed '110 kt' --speed '120 kt' --speed '130 kt'
 #   --speed '140 kt' --speed '150 kt' --speed '160 kt' --speed '170 kt' --speed '180 kt' --speed '190 kt' --speed '200
 #   kt' --speed '210 kt' --speed '220 kt' --speed '230 kt' --speed '240 kt' --speed '250 kt' --reference-altitude
-#   '5000 ft' --reference-weight '4756 lb' --reference-speed '180 kt' --reference-airspeed calibrated --name T37` with
-#   JSBSim 1.3.3. Run it again (with -o) rather than edit this file.
+#   '5000 ft' --reference-weight '4756 lb' --reference-speed '180 kt' --reference-airspeed calibrated --table-altitude
+#   '0 ft' --table-altitude '5000 ft' --table-altitude '10000 ft' --table-altitude '15000 ft' --table-speed-step '20
+#   kt' --name T37` with JSBSim 1.3.3. Run it again (with -o) rather than edit this file.
 #
 # Point-mass aerodynamics: least squares over 51 straight-and-level trims at 5000, 10000 ft x 4756, 4400 lb (weight by
 #   fuel), 100-250 KCAS every 10 kt where they trim.

@@ -3,8 +3,10 @@
 #   kt' --speed '160 kt' --speed '170 kt' --speed '180 kt' --speed '190 kt' --speed '200 kt' --speed '210 kt' --speed
 #   '220 kt' --speed '230 kt' --speed '240 kt' --speed '250 kt' --speed '260 kt' --speed '270 kt' --speed '280 kt'
 #   --speed '290 kt' --speed '300 kt' --speed '310 kt' --speed '320 kt' --reference-altitude '10000 ft'
-#   --reference-weight '80114 lb' --reference-speed '240 kt' --reference-airspeed calibrated --name global5000` with
-#   JSBSim 1.3.3. Run it again (with -o) rather than edit this file.
+#   --reference-weight '80114 lb' --reference-speed '240 kt' --reference-airspeed calibrated --table-altitude '0 ft'
+#   --table-altitude '10000 ft' --table-altitude '25000 ft' --table-altitude '40000 ft' --table-altitude '55000 ft'
+#   --table-speed-step '35 kt' --name global5000` with JSBSim 1.3.3. Run it again (with -o) rather than edit this
+#   file.
 #
 # Point-mass aerodynamics: least squares over 77 straight-and-level trims at 10000, 25000, 40000 ft x 80114, 65000 lb
 #   (weight by fuel), 150-320 KCAS every 10 kt where they trim.

@@ -3,8 +3,9 @@
 #   '72 kt' --speed '74 kt' --speed '76 kt' --speed '78 kt' --speed '80 kt' --speed '82 kt' --speed '84 kt' --speed
 #   '86 kt' --speed '88 kt' --speed '90 kt' --speed '92 kt' --speed '94 kt' --speed '96 kt' --speed '98 kt' --speed
 #   '100 kt' --reference-altitude '1000 ft' --reference-weight '1980 lb' --reference-speed '85 kt'
-#   --reference-airspeed calibrated --set fcs/advance-cmd-norm=0 --name PA28-180` with JSBSim 1.3.3. Run it again
-#   (with -o) rather than edit this file.
+#   --reference-airspeed calibrated --set fcs/advance-cmd-norm=0 --table-altitude '0 ft' --table-altitude '1000 ft'
+#   --table-altitude '3000 ft' --table-altitude '5000 ft' --table-speed-step '10 kt' --name PA28-180` with JSBSim
+#   1.3.3. Run it again (with -o) rather than edit this file.
 #
 # Point-mass aerodynamics: least squares over 62 straight-and-level trims at 1000, 3000 ft x 1850, 1980 lb (weight by
 #   fuel), 66-100 KCAS every 2 kt where they trim; JSBSim properties set: fcs/advance-cmd-norm = 0.

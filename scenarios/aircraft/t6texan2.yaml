@@ -3,7 +3,8 @@
 #   '120 kt' --speed '130 kt' --speed '140 kt' --speed '150 kt' --speed '160 kt' --speed '170 kt' --speed '180 kt'
 #   --speed '190 kt' --speed '200 kt' --speed '210 kt' --speed '220 kt' --speed '230 kt' --speed '240 kt' --speed '250
 #   kt' --reference-altitude '5000 ft' --reference-weight '6000 lb' --reference-speed '170 kt' --reference-airspeed
-#   calibrated --name T62` with JSBSim 1.3.3. Run it again (with -o) rather than edit this file.
+#   calibrated --table-altitude '0 ft' --table-altitude '5000 ft' --table-altitude '15000 ft' --table-altitude '25000
+#   ft' --table-speed-step '20 kt' --name T62` with JSBSim 1.3.3. Run it again (with -o) rather than edit this file.
 #
 # Point-mass aerodynamics: least squares over 48 straight-and-level trims at 5000, 15000 ft x 6000, 5400 lb (weight by
 #   fuel), 90-250 KCAS every 10 kt where they trim.
