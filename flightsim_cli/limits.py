@@ -453,6 +453,18 @@ class ValidationEstimate:
         steps = [flight_steps(d, JSBSIM_DT_S) * n for d, n in zip(durations_s, flights_per_case, strict=True)]
         return cls(len(steps), sum(steps), max(steps, default=0.0))
 
+    @classmethod
+    def of_grid(cls, durations_s: Sequence[float], counts: Sequence[int], flights: int) -> ValidationEstimate:
+        """The estimate of ``counts[i]`` cases lasting ``durations_s[i]`` (s), every case flown by ``flights`` flights.
+
+        A grid's cases by their durations, without a case (or a point) for each: a grid of 10**12 points costs
+        as little to estimate as one of 10.
+        """
+        steps = [flight_steps(d, JSBSIM_DT_S) * flights for d in durations_s]
+        pairs = list(zip(steps, counts, strict=True))
+        flown = [case_steps for case_steps, count in pairs if count]
+        return cls(sum(counts), sum(case_steps * count for case_steps, count in pairs), max(flown, default=0.0))
+
     @property
     def memory_bytes(self) -> float:
         """The estimated peak memory (bytes): the case flying, at every step, and those judged, thinned."""

@@ -454,6 +454,54 @@ def test_a_grid_runs_within_a_raised_limit_only(tmp_path: Path) -> None:
     )
 
 
+TRILLION = {  # 1000 x 3 x 1000 x 1000 x 1000 points, 4,000 values in a file of 50 kB: no machine builds its cases
+    **MILLION,
+    "  start.altitude: [": (
+        f"  start.weight: [{', '.join(f'{1500 + k} lb' for k in range(1000))}]\n"
+        f"  duration: [{', '.join(f'{40 + k} s' for k in range(1000))}]\n  start.altitude: ["
+    ),
+}
+
+
+@pytest.mark.parametrize("excluded", [False, True], ids=["every point", "less grid_exclude"])
+def test_a_grid_past_the_steps_and_memory_is_refused_from_its_sizes_whatever_max_cases(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, excluded: bool
+) -> None:
+    # --max-cases inf built every case of the grid (a minute per 100,000) before its flights were estimated
+    from flightsim_cli.validation import cases
+
+    replace = {**TRILLION, **({} if excluded else {"grid_exclude:": "not_excluded:", EXCLUDED: ""})}
+    path = case_file(tmp_path, replace)
+    if not excluded:  # the other exclusion names a bank not in the grid: drop it with its key
+        path.write_text(re.sub(r"not_excluded:\n.*\n", "", path.read_text()), encoding="utf-8")
+    built: list[object] = []
+    monkeypatch.setattr(cases, "_case_at", lambda *args: built.append(args) or pytest.fail("a case was built"))
+    result = invoke("validate", path, "--max-cases", "inf", "--json", tmp_path / "v.json")
+    assert result.exit_code == 2, describe(result)
+    every = " (every combination of its values)" if excluded else ""
+    lines = [line for line in result.stderr.splitlines() if line.startswith(f"{path}:17: grid: ")]
+    assert lines == [
+        f"{path}:17: grid: the grid's 3,000,000,000,000 cases{every} would fly 5.83e+17 steps (JSBSim's and our "
+        f"models' flights, at 0.008333 s), {STEPS}",
+        f"{path}:17: grid: the grid's 3,000,000,000,000 cases{every} would need about 4.66e+07 TB of memory (the "
+        f"longest case's 3.74e+05 flight steps at 1 kB, 5.83e+17 in all kept at 80 B), {MEMORY}",
+    ], result.stderr
+    assert built == []
+    assert not (tmp_path / "v.json").exists()
+
+
+def test_a_grid_within_the_steps_and_memory_is_estimated_less_grid_exclude(tmp_path: Path) -> None:
+    # 20 cases (24 less grid_exclude) of 20 minutes, three flights each at JSBSim's 1/120 s: 8,640,000 steps (the
+    # 24 combinations would fly 10,368,000)
+    path = case_file(tmp_path, {"duration: 60 s": "duration: 20 min"})
+    result = invoke("validate", path, "--max-memory", "100GB", "--max-steps", "8639999")
+    assert result.exit_code == 2, describe(result)
+    assert message_line(result.stderr, path, "17: grid") == (
+        f"{path}:17: grid: the grid's 20 cases would fly 8,640,000 steps (JSBSim's and our models' flights, at "
+        "0.008333 s), more than the limit 8,639,999 (--max-steps)"
+    )
+
+
 def test_the_limits_options_are_shown_with_their_defaults() -> None:
     for command, options in (
         ("run", ("--max-steps", "--max-memory", "--max-commands")),

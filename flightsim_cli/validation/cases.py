@@ -24,6 +24,7 @@ A tolerance is ``"5%"`` (relative), a quantity (``0.5 deg``, absolute, in the fi
 
 from __future__ import annotations
 
+import collections
 import copy
 import difflib
 import itertools
@@ -43,6 +44,7 @@ from flightsim_cli.limits import (
     ValidationEstimate,
     as_given,
     cases_message,
+    format_count,
     validation_messages,
 )
 from flightsim_cli.scenario_fields import ONE_TURN_RAD
@@ -109,7 +111,7 @@ WINDOW_KEYS = ("start", "end")
 TOLERANCE_KEYS = ("absolute", "relative")
 
 MAX_ALTITUDE_M = 100_000.0 * FT_TO_M  # above any aircraft JSBSim ships that these cases can trim
-GRID_ENUMERATION = 100  # a grid of at most this many times --max-cases combinations is counted less grid_exclude
+GRID_ENUMERATION = 100  # a grid costing at most this many times each limit is counted less grid_exclude
 MIN_WINDOW_S = 1.0  # s: a slope or a circle needs some samples
 MAX_LATITUDE_DEG = 89.0  # deg: the local east-north frame degenerates at the poles
 MAX_LONGITUDE_DEG = 360.0  # deg: east of Greenwich, 0 to 360 or -180 to 180; beyond is no place JSBSim flies
@@ -270,23 +272,21 @@ def load_case_file(
     of the ``jsbsim_properties`` JSBSim's aircraft does not have (the caller's: this module imports neither the
     registry nor JSBSim; None: not checked). A grid is expanded into one case per combination, in the order
     the grid lists its fields and values; a problem that every point shares is reported once. A grid of more
-    cases than ``limits`` allow is refused before it is expanded, and the cases' flights are estimated
-    (:func:`~flightsim_cli.limits.validation_steps`) and refused past ``limits`` too.
+    cases than ``limits`` allow, or whose flights would take more steps or memory, is refused from its sizes
+    before any case is built (:func:`_grid_points`).
     """
     document = load_document(path)
     root = document.root("validation case")
     root.check_keys(TOP_KEYS)
     grid = _grid(root.section("grid"))
     excluded = _excluded(root, grid)
-    points = _grid_points(root, grid, excluded, limits)
-    if points is None:  # a grid too large to expand
+    points = _grid_points(root, grid, excluded, _flights_per_case(root, models), limits)
+    if points is None:  # a grid too large to expand, or to fly
         document.raise_if_errors()
     cases = [_case_at(document, grid, point, models, aircraft) for point in points or []]
     _check_file_names(document, cases)
     _check_properties(root, cases, missing_properties)
     document.errors = list(dict.fromkeys(document.errors))  # the same problem at every grid point, once
-    document.raise_if_errors()
-    _check_flights(root, cases, bool(grid), limits)
     document.raise_if_errors()
     shown = tuple((key, tuple(text for text, _, _ in values)) for key, values in grid)
     return CaseFile(path, tuple(cases), shown)
@@ -348,38 +348,97 @@ GridValue = tuple[str, Any, int]  # as written, the YAML value, its line
 
 
 def _grid_points(
-    root: Section, grid: list[tuple[str, list[GridValue]]], excluded: list[dict[str, str]], limits: Limits
+    root: Section,
+    grid: list[tuple[str, list[GridValue]]],
+    excluded: list[dict[str, str]],
+    flights: int,
+    limits: Limits,
 ) -> list[tuple[GridValue, ...]] | None:
-    """The grid's points less ``grid_exclude``; None (reported at ``grid``) when they are more than ``limits`` allow.
+    """The grid's points less ``grid_exclude``; None (reported at ``grid``) when their cases pass ``limits``.
 
-    A grid of more than :data:`GRID_ENUMERATION` times the limit is refused by its count of combinations,
-    without enumerating them.
+    The cases' count, and then their steps and memory (each flown by ``flights`` flights), are estimated from
+    the grid's sizes and durations before any case is built, whatever the limits: a grid past one is refused.
+    The points are enumerated, to count them less ``grid_exclude``, only when every combination of the grid's
+    values costs at most :data:`GRID_ENUMERATION` times each limit; past that, by every combination. A file
+    without a grid is its one case, refused at ``duration`` and still read (its other problems reported too).
     """
-    if not grid:
-        return [()]
     combinations = math.prod(len(values) for _, values in grid)
-    points: list[tuple[GridValue, ...]] = []
-    count, detail = combinations, " (every combination of its values)"
-    if combinations <= GRID_ENUMERATION * limits.max_cases:
+    estimate = _grid_estimate(root, grid, None, flights)
+    points: list[tuple[GridValue, ...]] | None = None
+    detail = " (every combination of its values)"
+    if excluded and _enumerable(estimate, limits):
         product = itertools.product(*[values for _, values in grid])
         points = [point for point in product if not _matches_any(grid, point, excluded)]
-        count = len(points)
-        detail = f" ({combinations:,} combinations less grid_exclude)" if count < combinations else detail
-    message = cases_message("the grid holds", count, limits, detail)
-    if message is None and count == 0:
-        message = f"grid_exclude excludes every one of its {combinations} points: no case is left to run"
-    if message is None:
-        return points
-    root.error("grid", message)
-    return None
+        estimate = _grid_estimate(root, grid, points, flights)
+        detail = f" ({combinations:,} combinations less grid_exclude)" if len(points) < combinations else detail
+    if not grid:
+        for message in validation_messages("the case", estimate, limits):
+            root.error("duration", message)
+        return [()]
+    subject = f"the grid's {format_count(estimate.cases)} cases" + (detail if points is None and excluded else "")
+    counted = cases_message("the grid holds", estimate.cases, limits, detail)
+    messages = [counted] if counted is not None else validation_messages(subject, estimate, limits)
+    if estimate.cases == 0:
+        messages.append(f"grid_exclude excludes every one of its {combinations} points: no case is left to run")
+    for message in messages:
+        root.error("grid", message)
+    if messages:
+        return None
+    return points if points is not None else list(itertools.product(*[values for _, values in grid]))
 
 
-def _check_flights(root: Section, cases: list[Case], gridded: bool, limits: Limits) -> None:
-    """Refuse cases whose flights (JSBSim's and each model's) take more steps or memory than ``limits`` allow."""
-    estimate = ValidationEstimate.of([case.duration_s for case in cases], [len(case.flights) for case in cases])
-    subject = f"the grid's {len(cases)} cases" if gridded else "the case"
-    for message in validation_messages(subject, estimate, limits):
-        root.error("grid" if gridded else "duration", message)
+def _enumerable(estimate: ValidationEstimate, limits: Limits) -> bool:
+    """Whether the grid of ``estimate`` (every combination) is within :data:`GRID_ENUMERATION` times each limit.
+
+    Only then may ``grid_exclude`` bring it within the limits, and its points are counted one by one.
+    """
+    return (
+        estimate.cases <= GRID_ENUMERATION * limits.max_cases
+        and estimate.steps <= GRID_ENUMERATION * limits.max_steps
+        and estimate.memory_bytes <= GRID_ENUMERATION * limits.max_memory_bytes
+    )
+
+
+def _grid_estimate(
+    root: Section,
+    grid: list[tuple[str, list[GridValue]]],
+    points: list[tuple[GridValue, ...]] | None,
+    flights: int,
+) -> ValidationEstimate:
+    """The flights of the grid's ``points`` (None: of its every combination), from its durations alone.
+
+    A grid that varies ``duration`` flies each of its values as often as the points hold it; otherwise every
+    point flies the file's ``duration``.
+    """
+    keys = [key for key, _ in grid]
+    if "duration" not in keys:
+        count = len(points) if points is not None else math.prod(len(values) for _, values in grid)
+        return ValidationEstimate.of_grid([_duration_s(root.data.get("duration"))], [count], flights)
+    index = keys.index("duration")
+    durations = grid[index][1]
+    if points is None:
+        others = math.prod(len(values) for key, values in grid if key != "duration")
+        counts = [others] * len(durations)
+    else:
+        held = collections.Counter(id(point[index]) for point in points)
+        counts = [held[id(entry)] for entry in durations]
+    return ValidationEstimate.of_grid([_duration_s(value) for _, value, _ in durations], counts, flights)
+
+
+def _duration_s(value: Any) -> float:
+    """A case's duration as written (s), or 0 where it is none: its case reports why, when it is read."""
+    try:
+        return max(parse_quantity(value, "time"), 0.0)
+    except UnitError:
+        return 0.0
+
+
+def _flights_per_case(root: Section, registered: Sequence[str]) -> int:
+    """JSBSim's flight and one for each registered model the file lists (once each): what every case flies."""
+    listed = root.data.get("models")
+    if not isinstance(listed, list):
+        return 1
+    return 1 + len({name for name in listed if isinstance(name, str) and name in registered})
 
 
 def _grid(section: Section) -> list[tuple[str, list[GridValue]]]:
@@ -478,7 +537,7 @@ def _read_case(
     aircraft_name = _aircraft(root, list(aircraft))
     start = _start(root.section("start", required=True))
     manoeuvre = _manoeuvre(root.section("manoeuvre", required=True))
-    duration = root.quantity("duration", "time", exclusive_minimum=0.0)  # its flights' cost: _check_flights
+    duration = root.quantity("duration", "time", exclusive_minimum=0.0)  # its flights' cost: _grid_points
     window = _window(root.section("window", required=True), duration)
     flown = _models(root, list(models))
     gains, settle = _autopilot(root.section("autopilot"))
