@@ -19,7 +19,8 @@ from typing import TYPE_CHECKING
 import click
 
 from flightsim_cli.atomic_files import atomic_output, write_failure
-from flightsim_cli.cli_common import EXIT_FAILED, OutputFile, check_outputs, fail
+from flightsim_cli.cli_common import EXIT_FAILED, OutputFile, bad_input, check_outputs, fail, limit_options
+from flightsim_cli.limits import Limits, calibration_messages
 from flightsim_cli.units import Kind, UnitError, parse_quantity
 
 if TYPE_CHECKING:
@@ -196,6 +197,7 @@ def _envelope(aircraft: str, options: Options) -> Envelope:
     default=None,
     help="The preset's aircraft name (default: Cessna 172P, Boeing 737, else JSBSim's name of it).",
 )
+@limit_options("max_trims", "max_memory_bytes")
 def calibrate(
     aircraft: str,
     output: Path | None,
@@ -211,6 +213,7 @@ def calibrate(
     table_altitude: tuple[str, ...],
     table_speed_step: str | None,
     name: str | None,
+    limits: Limits,
 ) -> None:
     """Calibrate the point-mass model and an engine thrust table for JSBSim's AIRCRAFT over its envelope.
 
@@ -220,11 +223,12 @@ def calibrate(
     reference trim. The engine's steady-state thrust is tabulated against throttle, true airspeed and
     density. Prints every trim, the fits and their largest residuals per condition, and how well the table
     gives back the trims' thrust; with -o writes an aircraft preset that scenarios can name. c172p and 737
-    have default envelopes; other aircraft need --altitude, --weight and --speed.
+    have default envelopes; other aircraft need --altitude, --weight and --speed. The trims and the memory are
+    estimated first, and refused past --max-trims and --max-memory, as is a table too large for a preset.
     """
     from flightsim_cli.validation.calibration import CalibrationError, TrimSetupError  # lazily
     from flightsim_cli.validation.calibration_report import preset_yaml, summary_text
-    from flightsim_cli.validation.jsbsim_calibration import PRESET_NAMES, calibrate_aircraft
+    from flightsim_cli.validation.jsbsim_calibration import PRESET_NAMES, calibrate_aircraft, estimate_calibration
     from flightsim_cli.validation.jsbsim_flight import JsbsimError, aircraft_names
 
     check_outputs([output])
@@ -247,6 +251,9 @@ def calibrate(
         table_speed_step,
     )
     envelope = _envelope(aircraft, options)
+    problems = calibration_messages(aircraft, estimate_calibration(envelope), limits)
+    if problems:
+        bad_input(problems, "error: ")
     started = time.perf_counter()
     try:
         result = calibrate_aircraft(aircraft, envelope)

@@ -28,6 +28,7 @@ from flightsim_cli.limits import (
     MAX_MEMORY_BYTES,
     MAX_RUNS,
     MAX_STEPS,
+    MAX_TRIMS,
     OPTION_NAMES,
     Limits,
     format_bytes,
@@ -428,6 +429,12 @@ _LIMIT_OPTIONS: dict[str, tuple[click.ParamType, Any, str]] = {
     "max_cases": (Count(), MAX_CASES, "Refuse to fly more validation cases than this (a grid's every point)."),
     "max_runs": (Count(), MAX_RUNS, "Refuse a sweep of more runs than this (grid points times samples)."),
     "max_logs": (Count(), MAX_LOGS, "Refuse to write more logs of a sweep's runs than this (--logs)."),
+    "max_trims": (
+        Count(),
+        MAX_TRIMS,
+        "Refuse a calibration of more JSBSim trims than this (every speed at every altitude and weight, the stall "
+        "searches, the reference), before any.",
+    ),
 }
 
 

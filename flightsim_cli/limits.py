@@ -6,7 +6,7 @@ the script, a log read back), the length of a scenario's script, the number of v
 limit it refuses with exit 2 and a message naming the figure and the limit, as ``FILE:LINE: field: message``
 where a field is to blame, and nothing runs and nothing is written. Each limit has an option that changes it
 (:data:`OPTION_NAMES`): ``--max-steps``, ``--max-memory``, ``--max-commands``, ``--max-cases``, ``--max-runs``,
-``--max-logs``.
+``--max-logs``, ``--max-trims``.
 
 The costs below were measured on the README's machine (2-core Xeon VM, CPython 3.11.7, numpy 2.4.6): peak
 resident memory by ``/usr/bin/time -f %M`` over inputs of growing size (the slope is the cost per item),
@@ -40,6 +40,9 @@ MAX_RUNS = 100_000  # runs of one sweep: every run's scenario is built and check
 #   and the table holds a row each
 MAX_LOGS = 100  # runs of one sweep given a log of their own by --logs: each is a flightsim run of its scenario
 #   (a 60-s flight at 20 Hz: a 0.2 MB log and about 0.3 s), so that min:/COLUMN=VALUE cannot write thousands
+MAX_TRIMS = 2_000  # JSBSim trims of one calibration (flightsim calibrate): the envelope's sweeps, their stall
+#   searches and the reference; about ten times the shipped calibrations' (c172p 208, 737 241), each a fresh JSBSim
+#   trimmed in 10 to 50 ms (measured), so a minute or two at most
 
 # --- measured costs --------------------------------------------------------------------------------------------
 
@@ -75,6 +78,13 @@ VALIDATION_BASE_BYTES = 150 * MB  # flightsim validate: JSBSim, the models, matp
 CASE_FLIGHT_STEP_BYTES = 1_000  # per step of each flight of the case flying: JSBSim's records, the prediction's
 #   lists, the trajectories (measured 513 B on a 600-s case, 925 B over three 180-s cases)
 KEPT_FLIGHT_STEP_BYTES = 80  # per step of each flight of a case judged: kept at the report's 20 Hz (measured 37 B)
+CALIBRATION_BASE_BYTES = 100 * MB  # flightsim calibrate: JSBSim, numpy, the c172p's 208 trims and 6,765 thrusts
+#   (measured 61 MB)
+TRIM_BYTES = 1_000  # per JSBSim trim of a calibration: its sample and its line of the summary (measured 360 B: 61.6 MB
+#   for 2,301 trims against 60.8 MB for 208)
+THRUST_SAMPLE_BYTES = 100  # per steady-state thrust of a calibration's table: the samples, the table, the preset's
+#   text (measured 72 B: 69.4 MB for 123,000 thrusts against 61 MB for 6,765)
+PRESET_OTHER_VALUES = 40  # values of an aircraft preset besides its thrust table and axes (measured 31: c172p, 737)
 JSBSIM_DT_S = 1.0 / 120.0  # s: JSBSim's default step, which the validation flights keep; ours fly at the same
 INPUT_BASE_BYTES = 256 * 1024  # a scenario file is read only if at most this, plus COMMAND_TEXT_BYTES per command
 COMMAND_TEXT_BYTES = 100  # bytes: a generous line of YAML for a script command
@@ -89,6 +99,7 @@ OPTION_NAMES = {  # the option that changes each limit
     "max_cases": "--max-cases",
     "max_runs": "--max-runs",
     "max_logs": "--max-logs",
+    "max_trims": "--max-trims",
 }
 
 
@@ -102,6 +113,7 @@ class Limits:
     max_cases: float = MAX_CASES
     max_runs: float = MAX_RUNS
     max_logs: float = MAX_LOGS
+    max_trims: float = MAX_TRIMS
 
     @property
     def max_input_bytes(self) -> float:
@@ -502,5 +514,89 @@ def validation_messages(subject: str, estimate: ValidationEstimate, limits: Limi
         need = estimate.memory_bytes
         messages.append(
             too_large(lambda n: f"{subject} would need about {n} of memory {parts}", need, limits.max_memory_bytes)
+        )
+    return messages
+
+
+# --- calibration -------------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class CalibrationEstimate:
+    """What ``flightsim calibrate`` will cost, estimated from its envelope before JSBSim trims.
+
+    Each of ``conditions`` (altitude x weight) is trimmed at ``speeds`` and then up to ``search_trims`` more
+    (the bisection for its slowest trim); one more trim is the reference. The thrust table is ``throttles`` x
+    ``airspeeds`` x ``altitudes`` steady-state thrusts, each a value of the preset written from it.
+    """
+
+    conditions: int
+    speeds: int
+    search_trims: int
+    throttles: int
+    airspeeds: int
+    altitudes: int
+
+    @property
+    def trims(self) -> int:
+        """JSBSim trims: every condition's sweep and stall search, and the reference."""
+        return self.conditions * (self.speeds + self.search_trims) + 1
+
+    @property
+    def thrusts(self) -> int:
+        """Steady-state thrusts of the table: one a grid point."""
+        return self.throttles * self.airspeeds * self.altitudes
+
+    @property
+    def preset_values(self) -> int:
+        """The values of the preset (YAML scalars, lists, mappings): the table's, its axes', the other fields'."""
+        table = self.thrusts + self.throttles * self.airspeeds + self.throttles + 1  # thrust[throttle][airspeed]
+        axes = self.throttles + self.airspeeds + self.altitudes + 3
+        return table + axes + PRESET_OTHER_VALUES
+
+    @property
+    def memory_bytes(self) -> float:
+        """The estimated peak memory (bytes): the interpreter and JSBSim, the trims kept, the table."""
+        return CALIBRATION_BASE_BYTES + self.trims * TRIM_BYTES + self.thrusts * THRUST_SAMPLE_BYTES
+
+
+def calibration_messages(subject: str, estimate: CalibrationEstimate, limits: Limits) -> list[str]:
+    """The refusals of a calibration of ``estimate`` past ``limits``, or past what a preset can hold (empty: none).
+
+    ``subject`` names the aircraft. A preset is read as every YAML file is, up to :data:`INPUT_BASE_VALUES`
+    values whatever the options: a table past that would be a preset that no scenario can name.
+    """
+    messages = []
+    if estimate.trims > limits.max_trims:
+        sweeps = (
+            f"{estimate.conditions:,} x ({estimate.speeds:,} + {estimate.search_trims}) + 1: every speed at each "
+            f"altitude and weight, up to {estimate.search_trims} more in the stall search below them, and the reference"
+        )
+        messages.append(
+            too_many(
+                lambda n: f"{subject}: the calibration would take {n} JSBSim trims ({sweeps})",
+                estimate.trims,
+                limits.max_trims,
+                OPTION_NAMES["max_trims"],
+            )
+        )
+    if estimate.memory_bytes > limits.max_memory_bytes:
+        parts = (
+            f"{estimate.trims:,} trims at {format_bytes(TRIM_BYTES)}, {estimate.thrusts:,} steady-state thrusts at "
+            f"{format_bytes(THRUST_SAMPLE_BYTES)}"
+        )
+        messages.append(
+            too_large(
+                lambda n: f"{subject}: the calibration would need about {n} of memory ({parts})",
+                estimate.memory_bytes,
+                limits.max_memory_bytes,
+            )
+        )
+    if estimate.preset_values > INPUT_BASE_VALUES:
+        grid = f"{estimate.throttles} throttles x {estimate.airspeeds:,} airspeeds x {estimate.altitudes:,} altitudes"
+        messages.append(
+            f"{subject}: the thrust table would hold {estimate.thrusts:,} steady-state thrusts ({grid}), and its "
+            f"preset {estimate.preset_values:,} values, more than the {INPUT_BASE_VALUES:,} that flightsim reads from "
+            "a file: give fewer --table-altitude, or a larger --table-speed-step"
         )
     return messages

@@ -390,3 +390,95 @@ def test_flightsim_calibrate_errors_are_one_line(args: tuple[str, ...], code: in
     assert message in result.stderr, describe(result)
     assert len(result.stderr.strip().splitlines()) == 1, describe(result)
     assert result.stderr.startswith("error: ")
+
+
+# --- the command's limits: estimated before any trim ------------------------------------------------------------
+
+# SMALL with 20-kt table steps: 1 x (3 speeds + 9 in the stall search below 100 kt) + 1 = 13 trims at most (12 made);
+# 41 throttles x 7 airspeeds (0-120 kt: 100 KCAS at 3000 ft is 104.6 KTAS) x 7 altitudes (0-6000 ft) = 2009 thrusts;
+# memory 100 MB + 13 x 1 kB + 2009 x 100 B = 100,213,900 B
+SMALL_TABLE = (*SMALL, "--table-speed-step", "20 kt")
+SMALL_TRIMS, SMALL_MEMORY = 13, 100_213_900
+
+
+def yaml_values(text: str) -> int:
+    """The values (scalars, lists, mappings) of a YAML text, as flightsim's reader counts them."""
+    import yaml
+
+    def count(node: yaml.Node) -> int:
+        if isinstance(node, yaml.ScalarNode):
+            return 1
+        if isinstance(node, yaml.SequenceNode):
+            return 1 + sum(count(item) for item in node.value)
+        return 1 + sum(count(key) + count(value) for key, value in node.value)
+
+    return count(yaml.compose(text))
+
+
+@pytest.fixture
+def no_trims(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Make any calibration fail the test: a refusal must come before JSBSim trims anything."""
+    from flightsim_cli.validation import jsbsim_calibration
+
+    def refused(*_: object) -> None:
+        pytest.fail("the calibration started")
+
+    monkeypatch.setattr(jsbsim_calibration, "calibrate_aircraft", refused)
+
+
+@pytest.mark.usefixtures("no_trims")
+@pytest.mark.parametrize(
+    ("options", "message"),
+    [
+        (
+            ("--max-trims", str(SMALL_TRIMS - 1)),
+            "error: c172p: the calibration would take 13 JSBSim trims (1 x (3 + 9) + 1: every speed at each altitude "
+            "and weight, up to 9 more in the stall search below them, and the reference), more than the limit 12 "
+            "(--max-trims)\n",
+        ),
+        (
+            ("--max-memory", str(SMALL_MEMORY - 1)),
+            "error: c172p: the calibration would need about 100.2139 MB of memory (13 trims at 1 kB, 2,009 "
+            "steady-state thrusts at 100 B), more than the limit 100.213899 MB (--max-memory)\n",
+        ),
+        (
+            tuple(item for k in range(250) for item in ("--table-altitude", f"{40 * k} ft")),
+            "error: c172p: the thrust table would hold 123,000 steady-state thrusts (41 throttles x 12 airspeeds x "
+            "250 altitudes), and its preset 123,880 values, more than the 100,000 that flightsim reads from a file: "
+            "give fewer --table-altitude, or a larger --table-speed-step\n",
+        ),
+    ],
+    ids=["trims", "memory", "a table no preset holds"],
+)
+def test_calibrate_refuses_past_its_limits_before_any_trim(
+    tmp_path: Path, options: tuple[str, ...], message: str
+) -> None:
+    # calibrate had no limits: 100 altitudes x 100 weights were 230,000 trims (hours), 200 table altitudes a minute
+    # of thrusts for a preset that no scenario could read ('the file expands to more than 100000 values')
+    out = tmp_path / "small.yaml"
+    out.write_text("an earlier preset\n", encoding="utf-8")
+    envelope = SMALL_TABLE if "--table-altitude" not in options else SMALL  # the table's default speed step
+    result = invoke("calibrate", "c172p", *envelope, *options, "-o", out)
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr == message
+    assert result.stdout == ""
+    assert out.read_text(encoding="utf-8") == "an earlier preset\n"
+
+
+def test_calibrate_runs_just_within_its_limits(tmp_path: Path) -> None:
+    out = tmp_path / "small.yaml"
+    limits = ("--max-trims", str(SMALL_TRIMS), "--max-memory", str(SMALL_MEMORY))
+    result = invoke("calibrate", "c172p", *SMALL_TABLE, *limits, "-o", out)
+    assert result.exit_code == 0, describe(result)
+    assert "12 JSBSim trims (with the stall searches and the reference) and 2009 steady-state thrusts" in result.stdout
+    assert yaml_values(out.read_text(encoding="utf-8")) <= 2_436  # the estimate: 2009 + 287 rows + 41 planes + ...
+
+
+def test_the_preset_estimate_is_not_below_the_shipped_presets() -> None:
+    from flightsim_cli.validation.jsbsim_calibration import ENVELOPES, estimate_calibration
+
+    for name, envelope in ENVELOPES.items():
+        estimate = estimate_calibration(envelope)
+        text = (Path(__file__).parents[1] / "scenarios" / "aircraft" / f"{name}.yaml").read_text(encoding="utf-8")
+        assert yaml_values(text) <= estimate.preset_values <= yaml_values(text) + 600, name  # c172p: 7523, 8025
+        assert estimate.trims >= {"c172p": 208, "737": 241}[name]  # the trims the shipped presets took (README)

@@ -508,6 +508,7 @@ def test_the_limits_options_are_shown_with_their_defaults() -> None:
         ("check", ("--max-steps", "--max-memory", "--max-commands")),
         ("regress", ("--max-steps", "--max-memory", "--max-commands")),
         ("validate", ("--max-steps", "--max-memory", "--max-cases")),
+        ("calibrate", ("--max-trims", "--max-memory")),
         ("compare", ("--max-memory",)),
         ("plot", ("--max-memory",)),
     ):

@@ -136,6 +136,16 @@ def slowest_trim_and_failure(trim: TrimFn, slowest_good: TrimSample) -> tuple[Tr
     return good, said
 
 
+def stall_search_trims(slowest_good_mps: float) -> int:
+    """The trims :func:`slowest_trim_and_failure` makes below a slowest good trim at ``slowest_good_mps`` (m/s).
+
+    Each halves the span from :data:`STALL_SEARCH_FLOOR` of that speed up to it, until it is within
+    :data:`STALL_SPEED_RESOLUTION_MPS`.
+    """
+    span = (1.0 - STALL_SEARCH_FLOOR) * slowest_good_mps
+    return math.ceil(math.log2(span / STALL_SPEED_RESOLUTION_MPS)) if span > STALL_SPEED_RESOLUTION_MPS else 0
+
+
 def slowest_trim(trim: TrimFn, slowest_good: TrimSample) -> TrimSample:
     """The slowest speed that still trims, by bisection below ``slowest_good`` (to the resolution)."""
     return slowest_trim_and_failure(trim, slowest_good)[0]

@@ -41,8 +41,17 @@ from pathlib import Path
 from types import MappingProxyType
 from typing import Literal
 
+from flightsim_cli.aviation_conventions import true_airspeed_mps
 from flightsim_cli.core.conversions import FT_TO_M, KT_TO_MPS, LB_TO_KG, LBF_TO_N, SLUG_PER_FT3_TO_KG_PER_M3
-from flightsim_cli.validation.calibration import CalibrationError, TrimFn, TrimSample, TrimSetupError, trim_sample
+from flightsim_cli.limits import CalibrationEstimate
+from flightsim_cli.validation.calibration import (
+    CalibrationError,
+    TrimFn,
+    TrimSample,
+    TrimSetupError,
+    stall_search_trims,
+    trim_sample,
+)
 from flightsim_cli.validation.cases import Start
 from flightsim_cli.validation.envelope import (
     EnvelopeCalibration,
@@ -283,9 +292,50 @@ def default_speed_step_mps(fastest_mps: float) -> float:
 def table_grid(envelope: Envelope, fit: EnvelopeCalibration) -> ThrustGrid:
     """The thrust table's grid: the envelope's own, or the defaults of the module docstring."""
     fastest = max(fastest_true_airspeed_mps(fit), fit.reference.true_airspeed_mps)
-    step = envelope.table_speed_step_mps or default_speed_step_mps(fastest)
     altitudes = envelope.table_altitudes_m or table_altitudes_m(envelope.altitudes_m)
-    return ThrustGrid(throttle_axis(), speed_axis(fastest, step), tuple(sorted(altitudes)))
+    return ThrustGrid(throttle_axis(), _speed_axis(envelope, fastest), tuple(sorted(altitudes)))
+
+
+TRUE_AIRSPEED_MARGIN = 1e-3  # JSBSim's true airspeed of a calibrated one against our atmosphere's: within 1e-4
+#   (130 KCAS at 1000 ft: 131.90 KTAS, ours 131.8993)
+
+
+def estimate_calibration(envelope: Envelope) -> CalibrationEstimate:
+    """What :func:`calibrate_aircraft` will cost over ``envelope``, before any trim (at most; limits.py).
+
+    Each condition's stall search is counted from the sweep's fastest speed, where its slowest trim would be if
+    no slower one trimmed. The table's airspeeds reach the fastest trim's true airspeed, which is our 1976
+    atmosphere's for the fastest calibrated airspeed at the highest altitude (or the reference's if faster),
+    :data:`TRUE_AIRSPEED_MARGIN` either side.
+    """
+    speeds = sorted(set(envelope.speeds_mps))
+    fastest = _fastest_true_airspeed_mps(envelope)
+    airspeeds = max(len(_speed_axis(envelope, fastest * (1.0 + side * TRUE_AIRSPEED_MARGIN))) for side in (-1, 1))
+    altitudes = envelope.table_altitudes_m or table_altitudes_m(envelope.altitudes_m)
+    return CalibrationEstimate(
+        conditions=len(envelope.conditions),
+        speeds=len(speeds),
+        search_trims=stall_search_trims(speeds[-1]),
+        throttles=len(throttle_axis()),
+        airspeeds=airspeeds,
+        altitudes=len(altitudes),
+    )
+
+
+def _fastest_true_airspeed_mps(envelope: Envelope) -> float:
+    """The true airspeed (m/s) of the fastest trim asked, by our atmosphere (NaN above it, where none trims)."""
+    reference, fastest = envelope.reference, max(envelope.speeds_mps)
+    speeds = [true_airspeed_mps("calibrated_airspeed", fastest, altitude) for altitude in envelope.altitudes_m]
+    kind = "true_airspeed" if reference.airspeed_kind == "true" else "calibrated_airspeed"
+    speeds.append(true_airspeed_mps(kind, reference.airspeed_mps, reference.altitude_m))
+    return max((speed for speed in speeds if math.isfinite(speed)), default=math.nan)
+
+
+def _speed_axis(envelope: Envelope, fastest_mps: float) -> tuple[float, ...]:
+    """The table's airspeeds (m/s) if the fastest trim is at ``fastest_mps`` (none if that is not finite)."""
+    if not math.isfinite(fastest_mps):
+        return ()
+    return speed_axis(fastest_mps, envelope.table_speed_step_mps or default_speed_step_mps(fastest_mps))
 
 
 @dataclass(frozen=True)
