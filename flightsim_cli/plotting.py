@@ -823,12 +823,15 @@ def sweep_figure(
     *,
     drawn: bool,
     title: str,
+    series: Sequence[str] = (),
 ) -> None:
     """The figure of a sweep: its ``outcome`` (name, value per run; NaN for a diverged run) over ``varied``.
 
     ``varied``: the numeric varied fields (name, SI value per run). A Monte Carlo sweep (``drawn``) shows the
     outcome's histogram with its :data:`SWEEP_PERCENTILES` and the outcome against each varied field; a
-    grid shows the outcome along one axis, or over the first two as coloured points.
+    grid shows the outcome along one axis, or over the first two as coloured points. ``series``: a grid's
+    label of each run's text values (``world.atmosphere = isa``), empty where none varies: along one axis, a
+    line for each, with a legend.
     """
     name, values = outcome
     y = np.asarray(values, dtype=float)
@@ -846,10 +849,7 @@ def sweep_figure(
                 # outcomes a few units in the last place apart: an offset, not labels that reach the next panel
                 axis.ticklabel_format(axis="y", useOffset=True)
         elif len(varied) == 1:
-            field, x = varied[0]
-            axes[0].plot(x, y, marker="o")
-            axes[0].set_xlabel(field)
-            axes[0].set_ylabel(name)
+            _sweep_lines(axes[0], varied[0], (name, y), series)
         elif varied:
             (x_name, x), (y_name, x2) = varied[0], varied[1]
             points = axes[0].scatter(x, x2, c=y, s=40, cmap="viridis")
@@ -866,6 +866,36 @@ def sweep_figure(
         return figure
 
     _render(path, build)
+
+
+def _sweep_series(series: Sequence[str], runs: int) -> dict[str, np.ndarray]:
+    """The runs (indices) of each label of ``series``, in the order the labels first come.
+
+    One unnamed series of all ``runs`` where there are no labels.
+    """
+    if not series:
+        return {"": np.arange(runs)}
+    labels = np.asarray(series, dtype=object)
+    return {label: np.flatnonzero(labels == label) for label in dict.fromkeys(series)}
+
+
+def _sweep_lines(
+    axis: Axes, field: tuple[str, Sequence[float]], outcome: tuple[str, np.ndarray], series: Sequence[str]
+) -> None:
+    """The outcome along one numeric field: a line for each series, its runs in the field's order.
+
+    In the runs' order the line went back and forth wherever the grid varies a text field too, or lists its
+    values out of order (800 kg, 900 kg, 1000 kg, then 800 kg again for the other atmosphere).
+    """
+    (x_name, x_values), (name, y) = field, outcome
+    x = np.asarray(x_values, dtype=float)
+    for label, runs in _sweep_series(series, len(y)).items():
+        order = runs[np.argsort(x[runs], kind="stable")]
+        axis.plot(x[order], y[order], marker="o", label=label or None)
+    if series:
+        axis.legend(fontsize=8)
+    axis.set_xlabel(x_name)
+    axis.set_ylabel(name)
 
 
 def histogram_range(values: np.ndarray, bins: int) -> tuple[float, float] | None:

@@ -621,10 +621,20 @@ def _figure(path: Path, plan: SweepPlan, runs: SweepRuns, table: SweepTable, out
         for v, column in zip(plan.variations, runs.columns, strict=True)
         if _numbers(column)
     ]
+    series = _text_series(plan, runs) if varied and not plan.draws else []  # a line or a marker for each
     if not varied and not plan.draws:  # a grid of text alone (world.atmosphere: [isa, constant]): by run number
         varied = [("run", numeric(table.column("run")))]
     title = f"{plan.name}: {outcome} over {counted(plan.run_count, 'run')}"
-    sweep_figure(path, (outcome, numeric(table.column(outcome))), varied, drawn=bool(plan.draws), title=title)
+    outcomes = (outcome, numeric(table.column(outcome)))
+    sweep_figure(path, outcomes, varied, drawn=bool(plan.draws), title=title, series=series)
+
+
+def _text_series(plan: SweepPlan, runs: SweepRuns) -> list[str]:
+    """Each run's values of the varied fields that are not numbers, ``world.atmosphere = isa`` (empty: none)."""
+    texts = [(v, column) for v, column in zip(plan.variations, runs.columns, strict=True) if not _numbers(column)]
+    if not texts:
+        return []
+    return [", ".join(f"{v.written} = {column[run]}" for v, column in texts) for run in range(plan.run_count)]
 
 
 def _write_run(runs: SweepRuns, run: int, run_dir: Path, limits: Limits, files: list[Path]) -> Path | str | None:

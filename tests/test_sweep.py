@@ -15,6 +15,7 @@ import textwrap
 import threading
 from collections.abc import Callable, Iterator
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pyarrow.parquet as pq
@@ -740,6 +741,51 @@ def test_a_grid_of_text_alone_draws_the_outcome_by_run(tmp_path: Path, monkeypat
     assert result.exit_code == 0, describe(result)
     altitudes = [float(row["final_altitude_m"]) for row in read_csv(tmp_path / "out" / "sweep.csv")]
     assert drawn == [(("final_altitude_m", altitudes), [("run", [0.0, 1.0])])]
+
+
+def drawn_figures(monkeypatch: pytest.MonkeyPatch) -> list[Any]:
+    """The matplotlib figures the plotting module renders from now on, kept to be read back."""
+    from flightsim_cli import plotting
+
+    figures: list[Any] = []
+    render = plotting._render
+    monkeypatch.setattr(
+        plotting, "_render", lambda path, build: render(path, lambda: figures.append(build()) or figures[-1])
+    )
+    return figures
+
+
+@pytest.mark.parametrize(
+    ("vary", "series"),
+    [
+        (
+            "  world.atmosphere: [isa, constant]\n  aircraft.mass: [800 kg, 900 kg, 1000 kg]\n",
+            {"world.atmosphere = isa": "isa", "world.atmosphere = constant": "constant"},
+        ),
+        ("  aircraft.mass: [900 kg, 800 kg, 1000 kg]\n", {None: None}),  # one line, in the axis's order
+    ],
+    ids=["a text axis and a numeric one", "a numeric axis out of order"],
+)
+def test_a_grid_figure_draws_a_line_per_text_value_along_its_numeric_axis(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, vary: str, series: dict[str | None, str | None]
+) -> None:
+    """One line went through all the runs in their order: 800, 900, 1000 kg, back to 800 kg (a zigzag)."""
+    figures = drawn_figures(monkeypatch)
+    path = write_sweep(tmp_path, "vary:\n" + vary)
+    result = invoke("sweep", path, "-o", tmp_path / "out")
+    assert result.exit_code == 0, describe(result)
+    rows = read_csv(tmp_path / "out" / "sweep.csv")
+    (axis,) = figures[0].axes
+    lines = axis.get_lines()
+    assert [line.get_label() if line.get_label() in series else None for line in lines] == list(series)
+    for line, atmosphere in zip(lines, series.values(), strict=True):  # each its runs, by mass
+        runs = [row for row in rows if atmosphere is None or row["world.atmosphere"] == atmosphere]
+        points = sorted((float(row["aircraft.mass"]), float(row["final_altitude_m"])) for row in runs)
+        assert list(zip(line.get_xdata(), line.get_ydata(), strict=True)) == points
+    legend = axis.get_legend()
+    shown = [text.get_text() for text in legend.get_texts()] if legend is not None else []
+    assert shown == [label for label in series if label is not None]
+    assert axis.get_xlabel() == "aircraft.mass (kg)"
 
 
 def test_a_figure_path_that_is_a_folder_is_no_matter_without_the_figure(tmp_path: Path) -> None:
