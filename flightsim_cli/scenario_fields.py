@@ -539,3 +539,20 @@ SECTIONS: dict[str, dict[str, FieldSpec]] = {
     "controls.script[].throttle": THROTTLE_RAMP,
     "outputs": OUTPUTS,
 }
+
+
+def field_spec(path: tuple[str | int, ...]) -> FieldSpec | None:
+    """The spec of the field at ``path`` (``("world", "wind", "shear", "east")``, ``("controls", "script", 2, "at")``).
+
+    None where the reference declares no such field (an item of a list, a key no section has).
+    """
+    names: list[str] = []
+    for part in path[:-1]:
+        if isinstance(part, int):
+            if not names:
+                return None
+            names[-1] += "[]"  # the items of a list: controls.script[]
+        else:
+            names.append(part)
+    key = path[-1] if path else None
+    return SECTIONS.get(".".join(names), {}).get(key) if isinstance(key, str) else None

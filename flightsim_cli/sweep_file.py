@@ -32,6 +32,7 @@ import numpy as np
 from flightsim_cli.file_names import name_problem, shown_name
 from flightsim_cli.limits import OPTION_NAMES, too_many
 from flightsim_cli.quantity_syntax import QuantitySyntaxError, parse_quantity_text
+from flightsim_cli.scenario_fields import field_spec
 from flightsim_cli.summary import RunSummary
 from flightsim_cli.units import (
     SI_UNITS,
@@ -70,6 +71,19 @@ class Variation:
     distribution: str = ""
     parameters: tuple[Any, ...] = ()
     unit: str = ""  # the SI unit of the table's column ("m/s"; "deg" for a _deg key; "" for a bare number)
+
+    @property
+    def shown_unit(self) -> str:
+        """The unit of the table's column as its label shows it: the scenario field's own SI unit.
+
+        The values' (:attr:`unit`) for a field the scenario reference does not declare as a quantity. Not the
+        unit that the values' dimension fits first: a shear's 1/s is a frequency's dimension, and was labelled Hz.
+        A bare number is in the field's SI unit too; a dimensionless field has none.
+        """
+        spec = field_spec(self.path)
+        if spec is None or not spec.is_quantity:
+            return self.unit
+        return "" if spec.kind == "dimensionless" else si_unit(spec.kind)  # type: ignore[arg-type]
 
     @property
     def is_axis(self) -> bool:

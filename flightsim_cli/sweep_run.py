@@ -617,7 +617,7 @@ def _figure(path: Path, plan: SweepPlan, runs: SweepRuns, table: SweepTable, out
     from flightsim_cli.plotting import sweep_figure  # noqa: PLC0415 - matplotlib is slow to import
 
     varied = [
-        (f"{v.written} ({v.unit})" if v.unit else v.written, numeric(column))
+        (f"{v.written} ({v.shown_unit})" if v.shown_unit else v.written, numeric(column))
         for v, column in zip(plan.variations, runs.columns, strict=True)
         if _numbers(column)
     ]

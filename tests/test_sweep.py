@@ -788,6 +788,29 @@ def test_a_grid_figure_draws_a_line_per_text_value_along_its_numeric_axis(
     assert axis.get_xlabel() == "aircraft.mass (kg)"
 
 
+@pytest.mark.parametrize(
+    ("vary", "label"),
+    [
+        ("vary:\n  world.wind.shear.east: [0 1/s, 0.002 1/s]\n", "world.wind.shear.east (1/s)"),  # was (Hz)
+        ('vary:\n  world.wind.shear.north: [0 1/s, "2 kt / (1000 ft)"]\n', "world.wind.shear.north (1/s)"),
+        ("samples: 3\nvary:\n  world.wind.shear.east: {uniform: [0 1/s, 0.002 1/s]}\n", "world.wind.shear.east (1/s)"),
+        ("vary:\n  aircraft.mass: [800, 900]\n", "aircraft.mass (kg)"),  # a bare number is SI: it had no unit
+        ("vary:\n  aircraft.lift_coefficient: [0.4, 0.5]\n", "aircraft.lift_coefficient"),  # dimensionless
+    ],
+    ids=["shear", "shear in kt per ft", "drawn shear", "bare mass", "a coefficient"],
+)
+def test_a_varied_field_is_labelled_with_its_own_unit(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, vary: str, label: str
+) -> None:
+    """A shear (1/s per the scenario reference) was labelled Hz: the first unit of its dimension."""
+    figures = drawn_figures(monkeypatch)
+    path = write_sweep(tmp_path, vary)
+    result = invoke("sweep", path, "-o", tmp_path / "out")
+    assert result.exit_code == 0, describe(result)
+    axis = figures[0].axes[-1]  # a grid's one panel; a Monte Carlo sweep's outcome against the field
+    assert axis.get_xlabel() == label
+
+
 def test_a_figure_path_that_is_a_folder_is_no_matter_without_the_figure(tmp_path: Path) -> None:
     path = write_sweep(tmp_path, "vary:\n  aircraft.mass: [800 kg, 900 kg]\n")
     (tmp_path / "out" / "sweep.png").mkdir(parents=True)
