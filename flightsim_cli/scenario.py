@@ -335,8 +335,7 @@ def scenario_from_document(
     initial_section = root.section("initial", required=True)
     initial, thrust, throttle = _read_initial(initial_section, world)
     _check_paper_speed(initial_section, model_name, initial)
-    _check_altitude_in_atmosphere(root, world, initial)
-    _check_altitude_in_gravity(root, world, initial)
+    _check_altitude_in_models(root, world, initial)
     controls = root.section("controls")
     controls.check_keys(CONTROLS)
     limits = _read_limits(controls.section("limits"))
@@ -612,6 +611,12 @@ def _read_mean_wind(section: Section) -> tuple[float, float]:
             section.error(key, "is required with world.wind." + ("speed" if key == "from" else "from"))
     direction = normalised_heading_rad(read(section, WIND, "from"))
     return wind_components_mps(direction, read(section, WIND, "speed"))
+
+
+def _check_altitude_in_models(root: Section, world: World, initial: InitialState) -> None:
+    """The flight starts where the world's atmosphere and gravity are defined (the standard's, WGS 84's)."""
+    _check_altitude_in_atmosphere(root, world, initial)
+    _check_altitude_in_gravity(root, world, initial)
 
 
 def _check_altitude_in_atmosphere(root: Section, world: World, initial: InitialState) -> None:
