@@ -141,13 +141,14 @@ class UsageLineError(click.ClickException):
 
     click prints four: its usage line, a hint, a blank line and the error. As every other error, this is
     ``error: COMMAND: MESSAGE`` (``error: flightsim run: No such option '--frob'``); ``-h`` gives the usage.
+    ``command_path`` names the command where click's error does not (an option missing its value).
     """
 
     exit_code = 2
 
-    def __init__(self, error: click.UsageError) -> None:
+    def __init__(self, error: click.UsageError, command_path: str) -> None:
         super().__init__(error.format_message())
-        self.command_path = error.ctx.command_path if error.ctx is not None else "flightsim"
+        self.command_path = error.ctx.command_path if error.ctx is not None else command_path
 
     def show(self, file: Any = None) -> None:
         """Print the line to stderr (``file``, click's argument, is not used: errors go to stderr)."""
@@ -155,10 +156,15 @@ class UsageLineError(click.ClickException):
         click.echo(f"error: {self.command_path}: {one_line(self.message).removesuffix('.')}", err=True)
 
 
-def _usage_line(error: click.UsageError) -> click.ClickException:
-    """``error`` as :class:`UsageLineError`, except a bare command whose usage is its help (click shows it)."""
+def _usage_line(error: click.UsageError, command_path: str) -> click.ClickException:
+    """``error`` of ``command_path`` as :class:`UsageLineError`, except a bare command whose usage is its help."""
     no_args_is_help = getattr(click.exceptions, "NoArgsIsHelpError", ())
-    return error if isinstance(error, no_args_is_help) else UsageLineError(error)
+    return error if isinstance(error, no_args_is_help) else UsageLineError(error, command_path)
+
+
+def _subcommand_path(ctx: click.Context) -> str:
+    """The command path of the subcommand ``ctx`` (the group's context) invokes (``flightsim run``)."""
+    return f"{ctx.command_path} {ctx.invoked_subcommand}" if ctx.invoked_subcommand else ctx.command_path
 
 
 class LazyGroup(click.Group):
@@ -191,17 +197,17 @@ class LazyGroup(click.Group):
                 raise
             raise SystemExit(unwritten_output(error, EXIT_FAILED)) from None
 
-    def make_context(self, *args: Any, **kwargs: Any) -> click.Context:
+    def make_context(self, info_name: str | None, args: list[str], *rest: Any, **kwargs: Any) -> click.Context:
         """The arguments parsed (click's); a Ctrl-C meanwhile is one line and 130 (click said 'Aborted!', 1).
 
-        A usage error is one line too (:class:`UsageLineError`).
+        A usage error is one line too (:class:`UsageLineError`), naming the program ``info_name``.
         """
         try:
-            return super().make_context(*args, **kwargs)
+            return super().make_context(info_name, args, *rest, **kwargs)
         except KeyboardInterrupt:
             fail(stopped(), interruption.exit_code())
         except click.UsageError as error:
-            raise _usage_line(error) from None
+            raise _usage_line(error, info_name or "flightsim") from None
 
     def invoke(self, ctx: click.Context) -> Any:
         """Run the command; SIGTERM stops it as Ctrl-C does, with one line and exit 130 or 143 (interruption).
@@ -217,7 +223,7 @@ class LazyGroup(click.Group):
             except KeyboardInterrupt:
                 fail(stopped(), interruption.exit_code())
             except click.UsageError as error:
-                raise _usage_line(error) from None
+                raise _usage_line(error, _subcommand_path(ctx)) from None
             except Exception as error:
                 if not interruption.caused_by_interrupt(error):
                     raise

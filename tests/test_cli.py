@@ -480,8 +480,10 @@ def test_a_folder_for_a_file_or_a_file_for_a_folder_is_one_line_not_a_usage_dump
         (["run", "--frob", "x.yaml"], "error: {p} run: No such option '--frob'"),
         (["check", "--max-steps", "1.5", "x.yaml"], "error: {p} check: Invalid value for '--max-steps': '1.5' is "
          "not a whole number: a count of steps, commands, cases, runs or logs"),
+        (["run", "x.yaml", "--model"], "error: {p} run: Option '--model' requires an argument"),
+        (["--version=x"], "error: {p}: Option '--version' does not take a value"),
     ],
-    ids=["command", "group option", "argument", "option", "value"],
+    ids=["command", "group option", "argument", "option", "value", "missing value", "group flag value"],
 )  # fmt: skip
 def test_a_usage_error_is_one_line_as_every_error(args: list[str], line: str) -> None:
     """click printed four lines (its usage, a hint, a blank line and the error); ``-h`` gives the usage."""
