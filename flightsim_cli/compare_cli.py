@@ -22,6 +22,7 @@ from flightsim_cli.atomic_files import (
     OutputsInterrupted,
     OutputWriteError,
     atomic_output,
+    not_written,
     outputs_in_turn,
     write_failure,
 )
@@ -121,22 +122,34 @@ def _write_text(path: Path, text: str | bytes) -> None:
 
 
 @contextmanager
-def _outputs_or_exit(paths: Sequence[Path | None], figures: Sequence[Path | None] = ()) -> Iterator[list[Path]]:
+def _outputs_or_exit(
+    paths: Sequence[Path | None], figures: Sequence[Path | None] = (), *, after_others: bool = False
+) -> Iterator[list[Path]]:
     """Write ``paths`` (those given) in turn, as :func:`outputs_in_turn` does; a stop ends the command in one line.
 
     Interrupted: exit 130 (143); one not written (a full disk): exit 1, naming it (``the figure`` if it is one
     of ``figures``). Either says which outputs are this run's and which were not written (of more than one).
+    ``after_others``: the command wrote other outputs before these (regress's new logs and baselines).
     """
     given = [path for path in paths if path is not None]
     try:
         with outputs_in_turn(given) as written:
             yield written
     except OutputsInterrupted as stop:
-        fail(f"{stopped()} while writing outputs: {stop.describe()}", interruption.exit_code())
+        fail(f"{stopped()} while writing outputs: {_left(stop, after_others)}", interruption.exit_code())
     except OutputWriteError as failure:
         what = "the figure" if failure.unwritten[:1] and failure.unwritten[0] in figures else ""
-        left = f"; {failure.describe()}" if len(given) > 1 else ""
+        left = f"; {_left(failure, after_others)}" if len(given) > 1 else ""
         fail(f"{write_failure(failure, what)}{left}", EXIT_FAILED)
+
+
+def _left(stop: OutputsInterrupted | OutputWriteError, after_others: bool) -> str:
+    """Which of the outputs a stop left are this run's and which were not written.
+
+    After other outputs (``after_others``) none of these written is said as such, not as "no output was
+    replaced": the others were.
+    """
+    return not_written(stop.unwritten) if after_others and not stop.written else stop.describe()
 
 
 def _json_text(data: dict[str, Any]) -> str:
@@ -475,7 +488,7 @@ def _write_regress_reports(
     from flightsim_cli.junit_report import junit_xml
     from flightsim_cli.regress import junit_suites, results_dict
 
-    with _outputs_or_exit([json_path, junit_path]) as written:
+    with _outputs_or_exit([json_path, junit_path], after_others=True) as written:  # after the logs, baselines
         if json_path is not None:
             _write_text(json_path, _json_text(results_dict(outcomes, update=update)))
             written.append(json_path)

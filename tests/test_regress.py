@@ -382,6 +382,26 @@ def test_a_report_not_written_says_that_the_json_was(tmp_path: Path) -> None:
     assert json.loads(report.read_text(encoding="utf-8"))["passed"] is True
 
 
+@pytest.mark.skipif(not Path("/dev/full").exists(), reason="needs Linux's /dev/full")
+def test_no_report_written_after_the_baselines_does_not_say_that_no_output_was_replaced(tmp_path: Path) -> None:
+    # it said "no output was replaced (an earlier file, if any, is kept)" as it had just created the baseline
+    suite = write_suite(tmp_path / "scenarios", {"one": scenario_text("one")})
+    baselines, out = tmp_path / "b", tmp_path / "o"
+    junit = tmp_path / "regress.xml"
+    junit.write_text("an earlier report\n", encoding="utf-8")
+    result = invoke(
+        "regress", suite, "--baselines", baselines, "-o", out, "--update", "-j", "1", "--json", "/dev/full",
+        "--junit", junit,
+    )  # fmt: skip
+    assert result.exit_code == 1, describe(result)
+    assert result.stderr == (
+        f"error: cannot write /dev/full: No space left on device; /dev/full and {junit} were not written (an earlier "
+        "file, if any, is kept)\n"
+    )
+    assert (baselines / "one.mcap").is_file()
+    assert junit.read_text(encoding="utf-8") == "an earlier report\n"
+
+
 def test_junit_and_json_reports(tmp_path: Path) -> None:
     suite, baselines, out = tmp_path / "scenarios", tmp_path / "baselines", tmp_path / "out"
     write_suite(
