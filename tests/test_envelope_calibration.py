@@ -541,3 +541,29 @@ def test_the_preset_estimate_is_not_below_the_shipped_presets() -> None:
         text = (Path(__file__).parents[1] / "scenarios" / "aircraft" / f"{name}.yaml").read_text(encoding="utf-8")
         assert yaml_values(text) <= estimate.preset_values <= yaml_values(text) + 600, name  # c172p: 7523, 8025
         assert estimate.trims >= {"c172p": 208, "737": 241}[name]  # the trims the shipped presets took (README)
+
+
+@pytest.mark.usefixtures("no_trims")
+def test_a_huge_speed_is_refused_from_the_count_of_its_table_airspeeds(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # the estimate built the table's airspeed axis to count it: a tuple of 10**12 floats (a MemoryError's traceback)
+    from flightsim_cli.validation import jsbsim_calibration
+
+    def built(*_: object) -> None:
+        pytest.fail("the estimate built the airspeed axis")
+
+    monkeypatch.setattr(jsbsim_calibration, "speed_axis", built)
+    out = tmp_path / "small.yaml"
+    result = invoke(
+        "calibrate", "c172p", *SMALL, "--reference-speed", "1e12 kt", "--table-speed-step", "1 kt", "-o", out
+    )
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr.splitlines() == [
+        "error: c172p: the calibration would need about 2.87e+04 TB of memory (13 trims at 1 kB, "
+        "287,287,000,000,287 steady-state thrusts at 100 B), more than the limit 500 MB (--max-memory)",
+        "error: c172p: the thrust table would hold 287,287,000,000,287 steady-state thrusts (41 throttles x "
+        "1,001,000,000,001 airspeeds x 7 altitudes), and its preset 329,329,000,000,462 values, more than the "
+        "100,000 that flightsim reads from a file: give fewer --table-altitude, or a larger --table-speed-step",
+    ]
+    assert not out.exists()

@@ -77,6 +77,7 @@ from flightsim_cli.validation.thrust import (
     check_trims,
     sample_thrust,
     speed_axis,
+    speed_axis_length,
     throttle_axis,
 )
 
@@ -310,7 +311,7 @@ def estimate_calibration(envelope: Envelope) -> CalibrationEstimate:
     """
     speeds = sorted(set(envelope.speeds_mps))
     fastest = _fastest_true_airspeed_mps(envelope)
-    airspeeds = max(len(_speed_axis(envelope, fastest * (1.0 + side * TRUE_AIRSPEED_MARGIN))) for side in (-1, 1))
+    airspeeds = max(_speed_axis_length(envelope, fastest * (1.0 + side * TRUE_AIRSPEED_MARGIN)) for side in (-1, 1))
     altitudes = envelope.table_altitudes_m or table_altitudes_m(envelope.altitudes_m)
     return CalibrationEstimate(
         conditions=len(envelope.conditions),
@@ -335,7 +336,19 @@ def _speed_axis(envelope: Envelope, fastest_mps: float) -> tuple[float, ...]:
     """The table's airspeeds (m/s) if the fastest trim is at ``fastest_mps`` (none if that is not finite)."""
     if not math.isfinite(fastest_mps):
         return ()
-    return speed_axis(fastest_mps, envelope.table_speed_step_mps or default_speed_step_mps(fastest_mps))
+    return speed_axis(fastest_mps, _speed_step_mps(envelope, fastest_mps))
+
+
+def _speed_axis_length(envelope: Envelope, fastest_mps: float) -> int:
+    """How many airspeeds :func:`_speed_axis` gives, counted without building them (``--speed 1e12 kt``)."""
+    if not math.isfinite(fastest_mps):
+        return 0
+    return speed_axis_length(fastest_mps, _speed_step_mps(envelope, fastest_mps))
+
+
+def _speed_step_mps(envelope: Envelope, fastest_mps: float) -> float:
+    """The table's airspeed step (m/s): the envelope's own, else the default for a fastest trim at ``fastest_mps``."""
+    return envelope.table_speed_step_mps or default_speed_step_mps(fastest_mps)
 
 
 @dataclass(frozen=True)

@@ -108,8 +108,12 @@ def throttle_axis(step: float = THROTTLE_STEP) -> tuple[float, ...]:
 
 def speed_axis(fastest_mps: float, step_mps: float) -> tuple[float, ...]:
     """0, step, ... up to the first multiple of ``step_mps`` above ``fastest_mps``, and one step more (m/s)."""
-    count = math.floor(fastest_mps / step_mps) + 2
-    return tuple(i * step_mps for i in range(count))
+    return tuple(i * step_mps for i in range(speed_axis_length(fastest_mps, step_mps)))
+
+
+def speed_axis_length(fastest_mps: float, step_mps: float) -> int:
+    """How many airspeeds :func:`speed_axis` has, counted without building it (an estimate of a huge one)."""
+    return math.floor(fastest_mps / step_mps) + 2
 
 
 def monotone_envelope(sampled_n: np.ndarray) -> np.ndarray:
