@@ -40,6 +40,22 @@ def _quantity(text: str, kind: Kind, option: str, *, zero: bool = False) -> floa
     return value
 
 
+def _altitudes(texts: tuple[str, ...], option: str, *, zero: bool = False) -> tuple[float, ...]:
+    """Altitude options in m: each positive (or zero, where ``zero``) and up to the standard atmosphere's top.
+
+    Above it (86 km) no aircraft trims, and the table's default altitudes, one spacing above the highest,
+    would be infinite (``--altitude '1e308 m'`` was a traceback).
+    """
+    from flightsim_cli.core.atmosphere import TOP_GEOMETRIC_M  # here: --help imports no core module
+
+    values = _quantities(texts, "length", option, zero=zero)
+    for text, value in zip(texts, values, strict=True):
+        if value > TOP_GEOMETRIC_M:
+            top = f"{TOP_GEOMETRIC_M / 1000:g} km, the top of the standard atmosphere"
+            fail(f"{option}: must be at most {top}, got {text!r}")
+    return values
+
+
 MIN_TABLE_SPEED_STEP_KT = 1.0  # kt: a finer thrust table is thousands of trims for nothing (0.001 kt: hours)
 
 
@@ -98,9 +114,8 @@ class Options:
 def _reference(reference: Reference, options: Options) -> Reference:
     """The reference with the ``--reference-*`` options over it (a given speed is true unless said otherwise)."""
     if options.reference_altitude:
-        reference = replace(
-            reference, altitude_m=_quantity(options.reference_altitude, "length", "--reference-altitude")
-        )
+        (altitude,) = _altitudes((options.reference_altitude,), "--reference-altitude")
+        reference = replace(reference, altitude_m=altitude)
     if options.reference_weight:
         reference = replace(reference, weight_kg=_quantity(options.reference_weight, "mass", "--reference-weight"))
     if options.reference_speed:
@@ -129,7 +144,7 @@ def _envelope(aircraft: str, options: Options) -> Envelope:
     from flightsim_cli.validation.jsbsim_calibration import ENVELOPES, Envelope, Reference
 
     default = ENVELOPES.get(aircraft)
-    altitudes = _quantities(options.altitude, "length", "--altitude")
+    altitudes = _altitudes(options.altitude, "--altitude")
     weights = _quantities(options.weight, "mass", "--weight")
     speeds = _quantities(options.speed, "speed", "--speed")
     if default is None:
@@ -141,7 +156,7 @@ def _envelope(aircraft: str, options: Options) -> Envelope:
         )
     if speeds and len(set(speeds)) < 3:
         fail(f"--speed: a fit needs at least three speeds, got {_how_many(speeds, options.speed)}")
-    table_altitudes = _quantities(options.table_altitude, "length", "--table-altitude", zero=True)
+    table_altitudes = _altitudes(options.table_altitude, "--table-altitude", zero=True)
     if table_altitudes and len(set(table_altitudes)) < 2:
         fail("--table-altitude: the table needs at least two altitudes")
     step = _table_speed_step(options.table_speed_step)

@@ -426,6 +426,21 @@ def test_calibrate_stopped_after_its_trims_says_that_its_preset_was_not_written(
             "('80 kt', '80 kt' repeat an earlier one)\n",
         ),
         (("c172p", "--altitude", "-3 ft"), 2, "error: --altitude: must be positive, got '-3 ft'"),
+        (  # a traceback: the table's default altitudes reached one spacing above, an infinite one
+            ("c172p", "--altitude", "1e308 m"),
+            2,
+            "error: --altitude: must be at most 86 km, the top of the standard atmosphere, got '1e308 m'\n",
+        ),
+        (  # after the trims: "JSBSim's steady-state thrust is not finite at throttle 0, 0 KTAS, inf ft"
+            ("c172p", "--table-altitude", "0 ft", "--table-altitude", "1e308 m"),
+            2,
+            "error: --table-altitude: must be at most 86 km, the top of the standard atmosphere, got '1e308 m'\n",
+        ),
+        (
+            ("c172p", "--reference-altitude", "86.001 km"),
+            2,
+            "error: --reference-altitude: must be at most 86 km, the top of the standard atmosphere, got '86.001 km'\n",
+        ),
         (("c172p", "--set", "fcs/advance-cmd-norm"), 2, "error: --set: expected PROPERTY=VALUE with a number"),
         (("c172p", "--set", "fcs/no-such-thing=1"), 2, "JSBSim's c172p has no property 'fcs/no-such-thing'"),
         (("c172p", "--set", "a b=1"), 2, "JSBSim's c172p has no property 'a b'"),  # a traceback of JSBSim's
