@@ -545,6 +545,20 @@ def test_a_grid_within_the_steps_and_memory_is_estimated_less_grid_exclude(tmp_p
     )
 
 
+def test_an_excluded_duration_that_is_nearly_all_of_the_grids_cost_is_not_counted(tmp_path: Path) -> None:
+    # the grid was counted less grid_exclude only within 100 times each limit, by every combination: its 48
+    # points with the days-long duration, "the grid's 48 cases (every combination of its values)", though that
+    # duration is excluded; 20 cases of 60 s, three flights each at JSBSim's 1/120 s, are 432,000 steps
+    grid = f"{ALTITUDES}  duration: [60 s, 1e6 s]\n"
+    path = case_file(tmp_path, {ALTITUDES: grid, EXCLUDED: f"{EXCLUDED}  - {{duration: 1e6 s}}\n"})
+    result = invoke("validate", path, "--max-memory", "100GB", "--max-steps", "431999")
+    assert result.exit_code == 2, describe(result)
+    assert message_line(result.stderr, path, "17: grid") == (
+        f"{path}:17: grid: the grid's 20 cases would fly 432,000 steps (JSBSim's and our models' flights, at "
+        "0.008333 s), more than the limit 431,999 (--max-steps)"
+    )
+
+
 def test_the_limits_options_are_shown_with_their_defaults() -> None:
     for command, options in (
         ("run", ("--max-steps", "--max-memory", "--max-commands")),

@@ -40,6 +40,7 @@ from flightsim_cli.core.conversions import DEG_TO_RAD, FT_TO_M
 from flightsim_cli.file_names import folder_ending, name_problem, same_file, same_file_key, shown_name
 from flightsim_cli.limits import (
     DEFAULT_LIMITS,
+    MAX_CASES,
     Limits,
     ValidationEstimate,
     as_given,
@@ -112,6 +113,8 @@ TOLERANCE_KEYS = ("absolute", "relative")
 
 MAX_ALTITUDE_M = 100_000.0 * FT_TO_M  # above any aircraft JSBSim ships that these cases can trim
 GRID_ENUMERATION = 100  # a grid costing at most this many times each limit is counted less grid_exclude
+GRID_ALWAYS_COUNTED = GRID_ENUMERATION * MAX_CASES  # a grid of at most this many points, within --max-cases, is
+#   counted less grid_exclude whatever its cost (well under a second): one excluded value may be nearly all of it
 MIN_WINDOW_S = 1.0  # s: a slope or a circle needs some samples
 MAX_LATITUDE_DEG = 89.0  # deg: the local east-north frame degenerates at the poles
 MAX_LONGITUDE_DEG = 360.0  # deg: east of Greenwich, 0 to 360 or -180 to 180; beyond is no place JSBSim flies
@@ -358,15 +361,15 @@ def _grid_points(
 
     The cases' count, and then their steps and memory (each flown by ``flights`` flights), are estimated from
     the grid's sizes and durations before any case is built, whatever the limits: a grid past one is refused.
-    The points are enumerated, to count them less ``grid_exclude``, only when every combination of the grid's
-    values costs at most :data:`GRID_ENUMERATION` times each limit; past that, by every combination. A file
+    The points are enumerated, to count them less ``grid_exclude``, only where :func:`_enumerable`; past that,
+    by every combination. A file
     without a grid is its one case, refused at ``duration`` and still read (its other problems reported too).
     """
     combinations = math.prod(len(values) for _, values in grid)
     estimate = _grid_estimate(root, grid, None, flights)
     points: list[tuple[GridValue, ...]] | None = None
     detail = " (every combination of its values)"
-    if excluded and _enumerable(estimate, limits):
+    if excluded and _enumerable(combinations, estimate, limits):
         product = itertools.product(*[values for _, values in grid])
         points = [point for point in product if not _matches_any(grid, point, excluded)]
         estimate = _grid_estimate(root, grid, points, flights)
@@ -387,14 +390,17 @@ def _grid_points(
     return points if points is not None else list(itertools.product(*[values for _, values in grid]))
 
 
-def _enumerable(estimate: ValidationEstimate, limits: Limits) -> bool:
-    """Whether the grid of ``estimate`` (every combination) is within :data:`GRID_ENUMERATION` times each limit.
+def _enumerable(combinations: int, estimate: ValidationEstimate, limits: Limits) -> bool:
+    """Whether the grid of ``combinations`` points, ``estimate`` of every one, is counted less ``grid_exclude``.
 
-    Only then may ``grid_exclude`` bring it within the limits, and its points are counted one by one.
+    Within :data:`GRID_ENUMERATION` times ``--max-cases``: at most :data:`GRID_ALWAYS_COUNTED` points always (a
+    cheap count, and an excluded ``duration`` of days may be nearly all of the grid's cost); a larger grid (one
+    ``--max-cases`` lets through) only where it is within that many times the steps and memory limits too.
     """
-    return (
-        estimate.cases <= GRID_ENUMERATION * limits.max_cases
-        and estimate.steps <= GRID_ENUMERATION * limits.max_steps
+    if combinations > GRID_ENUMERATION * limits.max_cases:
+        return False
+    return combinations <= GRID_ALWAYS_COUNTED or (
+        estimate.steps <= GRID_ENUMERATION * limits.max_steps
         and estimate.memory_bytes <= GRID_ENUMERATION * limits.max_memory_bytes
     )
 
