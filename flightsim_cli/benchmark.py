@@ -513,26 +513,34 @@ def in_turn_timers(folder: Path) -> dict[str, Callable[[], tuple[int, float]]]:
     without vector instructions. Each returns (aircraft-steps, CPU s); they take turns with JSBSim as the
     models do.
     """
-    import numpy as np  # noqa: PLC0415
-
     from flightsim_cli.benchmark_loops import steps_alone, steps_in_turn  # noqa: PLC0415
     from flightsim_cli.core.jit import compiled  # noqa: PLC0415
-    from flightsim_cli.core.simulation import initial_state_vector  # noqa: PLC0415
     from flightsim_cli.scenario import load_scenario  # noqa: PLC0415
 
     timers = {}
     for model in SOURCES:
-        scenario = load_scenario(flight_scenario(folder, model, SHORT_S, 0.1 / SHORT_S))
-        dynamics = scenario.model().prepare(scenario.initial.heading_rad)
-        inputs = scenario.inputs()
-        pitch = float(inputs.pitch_rad(0.0))
-        u = (0.0, float(inputs.thrust_n(0.0)), math.sin(pitch), math.cos(pitch), 0.0, 1.0)
-        start = np.array(initial_state_vector(scenario.initial), dtype=float)
+        flight, start = held_flight(load_scenario(flight_scenario(folder, model, SHORT_S, 0.1 / SHORT_S)))
         for name, loop, flights in (("alone", steps_alone, 1), ("in turn", steps_in_turn, IN_TURN)):
-            timers[f"{model} {name}"] = _in_turn_timer(
-                compiled(loop), (dynamics.constants, dynamics.gusts, u), start, flights
-            )
+            timers[f"{model} {name}"] = _in_turn_timer(compiled(loop), flight, start, flights)
     return timers
+
+
+def held_flight(scenario: Any) -> tuple[tuple[Any, ...], Any]:
+    """The stepping loops' flight of ``scenario`` (no script): (its constants, gusts and held inputs), its start.
+
+    The inputs are the trim's at t = 0, as stage inputs (:mod:`flightsim_cli.core.dynamics`); the start is the
+    state vector (m, m/s) as an array.
+    """
+    import numpy as np  # noqa: PLC0415
+
+    from flightsim_cli.core.simulation import initial_state_vector  # noqa: PLC0415
+
+    dynamics = scenario.model().prepare(scenario.initial.heading_rad)
+    inputs = scenario.inputs()
+    pitch = float(inputs.pitch_rad(0.0))
+    u = (0.0, float(inputs.thrust_n(0.0)), math.sin(pitch), math.cos(pitch), 0.0, 1.0)
+    start = np.array(initial_state_vector(scenario.initial), dtype=float)
+    return (dynamics.constants, dynamics.gusts, u), start
 
 
 def _in_turn_timer(

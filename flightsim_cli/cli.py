@@ -480,14 +480,14 @@ def _stop_line(outcome: RunOutcome) -> str:
 
 @main.command()
 @click.argument("scenarios", nargs=-1, required=True, type=InputFile)
-@model_option("Check every scenario as run would fly it")
+@model_option("Load every scenario, as run --model does (no JSBSim started),")
 @limit_options(*RUN_LIMITS)
 def check(scenarios: tuple[Path, ...], model: str | None, limits: Limits) -> None:
     """Validate SCENARIOS without running them (exit 0 if all are valid, 2 otherwise).
 
     Nothing is simulated (a trim asked for is computed: a trim that does not exist is bad input). Each run is
-    estimated as `flightsim run` estimates it, and refused past the same limits; with --model, as `flightsim
-    run --model` would fly it.
+    estimated as `flightsim run` estimates it, and refused past the same limits; with --model, loaded for that
+    model as `flightsim run --model` loads it (JSBSim's own trim is found only when it flies).
     """
     for scenario in load_all(scenarios, limits, model=model):
         estimate = scenario.estimate()

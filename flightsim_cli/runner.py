@@ -9,6 +9,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
+from flightsim_cli import interruption
 from flightsim_cli.atomic_files import outputs_in_turn, remove_outdated, remove_stale_temporaries
 from flightsim_cli.core.channels import InputChannels
 from flightsim_cli.core.controls import (
@@ -70,7 +71,8 @@ def run_events(scenario: Scenario, result: SimulationResult, warnings: tuple[Eve
         speed = float(result.trajectory["speed_mps"][-1])
         events.append(Event(end_s, "ground_contact", f"ground contact at t = {end_s:.3f} s, speed {speed:.2f} m/s"))
     elif result.termination == "interrupted":
-        events.append(Event(end_s, "interrupted", f"run interrupted at t = {end_s:.3f} s: partial result"))
+        said = interruption.stopped()  # interrupted (Ctrl-C), terminated (SIGTERM), ...
+        events.append(Event(end_s, "interrupted", f"run {said} at t = {end_s:.3f} s: partial result"))
     else:
         events.append(Event(end_s, "end", f"end of the run at t = {end_s:.3f} s"))
     return tuple(events)

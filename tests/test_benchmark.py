@@ -44,22 +44,17 @@ def test_the_stepping_loops_fly_the_simulations_steps(tmp_path: Path) -> None:
     """
     import numpy as np
 
-    from flightsim_cli.benchmark import IN_TURN, in_turn_timers
+    from flightsim_cli.benchmark import IN_TURN, held_flight, in_turn_timers
     from flightsim_cli.benchmark_loops import steps_alone, steps_in_turn
     from flightsim_cli.core.jit import compiled
-    from flightsim_cli.core.simulation import initial_state_vector
     from flightsim_cli.runner import simulate_scenario
     from flightsim_cli.scenario import load_scenario
 
     scenario = load_scenario(flight_scenario(tmp_path, "point-mass", 1.0, 1.0))
-    dynamics = scenario.model().prepare(scenario.initial.heading_rad)
-    inputs = scenario.inputs()
-    pitch = float(inputs.pitch_rad(0.0))
-    u = (0.0, float(inputs.thrust_n(0.0)), np.sin(pitch), np.cos(pitch), 0.0, 1.0)
-    start = np.array(initial_state_vector(scenario.initial), dtype=float)
+    flight, start = held_flight(scenario)
     alone, in_turn = np.tile(start, (IN_TURN, 1)), np.tile(start, (IN_TURN, 1))
-    compiled(steps_alone)(dynamics.constants, dynamics.gusts, u, scenario.dt_s, 100, alone)
-    compiled(steps_in_turn)(dynamics.constants, dynamics.gusts, u, scenario.dt_s, 100, in_turn)
+    compiled(steps_alone)(*flight, scenario.dt_s, 100, alone)
+    compiled(steps_in_turn)(*flight, scenario.dt_s, 100, in_turn)
     flown = simulate_scenario(scenario).trajectory
     final = [flown[name][-1] for name in ("east_m", "north_m", "altitude_m")]
     final += [flown[name][-1] for name in ("velocity_east_mps", "velocity_north_mps", "velocity_up_mps")]

@@ -12,6 +12,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import re
 import shlex
@@ -582,3 +583,20 @@ def test_a_huge_speed_is_refused_from_the_count_of_its_table_airspeeds(
         "100,000 that flightsim reads from a file: give fewer --table-altitude, or a larger --table-speed-step",
     ]
     assert not out.exists()
+
+
+def test_the_header_command_of_a_default_envelope_keeps_another_name_and_every_digit_of_a_setting() -> None:
+    """``calibrate c172p --name Foo`` was recorded as ``flightsim calibrate c172p`` (no name), and a ``--set``
+    value in six digits (0.1234567 as 0.123457): neither command gave its preset back."""
+    from flightsim_cli.validation.calibration_report import command_line
+    from flightsim_cli.validation.jsbsim_calibration import ENVELOPES
+
+    default = ENVELOPES["c172p"]
+    assert command_line("c172p", default, "Cessna 172P") == "flightsim calibrate c172p"
+    assert command_line("c172p", default, "Foo") == "flightsim calibrate c172p --name Foo"
+    settings = dataclasses.replace(default, settings={"fcs/mixture-cmd-norm": 0.1234567, "a/b": 0.0})
+    words = shlex.split(command_line("c172p", settings, "Foo"))
+    assert [words[i + 1] for i, word in enumerate(words) if word == "--set"] == [
+        "fcs/mixture-cmd-norm=0.1234567",
+        "a/b=0",
+    ]

@@ -382,3 +382,20 @@ def test_a_flight_starting_above_normal_gravitys_top_is_refused(
     assert result.exit_code == 2, describe(result)
     top = "the top of WGS 84 normal gravity's series (100 km MSL)"
     assert result.stderr.strip() == f"{path}:{line}: {field}: is above {top}: {shown}"
+
+
+def test_holds_that_read_the_standard_air_data_end_a_constant_air_flight_at_its_top() -> None:
+    """validate's paper models fly a constant density under holds of a calibrated airspeed, which read the
+    standard atmosphere: a flight that diverged climbing out of it named no edge."""
+    from flightsim_cli.core.atmosphere import ConstantAtmosphere
+    from flightsim_cli.core.simulation import edge_note
+
+    air = air_constants(World(atmosphere=ConstantAtmosphere(1.0)))
+    start = (0.0, 0.0, 85_999.0, 0.0, 40.0, 30.0)  # 1 m below the top; the step's reach 2 dt |v| + 1 m = 2 m
+    assert edge_note(air, start, 0.01) == ""
+    note = edge_note(air, start, 0.01, standard_air_data=True)
+    assert note == (
+        "the step began at 85999 m above mean sea level, 1 m from the top of the standard atmosphere, whose air "
+        "data the holds read (86 km MSL), beyond which it is not defined"
+    )
+    assert edge_note(air, (0.0, 0.0, 85_997.5, 0.0, 40.0, 30.0), 0.01, standard_air_data=True) == ""  # 2.5 m

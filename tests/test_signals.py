@@ -111,6 +111,7 @@ def test_sigterm_or_a_hang_up_stops_a_run_with_its_partial_log(
     assert (out / "minimal.mcap").read_bytes() == good
     partial = read_log(out / "minimal.partial.mcap")
     assert partial.events[-1].kind == "interrupted"
+    assert partial.events[-1].text.startswith(f"run {said} at t = ")  # the log's event names the signal too
     assert 0.0 < partial.trajectory.time_s[-1] < 900000.0
     assert sorted(p.name for p in out.iterdir()) == ["minimal.mcap", "minimal.partial.mcap", "minimal.png"]
     assert temporaries(tmp_path) == []

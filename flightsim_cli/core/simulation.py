@@ -342,7 +342,8 @@ def _integrate(
         for first, last in _chunks(n_steps, report_every):
             status = flight.fly(first, last)
             if status == DIVERGED:
-                cause = edge_note(flight.dynamics.constants.air, tuple(record.diverged_from.tolist()), span[1])
+                start = tuple(record.diverged_from.tolist())
+                cause = edge_note(flight.dynamics.constants.air, start, span[1], flight.control[0].standard_air_data)
                 raise diverged(float(record.status[TIME]), tuple(record.state.tolist()), cause)
             if status == GROUND_CONTACT:
                 termination = "ground_contact"
@@ -361,16 +362,17 @@ def diverged(time_s: float, state: tuple[float, ...], cause: str = "") -> Simula
     return SimulationDivergedError(time_s, bad, cause)
 
 
-def edge_note(air: AirConstants, start: State, dt_s: float) -> str:
+def edge_note(air: AirConstants, start: State, dt_s: float, standard_air_data: bool = False) -> str:
     """Where the diverging step from ``start`` began, if a model's top or bottom altitude was within its reach.
 
     The step's stages reach at most about dt |v| from the start (m, m/s); twice that, and a metre, is taken
     as its reach. Above the standard atmosphere's top, or normal gravity's, the equations give NaN
-    (:func:`~flightsim_cli.core.vehicle.defined_altitudes`). "" where no such edge was in reach.
+    (:func:`~flightsim_cli.core.vehicle.defined_altitudes`; ``standard_air_data``: holds read the standard
+    atmosphere). "" where no such edge was in reach.
     """
     altitude_msl_m = air.ground_altitude_m + start[2]
     reach_m = 2.0 * dt_s * math.sqrt(start[3] ** 2 + start[4] ** 2 + start[5] ** 2) + 1.0
-    for name, bottom_m, top_m in defined_altitudes(air):
+    for name, bottom_m, top_m in defined_altitudes(air, standard_air_data):
         for edge, edge_m, distance_m in (
             ("top", top_m, top_m - altitude_msl_m),
             ("bottom", bottom_m, altitude_msl_m - bottom_m),

@@ -208,15 +208,20 @@ def air_constants(world: World) -> AirConstants:
     return AirConstants(air[0], air[1], float(world.ground_altitude_m), *g, air[2])
 
 
-def defined_altitudes(air: AirConstants) -> list[tuple[str, float, float]]:
+def defined_altitudes(air: AirConstants, standard_air_data: bool = False) -> list[tuple[str, float, float]]:
     """The world's models that end at an altitude: each one's name and its lowest and highest altitude (m MSL).
 
     The standard atmosphere is defined from -5 km to 86 km, WGS 84 normal gravity's series up to 100 km
-    (:data:`~flightsim_cli.core.gravity.NORMAL_GRAVITY_TOP_M`); beyond them the equations give NaN.
+    (:data:`~flightsim_cli.core.gravity.NORMAL_GRAVITY_TOP_M`); beyond them the equations give NaN. With
+    ``standard_air_data`` (holds of a calibrated airspeed or a Mach number, which read the standard atmosphere
+    whatever the world's) the standard atmosphere ends the flight in a constant one too.
     """
     ranges = []
     if air.atmosphere == ATMOSPHERE_ISA:
         ranges.append(("the standard atmosphere", BOTTOM_GEOMETRIC_M, TOP_GEOMETRIC_M))
+    elif standard_air_data:
+        name = "the standard atmosphere, whose air data the holds read"
+        ranges.append((name, BOTTOM_GEOMETRIC_M, TOP_GEOMETRIC_M))
     if air.gravity == GRAVITY_NORMAL:
         ranges.append(("WGS 84 normal gravity's series", -math.inf, NORMAL_GRAVITY_TOP_M))
     return ranges

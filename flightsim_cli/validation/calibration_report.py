@@ -27,6 +27,7 @@ from flightsim_cli.validation.envelope import (
 )
 from flightsim_cli.validation.jsbsim_calibration import (
     ENVELOPES,
+    PRESET_NAMES,
     AircraftCalibration,
     Envelope,
     describe_condition,
@@ -54,6 +55,12 @@ def _sweep_speeds(envelope: Envelope) -> str:
     return f"{_list(_kt(v) for v in speeds)} KCAS"
 
 
+def _number(value: float) -> str:
+    """``value`` in six digits where they read back as the same float, else with every digit (``0.1234567``)."""
+    short = f"{value:g}"
+    return short if float(short) == value else repr(value)
+
+
 def _exact(value: float, kind: Kind, factor: float, unit: str, si_unit: str) -> str:
     """``value`` (SI) as text that reads back as the same float.
 
@@ -73,8 +80,8 @@ def command_line(aircraft: str, envelope: Envelope, name: str, grid: ThrustGrid 
     name alone: a test keeps the c172p's preset what ``flightsim calibrate c172p`` computes).
     """
     words = ["flightsim", "calibrate", aircraft]
-    if envelope == ENVELOPES.get(aircraft):
-        return shlex.join(words)
+    if envelope == ENVELOPES.get(aircraft):  # its default name is not written (c172p: Cessna 172P), another is
+        return shlex.join(words + ([] if name == PRESET_NAMES.get(aircraft) else ["--name", name]))
     ref = envelope.reference
     words += [w for h in envelope.altitudes_m for w in ("--altitude", f"{h / FT_TO_M:g} ft")]
     words += [w for m in envelope.weights_kg for w in ("--weight", f"{m / LB_TO_KG:g} lb")]
@@ -83,7 +90,7 @@ def command_line(aircraft: str, envelope: Envelope, name: str, grid: ThrustGrid 
     words += ["--reference-altitude", f"{ref.altitude_m / FT_TO_M:g} ft"]
     words += ["--reference-weight", f"{ref.weight_kg / LB_TO_KG:g} lb"]
     words += ["--reference-speed", f"{_kt(ref.airspeed_mps)} kt", "--reference-airspeed", ref.airspeed_kind]
-    words += [w for key, value in envelope.settings.items() for w in ("--set", f"{key}={value:g}")]
+    words += [w for key, value in envelope.settings.items() for w in ("--set", f"{key}={_number(value)}")]
     altitudes = envelope.table_altitudes_m or (grid.altitude_m if grid is not None else ())
     words += [w for h in altitudes for w in ("--table-altitude", _exact(h, "length", FT_TO_M, "ft", "m"))]
     step = envelope.table_speed_step_mps or (grid.airspeed_mps[1] if grid is not None else None)
