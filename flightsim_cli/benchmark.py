@@ -878,7 +878,7 @@ def machine() -> list[tuple[str, str]]:
     """What the numbers were measured on, and when."""
     usable = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
     return [
-        ("date", datetime.datetime.now(datetime.timezone.utc).date().isoformat()),
+        ("date", datetime.datetime.now(datetime.UTC).date().isoformat()),
         ("commit", commit()),
         ("cpu", f"{cpu_name()}, {os.cpu_count()} logical CPUs ({usable} usable)"),
         ("system", platform.platform()),

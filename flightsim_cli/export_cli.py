@@ -14,7 +14,7 @@ whether the export was already in place (:func:`interrupted_export`), exit 130 (
 from __future__ import annotations
 
 import re
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
@@ -60,9 +60,9 @@ class UtcTime(click.ParamType):
             moment = datetime.fromisoformat(text[:-1] + "+00:00" if text[-1:] in ("Z", "z") else text)
         except ValueError:
             self.fail(f"{value!r} is not an ISO 8601 time (e.g. 2024-06-01T12:00:00Z)", param, ctx)
-        moment = moment if moment.tzinfo is not None else moment.replace(tzinfo=timezone.utc)
+        moment = moment if moment.tzinfo is not None else moment.replace(tzinfo=UTC)
         try:
-            moment.astimezone(timezone.utc)
+            moment.astimezone(UTC)
         except OverflowError:  # 0001-01-01T00:00+14:00 is before year 1 in UTC
             self.fail(f"{value!r} is outside the years 1 to 9999 in UTC", param, ctx)
         return moment

@@ -45,7 +45,7 @@ import heapq
 import xml.etree.ElementTree as ET
 from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass
-from datetime import datetime, timedelta, timezone
+from datetime import UTC, datetime, timedelta
 from pathlib import Path
 from typing import IO
 
@@ -228,7 +228,7 @@ def utc_text(start: datetime, offset_ns: int) -> str:
 
     Raises ``OverflowError`` past the year 9999.
     """
-    utc = start.astimezone(timezone.utc).replace(tzinfo=None)
+    utc = start.astimezone(UTC).replace(tzinfo=None)
     seconds, nanoseconds = divmod(offset_ns + utc.microsecond * 1000, NS_PER_S)
     moment = utc.replace(microsecond=0) + timedelta(seconds=seconds)
     fraction = f"{nanoseconds:09d}".rstrip("0")

@@ -19,7 +19,7 @@ import sys
 import xml.etree.ElementTree as ET
 from collections.abc import Iterator
 from dataclasses import dataclass, field
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
@@ -101,7 +101,7 @@ def utc_ns(text: str) -> int:
     """ns since the Unix epoch of an ISO 8601 UTC time ``YYYY-MM-DDThh:mm:ss[.fraction]Z``."""
     assert text.endswith("Z"), text
     whole, _, fraction = text[:-1].partition(".")
-    seconds = datetime.fromisoformat(whole).replace(tzinfo=timezone.utc).timestamp()
+    seconds = datetime.fromisoformat(whole).replace(tzinfo=UTC).timestamp()
     return int(seconds) * NS_PER_S + int(fraction.ljust(9, "0") or 0)
 
 

@@ -7,7 +7,7 @@ so a circle hidden behind a lazy import is found as well.
 from __future__ import annotations
 
 import ast
-import re
+import tomllib
 from pathlib import Path
 
 import setuptools
@@ -60,10 +60,9 @@ def test_the_graph_reader_sees_a_lazy_import(tmp_path: Path) -> None:
 
 
 def test_only_flightsim_cli_is_installed_no_top_level_validation_package() -> None:
-    # The include list of [tool.setuptools.packages.find], read as text (tomllib is Python 3.11+).
-    text = (REPO / "pyproject.toml").read_text(encoding="utf-8")
-    found = re.search(r"^\[tool\.setuptools\.packages\.find\]\s*\ninclude = (\[.*\])$", text, re.MULTILINE)
-    assert found is not None, "pyproject.toml names the packages to install in [tool.setuptools.packages.find]"
-    packages = setuptools.find_packages(where=str(REPO), include=ast.literal_eval(found[1]))
+    # The include list of [tool.setuptools.packages.find]
+    project = tomllib.loads((REPO / "pyproject.toml").read_text(encoding="utf-8"))
+    include = project["tool"]["setuptools"]["packages"]["find"]["include"]
+    packages = setuptools.find_packages(where=str(REPO), include=include)
     assert PACKAGE in packages
     assert all(name == "flightsim_cli" or name.startswith("flightsim_cli.") for name in packages), packages
