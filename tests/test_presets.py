@@ -12,7 +12,6 @@ preset cannot leave them off trim unnoticed.
 
 from __future__ import annotations
 
-import itertools
 import math
 import shlex
 from pathlib import Path
@@ -27,6 +26,7 @@ from flightsim_cli.validation.calibration_report import preset_yaml
 from flightsim_cli.validation.jsbsim_calibration import AircraftCalibration
 from flightsim_cli.yaml_source import InputFileError
 from tests.conftest import SCENARIOS, describe, invoke
+from tests.test_envelope_calibration import header_command
 
 PRESETS = sorted(p.stem for p in (SCENARIOS / "aircraft").glob("*.yaml"))
 
@@ -200,15 +200,20 @@ def test_an_aircraft_read_in_a_document_with_another_problem_is_not_kept(
 
 @pytest.mark.parametrize("preset", ["J3Cub", "A4", "T37", "t6texan2"])  # the quickest to calibrate
 def test_a_shipped_preset_is_what_its_header_command_calibrates(preset: str, tmp_path: Path) -> None:
-    """The header's command gives back the preset byte for byte (it omitted the thrust table's altitudes, and
-    the default altitudes had changed since: ten of the twelve presets got other tables)."""
+    """The header's command gives back the preset and itself (it omitted the thrust table's altitudes, and the
+    default altitudes had changed since: ten of the twelve presets got other tables).
+
+    Its values as the c172p's test compares them (:func:`same`): the fits' sums round differently in the last
+    bit on another Python (3.12's ``sum`` of floats is compensated), so the bytes are the same only on 3.11.
+    """
     committed = (SCENARIOS / "aircraft" / f"{preset}.yaml").read_text(encoding="utf-8")
-    comments = itertools.takewhile(lambda line: line.startswith("#"), committed.splitlines())
-    header = " ".join(line[1:].strip() for line in comments)
-    command = shlex.split(header.split("calibrated by `", 1)[1].split("`", 1)[0])
+    command = shlex.split(header_command(committed))
     assert command[:2] == ["flightsim", "calibrate"]
     assert "--table-altitude" in command
     assert "--table-speed-step" in command
     result = invoke(*command[1:], "-o", tmp_path / "again.yaml")
     assert result.exit_code == 0, describe(result)
-    assert (tmp_path / "again.yaml").read_text(encoding="utf-8") == committed
+    again = (tmp_path / "again.yaml").read_text(encoding="utf-8")
+    assert shlex.split(header_command(again)) == command
+    same(yaml.safe_load(committed), yaml.safe_load(again))
+    assert again.count("\n") == committed.count("\n")
