@@ -182,8 +182,9 @@ def dask_client(jobs: int, scheduler: str | None) -> Iterator[Any]:
     import dask  # noqa: PLC0415 - Dask only for a sweep that asks for it
     from distributed import Client, LocalCluster  # noqa: PLC0415
 
-    for name in ["distributed", *(n for n in logging.root.manager.loggerDict if n.startswith("distributed."))]:
-        logging.getLogger(name).setLevel(logging.CRITICAL + 1)  # some have a level of their own (the client's)
+    distributed_loggers = [n for n in logging.root.manager.loggerDict if n.startswith("distributed.")]
+    for name in ["distributed", *distributed_loggers, CALLBACK_LOGGER]:  # some have a level of their own
+        logging.getLogger(name).setLevel(logging.CRITICAL + 1)
     if scheduler is not None:
         with _scheduler_client(scheduler, Client) as client:
             yield client
@@ -207,6 +208,10 @@ LOCAL_CLUSTER_OPTIONS: dict[str, Any] = {
     "scheduler_kwargs": {"dashboard_address": ":0"},
 }
 DASK_LOGGERS = ("distributed", "tornado", "asyncio")  # what Dask and its event loop log through
+# Silenced from the start, with Dask's own: where the event loop logs an exception of a callback. A Ctrl-C while
+# the client waits in Dask's sync() ran its cancel callback before the future it cancels was set (distributed
+# 2026.11.0: NameError, free variable 'future'), a traceback on the terminal before the sweep's one line.
+CALLBACK_LOGGER = "tornado.application"
 
 
 @contextmanager

@@ -1408,7 +1408,7 @@ def test_a_local_cluster_of_more_workers_than_the_machine_allows_is_refused_befo
 @pytest.fixture
 def dask_logger_levels() -> Iterator[None]:
     """Dask's loggers' levels as they were after the test."""
-    levels = {name: logging.getLogger(name).level for name in sweep_run.DASK_LOGGERS}
+    levels = {name: logging.getLogger(name).level for name in (*sweep_run.DASK_LOGGERS, sweep_run.CALLBACK_LOGGER)}
     yield
     for name, level in levels.items():
         logging.getLogger(name).setLevel(level)
@@ -1425,6 +1425,18 @@ def test_dasks_loggers_are_silenced_once_a_sweep_on_it_is_stopped() -> None:
         raise KeyboardInterrupt
     for name in sweep_run.DASK_LOGGERS:
         assert not logging.getLogger(name).isEnabledFor(logging.CRITICAL)
+
+
+@pytest.mark.usefixtures("dask_logger_levels")
+def test_the_event_loops_callback_errors_are_silenced_before_the_cluster_starts() -> None:
+    """A Ctrl-C while the client waited in Dask's sync() made tornado log Dask's own NameError, a traceback
+    before the sweep's one line (a race: CI's run of the Ctrl-C test once found it). Silenced from the start."""
+    callbacks = logging.getLogger(sweep_run.CALLBACK_LOGGER)
+    callbacks.setLevel(logging.NOTSET)
+    assert callbacks.isEnabledFor(logging.ERROR)
+    with pytest.raises(SystemExit), sweep_run.dask_client(2, "tcp://127.0.0.1:1"):  # refused: exit 2
+        pass
+    assert not callbacks.isEnabledFor(logging.CRITICAL)
 
 
 @pytest.mark.parametrize(

@@ -171,7 +171,7 @@ class NormalGravity:
         return self._coefficients
 
 
-NORMAL_GRAVITY_TOP_M = 100_000.0  # m above mean sea level: where normal gravity's series (eq. 4-3) stops here
+NORMAL_GRAVITY_TOP_M = 100_000.0  # m above mean sea level: the highest altitude flightsim uses the series (4-3) at
 
 
 @kernel

@@ -234,9 +234,9 @@ class _Record:
     counts them); ``status`` the steps done, the samples logged, the simulated time (s) of ``state``, the loop's
     status (:data:`RUNNING`, ...), at a ground contact the fraction of the last step, and the rates logged.
     ``controls`` is the controller's state (:data:`flightsim_cli.core.holds.STATE_SIZE`), the inputs with it;
-    ``climb`` the largest and the smallest climb rate (m/s) of the samples logged; ``diverged_from``, at a divergence,
-    the state the diverging step began from. Without ``keep_log`` the log
-    holds the start only (one column): the loop counts the samples and keeps ``climb`` but writes no column.
+    ``climb`` the largest and the smallest climb rate (m/s) of the samples logged; ``diverged_from``, at a
+    divergence, the state the diverging step began from. Without ``keep_log`` the log holds the start only (one
+    column): the loop counts the samples and keeps ``climb`` but writes no column.
     All are updated in place, so a signal that stops the loop between two chunks finds them consistent.
     """
 
