@@ -1432,11 +1432,10 @@ def test_the_event_loops_callback_errors_are_silenced_before_the_cluster_starts(
     """A Ctrl-C while the client waited in Dask's sync() made tornado log Dask's own NameError, a traceback
     before the sweep's one line (a race: CI's run of the Ctrl-C test once found it). Silenced from the start."""
     callbacks = logging.getLogger(sweep_run.CALLBACK_LOGGER)
-    callbacks.setLevel(logging.NOTSET)
-    assert callbacks.isEnabledFor(logging.ERROR)
+    callbacks.setLevel(logging.NOTSET)  # its own level (a parent's may be silenced by an earlier test's stop)
     with pytest.raises(SystemExit), sweep_run.dask_client(2, "tcp://127.0.0.1:1"):  # refused: exit 2
         pass
-    assert not callbacks.isEnabledFor(logging.CRITICAL)
+    assert callbacks.level > logging.CRITICAL
 
 
 @pytest.mark.parametrize(
