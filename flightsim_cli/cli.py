@@ -100,10 +100,9 @@ def check_logs_fit(
     samples from its size at the best compression (:data:`~flightsim_cli.limits.READ_FILE_SAMPLE_BYTES`); a
     path that cannot be read is left for the reader to report.
     """
-    from flightsim_cli.mcap_log import decompressed_bytes, logged_event_count, logged_sample_count  # only for logs
+    from flightsim_cli.mcap_log import decompressed_bytes, logged_counts  # mcap is only needed for logs
 
-    def samples(path: Path) -> float:
-        count = logged_sample_count(path)
+    def samples(path: Path, count: int | None) -> float:
         if count is not None:
             return count
         try:
@@ -111,8 +110,9 @@ def check_logs_fit(
         except OSError:
             return 0.0
 
-    counts = [*(samples(path) for path in paths), *also_samples]
-    events = [float(logged_event_count(path)) for path in paths]  # not of also_samples: a few, one a command
+    logged = [logged_counts(path) for path in paths]
+    counts = [*(samples(path, n) for path, (n, _) in zip(paths, logged, strict=True)), *also_samples]
+    events = [float(e) for _, e in logged]  # not of also_samples: a few, one a command
     message = read_message(counts, limits, events, figure=figure, extra_bytes=extra_bytes)
     if message is not None:
         fail(f"{', '.join(str(path) for path in paths)}: {message}")

@@ -878,41 +878,32 @@ def _events(path: Path, messages: list[tuple[int, bytes]]) -> tuple[Event, ...]:
     return tuple(events)
 
 
-def logged_sample_count(path: Path) -> int | None:
-    """How many samples (``/aircraft/state`` messages) the log at ``path`` holds, by its summary's statistics.
+def logged_counts(path: Path) -> tuple[int | None, int]:
+    """How many samples (``/aircraft/state`` messages) and events (``/events``) the log at ``path`` holds.
 
-    Only the footer and the summary are read, not the log (a size estimate before reading it: see
-    :mod:`flightsim_cli.limits`). None when the file cannot be opened or read so, or keeps no statistics, and
-    for anything but a regular file (opening a FIFO would wait for a writer; its reader says what is wrong).
+    By its summary's statistics, read once: only the footer and the summary, not the log (a size estimate
+    before reading it: see :mod:`flightsim_cli.limits`). The samples are None, and the events 0, when the file
+    cannot be opened or read so, or keeps no statistics, and for anything but a regular file (opening a FIFO
+    would wait for a writer; its reader says what is wrong): such a log is sized by its file instead.
     """
-    return _logged_message_count(path, STATE_TOPIC)
-
-
-def logged_event_count(path: Path) -> int:
-    """How many events (``/events`` messages) the log at ``path`` holds, by its summary's statistics.
-
-    Read as :func:`logged_sample_count` reads the samples; 0 where the statistics do not tell (a log without
-    them is sized by its file instead, :data:`~flightsim_cli.limits.READ_FILE_SAMPLE_BYTES`).
-    """
-    return _logged_message_count(path, EVENTS_TOPIC) or 0
-
-
-def _logged_message_count(path: Path, topic: str) -> int | None:
-    """How many messages on ``topic`` the log at ``path`` holds, by its summary's statistics (None: unknown)."""
     if not Path(path).is_file():
-        return None
+        return None, 0
     from mcap.reader import SeekingReader  # noqa: PLC0415 - as _read_indexed's
 
     try:
         with Path(path).open("rb") as stream:
             summary = SeekingReader(stream, validate_crcs=False).get_summary()
     except (OSError, *_MCAP_FAILURES):
-        return None
+        return None, 0
     if summary is None or summary.statistics is None:
-        return None
-    ids = [channel.id for channel in summary.channels.values() if channel.topic == topic]
+        return None, 0
     counts = summary.statistics.channel_message_counts
-    return sum(counts.get(channel_id, 0) for channel_id in ids) if ids else None
+
+    def count(topic: str) -> int | None:
+        ids = [channel.id for channel in summary.channels.values() if channel.topic == topic]
+        return sum(counts.get(channel_id, 0) for channel_id in ids) if ids else None
+
+    return count(STATE_TOPIC), count(EVENTS_TOPIC) or 0
 
 
 def decompressed_bytes(path: Path) -> int:

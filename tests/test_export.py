@@ -522,9 +522,10 @@ def _text_file(path: Path) -> Path:
 def test_a_parquet_export_counts_pyarrow_in_its_memory_estimate(tmp_path: Path) -> None:
     """Within a limit between the CSV's estimate and the Parquet's (pyarrow's share more), one runs, one is refused."""
     from flightsim_cli.limits import PARQUET_BYTES, read_memory_bytes
-    from flightsim_cli.mcap_log import logged_event_count, logged_sample_count
+    from flightsim_cli.mcap_log import logged_counts
 
-    csv_need = read_memory_bytes([float(logged_sample_count(BASELINE) or 0)], [float(logged_event_count(BASELINE))])
+    samples, events = logged_counts(BASELINE)
+    csv_need = read_memory_bytes([float(samples or 0)], [float(events)])
     limit = f"{int(csv_need + PARQUET_BYTES / 2)}B"
     ok = invoke("export", BASELINE, "--to", "csv", "-o", tmp_path / "t.csv", "--max-memory", limit)
     assert ok.exit_code == 0, describe(ok)
