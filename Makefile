@@ -7,7 +7,7 @@ OUT ?= out
 # make bench BENCH_ARGS=--update-readme (or --check, --runs 5, ...)
 BENCH_ARGS ?=
 
-.PHONY: demo test lint bench figures clean
+.PHONY: demo test lint bench figures measurements clean
 
 $(STAMP): pyproject.toml constraints.txt
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -40,6 +40,10 @@ figures: $(STAMP)
 	    --plot $(OUT)/$$model-vs-jsbsim.png > /dev/null; test $$? -eq 1 || exit 1; \
 	  cp $(OUT)/$$model-vs-jsbsim.png docs/figures/; \
 	done
+
+# The READMEs' measured figures, one line each ("LABEL: VALUE"; the READMEs cite the labels; about half a minute).
+measurements: $(STAMP)
+	$(BIN)/python -m flightsim_cli.validation.measurements
 
 clean:
 	rm -rf $(OUT) .pytest_cache .ruff_cache
