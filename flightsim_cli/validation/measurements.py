@@ -31,7 +31,7 @@ import numpy as np
 from flightsim_cli.aviation_conventions import true_airspeed_mps
 from flightsim_cli.core.atmosphere import ConstantAtmosphere, state_scalar
 from flightsim_cli.core.channels import Channel, InputChannels
-from flightsim_cli.core.conversions import DEG_TO_RAD, FT_TO_M, KT_TO_MPS
+from flightsim_cli.core.conversions import DEG_TO_RAD, FT_TO_M, KT_TO_MPS, LB_TO_KG
 from flightsim_cli.core.integrators import INTEGRATORS
 from flightsim_cli.core.point_mass_model import PointMassModel
 from flightsim_cli.core.simulation import simulate
@@ -43,8 +43,9 @@ from flightsim_cli.validation.calibration import (
     straight_equivalent_airspeed_mps,
 )
 from flightsim_cli.validation.cases import Case, Start
+from flightsim_cli.validation.envelope import calibrate_envelope, largest_residuals
 from flightsim_cli.validation.figures import Window, circle_fit, flight_figures, window_mask
-from flightsim_cli.validation.jsbsim_calibration import JsbsimThrust
+from flightsim_cli.validation.jsbsim_calibration import ENVELOPES, JsbsimThrust, condition_trim_function, reference_trim
 from flightsim_cli.validation.jsbsim_flight import (
     TRIM_STRAIGHT,
     JsbsimError,
@@ -54,6 +55,7 @@ from flightsim_cli.validation.jsbsim_flight import (
     apply_settings,
     body_to_local,
     fly,
+    load_weight,
     new_fdm,
     prepare,
     quiet_jsbsim,
@@ -380,7 +382,7 @@ def full_throttle_thrust_n(source: JsbsimThrust, altitude_ft: float) -> float:
     return source.thrust_n(1.0, true_airspeed_mps("calibrated_airspeed", CLIMB_KCAS * KT_TO_MPS, altitude), altitude)
 
 
-def engine_stop_altitude_ft(source: JsbsimThrust, low_ft: float, high_ft: float, resolution_ft: float = 10.0) -> float:
+def engine_stop_altitude_ft(source: JsbsimThrust, low_ft: float, high_ft: float, resolution_ft: float = 1.0) -> float:
     """The lowest altitude (ft, to ``resolution_ft``) between the two without thrust at full throttle, by bisection."""
     while high_ft - low_ft > resolution_ft:
         middle = 0.5 * (low_ft + high_ft)
@@ -455,6 +457,82 @@ def thrust_after(source_type: type[JsbsimThrust], before_kt: float | None) -> fl
 def propeller_second_solution() -> tuple[float, float, float]:
     """140 KTAS, 1000 ft, full throttle (N): fresh; after 150 KTAS with run_ic alone; after it with the reset."""
     return thrust_after(JsbsimThrust, None), thrust_after(RunIcThrust, 150.0), thrust_after(JsbsimThrust, 150.0)
+
+
+def shuffled_thrust_points() -> list[tuple[float, float, float]]:
+    """144 (throttle, true airspeed m/s, altitude m) points over the c172p's table, in a shuffled order (seed 0).
+
+    Throttle 0.25 to 1, 0 to 150 KTAS, sea level to 10000 ft.
+    """
+    points = [
+        (throttle, speed_kt * KT_TO_MPS, altitude_ft * FT_TO_M)
+        for throttle in (0.25, 0.5, 0.75, 1.0)
+        for speed_kt in (0.0, 30.0, 60.0, 90.0, 120.0, 150.0)
+        for altitude_ft in (0.0, 2000.0, 4000.0, 6000.0, 8000.0, 10000.0)
+    ]
+    return [points[i] for i in np.random.default_rng(0).permutation(len(points))]
+
+
+def largest_difference_from_fresh_n(aircraft: str, source_type: type[JsbsimThrust]) -> float:
+    """The largest |difference| (N) from a fresh JSBSim's thrust of :func:`shuffled_thrust_points` flown in turn.
+
+    The points are flown one after the other by one ``source_type``; each fresh one by its own instance.
+    """
+    points = shuffled_thrust_points()
+    with source_type(aircraft, {}) as source:
+        in_turn = [source.thrust_n(*point) for point in points]
+    fresh = []
+    for point in points:
+        with JsbsimThrust(aircraft, {}) as source:
+            fresh.append(source.thrust_n(*point))
+    return max(abs(a - b) for a, b in zip(in_turn, fresh, strict=True))
+
+
+def thrust_order_dependence() -> tuple[float, float, float]:
+    """The largest differences (N) from a fresh JSBSim's: c172p and 737 with the reset, c172p with run_ic alone."""
+    return (
+        largest_difference_from_fresh_n("c172p", JsbsimThrust),
+        largest_difference_from_fresh_n("737", JsbsimThrust),
+        largest_difference_from_fresh_n("c172p", RunIcThrust),
+    )
+
+
+def envelope_fit_with_slow_speeds() -> tuple[float, float]:
+    """The c172p envelope fit of ``flightsim calibrate c172p`` with 50 and 55 KCAS in: slope (/rad), largest miss."""
+    envelope = ENVELOPES["c172p"]
+    speeds = tuple(v * KT_TO_MPS for v in (50.0, 55.0)) + envelope.speeds_mps
+    fit = calibrate_envelope(
+        "c172p",
+        lambda condition: condition_trim_function("c172p", condition, envelope.loading, envelope.settings),
+        envelope.conditions,
+        speeds,
+        reference_trim("c172p", envelope),
+        envelope.reference.condition,
+    )
+    return fit.lift_slope_per_rad, largest_residuals(fit)[0]
+
+
+def centre_of_gravity_in(aircraft: str, start: Start) -> float:
+    """JSBSim's centre of gravity ``inertia/cg-x-in`` (in) with the start's weight loaded as the validation loads it."""
+    settings = ENVELOPES[aircraft].settings
+    with jsbsim_instance(aircraft) as (fdm, _):
+        apply_settings(fdm, settings)
+        set_start(fdm, start, 0.0)
+        fdm.run_ic()
+        load_weight(fdm, start)
+        fdm.run_ic()
+        return float(fdm["inertia/cg-x-in"])
+
+
+def centres_of_gravity() -> tuple[float, float, float, float]:
+    """The centre of gravity (in): the c172p at 1880 and 2400 lb (payload), the 737 at 90000 and 118000 lb (fuel)."""
+    c172p = Start(3000.0 * FT_TO_M, 95.0 * KT_TO_MPS, "true", None, "payload", None, 0.0, 0.0, 0.0)
+    boeing = Start(30000.0 * FT_TO_M, 250.0 * KT_TO_MPS, "calibrated", None, "fuel", None, 0.0, 0.0, 0.0)
+    weights = (("c172p", c172p, 1880.0), ("c172p", c172p, 2400.0), ("737", boeing, 90000.0), ("737", boeing, 118000.0))
+    return tuple(  # type: ignore[return-value]
+        centre_of_gravity_in(aircraft, replace(start, weight_kg=pounds * LB_TO_KG))
+        for aircraft, start, pounds in weights
+    )
 
 
 # --- the c172p turns' differences --------------------------------------------------------------------------
@@ -655,14 +733,14 @@ def attitude_measurements(stem: str) -> tuple[Measurement, ...]:
     return (
         measured(
             partial(turn_attitude, stem),
-            (f"{stem}: JSBSim's pitch theta, deg", ".2f"),
-            (f"{stem}: JSBSim's angle of attack, deg", ".2f"),
-            (f"{stem}: asin(sin(alpha) cos(phi)) at JSBSim's means, deg", ".2f"),
-            (f"{stem}: JSBSim's bank phi less its wind-axis bank mu, deg", ".3f"),
+            (f"{stem}: JSBSim's pitch theta, deg", ".1f"),
+            (f"{stem}: JSBSim's angle of attack, deg", ".1f"),
+            (f"{stem}: asin(sin(alpha) cos(phi)) at JSBSim's means, deg", ".1f"),
+            (f"{stem}: JSBSim's bank phi less its wind-axis bank mu, deg", ".2f"),
         ),
         measured(
             lambda: (fed_theta_turn_rate(stem),),
-            (f"{stem}: point mass fed theta, turn rate against JSBSim's, %", "+.1f"),
+            (f"{stem}: point mass fed theta, turn rate against JSBSim's, %", "+.0f"),
         ),
     )
 
@@ -673,21 +751,21 @@ def turn_measurements(stem: str) -> tuple[Measurement, ...]:
         measured(
             partial(side_force_out_of_turn, stem),
             (f"{stem}: JSBSim's side force out of the turn, N", ".0f"),
-            (f"{stem}: its horizontal part, % of the turning force", ".2f"),
+            (f"{stem}: its horizontal part, % of the turning force", ".1f"),
         ),
         measured(
             lambda: (point_mass_against_coordinated(stem),),
-            (f"{stem}: replayed point mass's turn rate against g tan(mu)/V, %", "+.3f"),
+            (f"{stem}: replayed point mass's turn rate against g tan(mu)/V, %", "+.2f"),
         ),
         measured(
             partial(turn_trim_lift_terms, stem),
-            (f"{stem}: C_L of CLq, steady-turn trim less straight trim at its C_L", "+.4f"),
-            (f"{stem}: C_L of CLDe, steady-turn trim less straight trim at its C_L", "+.4f"),
-            (f"{stem}: sideslip of JSBSim's steady-turn trim, deg", ".2f"),
+            (f"{stem}: C_L of CLq, steady-turn trim less straight trim at its C_L", "+.3f"),
+            (f"{stem}: C_L of CLDe, steady-turn trim less straight trim at its C_L", "+.3f"),
+            (f"{stem}: sideslip of JSBSim's steady-turn trim, deg", ".1f"),
         ),
         measured(
             lambda: (drag_against_straight_polar(stem),),
-            (f"{stem}: JSBSim's C_D in the window against the replay's straight-trim polar, %", "+.2f"),
+            (f"{stem}: JSBSim's C_D in the window against the replay's straight-trim polar, %", "+.1f"),
         ),
     )
 
@@ -780,6 +858,24 @@ MEASUREMENTS: tuple[Measurement, ...] = (
         partial(back_side_of_drag_curve, "c172p-turn-60"),
         ("c172p-turn-60: replayed point mass's C_L in the window", ".2f"),
         ("c172p-turn-60: minimum-drag C_L sqrt(C_D0/k) of the replay's polar", ".2f"),
+    ),
+    measured(
+        envelope_fit_with_slow_speeds,
+        ("c172p envelope fit with 50 and 55 KCAS in: lift slope, /rad", ".2f"),
+        ("c172p envelope fit with 50 and 55 KCAS in: largest C_L residual", ".2f"),
+    ),
+    measured(
+        centres_of_gravity,
+        ("c172p centre of gravity at 1880 lb, in", ".1f"),
+        ("c172p centre of gravity at 2400 lb, in", ".1f"),
+        ("737 centre of gravity at 90000 lb, in", ".0f"),
+        ("737 centre of gravity at 118000 lb, in", ".0f"),
+    ),
+    measured(
+        thrust_order_dependence,
+        ("c172p thrust at 144 shuffled points, with the reset: largest difference from a fresh JSBSim's, N", ".0e"),
+        ("737 thrust at 144 shuffled points, with the reset: largest difference from a fresh JSBSim's, N", ".0e"),
+        ("c172p thrust at 144 shuffled points, run_ic alone: largest difference from a fresh JSBSim's, N", ".0f"),
     ),
     measured(
         propeller_second_solution,
