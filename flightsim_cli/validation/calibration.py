@@ -24,9 +24,9 @@ the case's lift coefficient (the case's own speed for a climb, V sqrt(cos(phi)) 
 phi, whose load factor is 1/cos(phi)). The fit is then a local tangent of JSBSim's trimmed aerodynamics
 at the lift coefficient the case flies. A wide sweep is not: the c172p's lift table is piecewise linear in
 alpha (its slope is 5.3 /rad below alpha = 0.09 rad, 10 /rad from 0.09 to 0.10, 4.5 from 0.10 to 0.12) and
-its drag table has a row per degree, so a line through 60-125 KCAS misses the trims by up to 0.02 in C_L,
-and +-10% about the case by up to 0.014 (measured: 60-degree turn and climb cases), where +-2% stays
-within 0.003.
+its drag table has a row per degree, so a line through 60-125 KCAS misses the trims by up to 0.020 in C_L at
+the 60-degree turn's condition (0.042 at the climb's), and +-10% about the case by up to 0.014, where +-2%
+stays within 0.0030 (``make measurements``).
 """
 
 from __future__ import annotations

@@ -19,8 +19,8 @@ Why the reset and not just ``run_ic``: the c172p's steady state above 130 KTAS a
 depends on the engine state the previous point left (``run_ic`` does not reset it), and there the fixed-pitch
 propeller has a second, over-speeding solution with about half the thrust (measured at 140 KTAS, 1000 ft,
 full throttle: 2042 N from a fresh JSBSim, 1096 N after a point at 150 KTAS). After the reset every point is
-what a fresh JSBSim instance gives, whatever came before (measured on 144 points in shuffled order, c172p
-and 737: identical), which is also the state each trim starts from. The c172p's 3075 points take about 1.1 s
+what a fresh JSBSim instance gives, whatever came before (144 points in shuffled order, c172p and 737: to
+2e-8 N, ``make measurements``), which is also the state each trim starts from. The c172p's 3075 points take about 1.1 s
 (0.35 ms each; the 737's turbofans 0.14 ms).
 
 The table's grid (:func:`table_grid`): throttle 0 to 1 every 0.025; true airspeed from 0 to one step beyond

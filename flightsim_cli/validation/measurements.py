@@ -10,7 +10,7 @@ figure, ``LABEL: VALUE``, in display units (named in the label); the READMEs cit
 (``tests/test_measurements.py`` checks that each cited label is one of :data:`MEASUREMENTS`').
 
 Every measurement takes a second or two (JSBSim's flights of the shipped cases, a few trims, a replay); the
-whole command about a minute on a 2-core machine. JSBSim's runs are bit-identical, so the figures repeat.
+whole command about half a minute on a 2-core machine. JSBSim's runs are bit-identical, so the figures repeat.
 """
 
 from __future__ import annotations
@@ -55,6 +55,7 @@ from flightsim_cli.validation.jsbsim_flight import (
     apply_settings,
     body_to_local,
     fly,
+    jsbsim_version,
     load_weight,
     new_fdm,
     prepare,
@@ -66,6 +67,7 @@ from flightsim_cli.validation.jsbsim_flight import (
 )
 from flightsim_cli.validation.models import (
     MODELS,
+    DerivedParameters,
     ModelContext,
     build_model,
     case_bank_rad,
@@ -73,7 +75,14 @@ from flightsim_cli.validation.models import (
     wind_axis_angles,
 )
 from flightsim_cli.validation.prediction import PredictionError, case_aircraft
-from flightsim_cli.validation.runner import SHIPPED_CASES, CaseResult, load_validation_file, predict_models, run_case
+from flightsim_cli.validation.runner import (
+    SHIPPED_CASES,
+    CaseResult,
+    FlightResult,
+    load_validation_file,
+    predict_models,
+    run_case,
+)
 
 PERCENT = 100.0
 
@@ -111,13 +120,31 @@ def shipped_case(stem: str, point: tuple[tuple[str, str], ...] = ()) -> Case:
     return found[0]
 
 
+@dataclass(frozen=True)
+class Replay:
+    """The replay of a shipped case: its result, with JSBSim's flight and the parameters derived from its trim."""
+
+    result: CaseResult
+    jsbsim: JsbsimFlight
+    parameters: DerivedParameters
+
+    @property
+    def case(self) -> Case:
+        """The case replayed."""
+        return self.result.case
+
+    def flight(self, name: str) -> FlightResult:
+        """The flight called ``name`` (``jsbsim``, ``point_mass``, ...)."""
+        return self.result.flight(name)
+
+
 @cache
-def replayed(stem: str) -> CaseResult:
+def replayed(stem: str) -> Replay:
     """The replay of the shipped single case ``STEM`` (JSBSim's flight and our models', no reference checked)."""
     result = run_case(shipped_case(stem), None, "replay")
     if result.status == "error" or result.jsbsim is None or result.parameters is None:
         raise MeasurementError(f"{stem}: the replay could not be compared: {result.problem}")
-    return result
+    return Replay(result, result.jsbsim, result.parameters)
 
 
 @cache
@@ -198,7 +225,6 @@ def crosswind_trim_sideslip_deg(wind_fps: float = 30.0) -> float:
 def climb_gain_and_gravity(stem: str) -> tuple[float, float, float]:
     """JSBSim's altitude gain (ft) in a climb case and the fall of its effective g over it (m/s^2, percent)."""
     flight = replayed(stem).jsbsim
-    assert flight is not None  # replayed() checked it
     trajectory = flight.trajectory
     gravity = trajectory["weight_n"] / flight.trim.mass_kg
     drop = float(gravity[0] - gravity[-1])
@@ -217,28 +243,26 @@ def case_trim_at(case: Case) -> Callable[[Start, float], TrimPoint]:
 
 
 def replay_point_mass(
-    result: CaseResult, trim_function: Callable[[Start, float], TrimPoint] | None = None
+    result: Replay, trim_function: Callable[[Start, float], TrimPoint] | None = None
 ) -> PointMassModel:
     """The point-mass model the replay of ``result`` flies, built again (optionally calibrated by other trims)."""
-    assert result.parameters is not None  # replayed() checked it
     context = ModelContext(result.case, result.parameters, trim_function or case_trim_at(result.case))
     model = build_model(MODELS["point_mass"], context).model
-    assert isinstance(model, PointMassModel)
+    if not isinstance(model, PointMassModel):
+        raise MeasurementError(f"the replay's point_mass model is a {type(model).__name__}")
     return model
 
 
-def fly_point_mass(result: CaseResult, model: PointMassModel, inputs: InputChannels, duration_s: float) -> Trajectory:
+def fly_point_mass(result: Replay, model: PointMassModel, inputs: InputChannels, duration_s: float) -> Trajectory:
     """``model`` flown from JSBSim's state at t = 0 of the replay ``result`` with ``inputs``, for ``duration_s`` (s)."""
     flight = result.jsbsim
-    assert flight is not None  # replayed() checked it
     spec = MODELS["point_mass"]
     initial = jsbsim_initial_state(flight.trajectory)
     return simulate(model, inputs, initial, duration_s, flight.dt_s, INTEGRATORS[spec.integrator]).trajectory
 
 
-def replay_inputs(result: CaseResult) -> InputChannels:
+def replay_inputs(result: Replay) -> InputChannels:
     """What the replay feeds the point-mass model from JSBSim's flight (gamma + alpha, mu, thrust)."""
-    assert result.jsbsim is not None  # replayed() checked it
     return MODELS["point_mass"].inputs(result.jsbsim.trajectory)
 
 
@@ -252,29 +276,32 @@ def inputs_with(trajectory: Trajectory, pitch_rad: np.ndarray, bank_rad: np.ndar
     )
 
 
-def figures_of(result: CaseResult, trajectory: Trajectory) -> dict[str, float]:
+def figures_of(result: Replay, trajectory: Trajectory) -> dict[str, float]:
     """The case's figures (SI) of one of our flights in the replay ``result``."""
-    assert result.parameters is not None  # replayed() checked it
     case = result.case
     return flight_figures(case.manoeuvre.kind, trajectory, case.window, result.parameters.gravity_mps2)
 
 
-def constant_density_climb(stem: str) -> tuple[float, float]:
-    """A climb replayed in constant density: the over-lift at its end and its climb rate against the ISA's (percent).
+def constant_density_climb(stem: str) -> tuple[float, float, float]:
+    """A climb replayed in constant density: the over-lift at its end and the climb against the ISA's.
 
-    The point-mass model of the replay, its atmosphere replaced by the start's density held constant.
+    The over-lift (%), the climb rate against the ISA's (%) and the flight-path angle less the ISA's (deg). The
+    point-mass model of the replay, its atmosphere replaced by the start's density held constant.
     """
     result = replayed(stem)
     standard = result.flight("point_mass")
     altitude = standard.trajectory["altitude_m"]
     overlift = constant_density_overlift(float(altitude[0]), float(altitude[-1]))
     model = replay_point_mass(result)
-    assert result.parameters is not None  # replayed() checked it
     constant = replace(model.world, atmosphere=ConstantAtmosphere(state_scalar(float(altitude[0]))[2]))
     duration = result.case.duration_s
     trajectory = fly_point_mass(result, replace(model, world=constant), replay_inputs(result), duration)
-    rate = figures_of(result, trajectory)["climb_rate"]
-    return PERCENT * overlift, relative_percent(rate, standard.figures["climb_rate"])
+    figures = figures_of(result, trajectory)
+    return (
+        PERCENT * overlift,
+        relative_percent(figures["climb_rate"], standard.figures["climb_rate"]),
+        (figures["flight_path_angle"] - standard.figures["flight_path_angle"]) / DEG_TO_RAD,
+    )
 
 
 def climb_polar(stem: str) -> tuple[float, float]:
@@ -316,7 +343,6 @@ def lift_line_misses(stem: str) -> tuple[float, float, float]:
     """A lift line's largest miss over 60-125 KCAS, over +-10% and over the replay's +-2% of the case's C_L speed."""
     result = replayed(stem)
     case = result.case
-    assert result.parameters is not None  # replayed() checked it
     centre = straight_equivalent_airspeed_mps(result.parameters.trim.true_airspeed_mps, case_bank_rad(case))
     wide = [v * KT_TO_MPS for v in range(60, 126, 5)]
     near = [factor * centre for factor in (0.9, 0.95, 1.0, 1.05, 1.1)]
@@ -335,7 +361,6 @@ def largest_local_lift_miss(stems: Sequence[str]) -> float:
 def turn_attitude(stem: str) -> tuple[float, float, float, float]:
     """JSBSim's window means in a turn (deg): theta, alpha, asin(sin(alpha) cos(phi)) at their means, phi - mu."""
     result = replayed(stem)
-    assert result.jsbsim is not None  # replayed() checked it
     trajectory, window = result.jsbsim.trajectory, result.case.window
     _, mu = wind_axis_angles(trajectory)
     theta = window_mean(trajectory, window, trajectory["pitch_rad"])
@@ -349,7 +374,6 @@ def turn_attitude(stem: str) -> tuple[float, float, float, float]:
 def fed_theta_turn_rate(stem: str) -> float:
     """The point mass's turn rate against JSBSim's (percent) when fed JSBSim's theta as its pitch (and mu)."""
     result = replayed(stem)
-    assert result.jsbsim is not None  # replayed() checked it
     trajectory = result.jsbsim.trajectory
     inputs = inputs_with(trajectory, trajectory["pitch_rad"], wind_axis_angles(trajectory)[1])
     flown = fly_point_mass(result, replay_point_mass(result), inputs, result.case.duration_s)
@@ -359,7 +383,6 @@ def fed_theta_turn_rate(stem: str) -> float:
 def fed_phi_turn(stem: str) -> tuple[float, float]:
     """The point mass's turn rate and radius against JSBSim's (percent) when fed phi instead of mu."""
     result = replayed(stem)
-    assert result.jsbsim is not None  # replayed() checked it
     trajectory = result.jsbsim.trajectory
     gamma, _ = wind_axis_angles(trajectory)
     inputs = inputs_with(trajectory, gamma + trajectory["angle_of_attack_rad"], trajectory["bank_rad"])
@@ -562,7 +585,6 @@ def side_force_out_of_turn(stem: str) -> tuple[float, float]:
     lies along the wind y-axis. The turning force is the lift's horizontal part toward the centre. Window means.
     """
     result = replayed(stem)
-    assert result.jsbsim is not None  # replayed() checked it
     t, window = result.jsbsim.trajectory, result.case.window
     phi, theta, psi, alpha = t["bank_rad"], t["pitch_rad"], t["heading_rad"], t["angle_of_attack_rad"]
     zero, one = np.zeros_like(alpha), np.ones_like(alpha)
@@ -614,7 +636,6 @@ def turn_trim_lift_terms(stem: str) -> tuple[float, float, float]:
     The differences in the C_L of ``CLq`` (pitch rate) and ``CLDe`` (elevator), and the turn trim's |sideslip| (deg).
     """
     result = replayed(stem)
-    assert result.parameters is not None  # replayed() checked it
     case, bank = result.case, case_bank_rad(result.case)
     turn = trim_lift_terms(case, case.start, bank)
     speed = straight_equivalent_airspeed_mps(result.parameters.trim.true_airspeed_mps, bank)
@@ -625,7 +646,6 @@ def turn_trim_lift_terms(stem: str) -> tuple[float, float, float]:
 def drag_against_straight_polar(stem: str) -> float:
     """JSBSim's mean C_D in a turn's window against the replay's straight-trim polar at its mean C_L (%)."""
     result = replayed(stem)
-    assert result.jsbsim is not None  # replayed() checked it
     t, window = result.jsbsim.trajectory, result.case.window
     parameters = result.flight("point_mass").parameters
     lift = window_mean(t, window, t["lift_coefficient"])
@@ -814,6 +834,7 @@ MEASUREMENTS: tuple[Measurement, ...] = (
         partial(constant_density_climb, "737-climb"),
         ("737-climb: over-lift of the start's density at the end of the climb, %", ".0f"),
         ("737-climb: replayed point mass in constant density, climb rate against the ISA's, %", "+.1f"),
+        ("737-climb: replayed point mass in constant density, flight-path angle less the ISA's, deg", "+.2f"),
     ),
     measured(
         lift_table_slopes,
@@ -892,7 +913,11 @@ def labels() -> list[str]:
 
 
 def main() -> int:
-    """Print every figure of :data:`MEASUREMENTS`, ``LABEL: VALUE``; exit 1 with one line where one cannot be made."""
+    """Print every figure of :data:`MEASUREMENTS`, ``LABEL: VALUE``; exit 1 with one line where one cannot be made.
+
+    The first line names the JSBSim version measured.
+    """
+    print(f"jsbsim version: {jsbsim_version()}", flush=True)
     for measurement in MEASUREMENTS:
         try:
             values = measurement.measure()

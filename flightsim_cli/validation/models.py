@@ -36,14 +36,14 @@ of symmetry, so alpha = pitch - gamma, and its bank is the bank of the lift abou
 (the wind-axis bank mu). From JSBSim's flight that is pitch = gamma + alpha (``aero/alpha-rad``) and mu from
 the direction of JSBSim's lift (:func:`wind_axis_angles`). JSBSim's Euler angles are not those: in a level
 turn theta = asin(sin(alpha) cos(phi)) (2.4 deg for alpha = 4.9 deg at 60 deg of bank), and mu = phi - 0.09
-deg there. (Measured: a replay of theta as the pitch under-lifts the model, which then turns 17% slower
-than JSBSim at 60 deg and 2.3% slower at 45 deg.) Open loop, like the paper's models: the model holds the
+deg there. (A replay of theta as the pitch under-lifts the model, which then turns 17% slower than JSBSim at
+60 deg and 2% slower at 45 deg: ``make measurements``.) Open loop, like the paper's models: the model holds the
 attitude and thrust JSBSim flew, and finds its own speed and flight path, so a difference in its lift or
 drag shows as a difference in the figures. (Closing a loop on our model instead, holding JSBSim's speed and
 altitude with its own pitch and thrust, would move those differences into the inputs, where no limit looks.)
 It flies in the standard atmosphere (JSBSim's is the 1976 standard, which ours matches at every case's start
-within 0.001%): the climbs gain 870 ft (c172p) and 4760 ft (737), and a constant density would over-lift the
-737 by 16% at the end (measured: +3.3% climb rate, +0.3 deg flight-path angle).
+within 0.001%): the climbs gain 872 ft (c172p) and 4763 ft (737), and a constant density would over-lift the
+737 by 16% at the end (+3.7% climb rate, +0.34 deg flight-path angle; ``make measurements`` prints these).
 """
 
 from __future__ import annotations
