@@ -729,15 +729,19 @@ def sweep_file(folder: Path, model: str, runs: int = SWEEP_RUNS) -> Path:
 
 
 def sweep_rows(bench: Bench, jsbsim_steps_per_s: float, speeds: dict[str, float]) -> tuple[list[Row], list[str]]:
-    """Each model's sweep of :data:`SWEEP_RUNS` flights, whole process, once; the paper's again with ``-j 2``.
+    """Each model's sweep of :data:`SWEEP_RUNS` flights, whole process; the paper's again with ``-j 2``.
 
+    Each is run ``--runs`` times, and the best taken: the least CPU time of the serial sweeps, the least wall
+    time of the paper model's serial and ``-j 2`` sweeps (a shared machine only ever adds to either).
     ``speeds`` (steps/s of each model's integration) say how much of a run's CPU its steps alone take.
     """
-    rows, notes, serial = [], [], {}
+    rows, notes, serial, serial_wall_s = [], [], {}, {}
     steps = SWEEP_RUNS * round(SWEEP_S / DT_S)
     for model in SOURCES:
         command = bench.flightsim("sweep", sweep_file(bench.folder, model), "-q", "--no-plot", "-o", "sweeps")
-        serial[model] = cost = bench.costs(command, 1).runs[0]
+        runs = bench.costs(command).runs
+        serial[model] = cost = min(runs, key=lambda run: run.cpu_s)
+        serial_wall_s[model] = min(run.wall_s for run in runs)
         rate = steps / cost.cpu_s
         rows.append(
             Row(
@@ -748,14 +752,9 @@ def sweep_rows(bench: Bench, jsbsim_steps_per_s: float, speeds: dict[str, float]
             )
         )
     command = bench.flightsim("sweep", sweep_file(bench.folder, "paper"), "-q", "--no-plot", "-o", "sweeps", "-j", "2")
-    parallel = bench.costs(command, 1).runs[0]
-    rows.append(
-        Row(
-            DASK,
-            serial["paper"].wall_s / parallel.wall_s,
-            f"{parallel.wall_s:.1f} s against {serial['paper'].wall_s:.1f} s",
-        )
-    )
+    parallel_wall_s = min(run.wall_s for run in bench.costs(command).runs)
+    paper_wall_s = serial_wall_s["paper"]
+    rows.append(Row(DASK, paper_wall_s / parallel_wall_s, f"{parallel_wall_s:.1f} s against {paper_wall_s:.1f} s"))
     small = [
         bench.flightsim("sweep", sweep_file(bench.folder, "paper", PAIR_RUNS), "-q", "--no-plot", "-o", o) for o in "ab"
     ]
@@ -772,9 +771,10 @@ def sweep_rows(bench: Bench, jsbsim_steps_per_s: float, speeds: dict[str, float]
     )
     notes.append(
         f"Sweeps: {SWEEP_RUNS:,} flights each ({steps:,} aircraft-steps), the initial thrust drawn within "
-        f"{SWEEP_THRUST_SPREAD:.0%} of the trim's, once each; CPU {cpu}; a run's CPU (the whole process over "
-        f"the runs): {per_run}. -j 2: wall time on this machine's {usable} usable CPUs, whatever else runs on "
-        f"them (the target is for 2 idle cores). Two serial sweeps of {PAIR_RUNS:,} paper-model flights started "
+        f"{SWEEP_THRUST_SPREAD:.0%} of the trim's, best of {bench.runs} each; CPU {cpu}; a run's CPU (the whole "
+        f"process over the runs): {per_run}. -j 2: the least wall time of {bench.runs} sweeps with it and of "
+        f"{bench.runs} without, on this machine's {usable} usable CPUs, whatever else runs on them (the target "
+        f"is for 2 idle cores). Two serial sweeps of {PAIR_RUNS:,} paper-model flights started "
         f"together each took {slowdown:.2f}x the CPU of one alone (best of {bench.runs}), so on this machine "
         f"`-j 2` can be at most {2 / slowdown:.2f}x faster than serial, before Dask's own costs. {fixed}"
     )
