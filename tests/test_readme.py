@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import click
@@ -9,7 +10,7 @@ import pytest
 
 from flightsim_cli.cli import main
 from flightsim_cli.scenario_schema import scenario_reference_markdown
-from flightsim_cli.validation.report import fidelity_summary_markdown, reference_fidelity_entries
+from flightsim_cli.validation.readme_tables import TABLES, Table
 from flightsim_cli.validation.runner import load_references, load_validation_file, shipped_case_paths
 from tests.conftest import REPO, invoke
 
@@ -38,14 +39,31 @@ def test_the_two_commands_are_there() -> None:
     assert "make test" in README
 
 
-def test_the_validation_table_is_what_validate_table_prints_from_the_committed_references() -> None:
-    """The README's fidelity table: rebuilt from validation/reference/ as `flightsim validate --table` writes it."""
+@pytest.mark.parametrize("table", TABLES, ids=[table.name for table in TABLES])
+def test_each_validation_table_is_what_the_code_renders_from_the_committed_references(table: Table) -> None:
+    """README.md's fidelity table (what `flightsim validate --table` writes) and validation/README.md's tables."""
+    written = table.written(table.readme.read_text(encoding="utf-8"))
+    assert written == table.text(), "regenerate them: python -m flightsim_cli.validation.readme_tables --update"
+
+
+def test_a_drifted_table_is_rewritten_and_one_without_markers_is_refused() -> None:
+    table = next(t for t in TABLES if t.name == "replay-fidelity-table")
+    text = table.readme.read_text(encoding="utf-8")
+    drifted = text.replace(table.written(text), "| case | figure |\n|---|---|\n")
+    assert drifted != text
+    assert table.updated(drifted) == text
+    refused = r"validation/README.md: needs one <!-- replay-fidelity-table:start --> and after it one <!-- replay-"
+    for broken in (text.replace(table.end, ""), text.replace(table.start, "") + table.start, text + table.end):
+        with pytest.raises(SystemExit, match=refused):
+            table.updated(broken)
+
+
+def test_the_jsbsim_version_the_validation_readme_names_is_the_references() -> None:
+    """validation/README.md names the JSBSim version every committed reference was recorded with (1.3.3)."""
     cases = [case for path in shipped_case_paths() for case in load_validation_file(path).cases]
-    lines = fidelity_summary_markdown(
-        reference_fidelity_entries(cases, load_references(cases, "prediction"), "prediction")
-    )
-    block = README.split("<!-- fidelity-table:start -->\n", 1)[1].split("<!-- fidelity-table:end -->", 1)[0]
-    assert block == "\n".join(lines) + "\n", "regenerate it: flightsim validate --table FILE, and paste FILE"
+    recorded = {ref.jsbsim_version for mode in ("prediction", "replay") for ref in load_references(cases, mode) if ref}
+    named = set(re.findall(r"JSBSim (\d+\.\d+\.\d+)", (REPO / "validation" / "README.md").read_text(encoding="utf-8")))
+    assert named == recorded
 
 
 def test_the_performance_table_has_the_rows_the_benchmark_prints() -> None:

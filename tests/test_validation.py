@@ -32,6 +32,7 @@ from flightsim_cli.validation.calibration import CalibrationError
 from flightsim_cli.validation.cases import Case, Tolerance
 from flightsim_cli.validation.cli import validate
 from flightsim_cli.validation.jsbsim_flight import fly
+from flightsim_cli.validation.readme_tables import TABLES
 from flightsim_cli.validation.runner import load_validation_file, run_case, shipped_case_paths
 from tests.conftest import foxglove_check
 from tests.reports import junit_root, valid_output
@@ -134,8 +135,9 @@ def suite(tmp_path_factory: pytest.TempPathFactory) -> Run:
 
 @pytest.fixture(scope="module")
 def replay(tmp_path_factory: pytest.TempPathFactory) -> Run:
-    """Issue 5's six single cases, replayed."""
-    return run(tmp_path_factory.mktemp("replay"), "--replay", *(CASE_FILES[name] for name in SINGLE))
+    """Issue 5's six single cases, replayed (with the table)."""
+    folder = tmp_path_factory.mktemp("replay")
+    return run(folder, "--replay", "--table", folder / "table.md", *(CASE_FILES[name] for name in SINGLE))
 
 
 @pytest.fixture(scope="module")
@@ -342,6 +344,24 @@ def test_the_replay_is_labelled_a_kinematic_check_and_meets_issue_5s_limits(repl
     assert len(re.findall(r"^  point_mass: calibrated from 5 straight trims at [\d.]+ KTAS", out, re.MULTILINE)) == 6
     assert "our models' parameters from JSBSim's trim: m = 1088.62 kg" in out  # c172p at 2400 lb
     assert "paper: reached the ground at t = " in out  # fed JSBSim's pitch, the paper's model cannot climb
+
+
+def test_the_replay_table_is_the_one_the_validation_readme_shows(replay: Run) -> None:
+    """`validate --replay --table` writes validation/README.md's replay table: its rows, limits and verdicts.
+
+    Its values are compared with the committed references' in tests/test_readme.py (a run agrees with them
+    within the regression bands, and so to the last digit shown only where the references were recorded).
+    """
+    table = next(table for table in TABLES if table.name == "replay-fidelity-table")
+    shown = table.written(table.readme.read_text(encoding="utf-8")).splitlines()
+    written = (replay.folder / "table.md").read_text(encoding="utf-8").splitlines()
+
+    def frame(lines: list[str]) -> list[list[str]]:
+        """Every line's cells but the values (JSBSim's and the largest error)."""
+        return [[cell for i, cell in enumerate(line.strip("|").split("|")) if i not in {3, 4}] for line in lines]
+
+    assert written[:2] == shown[:2]
+    assert sorted(frame(written[2:])) == sorted(frame(shown[2:]))  # the run's rows in the order of its cases
 
 
 # --- outputs ---------------------------------------------------------------------------------------------------

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import itertools
 import math
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -28,7 +28,7 @@ from flightsim_cli.units import si_unit
 from flightsim_cli.validation.cases import JSBSIM_FLIGHT, Case, Tolerance
 from flightsim_cli.validation.figures import FIGURES, figures_for
 from flightsim_cli.validation.jsbsim_flight import jsbsim_version
-from flightsim_cli.validation.reference import Reference, json_number, write_json
+from flightsim_cli.validation.reference import json_number, write_json
 from flightsim_cli.validation.runner import MODE_TEXT, CaseResult, FlightResult, SuiteResult, parameter_values
 
 REPORT_NAME = "report.md"
@@ -586,15 +586,27 @@ def fidelity_entries(case: Case, figures: Mapping[str, Mapping[str, float]], mod
     ]
 
 
-def fidelity_summary_markdown(entries: Sequence[FidelityEntry]) -> list[str]:
+def _span(values: Sequence[float], show: Callable[[float], str]) -> str:
+    """``show`` of the one value, or ``LOWEST to HIGHEST`` of several (a case file's cases in one cell)."""
+    return show(values[0]) if len(values) == 1 else f"{show(min(values))} to {show(max(values))}"
+
+
+def _four_digits(value: float) -> str:
+    """A value in a summary table: 4 significant digits (``885.1``, ``18.77``)."""
+    return _number(value, 4)
+
+
+def fidelity_summary_markdown(entries: Sequence[FidelityEntry], *, per_case: bool = False) -> list[str]:
     """The README's table: per case file, model and limited figure, the largest error over its cases.
 
     A relative limit is shown with the relative error, an absolute one with the difference in the figure's
-    display unit. Figures that could not be measured count as outside.
+    display unit. Figures that could not be measured count as outside. ``per_case``: a row per case (a grid's
+    point) instead of per case file.
     """
     groups: dict[tuple[str, str, str], list[FidelityEntry]] = {}
     for entry in entries:
-        groups.setdefault((entry.case.path.stem, entry.model, entry.figure), []).append(entry)
+        where = entry.case.name if per_case else entry.case.path.stem
+        groups.setdefault((where, entry.model, entry.figure), []).append(entry)
     rows = []
     for (case_file, model, figure), group in groups.items():
         spec = FIGURES[figure]
@@ -607,8 +619,7 @@ def fidelity_summary_markdown(entries: Sequence[FidelityEntry]) -> list[str]:
             errors = [spec.to_display(e.value - e.jsbsim) for e in group]
             worst = max(errors, key=lambda x: abs(x) if math.isfinite(x) else math.inf)
             shown = f"{_signed(worst)} {spec.display_unit}"
-        jsbsim = [spec.to_display(e.jsbsim) for e in group]
-        span = _number(jsbsim[0], 4) if len(group) == 1 else f"{_number(min(jsbsim), 4)} to {_number(max(jsbsim), 4)}"
+        span = _span([spec.to_display(e.jsbsim) for e in group], _four_digits)
         within = sum(e.within for e in group)
         rows.append(
             [
@@ -621,7 +632,7 @@ def fidelity_summary_markdown(entries: Sequence[FidelityEntry]) -> list[str]:
                 f"{within} of {len(group)}",
             ]
         )
-    header = ["case file", "model", "figure", "JSBSim", "largest error", "limit", "within"]
+    header = ["case" if per_case else "case file", "model", "figure", "JSBSim", "largest error", "limit", "within"]
     return _markdown_table(header, rows, "lllrrrr")
 
 
@@ -635,16 +646,84 @@ def suite_fidelity_entries(suite: SuiteResult) -> list[FidelityEntry]:
     ]
 
 
-def reference_fidelity_entries(
-    cases: Sequence[Case], references: Sequence[Reference | None], mode: str
-) -> list[FidelityEntry]:
-    """The fidelity entries of committed references (what the README's table is rebuilt from, in a test)."""
-    return [
-        entry
-        for case, reference in zip(cases, references, strict=True)
-        if reference is not None
-        for entry in fidelity_entries(case, reference.flights, mode)
+CaseFigures = tuple[Case, Mapping[str, Mapping[str, float]]]  # a case, its figures: flight -> figure -> value (SI)
+
+
+def reference_fidelity_entries(cases: Sequence[CaseFigures], mode: str) -> list[FidelityEntry]:
+    """The fidelity entries of cases' committed reference figures (what the READMEs' tables are rendered from)."""
+    return [entry for case, figures in cases for entry in fidelity_entries(case, figures, mode)]
+
+
+@dataclass(frozen=True)
+class Relation:
+    """A column of :func:`relations_markdown`: ``flight``'s ``figure`` relative to ``base_flight``'s ``base_figure``."""
+
+    label: str
+    flight: str
+    figure: str
+    base_flight: str
+    base_figure: str
+
+    def of(self, figures: Mapping[str, Mapping[str, float]]) -> float:
+        """The relative difference in one case's ``figures`` (a fraction; NaN where a figure is missing)."""
+        value = figures.get(self.flight, {}).get(self.figure, math.nan)
+        return relative_difference(value, figures.get(self.base_flight, {}).get(self.base_figure, math.nan))
+
+
+def relations_markdown(cases: Sequence[CaseFigures], relations: Sequence[Relation]) -> list[str]:
+    """Per case file, its number of cases and each relation's relative difference over them (%, lowest to highest)."""
+    groups: dict[str, list[Mapping[str, Mapping[str, float]]]] = {}
+    for case, figures in cases:
+        groups.setdefault(case.path.stem, []).append(figures)
+    rows = [
+        [case_file, str(len(group)), *(_span([r.of(figures) for figures in group], _percent) for r in relations)]
+        for case_file, group in groups.items()
     ]
+    return _markdown_table(
+        ["case file", "cases", *(r.label for r in relations)], rows, "l" + "r" * (1 + len(relations))
+    )
+
+
+def _shown(figure: str, value_si: float) -> str:
+    """A figure's value in its display unit, as the summary tables show it: ``885.1 ft/min``."""
+    spec = FIGURES[figure]
+    return f"{_four_digits(spec.to_display(value_si))} {spec.display_unit}"
+
+
+def _altitude_change_words(change_m: float) -> str:
+    """``gains 14 ft``, ``loses 6 ft``, or ``level`` (less than half a foot either way)."""
+    feet = round(change_m / FT_TO_M)
+    return "level" if feet == 0 else f"{'gains' if feet > 0 else 'loses'} {abs(feet)} ft"
+
+
+def flight_summary(case: Case, figures: Mapping[str, float]) -> str:
+    """One flight's steady figures in words: ``885.1 ft/min, gamma 6.497 deg``, ``6.351 deg/s, R 459.3 m, loses 6 ft``.
+
+    A turn ends with the altitude changed over the whole flight; a turn whose heading never changed (the
+    paper's models: a bank slides them sideways) says ``heading fixed`` instead of a radius, which a circle
+    fitted to a slide is not. A flight without steady figures says that it ended before the window's end.
+    """
+    climb = case.manoeuvre.kind == "climb"
+    rate = figures["climb_rate" if climb else "turn_rate"]
+    if not math.isfinite(rate):
+        return "ended before the window's end"
+    if climb:
+        return f"{_shown('climb_rate', rate)}, gamma {_shown('flight_path_angle', figures['flight_path_angle'])}"
+    path = "heading fixed" if figures["heading_change"] == 0.0 else f"R {_shown('turn_radius', figures['turn_radius'])}"
+    return f"{_shown('turn_rate', rate)}, {path}, {_altitude_change_words(figures['altitude_change'])}"
+
+
+def flights_markdown(cases: Sequence[CaseFigures]) -> list[str]:
+    """A row per case (its name and description), a column per flight: :func:`flight_summary`, ``-`` if not flown."""
+    flights = list(dict.fromkeys(flight for case, _ in cases for flight in case.flights))
+    rows = [
+        [
+            f"{case.name}: {case.description}",
+            *(flight_summary(case, figures[flight]) if flight in figures else MISSING for flight in flights),
+        ]
+        for case, figures in cases
+    ]
+    return _markdown_table(["case", *(display_name(flight) for flight in flights)], rows, "l" * (1 + len(flights)))
 
 
 def write_fidelity_table(path: Path, suite: SuiteResult) -> None:
