@@ -611,12 +611,6 @@ def side_force_out_of_turn(stem: str) -> tuple[float, float]:
     return window_mean(t, window, dot(side, across)), PERCENT * window_mean(t, window, share)
 
 
-def point_mass_against_coordinated(stem: str) -> float:
-    """The replayed point mass's turn rate against g tan(mu)/V at its own mean bank (mu, fed) and speed (%)."""
-    figures = replayed(stem).flight("point_mass").figures
-    return relative_percent(figures["turn_rate"], figures["turn_rate_coordinated"])
-
-
 def trim_lift_terms(case: Case, start: Start, bank_rad: float) -> tuple[float, float, float]:
     """JSBSim's trim of the case's aircraft at ``start`` and ``bank_rad`` (rad): C_L of CLq and CLDe, beta (deg)."""
     with jsbsim_instance(case.aircraft) as (fdm, log):
@@ -772,10 +766,6 @@ def turn_measurements(stem: str) -> tuple[Measurement, ...]:
             partial(side_force_out_of_turn, stem),
             (f"{stem}: JSBSim's side force out of the turn, N", ".0f"),
             (f"{stem}: its horizontal part, % of the turning force", ".1f"),
-        ),
-        measured(
-            lambda: (point_mass_against_coordinated(stem),),
-            (f"{stem}: replayed point mass's turn rate against g tan(mu)/V, %", "+.2f"),
         ),
         measured(
             partial(turn_trim_lift_terms, stem),
