@@ -205,8 +205,8 @@ def start_order() -> tuple[float, float]:
 def crosswind_trim_sideslip_deg(wind_fps: float = 30.0) -> float:
     """|Sideslip| (deg) of JSBSim's straight trim with a crosswind given to its initial condition.
 
-    The c172p at 95 KTAS, 3000 ft, heading north (``scenarios/jsbsim-climb.yaml``'s start), the wind from the
-    east at ``wind_fps`` (ft/s) as ``ic/vw-mag-fps`` and ``ic/vw-dir-deg``.
+    The c172p at 95 KTAS, 3000 ft, heading north at latitude 0, its initial condition given a wind of
+    ``wind_fps`` (ft/s) across it (``ic/vw-mag-fps``, ``ic/vw-dir-deg`` = 90: the air moving east).
     """
     start = Start(3000.0 * FT_TO_M, 95.0 * KT_TO_MPS, "true", None, "payload", None, 0.0, 0.0, 0.0)
     with jsbsim_instance("c172p") as (fdm, log):
@@ -316,8 +316,8 @@ def climb_polar(stem: str) -> tuple[float, float]:
 def lift_table(aircraft: str = "c172p", name: str = "aero/coefficient/CLwbh") -> tuple[np.ndarray, np.ndarray]:
     """The alpha (rad) rows and the first column (C_L) of a lift table in JSBSim's aircraft file."""
     path = Path(jsbsim.get_default_root_dir()) / "aircraft" / aircraft / f"{aircraft}.xml"
-    function = next(f for f in ElementTree.parse(path).getroot().iter("function") if f.get("name") == name)
-    data = function.find(".//tableData")
+    function = next((f for f in ElementTree.parse(path).getroot().iter("function") if f.get("name") == name), None)
+    data = None if function is None else function.find(".//tableData")
     if data is None or data.text is None:
         raise MeasurementError(f"{path}: {name} has no table")
     rows = np.array([[float(x) for x in line.split()] for line in data.text.strip().splitlines()[1:]])
@@ -843,7 +843,7 @@ MEASUREMENTS: tuple[Measurement, ...] = (
         ("c172p-climb: replay's polar C_D0", ".4f"),
         ("c172p-climb: replay's polar k", ".3f"),
     ),
-    *(m for stem in ("c172p-turn-45", "c172p-turn-60") for m in attitude_measurements(stem)),
+    *(m for stem in TURNS for m in attitude_measurements(stem)),
     measured(
         partial(fed_phi_turn, "c172p-turn-60"),
         ("c172p-turn-60: point mass fed phi instead of mu, turn rate against JSBSim's, %", "+.1f"),
