@@ -20,7 +20,8 @@ regression:
 fidelity:
   point_mass: {climb_rate: 10%, flight_path_angle: 10%}
 # The replay's limits (issue 5; flightsim validate --replay, a kinematic check): within 10% on the c172p's figures.
-# Measured (JSBSim 1.3.3): point_mass 3097 ft/min against 3111 (-0.44%), 5.802 deg against 5.826 (-0.40%).
+# What the replay measures against these limits: validation/README.md's replay tables (rendered from
+# validation/reference/replay/, python -m flightsim_cli.validation.readme_tables).
 # The paper's models claim none.
 replay_fidelity:
   point_mass: {climb_rate: 10%, flight_path_angle: 10%}

@@ -23,7 +23,8 @@ regression:
 fidelity:
   point_mass: {turn_rate: 10%, turn_radius: 10%}
 # The replay's limits (issue 5; flightsim validate --replay, a kinematic check): within 10% on the c172p's figures.
-# Measured (JSBSim 1.3.3): point_mass 1.587 deg/s against 1.588 (-0.06%), 7317 m against 7303 (+0.19%).
+# What the replay measures against these limits: validation/README.md's replay tables (rendered from
+# validation/reference/replay/, python -m flightsim_cli.validation.readme_tables).
 # The paper's models claim none (they cannot turn).
 replay_fidelity:
   point_mass: {turn_rate: 10%, turn_radius: 10%}

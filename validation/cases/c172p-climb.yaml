@@ -23,7 +23,8 @@ regression:
 fidelity:
   point_mass: {climb_rate: 5%, flight_path_angle: 0.5 deg}
 # The replay's limits (issue 5; flightsim validate --replay, a kinematic check): rate of climb within 5%, flight-path angle within 0.5 deg.
-# Measured (JSBSim 1.3.3): point_mass 885.2 ft/min against 885.1 (+0.01%), 6.489 deg against 6.497 (-0.008 deg).
+# What the replay measures against these limits: validation/README.md's replay tables (rendered from
+# validation/reference/replay/, python -m flightsim_cli.validation.readme_tables).
 # The paper's models claim none.
 replay_fidelity:
   point_mass: {climb_rate: 5%, flight_path_angle: 0.5 deg}

@@ -23,7 +23,8 @@ regression:
 fidelity:
   point_mass: {turn_rate: 2%, turn_radius: 3%}
 # The replay's limits (issue 5; flightsim validate --replay, a kinematic check): turn rate within 2%, radius within 3%.
-# Measured (JSBSim 1.3.3): point_mass 6.351 deg/s against 6.278 (+1.17%), 459.3 m against 466.1 (-1.45%).
+# What the replay measures against these limits: validation/README.md's replay tables (rendered from
+# validation/reference/replay/, python -m flightsim_cli.validation.readme_tables).
 # The paper's models claim none (they cannot turn).
 replay_fidelity:
   point_mass: {turn_rate: 2%, turn_radius: 3%}

@@ -23,11 +23,12 @@ regression:
 fidelity:
   point_mass: {turn_rate: 2%, turn_radius: 3%}
 # The replay's limits (issue 5; flightsim validate --replay, a kinematic check): turn rate within 2%, radius within 3%.
-# Measured (JSBSim 1.3.3): point_mass 11.06 deg/s against 10.86 (+1.88%), 262.2 m against 269.6 (-2.72%): met,
-# the closest margins of the suite. Causes (validation/README.md, "Fidelity"): JSBSim turns 1.04% below
-# g tan(phi)/V (its rudder's side force pushes out of the turn), the point mass at g tan(mu)/V (+0.04%);
-# and the point mass flies 0.87% slower (its straight-trim polar has 2% more drag than JSBSim in this turn,
-# where the elevator is near neutral), and it is still slowing at 60 s (with pitch and thrust held).
+# What the replay measures against these limits: validation/README.md's replay tables (rendered from
+# validation/reference/replay/, python -m flightsim_cli.validation.readme_tables).
+# The closest margins of the suite. Causes (validation/README.md, "The replay"): JSBSim turns below
+# g tan(phi)/V (its rudder's side force pushes out of the turn), the point mass at g tan(mu)/V; and the point
+# mass flies slower (its straight-trim polar has more drag than JSBSim in this turn, where the elevator is
+# near neutral), and it is still slowing at 60 s (with pitch and thrust held).
 # The paper's models claim none (they cannot turn).
 replay_fidelity:
   point_mass: {turn_rate: 2%, turn_radius: 3%}

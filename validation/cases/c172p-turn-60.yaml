@@ -24,10 +24,11 @@ regression:
 fidelity:
   point_mass: {turn_rate: 2%, turn_radius: 3%}
 # The replay's limits (issue 5; flightsim validate --replay, a kinematic check): turn rate within 2%, radius within 3%.
-# Measured (JSBSim 1.3.3): point_mass 18.65 deg/s against 18.77 (-0.63%), 159.7 m against 156.0 (+2.34%): met.
-# Causes (validation/README.md, "Fidelity"): JSBSim's turn drag is 2% above its straight-flight drag at the
+# What the replay measures against these limits: validation/README.md's replay tables (rendered from
+# validation/reference/replay/, python -m flightsim_cli.validation.readme_tables).
+# Causes (validation/README.md, "The replay"): JSBSim's turn drag is above its straight-flight drag at the
 # same C_L (the turn's pitch rate: more up-elevator, with its drag), so the point mass, with pitch and thrust
-# held, flies 1.7% faster and is still speeding up at 60 s; JSBSim turns 1.3% below g tan(phi)/V.
+# held, flies faster and is still speeding up at 60 s; JSBSim turns below g tan(phi)/V.
 # The paper's models claim none (they cannot turn).
 replay_fidelity:
   point_mass: {turn_rate: 2%, turn_radius: 3%}
