@@ -188,8 +188,7 @@ def test_sigterm_stops_a_regression_and_its_workers(tmp_path: Path, whom: str) -
         os.killpg(process.pid, signal.SIGTERM)
     stdout, stderr = process.communicate(timeout=120)
     assert process.returncode == 143, stdout + stderr
-    assert stderr == "error: terminated (SIGTERM) after 0 of 2 scenarios; every baseline is whole\n"
-    assert stdout == ""
+    assert (stdout, stderr) == ("", "error: terminated (SIGTERM) after 0 of 2 scenarios; every baseline is whole\n")
     assert not baselines.exists() or list(baselines.iterdir()) == []
     # a stopped run keeps no partial log (they left a.partial.mcap and b.partial.mcap)
     assert not out.exists() or list(out.iterdir()) == []

@@ -62,10 +62,11 @@ def issue_limits(case: Case) -> dict[str, Tolerance]:
 # Limits measured not to be met: (case, model, figure) -> "measured: X against Y; cause". Each is a strict xfail,
 # so the day the model meets the limit the test fails and says to take the entry out (validation/README.md).
 _THIN_AIR = (
-    "at 8000 ft the c172p's engine at full rich mixture has little power to spare (it loses 70% of its thrust from "
-    "7000 to 9000 ft and stops near 9300 ft), so the climb rate is a small difference of two large forces: the "
+    "at 8000 ft the c172p's engine at full rich mixture has little power to spare (it loses 72% of its thrust from "
+    "7000 to 9000 ft and has none from 9204 ft), so the climb rate is a small difference of two large forces: the "
     "thrust table, linear in density between its 1000-ft rows, gives {thrust} less in the window than JSBSim flies, "
-    "and the envelope polar {drag} more drag at the trim, which together take {climb} off the climb rate"
+    "and the envelope polar {drag} more drag at the trim, which together take {climb} off the climb rate (make "
+    "measurements prints the engine's, the thrust's and the drag's figures)"
 )
 KNOWN_MISSES: dict[tuple[str, str, str], str] = {
     ("c172p-climbs[weight=2000 lb, altitude=8000 ft]", "point_mass", "climb_rate"): "measured 122.4 ft/min against "
@@ -73,7 +74,7 @@ KNOWN_MISSES: dict[tuple[str, str, str], str] = {
     ("c172p-climbs[weight=2000 lb, altitude=8000 ft]", "point_mass", "flight_path_angle"): "measured 0.837 deg "
     "against JSBSim's 1.342 (-0.506 deg, limit 0.5 deg): " + _THIN_AIR.format(thrust="4.7%", drag="3.4%", climb="39%"),
     ("c172p-climbs[weight=2400 lb, altitude=8000 ft]", "point_mass", "climb_rate"): "measured 61.1 ft/min against "
-    "JSBSim's 98.5 (-38.0%, limit 5%): " + _THIN_AIR.format(thrust="2.5%", drag="1.3%", climb="38%"),
+    "JSBSim's 98.5 (-38.0%, limit 5%): " + _THIN_AIR.format(thrust="2.4%", drag="1.4%", climb="38%"),
 }
 MISSING_CASES = {case for case, _, _ in KNOWN_MISSES}
 
