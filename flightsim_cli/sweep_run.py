@@ -175,8 +175,10 @@ def dask_client(jobs: int, scheduler: str | None) -> Iterator[Any]:
 
     Dask's own log lines are kept off the terminal (the cluster's start and stop, and what its scheduler says of
     workers lost when a signal reaches the whole process group): what fails is the sweep's own line. A
-    scheduler that cannot be reached is one line and exit 2.
+    scheduler that cannot be reached is one line and exit 2. A local cluster's workers are forked from a server
+    started first (:func:`_start_fork_server`), where the platform has one.
     """
+    forked = scheduler is None and _start_fork_server()  # before this process imports Dask: both import it at once
     import logging  # noqa: PLC0415
 
     import dask  # noqa: PLC0415 - Dask only for a sweep that asks for it
@@ -189,13 +191,60 @@ def dask_client(jobs: int, scheduler: str | None) -> Iterator[Any]:
         with _scheduler_client(scheduler, Client) as client:
             yield client
         return
-    quiet_workers = {"distributed.nanny.pre-spawn-environ.DASK_LOGGING__DISTRIBUTED": "critical"}  # theirs, too
+    quiet_workers = {f"distributed.nanny.pre-spawn-environ.{name}": v for name, v in WORKER_ENVIRON.items()}
+    start = {"distributed.worker.multiprocessing-method": "forkserver"} if forked else {}
     with tempfile.TemporaryDirectory(prefix="flightsim-dask-") as scratch:  # the workers' space, removed after
-        settings = {**quiet_workers, "temporary-directory": scratch}  # not a dask-scratch-space left in TMPDIR
+        settings = {**quiet_workers, **start, "temporary-directory": scratch}  # no dask-scratch-space in TMPDIR
         with _silent_when_stopped(), _interrupts_ignored(), dask.config.set(settings):  # the workers ignore SIGINT
             cluster = LocalCluster(n_workers=jobs, **LOCAL_CLUSTER_OPTIONS)
         with cluster, Client(cluster) as client, _silent_when_stopped():
             yield client
+
+
+# What a local cluster's workers start with: Dask's loggers quiet (theirs too), as Dask reads it when imported.
+WORKER_ENVIRON = {"DASK_LOGGING__DISTRIBUTED": "critical"}
+# What the server that a local cluster's workers are forked from imports once (_start_fork_server).
+WORKER_PRELOAD = ("distributed", "flightsim_cli.sweep")
+
+
+def _start_fork_server() -> bool:
+    """Start the server that a local cluster's workers are forked from, with :data:`WORKER_PRELOAD` imported.
+
+    Spawned, each worker imported Dask and flightsim itself once this process had imported Dask and started
+    the cluster: most of what ``-j`` costs whatever the sweep (``make bench``'s "Dask's fixed cost"). The
+    server imports them while this process imports Dask, and each worker is then a fork of it. It is started
+    with SIGINT ignored (:func:`_interrupts_ignored`), which its forks keep, and with :data:`WORKER_ENVIRON`,
+    which Dask reads as it is imported. Returns whether it runs: not where the platform has no fork server
+    (Windows), nor where it cannot be started (a temporary folder that cannot be written); the workers are
+    then spawned. In one process, later clusters fork from the same server.
+    """
+    import multiprocessing  # noqa: PLC0415 - only for a local cluster
+    import multiprocessing.forkserver  # noqa: PLC0415
+
+    if "forkserver" not in multiprocessing.get_all_start_methods():
+        return False
+    multiprocessing.set_forkserver_preload(list(WORKER_PRELOAD))
+    try:
+        with _interrupts_ignored(), _environment(WORKER_ENVIRON):
+            multiprocessing.forkserver.ensure_running()
+    except OSError:
+        return False
+    return True
+
+
+@contextmanager
+def _environment(values: dict[str, str]) -> Iterator[None]:
+    """``values`` in this process's environment within the block (what a process started there inherits)."""
+    before = {name: os.environ.get(name) for name in values}
+    os.environ.update(values)
+    try:
+        yield
+    finally:
+        for name, value in before.items():
+            if value is None:
+                os.environ.pop(name, None)
+            else:
+                os.environ[name] = value
 
 
 # A local cluster's workers are processes of one thread each, with no dashboard. The scheduler still serves

@@ -9,8 +9,10 @@ import json
 import logging
 import math
 import os
+import signal
 import socket
-import tempfile
+import subprocess
+import sys
 import textwrap
 import threading
 from collections.abc import Callable, Iterator
@@ -1119,18 +1121,30 @@ def test_a_local_dask_cluster_gives_the_serial_table_to_the_byte(
     serial = invoke("sweep", path, "-o", tmp_path / "serial", "--no-plot")
     assert serial.exit_code == 0, describe(serial)
     monkeypatch.setattr(sweep_module, "DASK_CHUNK_RUNS", 4)  # 18 runs in 5 tasks, finishing in any order
-    scratch = tmp_path / "tmp"
-    scratch.mkdir()
-    monkeypatch.setattr(tempfile, "tempdir", str(scratch))  # TMPDIR: the workers' space goes there
     parallel = invoke("sweep", path, "-o", tmp_path / "dask", "--no-plot", "-j", "2")
     assert parallel.exit_code == 0, describe(parallel)
-    assert list(scratch.iterdir()) == []  # it left dask-scratch-space/global.lock and purge.lock there
     for suffix in ("csv", "parquet"):
         assert (tmp_path / "dask" / f"sweep.{suffix}").read_bytes() == (
             tmp_path / "serial" / f"sweep.{suffix}"
         ).read_bytes()
     assert len(read_csv(tmp_path / "dask" / "sweep.csv")) == 18
     assert parallel.stderr == ""  # Dask's own log lines stay off the terminal
+
+
+def test_a_sweep_on_a_local_cluster_leaves_nothing_in_the_temporary_folder(tmp_path: Path) -> None:
+    """The command, once ended: the workers' space (it left dask-scratch-space/global.lock and purge.lock) and
+    the fork server's socket folder (pymp-*, which multiprocessing removes at the end of the process) are gone.
+    """
+    path = write_sweep(tmp_path, MC_SWEEP, FREE_FLIGHT.replace("duration: 10 s", "duration: 2 s"))
+    scratch = tmp_path / "tmp"
+    scratch.mkdir()
+    command = [sys.executable, "-m", "flightsim_cli", "sweep", str(path), "-o", str(tmp_path / "out"), "-j", "2"]
+    command += ["--no-plot", "-q"]
+    environment = {**os.environ, "TMPDIR": str(scratch)}
+    ran = subprocess.run(command, env=environment, capture_output=True, text=True, timeout=300, check=False)
+    assert (ran.returncode, ran.stderr) == (0, "")
+    assert len(read_csv(tmp_path / "out" / "sweep.csv")) == 18
+    assert list(scratch.iterdir()) == []
 
 
 DASK_HTTP_PORT = 8787  # Dask's default port of a scheduler's HTTP server (its dashboard)
@@ -1436,6 +1450,24 @@ def test_the_event_loops_callback_errors_are_silenced_before_the_cluster_starts(
     with pytest.raises(SystemExit), sweep_run.dask_client(2, "tcp://127.0.0.1:1"):  # refused: exit 2
         pass
     assert callbacks.level > logging.CRITICAL
+
+
+def _worker_state() -> tuple[bool, int, bool]:
+    """In a worker: whether flightsim's sweep was imported before any task, Dask's log level, SIGINT ignored."""
+    level = logging.getLogger("distributed").getEffectiveLevel()
+    return "flightsim_cli.sweep" in sys.modules, level, signal.getsignal(signal.SIGINT) is signal.SIG_IGN
+
+
+_worker_state.__module__ = "__main__"  # pickled by value: a worker does not import this test module for it
+
+
+def test_a_local_clusters_workers_are_forks_of_a_server_that_imported_dask_and_the_sweep() -> None:
+    """Forked from the server (sweep_run._start_fork_server): the sweep imported before any task, Dask's loggers
+    quiet as the workers' environment says (Dask reads it when imported, in the server), SIGINT ignored."""
+    with sweep_run.dask_client(2, None) as client:
+        states = client.run(_worker_state)
+    assert len(states) == 2
+    assert set(states.values()) == {(True, logging.CRITICAL, True)}
 
 
 @pytest.mark.parametrize(
