@@ -48,6 +48,7 @@ from flightsim_cli.limits import (
     DEFAULT_LIMITS,
     READ_FILE_SAMPLE_BYTES,
     Limits,
+    RunEstimate,
     format_bytes,
     read_message,
     too_large,
@@ -88,13 +89,15 @@ def check_logs_fit(
     limits: Limits,
     *,
     figure: bool = False,
-    also_samples: Sequence[float] = (),
+    new_logs: Sequence[tuple[Path, RunEstimate]] = (),
     extra_bytes: float = 0.0,
 ) -> None:
     """Exit 2 before reading the logs ``paths`` if reading them would need more memory than ``limits`` allow.
 
-    ``also_samples``: logs that are not written yet but will be read with them (a regression's new log);
-    ``extra_bytes``: what the command needs besides (an export's library, :data:`~flightsim_cli.limits.PARQUET_BYTES`).
+    ``new_logs``: logs that are not written yet but will be read with them (a regression's new log), each by its
+    path and its run's estimate, which gives its samples and events (:attr:`RunEstimate.logged_events`), and
+    the message names it as estimated; ``extra_bytes``: what the command needs besides (an export's library,
+    :data:`~flightsim_cli.limits.PARQUET_BYTES`).
 
     A log's samples and events come from its summary's statistics (read without reading the log), else its
     samples from its size at the best compression (:data:`~flightsim_cli.limits.READ_FILE_SAMPLE_BYTES`); a
@@ -111,11 +114,13 @@ def check_logs_fit(
             return 0.0
 
     logged = [logged_counts(path) for path in paths]
-    counts = [*(samples(path, n) for path, (n, _) in zip(paths, logged, strict=True)), *also_samples]
-    events = [float(e) for _, e in logged]  # not of also_samples: a few, one a command
+    counts = [*(samples(path, n) for path, (n, _) in zip(paths, logged, strict=True))]
+    counts += [estimate.samples for _, estimate in new_logs]
+    events = [*(float(e) for _, e in logged), *(estimate.logged_events for _, estimate in new_logs)]
     message = read_message(counts, limits, events, figure=figure, extra_bytes=extra_bytes)
     if message is not None:
-        fail(f"{', '.join(str(path) for path in paths)}: {message}")
+        names = [*map(str, paths), *(f"{path} (not written yet: estimated from its scenario)" for path, _ in new_logs)]
+        fail(f"{', '.join(names)}: {message}")
     for path in paths:  # what the chunks declare, whatever the statistics say (a decompression bomb)
         if (size := decompressed_bytes(path)) > limits.max_memory_bytes:
             fail(f"{path}: {too_large(lambda n: f'its chunks hold {n} decompressed', size, limits.max_memory_bytes)}")

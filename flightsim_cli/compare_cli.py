@@ -411,7 +411,7 @@ def regress(
         run_tasks,
         summary_line,
     )
-    from flightsim_cli.runner import output_files
+    from flightsim_cli.runner import output_files, output_paths
     from flightsim_cli.scenario import scenario_inputs
 
     tolerances = build_tolerances(tolerance_file, tolerance_options)
@@ -431,7 +431,8 @@ def regress(
     check_outputs([task.baseline for task in tasks], files_only="a baseline is read, and rewritten by --update")
     check_outputs(logs, files_only="regress reads each new log back to compare it with its baseline")
     for scenario in scenarios:  # after the kinds of the files are known: the size of a regular file only
-        check_logs_fit([baseline_path(baselines, scenario)], limits, also_samples=[scenario.estimate().samples])
+        new_log = output_paths(scenario, output_dir, partial=False)[0]
+        check_logs_fit([baseline_path(baselines, scenario)], limits, new_logs=[(new_log, scenario.estimate())])
     width = max(len(s.name) for s in scenarios)
     outcomes = []
     try:

@@ -348,6 +348,11 @@ class RunEstimate:
         return start + sum(self.memory_parts().values())
 
     @property
+    def logged_events(self) -> float:
+        """The events its log will hold: the start, one a script command or hold, the end (JSBSim's warnings aside)."""
+        return self.commands + 2
+
+    @property
     def log_bytes(self) -> float:
         """The estimated size of its MCAP log on disk at most (bytes): noisy values compress worst."""
         return self.samples * LOG_SAMPLE_BYTES

@@ -314,6 +314,28 @@ def test_regress_refuses_before_running_or_writing(
     assert (invoke("check", suite / "big.yaml").exit_code == 0) is runs_alone  # flightsim run takes it, or not
 
 
+def test_regress_counts_the_events_of_the_baseline_and_estimates_the_new_logs(tmp_path: Path) -> None:
+    # it wrote "reading 1.2e+03 and 1.2e+03 logged samples (1.2e+05 events)": the baseline's events, as if of both
+    suite = write_suite(tmp_path / "scenarios", {"climb": (SCENARIOS / "climb.yaml").read_text()})
+    time_s = np.linspace(0.0, 60.0, 1201)
+    many = [Event(float(t), "control", "throttle set to 0.5") for t in np.repeat(time_s, 100)]  # 120,100 events
+    baseline = write_trajectory_log(tmp_path / "baselines" / "climb.mcap", flat_trajectory(time_s, many))
+    scenario = load_scenario(suite / "climb.yaml")
+    new_events = len(scenario.commands) + 2  # the start, each command, the end
+    assert scenario.estimate(figure=False, compared=True).memory_bytes < 310 * MB  # the run fits, the reading not
+    out = tmp_path / "out"
+    result = invoke("regress", suite, "--baselines", baseline.parent, "-o", out, "--max-memory", "310MB")
+    assert result.exit_code == 2, describe(result)
+    need = 80 * MB + 1201 * 400 + 1201 * 1_000 + new_events * 400 + 120_100 * 2_000  # the baseline read, the new held
+    assert result.stderr == (
+        f"error: {baseline}, {out / 'climb.mcap'} (not written yet: estimated from its scenario): reading 1.2e+03 "
+        f"and 1.2e+03 logged samples (1.2e+05 and {new_events} events) would need about {format_bytes(need)} of "
+        "memory, more than the limit 310 MB (--max-memory)\n"
+    )
+    assert result.stdout == ""
+    assert not out.exists()
+
+
 def case_file(tmp_path: Path, replace: dict[str, str], source: str = "c172p-level-turns") -> Path:
     """The shipped case file ``source``, changed, as ``tmp_path/case.yaml`` (its reference where it was)."""
     text = (REPO / "validation" / "cases" / f"{source}.yaml").read_text()
