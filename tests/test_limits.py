@@ -368,6 +368,15 @@ HOSTILE_CASES = {
         "17: grid",
         ("the grid holds 1,098 cases (1,200 combinations less grid_exclude)", CASES),
     ),
+    "a grid of 1,200 points all excluded": (
+        "c172p-level-turns",
+        {
+            ALTITUDES: f"  start.altitude: [{', '.join(f'{1000 + 100 * k} ft' for k in range(100))}]\n",
+            EXCLUDED: "".join(f"  - {{manoeuvre.bank: {bank} deg}}\n" for bank in (15, 30, 45, 60)),
+        },
+        "17: grid",
+        ("grid_exclude excludes every one of its 1,200 points: no case is left to run",),
+    ),
     "a case of three hours": (
         "c172p-turn-30",
         {"duration: 60 s": "duration: 3 h"},
@@ -404,6 +413,24 @@ def test_validate_refuses_too_many_cases_in_all(tmp_path: Path) -> None:
     assert result.exit_code == 2, describe(result)
     assert result.stderr == "error: the case files hold 39 cases in all, more than the limit 30 (--max-cases)\n"
     assert not (tmp_path / "v.json").exists()
+
+
+def test_validate_writes_the_count_of_all_the_files_cases_with_separators(tmp_path: Path) -> None:
+    # it read "the 1200 cases of the 2 case files would fly ...": the other counts have their separators
+    banks = ", ".join(f"{15 + k * 0.05:.2f} deg" for k in range(600))
+    replace = {
+        "  manoeuvre.bank: [30 deg, 45 deg, 60 deg]\n": f"  manoeuvre.bank: [{banks}]\n",
+        "duration: 180 s\nwindow: {start: 30 s, end: 180 s}": "duration: 2 s\nwindow: {start: 1 s, end: 2 s}",
+    }  # 600 cases of 720 steps (three flights of 240) in each file
+    paths = [case_file(tmp_path, replace, "c172p-long-turns").rename(tmp_path / name) for name in ("a.yaml", "b.yaml")]
+    result = invoke("validate", *paths, "--max-steps", "500000", "--json", tmp_path / "v.json")
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr == (
+        "error: the case files hold 1,200 cases in all, more than the limit 1,000 (--max-cases)\n"
+        "error: the 1,200 cases of the 2 case files would fly 864,000 steps (JSBSim's and our models' flights, "
+        "at 0.008333 s), more than the limit 500,000 (--max-steps)\n"
+    )
+    assert list(tmp_path.glob("*.json")) == []
 
 
 def test_compare_and_plot_refuse_logs_too_large_to_read(tmp_path: Path) -> None:

@@ -373,7 +373,9 @@ def _grid_points(
         product = itertools.product(*[values for _, values in grid])
         points = [point for point in product if not _matches_any(grid, point, excluded)]
         estimate = _grid_estimate(root, grid, points, flights)
-        detail = f" ({combinations:,} combinations less grid_exclude)" if len(points) < combinations else detail
+        detail = (
+            f" ({format_count(combinations)} combinations less grid_exclude)" if len(points) < combinations else detail
+        )
     if not grid:
         for message in validation_messages("the case", estimate, limits):
             root.error("duration", message)
@@ -382,7 +384,9 @@ def _grid_points(
     counted = cases_message("the grid holds", estimate.cases, limits, detail)
     messages = [counted] if counted is not None else validation_messages(subject, estimate, limits)
     if estimate.cases == 0:
-        messages.append(f"grid_exclude excludes every one of its {combinations} points: no case is left to run")
+        messages.append(
+            f"grid_exclude excludes every one of its {format_count(combinations)} points: no case is left to run"
+        )
     for message in messages:
         root.error("grid", message)
     if messages:

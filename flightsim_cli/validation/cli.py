@@ -40,7 +40,14 @@ from flightsim_cli.cli_common import (
     load_inputs,
 )
 from flightsim_cli.interruption import stopped
-from flightsim_cli.limits import DEFAULT_LIMITS, Limits, ValidationEstimate, cases_message, validation_messages
+from flightsim_cli.limits import (
+    DEFAULT_LIMITS,
+    Limits,
+    ValidationEstimate,
+    cases_message,
+    format_count,
+    validation_messages,
+)
 
 if TYPE_CHECKING:  # the command imports these when it runs (JSBSim, matplotlib): flightsim --help lists it
     from flightsim_cli.validation.cases import Case
@@ -70,7 +77,7 @@ def load_cases(paths: list[Path], limits: Limits = DEFAULT_LIMITS) -> list[Case]
     cases = [case for case_file in load_inputs(paths, load, *named) for case in case_file.cases]
     check_distinct_names([(case.slug, case.path) for case in cases], *named)
     estimate = ValidationEstimate.of([case.duration_s for case in cases], [len(case.flights) for case in cases])
-    subject = f"the {len(cases)} cases of the {len(paths)} case files"
+    subject = f"the {format_count(len(cases))} cases of the {format_count(len(paths))} case files"
     held = cases_message("the case files hold", len(cases), limits, " in all")
     problems = [held, *validation_messages(subject, estimate, limits)]
     found = [problem for problem in problems if problem is not None]
