@@ -592,8 +592,9 @@ def calibration_messages(subject: str, estimate: CalibrationEstimate, limits: Li
     messages = []
     if estimate.trims > limits.max_trims:
         sweeps = (
-            f"{estimate.conditions:,} x ({estimate.speeds:,} + {estimate.search_trims}) + 1: every speed at each "
-            f"altitude and weight, up to {estimate.search_trims} more in the stall search below them, and the reference"
+            f"{format_count(estimate.conditions)} x ({format_count(estimate.speeds)} + {estimate.search_trims}) + 1: "
+            f"every speed at each altitude and weight, up to {estimate.search_trims} more in the stall search below "
+            "them, and the reference"
         )
         messages.append(
             too_many(
@@ -605,8 +606,8 @@ def calibration_messages(subject: str, estimate: CalibrationEstimate, limits: Li
         )
     if estimate.memory_bytes > limits.max_memory_bytes:
         parts = (
-            f"{estimate.trims:,} trims at {format_bytes(TRIM_BYTES)}, {estimate.thrusts:,} steady-state thrusts at "
-            f"{format_bytes(THRUST_SAMPLE_BYTES)}"
+            f"{format_count(estimate.trims)} trims at {format_bytes(TRIM_BYTES)}, {format_count(estimate.thrusts)} "
+            f"steady-state thrusts at {format_bytes(THRUST_SAMPLE_BYTES)}"
         )
         messages.append(
             too_large(
@@ -616,10 +617,14 @@ def calibration_messages(subject: str, estimate: CalibrationEstimate, limits: Li
             )
         )
     if estimate.preset_values > INPUT_BASE_VALUES:
-        grid = f"{estimate.throttles} throttles x {estimate.airspeeds:,} airspeeds x {estimate.altitudes:,} altitudes"
+        grid = (
+            f"{estimate.throttles} throttles x {format_count(estimate.airspeeds)} airspeeds x "
+            f"{format_count(estimate.altitudes)} altitudes"
+        )
         messages.append(
-            f"{subject}: the thrust table would hold {estimate.thrusts:,} steady-state thrusts ({grid}), and its "
-            f"preset {estimate.preset_values:,} values, more than the {INPUT_BASE_VALUES:,} that flightsim reads from "
-            "a file: give fewer --table-altitude, or a larger --table-speed-step"
+            f"{subject}: the thrust table would hold {format_count(estimate.thrusts)} steady-state thrusts ({grid}), "
+            f"and its preset {format_count(estimate.preset_values)} values, more than the "
+            f"{format_count(INPUT_BASE_VALUES)} that flightsim reads from a file: give fewer --table-altitude, or a "
+            "larger --table-speed-step"
         )
     return messages

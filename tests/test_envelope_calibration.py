@@ -560,8 +560,16 @@ def test_the_preset_estimate_is_not_below_the_shipped_presets() -> None:
 
 
 @pytest.mark.usefixtures("no_trims")
+@pytest.mark.parametrize(
+    ("speed", "memory", "thrusts", "airspeeds", "values"),
+    [
+        ("1e12 kt", "2.87e+04 TB", "287,287,000,000,287", "1,001,000,000,001", "329,329,000,000,462"),
+        # past 2**53 in three figures, as a count of steps is: they were written in full, 303 digits
+        ("1e300 kt", "2.87e+292 TB", "2.87e+302", "1e+300", "3.29e+302"),
+    ],
+)
 def test_a_huge_speed_is_refused_from_the_count_of_its_table_airspeeds(
-    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, speed: str, memory: str, thrusts: str, airspeeds: str, values: str
 ) -> None:
     # the estimate built the table's airspeed axis to count it: a tuple of 10**12 floats (a MemoryError's traceback)
     from flightsim_cli.validation import jsbsim_calibration
@@ -571,15 +579,13 @@ def test_a_huge_speed_is_refused_from_the_count_of_its_table_airspeeds(
 
     monkeypatch.setattr(jsbsim_calibration, "speed_axis", built)
     out = tmp_path / "small.yaml"
-    result = invoke(
-        "calibrate", "c172p", *SMALL, "--reference-speed", "1e12 kt", "--table-speed-step", "1 kt", "-o", out
-    )
+    result = invoke("calibrate", "c172p", *SMALL, "--reference-speed", speed, "--table-speed-step", "1 kt", "-o", out)
     assert result.exit_code == 2, describe(result)
     assert result.stderr.splitlines() == [
-        "error: c172p: the calibration would need about 2.87e+04 TB of memory (13 trims at 1 kB, "
-        "287,287,000,000,287 steady-state thrusts at 100 B), more than the limit 500 MB (--max-memory)",
-        "error: c172p: the thrust table would hold 287,287,000,000,287 steady-state thrusts (41 throttles x "
-        "1,001,000,000,001 airspeeds x 7 altitudes), and its preset 329,329,000,000,462 values, more than the "
+        f"error: c172p: the calibration would need about {memory} of memory (13 trims at 1 kB, "
+        f"{thrusts} steady-state thrusts at 100 B), more than the limit 500 MB (--max-memory)",
+        f"error: c172p: the thrust table would hold {thrusts} steady-state thrusts (41 throttles x "
+        f"{airspeeds} airspeeds x 7 altitudes), and its preset {values} values, more than the "
         "100,000 that flightsim reads from a file: give fewer --table-altitude, or a larger --table-speed-step",
     ]
     assert not out.exists()
