@@ -203,11 +203,14 @@ def counted(count: int, noun: str) -> str:
     return f"{count} {noun}{'' if count == 1 else 's'}"
 
 
+NAME_HINT = "give {which} a different 'name'"  # the advice on inputs of one name: {which} is one, or all but one
+
+
 def load_inputs(
     paths: Sequence[Path],
     load: Callable[[Path], Loaded],
     what: str = "name",
-    hint: str = "give one a different 'name'",
+    hint: str = NAME_HINT,
 ) -> list[Loaded]:
     """Load every file; if any is bad, print all their problems and exit 2 before anything runs.
 
@@ -244,12 +247,11 @@ def check_given_once(paths: Sequence[Path]) -> None:
         seen[key] = path
 
 
-def check_distinct_names(
-    named: Sequence[tuple[str, Path]], what: str = "name", hint: str = "give one a different 'name'"
-) -> None:
+def check_distinct_names(named: Sequence[tuple[str, Path]], what: str = "name", hint: str = NAME_HINT) -> None:
     """Exit 2 if two inputs have one name, or names that differ only in case (one file on macOS and Windows).
 
-    Every such group of inputs is reported, one line each, in the order of their first inputs.
+    Every such group of inputs is reported, one line each, in the order of their first inputs, with ``hint``
+    (the advice, whose ``{which}`` is ``one`` for a pair and ``all but one`` for more).
     """
     groups: dict[str, list[tuple[str, Path]]] = {}
     for name, path in named:
@@ -261,7 +263,8 @@ def check_distinct_names(
 
 def _name_clash(group: Sequence[tuple[str, Path]], what: str, hint: str) -> str:
     """The line of inputs whose ``what`` (names) is one: a pair names the second against the first."""
-    overwrite = f"their outputs would overwrite each other ({hint})"
+    advice = hint.format(which="one" if len(group) == 2 else "all but one")
+    overwrite = f"their outputs would overwrite each other ({advice})"
     (first, first_path), *others = group
     if len(others) == 1:
         name, path = others[0]

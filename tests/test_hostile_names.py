@@ -214,6 +214,18 @@ def test_two_case_files_of_one_name_are_told_to_rename_one_not_to_give_a_name(tm
     assert snapshot(tmp_path) == before
 
 
+def test_three_case_files_of_one_name_are_told_to_rename_all_but_one(tmp_path: Path) -> None:
+    # "rename one of the files" of three left two of one name
+    paths = [case_file(tmp_path / folder, "same.yaml") for folder in ("d1", "d2", "d3")]
+    before = snapshot(tmp_path)
+    result = invoke("validate", *paths, "--report", tmp_path / "report")
+    assert one_line_error(result, 2) == (
+        f"error: {', '.join(map(str, paths))}: case file name 'same' is the case file name of each of these 3: "
+        "their outputs would overwrite each other (rename all but one of the files)"
+    )
+    assert snapshot(tmp_path) == before
+
+
 @pytest.mark.parametrize("command", ["validate", "run"])
 def test_a_file_given_twice_is_said_to_be_given_twice(command: str, tmp_path: Path) -> None:
     # it read "name 'mine' is also the name of mine.yaml: ... (give one a different 'name')"

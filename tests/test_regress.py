@@ -486,13 +486,13 @@ def test_every_group_of_scenarios_of_one_name_is_reported_once_in_file_order(tmp
     out, baselines = tmp_path / "out", tmp_path / "baselines"
     result = invoke("regress", suite, "--baselines", baselines, "-o", out, "--update")
     assert result.exit_code == 2, describe(result)
-    overwrite = "their outputs would overwrite each other (give one a different 'name')"
+    overwrite = "their outputs would overwrite each other (give {} a different 'name')"  # "one" of three was wrong
     assert result.stderr.splitlines() == [
         f"error: {suite / 'a.yaml'}, {suite / 'c.yaml'}, {suite / 'e.yaml'}: their names 'x', 'x', 'X' are one name "
-        f"but for case: {overwrite}",
-        f"error: {suite / 'd.yaml'}: name 'y' is also the name of {suite / 'b.yaml'}: {overwrite}",
+        f"but for case: {overwrite.format('all but one')}",
+        f"error: {suite / 'd.yaml'}: name 'y' is also the name of {suite / 'b.yaml'}: {overwrite.format('one')}",
         f"error: {suite / 'g.yaml'}, {suite / 'h.yaml'}, {suite / 'i.yaml'}: name 'w' is the name of each of these 3: "
-        f"{overwrite}",
+        f"{overwrite.format('all but one')}",
     ]
     assert result.stdout == ""
     assert not out.exists()

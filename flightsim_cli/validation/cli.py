@@ -73,7 +73,7 @@ def load_cases(paths: list[Path], limits: Limits = DEFAULT_LIMITS) -> list[Case]
     from flightsim_cli.validation.runner import load_validation_file
 
     load = functools.partial(load_validation_file, limits=limits)
-    named = ("case file name", "rename one of the files")  # a case file has no 'name': its file's names its outputs
+    named = ("case file name", "rename {which} of the files")  # a case file has no 'name': its file's names its outputs
     cases = [case for case_file in load_inputs(paths, load, *named) for case in case_file.cases]
     check_distinct_names([(case.slug, case.path) for case in cases], *named)
     estimate = ValidationEstimate.of([case.duration_s for case in cases], [len(case.flights) for case in cases])
