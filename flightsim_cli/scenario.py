@@ -308,12 +308,14 @@ def scenario_from_document(
     compared: bool = False,
     model: str | None = None,
     logged: bool = True,
+    model_varied_by: str = "",
 ) -> Scenario:
     """The scenario of a parsed file, validated and converted as :func:`load_scenario` does (its size aside).
 
     A sweep (:mod:`flightsim_cli.sweep_file`) passes the base scenario's document with its values changed;
     problems are reported at the lines of ``document`` (the base file's). ``logged`` False: its memory is
-    checked as a flight without its log (a sweep's run).
+    checked as a flight without its log (a sweep's run). ``model_varied_by``: the sweep's ``vary`` entry that
+    sets the model (``model.name``), if one does: the advice of a refusal by the model names it.
     """
     path = document.path
     root = document.root("scenario")
@@ -341,7 +343,7 @@ def scenario_from_document(
     limits = _read_limits(controls.section("limits"))
     keyboard = _read_keyboard(controls.section("keyboard"))
     use = AxisUse()
-    chosen = ChosenModel(model_name, by_option=model is not None)
+    chosen = ChosenModel(model_name, by_option=model is not None, varied_by=model_varied_by)
     holds = _read_controls_hold(controls, world, chosen, limits, use)
     flight = (world, chosen, limits)
     fits = _script_fits(controls, work_limits)

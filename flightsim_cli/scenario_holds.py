@@ -48,14 +48,24 @@ NEEDS_STANDARD_AIR = "needs world.atmosphere: isa (the standard atmosphere's pre
 
 @dataclass(frozen=True)
 class ChosenModel:
-    """The model a scenario flies, and whether the command line chose it (``--model``) or the file (``model``)."""
+    """The model a scenario flies, and what chose it: the command line, the file, or a sweep's ``vary`` entry.
+
+    ``by_option``: ``--model``; ``varied_by``: the entry's path as the sweep file writes it (``model.name``).
+    """
 
     name: str
     by_option: bool = False
+    varied_by: str = ""
 
-    def instead(self, name: str) -> str:
-        """How to fly model ``name`` instead, where this one was chosen: ``--model NAME`` or ``model: NAME``."""
-        return f"--model {name}" if self.by_option else f"model: {name}"
+    def instead(self, name: str, without: str) -> str:
+        """How to fly model ``name`` instead, where this one was chosen: ``use --model NAME``, ``use model: NAME``.
+
+        A sweep's run whose model a ``vary`` entry sets: ``vary model.name to NAME only, or {without}``; the
+        base scenario, which every run flies, need not change models, but ``without`` what this one refuses.
+        """
+        if self.varied_by:
+            return f"vary {self.varied_by} to {name} only, or {without}"
+        return f"use --model {name}" if self.by_option else f"use model: {name}"
 
 
 @dataclass
@@ -136,8 +146,8 @@ def _read_bank(section: Section, model: ChosenModel, bank_limit_rad: float) -> B
         inner.check_keys(HOLD_BANK)
         heading = inner.quantity("heading", "angle", **HOLD_BANK["heading"].bounds)
         if model.name == "paper":
-            advice = model.instead("point-mass")
-            inner.error("heading", f"the paper's model cannot hold a heading: it has no yaw (use {advice})")
+            advice = model.instead("point-mass", "remove the heading hold")
+            inner.error("heading", f"the paper's model cannot hold a heading: it has no yaw ({advice})")
         return BankHold("heading", normalised_heading_rad(heading)) if math.isfinite(heading) else None
     bank = section.quantity("bank", "angle", **HOLD["bank"].bounds)
     if math.isfinite(bank) and abs(bank) > bank_limit_rad:

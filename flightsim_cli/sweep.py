@@ -138,9 +138,12 @@ def build_chunk(runs: SweepRuns, chunk: range, limits: Limits, *, keep: bool = T
     failures: list[tuple[int, tuple[ConfigError, ...]]] = []
     steps = 0
     base: frozenset[ConfigError] | None = None  # the base scenario's own problems, found at the first failure
+    model_entry = runs.plan.model_entry
     for run in chunk:
         try:
-            scenario = scenario_from_document(runs.document(run), limits, plot=False, logged=False)
+            scenario = scenario_from_document(
+                runs.document(run), limits, plot=False, logged=False, model_varied_by=model_entry
+            )
         except InputFileError as error:
             base = base_problems(runs, limits) if base is None else base
             failures.append((run, tuple(run_errors(runs, run, error, base))))

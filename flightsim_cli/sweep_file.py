@@ -132,6 +132,14 @@ class SweepPlan:
         return self.samples if self.draws else 1
 
     @property
+    def model_entry(self) -> str:
+        """The ``vary`` entry that sets the runs' model (``model.name``, as written), or ``""``.
+
+        (``model`` itself cannot be varied: its column would be named as the table's figure ``model`` is.)
+        """
+        return next((v.written for v in self.variations if v.path == ("model", "name")), "")
+
+    @property
     def run_count(self) -> int:
         """How many runs the sweep has."""
         return math.prod(len(axis.values) for axis in self.axes) * self.draws_per_point

@@ -250,6 +250,29 @@ def test_a_run_jsbsim_refuses_is_refused_at_its_vary_line(tmp_path: Path, vary: 
     assert not (tmp_path / "out").exists()
 
 
+HEADING_HELD = CLIMB.replace(
+    "    - {at: 10 s, pitch_rate: 0 deg/s}\n", "    - {at: 10 s, hold: {bank: {heading: 90 deg}}}\n"
+)
+
+
+def test_a_heading_hold_refused_to_the_paper_model_of_a_varied_model_advises_the_sweep_file(tmp_path: Path) -> None:
+    # it advised "use model: point-mass", which the base scenario already said: the sweep's entry chose paper
+    point_mass = HEADING_HELD.replace("aircraft: {mass", "model: {name: point-mass}\naircraft: {preset: c172p, mass")
+    path = write_sweep(tmp_path, "vary:\n  model.name: [point-mass, paper]\n", point_mass)
+    result = invoke("sweep", path, "-o", tmp_path / "out")
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr == (
+        f"{path}:3: vary.model.name: run 1 (model.name = 'paper'): {tmp_path / 'base.yaml'}:10: "
+        "controls.script[1].hold.bank.heading: the paper's model cannot hold a heading: it has no yaw (vary "
+        "model.name to point-mass only, or remove the heading hold)\n"
+    )
+    assert not (tmp_path / "out").exists()
+    paper = write_sweep(tmp_path, "vary:\n  aircraft.mass: [800 kg, 900 kg]\n", HEADING_HELD)
+    result = invoke("sweep", paper, "-o", tmp_path / "out")  # the base's own model: the base's own problem
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr.endswith("it has no yaw (use model: point-mass)\n"), result.stderr
+
+
 def test_csv_and_parquet_hold_the_same_table_and_repeat_to_the_byte(tmp_path: Path) -> None:
     sweep = (
         "samples: 6\nvary:\n  aircraft.mass: {normal: {mean: 850 kg, sd: 10 kg}}\n  world.atmosphere: [isa, constant]\n"
