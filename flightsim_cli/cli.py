@@ -50,6 +50,7 @@ from flightsim_cli.limits import (
     Limits,
     RunEstimate,
     format_bytes,
+    format_count,
     read_message,
     too_large,
 )
@@ -498,8 +499,8 @@ def check(scenarios: tuple[Path, ...], model: str | None, limits: Limits) -> Non
         estimate = scenario.estimate()
         click.echo(
             f"{one_line(str(scenario.path))}: ok ({scenario.name}: {scenario.duration_s:g} s at dt "
-            f"{scenario.dt_s:g} s, {scenario.script_commands} script commands): {int(estimate.steps):,} steps, "
-            f"{int(estimate.samples):,} logged samples, about {format_bytes(estimate.memory_bytes)} of memory"
+            f"{scenario.dt_s:g} s, {scenario.script_commands} script commands): {format_count(estimate.steps)} steps, "
+            f"{format_count(estimate.samples)} logged samples, about {format_bytes(estimate.memory_bytes)} of memory"
         )
 
 

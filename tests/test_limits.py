@@ -502,6 +502,11 @@ def test_the_options_change_the_limits_both_ways(write_scenario: WriteScenario, 
     allowed = invoke("check", huge, "--max-steps", "1e12", "--max-memory", "30TB")
     assert allowed.exit_code == 0, describe(allowed)
     assert "100,000,000,000 steps, 20,000,000,001 logged samples, about" in allowed.stdout
+    # past 2**53 in three figures, as the refusals write it: check printed every one of 303 digits
+    tiny = write_scenario(scenario("120 s", "1e-300 s", "outputs: {log_rate: 1 Hz}\n"))
+    allowed = invoke("check", tiny, "--max-steps", "1e400", "--max-memory", "30TB")
+    assert allowed.exit_code == 0, describe(allowed)
+    assert "1.2e+302 steps, 122 logged samples, about" in allowed.stdout
     for option, value in (("--max-steps", "many"), ("--max-memory", "400 parsecs"), ("--max-commands", "0")):
         bad = invoke("check", huge, option, value)
         assert bad.exit_code == 2, describe(bad)
