@@ -330,16 +330,24 @@ class RunEstimate:
     figure: bool = True
     compared: bool = False
 
-    def memory_parts(self) -> dict[str, float]:
-        """The parts of the peak memory that grow with the input (bytes), by what they hold."""
+    def item_counts(self) -> dict[str, float]:
+        """The items of the parts of :meth:`memory_parts`: samples, turbulence samples, commands."""
+        return {"samples": self.samples, "gust_samples": self.gust_samples, "commands": self.commands}
+
+    def item_bytes(self) -> dict[str, float]:
+        """What each item of the parts of :meth:`memory_parts` costs (bytes): a sample, a gust sample, a command."""
         per_sample = CONTROLLED_SAMPLE_BYTES if self.controlled else SAMPLE_BYTES
         per_sample += FIGURE_SAMPLE_BYTES if self.figure else 0
-        samples = self.samples * max(per_sample, READ_SAMPLE_BYTES if self.compared else 0)
         return {
-            "samples": samples,
-            "gust_samples": self.gust_samples * GUST_SAMPLE_BYTES,
-            "commands": self.commands * COMMAND_BYTES,
+            "samples": max(per_sample, READ_SAMPLE_BYTES if self.compared else 0),
+            "gust_samples": GUST_SAMPLE_BYTES,
+            "commands": COMMAND_BYTES,
         }
+
+    def memory_parts(self) -> dict[str, float]:
+        """The parts of the peak memory that grow with the input (bytes), by what they hold."""
+        counts = self.item_counts()
+        return {name: counts[name] * cost for name, cost in self.item_bytes().items()}
 
     @property
     def memory_bytes(self) -> float:
@@ -364,16 +372,12 @@ class RunEstimate:
 
     def describe_parts(self) -> str:
         """``1e+07 logged samples at 870 B, ...``: the parts of at least 5% of the estimate, or its fixed part."""
-        parts = self.memory_parts()
-        items = {
-            "samples": ("logged samples", self.samples),
-            "gust_samples": ("turbulence samples", self.gust_samples),
-            "commands": ("script commands", self.commands),
-        }
+        parts, counts, each = self.memory_parts(), self.item_counts(), self.item_bytes()
+        labels = {"samples": "logged samples", "gust_samples": "turbulence samples", "commands": "script commands"}
         shown = [
-            f"{count:.3g} {label} at {format_bytes(parts[name] / count)}"
-            for name, (label, count) in items.items()
-            if count and parts[name] >= 0.05 * self.memory_bytes
+            f"{counts[name]:.3g} {label} at {format_bytes(each[name])}"  # each's cost: an infinite count's too
+            for name, label in labels.items()
+            if counts[name] and parts[name] >= 0.05 * self.memory_bytes
         ]
         fixed = self.memory_bytes - sum(parts.values())
         return ", ".join(shown) or f"mostly the interpreter and its libraries, {format_bytes(fixed)}"

@@ -507,6 +507,10 @@ def test_the_options_change_the_limits_both_ways(write_scenario: WriteScenario, 
     allowed = invoke("check", tiny, "--max-steps", "1e400", "--max-memory", "30TB")
     assert allowed.exit_code == 0, describe(allowed)
     assert "1.2e+302 steps, 122 logged samples, about" in allowed.stdout
+    endless = write_scenario(scenario("120 s", "1e-320 s"))  # steps: inf, which 1e400 allows; a sample read "nan B"
+    refused = invoke("check", endless, "--max-steps", "1e400", "--max-memory", "30TB")
+    assert refused.exit_code == 2, describe(refused)
+    assert "more than the limit 30 TB (--max-memory): inf logged samples at 1.12 kB (its log:" in refused.stderr
     for option, value in (("--max-steps", "many"), ("--max-memory", "400 parsecs"), ("--max-commands", "0")):
         bad = invoke("check", huge, option, value)
         assert bad.exit_code == 2, describe(bad)
