@@ -239,6 +239,9 @@ def _base_document(root: Section, sweep_path: Path) -> Document | None:
             root.error("scenario", "must name the base scenario file, relative to the sweep file, e.g. base.yaml")
         return None
     base = sweep_path.parent / written
+    if base.exists() and not (base.is_file() or base.is_dir()):  # a folder: load_document says so
+        root.error("scenario", f"{base}: is not a regular file (a device, a FIFO): the base scenario is a file")
+        return None  # not opened: a FIFO would wait for a writer
     try:
         return load_document(base)
     except InputFileError as error:
