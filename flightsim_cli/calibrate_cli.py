@@ -8,6 +8,7 @@ aircraft or JSBSim property, a weight JSBSim cannot be loaded to, an output flig
 
 from __future__ import annotations
 
+import itertools
 import math
 import time
 import unicodedata
@@ -57,6 +58,29 @@ def _altitudes(texts: tuple[str, ...], option: str, *, zero: bool = False) -> tu
 
 
 MIN_TABLE_SPEED_STEP_KT = 1.0  # kt: a finer thrust table is thousands of trims for nothing (0.001 kt: hours)
+MIN_TABLE_ALTITUDE_STEP_FT = 1.0  # ft: JSBSim's densities at closer table altitudes may be one (0 and 1e-300 ft are)
+
+
+def _table_altitudes(texts: tuple[str, ...]) -> tuple[float, ...]:
+    """``--table-altitude`` options in m, each once and in order; exit 2 for fewer than two, or two too close.
+
+    The table's density axis must increase: two altitudes less than :data:`MIN_TABLE_ALTITUDE_STEP_FT` apart
+    were a traceback after every trim, their densities equal.
+    """
+    from flightsim_cli.core.conversions import FT_TO_M  # here: --help imports no core module
+
+    values = _altitudes(texts, "--table-altitude", zero=True)
+    written = dict(zip(values, texts, strict=True))  # a value given twice: its first text
+    levels = tuple(sorted(written))
+    if values and len(levels) < 2:
+        fail("--table-altitude: the table needs at least two altitudes")
+    for low, high in itertools.pairwise(levels):
+        if high - low < MIN_TABLE_ALTITUDE_STEP_FT * FT_TO_M:
+            fail(
+                f"--table-altitude: {written[low]!r} and {written[high]!r} are less than "
+                f"{MIN_TABLE_ALTITUDE_STEP_FT:g} ft apart: the table's densities there would be one"
+            )
+    return levels
 
 
 def _table_speed_step(text: str | None) -> float | None:
@@ -156,9 +180,7 @@ def _envelope(aircraft: str, options: Options) -> Envelope:
         )
     if speeds and len(set(speeds)) < 3:
         fail(f"--speed: a fit needs at least three speeds, got {_how_many(speeds, options.speed)}")
-    table_altitudes = _altitudes(options.table_altitude, "--table-altitude", zero=True)
-    if table_altitudes and len(set(table_altitudes)) < 2:
-        fail("--table-altitude: the table needs at least two altitudes")
+    table_altitudes = _table_altitudes(options.table_altitude)
     step = _table_speed_step(options.table_speed_step)
     return replace(
         default,
@@ -168,7 +190,7 @@ def _envelope(aircraft: str, options: Options) -> Envelope:
         speeds_mps=speeds or default.speeds_mps,
         reference=_reference(default.reference, options),
         settings={**default.settings, **_settings(options.settings)},  # the defaults' too, unless set again
-        table_altitudes_m=tuple(sorted(set(table_altitudes))) or default.table_altitudes_m,
+        table_altitudes_m=table_altitudes or default.table_altitudes_m,
         table_speed_step_mps=step or default.table_speed_step_mps,
     )
 

@@ -437,6 +437,12 @@ def test_calibrate_stopped_after_its_trims_says_that_its_preset_was_not_written(
             2,
             "error: --table-altitude: must be at most 86 km, the top of the standard atmosphere, got '1e308 m'\n",
         ),
+        (  # a traceback after every trim: "the density axis must be strictly increasing", one density at both
+            ("c172p", "--table-altitude", "0 ft", "--table-altitude", "1e-300 ft"),
+            2,
+            "error: --table-altitude: '0 ft' and '1e-300 ft' are less than 1 ft apart: the table's densities there "
+            "would be one\n",
+        ),
         (
             ("c172p", "--reference-altitude", "86.001 km"),
             2,
