@@ -152,6 +152,14 @@ def utf8_text(text: str) -> str:
     return text
 
 
+def path_problem(text: str) -> str | None:
+    r"""What is wrong with ``text`` as a path written in a file (a phrase to follow it), or None.
+
+    A NUL (``"\x00"`` in a double-quoted YAML string): no path can hold one, and opening it was a traceback.
+    """
+    return "holds a NUL character ('\\x00'), which no path can" if "\0" in text else None
+
+
 def folder_ending(text: str) -> str:
     """How a path as written names a folder by its form: its ending ``/`` (``out/``) or ``/.`` (``out/.``), else ''.
 

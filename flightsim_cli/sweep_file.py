@@ -29,7 +29,7 @@ from typing import Any
 
 import numpy as np
 
-from flightsim_cli.file_names import name_problem, shown_name
+from flightsim_cli.file_names import name_problem, path_problem, shown_name
 from flightsim_cli.limits import OPTION_NAMES, too_many
 from flightsim_cli.quantity_syntax import QuantitySyntaxError, parse_quantity_text
 from flightsim_cli.scenario_fields import field_spec
@@ -237,6 +237,9 @@ def _base_document(root: Section, sweep_path: Path) -> Document | None:
     if not written:
         if isinstance(root.data.get("scenario"), str):  # else root.string said what it is
             root.error("scenario", "must name the base scenario file, relative to the sweep file, e.g. base.yaml")
+        return None
+    if (problem := path_problem(written)) is not None:
+        root.error("scenario", f"{written!r} {problem}")
         return None
     base = sweep_path.parent / written
     if base.exists() and not (base.is_file() or base.is_dir()):  # a folder: load_document says so

@@ -894,6 +894,15 @@ def test_a_missing_base_scenario_is_named(tmp_path: Path) -> None:
     assert result.stderr == f"{path}:1: scenario: {tmp_path / 'nowhere.yaml'}: no such file\n"  # at its line
 
 
+def test_a_base_scenario_named_with_a_nul_is_refused_at_its_line(tmp_path: Path) -> None:
+    path = tmp_path / "sweep.yaml"  # a traceback: "ValueError: embedded null byte"
+    path.write_text('scenario: "base.yaml\\x00"\nvary:\n  aircraft.mass: [1 kg]\n', encoding="utf-8")
+    result = invoke("sweep", path, "-o", tmp_path / "out")
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr == f"{path}:1: scenario: 'base.yaml\\x00' holds a NUL character ('\\x00'), which no path can\n"
+    assert not (tmp_path / "out").exists()
+
+
 def test_a_base_scenario_that_is_a_fifo_is_refused_without_being_opened(tmp_path: Path) -> None:
     os.mkfifo(tmp_path / "base.yaml")  # opening it waited for a writer: the sweep hung
     path = tmp_path / "sweep.yaml"

@@ -389,6 +389,11 @@ BAD_CASES = [
     ("reference a folder", GOOD + "reference: refs/\n", "12: reference: 'refs/' names a folder: give the file's name"),
     ("reference ..", GOOD + "reference: ../..\n", "12: reference: '../..' names a folder: give the file's name"),
     ("replay reference a folder", GOOD + "replay_reference: r/.\n", "12: replay_reference: 'r/.' names a folder"),
+    (  # validate's traceback: "ValueError: embedded null byte"
+        "reference with a NUL",
+        GOOD + 'reference: "r\\x00.json"\n',
+        "12: reference: 'r\\x00.json' holds a NUL character ('\\x00'), which no path can",
+    ),
     (  # --update-reference --replay replaced the prediction's references with the replay's, and the other way
         "one file for both modes",
         GOOD + "reference: r.json\nreplay_reference: ./r.json\n",

@@ -37,7 +37,7 @@ from types import MappingProxyType
 from typing import Any, Literal
 
 from flightsim_cli.core.conversions import DEG_TO_RAD, FT_TO_M
-from flightsim_cli.file_names import folder_ending, name_problem, same_file, same_file_key, shown_name
+from flightsim_cli.file_names import folder_ending, name_problem, path_problem, same_file, same_file_key, shown_name
 from flightsim_cli.limits import (
     DEFAULT_LIMITS,
     MAX_CASES,
@@ -598,6 +598,9 @@ def _file_name(root: Section, key: str, default: str) -> str:
         return written
     if written == "" and not default:  # replay_reference: '' is its default, beside the reference
         return written
+    if (problem := path_problem(written)) is not None:
+        root.error(key, f"{written!r} {problem}")
+        return default
     if Path(os.path.normpath(written)).name in ("", "..") or folder_ending(written):
         what = "is empty" if not written else f"{written!r} names a folder"
         root.error(key, f"{what}: give the file's name, e.g. {root.document.path.stem}.reference.json")
