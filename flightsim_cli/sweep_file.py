@@ -29,7 +29,7 @@ from typing import Any
 
 import numpy as np
 
-from flightsim_cli.file_names import name_problem, path_problem, shown_name
+from flightsim_cli.file_names import name_problem, path_problem, same_file, shown_name
 from flightsim_cli.limits import OPTION_NAMES, too_many
 from flightsim_cli.quantity_syntax import QuantitySyntaxError, parse_quantity_text
 from flightsim_cli.scenario_fields import field_spec
@@ -238,13 +238,10 @@ def _base_document(root: Section, sweep_path: Path) -> Document | None:
         if isinstance(root.data.get("scenario"), str):  # else root.string said what it is
             root.error("scenario", "must name the base scenario file, relative to the sweep file, e.g. base.yaml")
         return None
-    if (problem := path_problem(written)) is not None:
-        root.error("scenario", f"{written!r} {problem}")
-        return None
     base = sweep_path.parent / written
-    if base.exists() and not (base.is_file() or base.is_dir()):  # a folder: load_document says so
-        root.error("scenario", f"{base}: is not a regular file (a device, a FIFO): the base scenario is a file")
-        return None  # not opened: a FIFO would wait for a writer
+    if (problem := _base_problem(written, base, sweep_path)) is not None:
+        root.error("scenario", problem)
+        return None
     try:
         return load_document(base)
     except InputFileError as error:
@@ -253,6 +250,22 @@ def _base_document(root: Section, sweep_path: Path) -> Document | None:
         else:
             root.document.errors.extend(error.errors)
         return None
+
+
+def _base_problem(written: str, base: Path, sweep_path: Path) -> str | None:
+    """Why the base scenario ``written`` (``base`` beside the sweep file) is not to be opened, or None.
+
+    A NUL in its name (opening it was a traceback); the sweep file itself (each sweep key was then an unknown
+    field of a scenario, and each required one missing); a FIFO or a device, which would wait for a writer
+    (a folder: :func:`load_document` says so).
+    """
+    if (problem := path_problem(written)) is not None:
+        return f"{written!r} {problem}"
+    if same_file(base, sweep_path):
+        return f"{written!r} is this sweep file: name the base scenario file, e.g. base.yaml"
+    if base.exists() and not (base.is_file() or base.is_dir()):
+        return f"{base}: is not a regular file (a device, a FIFO): the base scenario is a file"
+    return None
 
 
 def _read_variations(root: Section, base: Document) -> list[Variation]:

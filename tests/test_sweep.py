@@ -894,6 +894,18 @@ def test_a_missing_base_scenario_is_named(tmp_path: Path) -> None:
     assert result.stderr == f"{path}:1: scenario: {tmp_path / 'nowhere.yaml'}: no such file\n"  # at its line
 
 
+def test_a_sweep_whose_base_scenario_is_itself_is_told_so(tmp_path: Path) -> None:
+    # it was read as its own base: every sweep key an unknown field of a scenario, every required field missing
+    path = tmp_path / "sweep.yaml"
+    path.write_text("scenario: ./sweep.yaml\nvary:\n  aircraft.mass: [1 kg]\n", encoding="utf-8")
+    result = invoke("sweep", path, "-o", tmp_path / "out")
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr == (
+        f"{path}:1: scenario: './sweep.yaml' is this sweep file: name the base scenario file, e.g. base.yaml\n"
+    )
+    assert not (tmp_path / "out").exists()
+
+
 def test_a_base_scenario_named_with_a_nul_is_refused_at_its_line(tmp_path: Path) -> None:
     path = tmp_path / "sweep.yaml"  # a traceback: "ValueError: embedded null byte"
     path.write_text('scenario: "base.yaml\\x00"\nvary:\n  aircraft.mass: [1 kg]\n', encoding="utf-8")
