@@ -174,8 +174,8 @@ LONG_GRID = "".join(
 HOSTILE_CASES = [
     ("c.yaml", "  start.altitude: [3000 ft*s/s]\n", "grid: c[altitude=3000 ft*s/s] gives its outputs the name", "'*'"),
     ("c.yaml", LONG_GRID, "grid: c[altitude=500.000", "is too long"),
-    ("c.yaml", "  start.altitude: [3000 ft, 3000ft]\n", "give their outputs one name, 'c_altitude-3000ft'", ""),
-    ("C.yaml", "  start.altitude: [1e3 ft, 1E3 ft]\n", "give their outputs one name, 'C_altitude-1E3ft'", ""),
+    ("c.yaml", "  start.altitude: [3000 ft, 3000ft]\n", "grid.start.altitude[1]: '3000ft' names its cases as", ""),
+    ("C.yaml", "  start.altitude: [1e3 ft, 1E3 ft]\n", "'1E3 ft' names its cases as '1e3 ft' does: give each", ""),
     ("con.yaml", "", ": the file's name without its suffix, 'con', names its outputs", "reserved by Windows"),
     (".hidden.yaml", "", ": the file's name without its suffix, '.hidden'", "must not start with '.'"),
     ("-x.yaml", "  start.altitude: [3000 ft]\n", ": the file's name without its suffix, '-x'", "'-'"),

@@ -413,6 +413,17 @@ def test_bad_case_files_are_reported_by_line_and_field(tmp_path: Path, text: str
     assert any(expected in line for line in lines), lines
 
 
+def test_a_grid_value_given_twice_is_one_problem_at_its_line(tmp_path: Path) -> None:
+    # each point of the repeated value was a line "... and ... give their outputs one name": 10 x 2 of them here
+    weights = ", ".join(f"{2000 + 10 * k} lb" for k in range(10))
+    grid = (
+        f"grid:\n  start.altitude: [500 ft, 1000 ft, 500 ft]\n  start.weight: [{weights}]\n  duration: [60 s, 90 s]\n"
+    )
+    assert problems(tmp_path, GOOD + grid) == [
+        "13: grid.start.altitude[2]: '500 ft' is given twice: give each value once"
+    ]
+
+
 def test_all_problems_of_a_file_are_reported_at_once(tmp_path: Path) -> None:
     text = GOOD.replace("500 ft", "-5 ft").replace("throttle: 1.0", "throttle: 2").replace("[paper]", "[x]")
     lines = problems(tmp_path, text)

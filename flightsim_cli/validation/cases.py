@@ -236,8 +236,13 @@ class Case:
         """The case's name as a file name: its grid point without spaces or brackets."""
         if not self.grid_point:
             return self.name
-        point = "_".join(f"{key.rsplit('.', 1)[-1]}-{value}".replace(" ", "") for key, value in self.grid_point)
-        return f"{self.path.stem}_{point}".replace("/", "per")
+        point = "_".join(f"{key.rsplit('.', 1)[-1]}-{value_slug(value)}" for key, value in self.grid_point)
+        return f"{self.path.stem}_{point}"
+
+
+def value_slug(text: str) -> str:
+    """A grid value as its cases' names write it: without spaces, ``/`` as ``per`` (``1 ft/s``: ``1ftpers``)."""
+    return text.replace(" ", "").replace("/", "per")
 
 
 @dataclass(frozen=True)
@@ -460,9 +465,29 @@ def _grid(section: Section) -> list[tuple[str, list[GridValue]]]:
         elif not isinstance(values, list) or not values:
             section.error(key, f"must be a non-empty list of values, got {describe_value(values)}")
         else:
-            lines = [section.document.line((*section.path, key, i)) for i in range(len(values))]
-            grid.append((key, [(str(v), v, line) for v, line in zip(values, lines, strict=True)]))
+            grid.append((key, _axis_values(section, key, values)))
     return grid
+
+
+def _axis_values(section: Section, key: str, values: list[Any]) -> list[GridValue]:
+    """The values of the grid's axis ``key`` (as written, the value, its line), each once.
+
+    A value that names its cases as an earlier one does (``3000 ft`` and ``3000ft``, ``1E3 ft`` and ``1e3 ft``)
+    is reported at its line and left out: every point of it was a line of cases of one name, a thousand for
+    a grid of a thousand points in its other axes.
+    """
+    seen: dict[str, str] = {}
+    axis = []
+    for index, value in enumerate(values):
+        text = str(value)
+        named = same_file_key(value_slug(text))
+        if named in seen:
+            earlier = "is given twice" if seen[named] == text else f"names its cases as {seen[named]!r} does"
+            section.document.error((*section.path, key, index), f"{text!r} {earlier}: give each value once")
+            continue
+        seen[named] = text
+        axis.append((text, value, section.document.line((*section.path, key, index))))
+    return axis
 
 
 def _excluded(root: Section, grid: list[tuple[str, list[GridValue]]]) -> list[dict[str, str]]:
