@@ -389,6 +389,16 @@ BAD_CASES = [
     ("reference a folder", GOOD + "reference: refs/\n", "12: reference: 'refs/' names a folder: give the file's name"),
     ("reference ..", GOOD + "reference: ../..\n", "12: reference: '../..' names a folder: give the file's name"),
     ("replay reference a folder", GOOD + "replay_reference: r/.\n", "12: replay_reference: 'r/.' names a folder"),
+    (  # it read "a grid varies one of start.altitude, ...; expected one of: start.altitude, ...": the list twice
+        "grid of an unknown field",
+        GOOD + "grid:\n  nosuch: [1, 2]\n",
+        "13: grid.nosuch: is not a field a grid varies; expected one of: start.altitude, start.calibrated_airspeed,",
+    ),
+    (
+        "grid axis empty",
+        GOOD + "grid:\n  duration: []\n",
+        "13: grid.duration: must be a non-empty list of values, got an empty list",
+    ),
     (  # validate's traceback: "ValueError: embedded null byte"
         "reference with a NUL",
         GOOD + 'reference: "r\\x00.json"\n',

@@ -461,9 +461,10 @@ def _grid(section: Section) -> list[tuple[str, list[GridValue]]]:
     grid = []
     for key, values in section.data.items():
         if key not in GRID_KEYS:
-            section.error(key, f"a grid varies one of {', '.join(GRID_KEYS)}{_suggest(key, list(GRID_KEYS))}")
+            section.error(key, f"is not a field a grid varies{_suggest(key, list(GRID_KEYS))}")  # the list once
         elif not isinstance(values, list) or not values:
-            section.error(key, f"must be a non-empty list of values, got {describe_value(values)}")
+            given = "an empty list" if values == [] else describe_value(values)  # not "a list"
+            section.error(key, f"must be a non-empty list of values, got {given}")
         else:
             grid.append((key, _axis_values(section, key, values)))
     return grid
