@@ -389,6 +389,21 @@ BAD_CASES = [
     ("reference a folder", GOOD + "reference: refs/\n", "12: reference: 'refs/' names a folder: give the file's name"),
     ("reference ..", GOOD + "reference: ../..\n", "12: reference: '../..' names a folder: give the file's name"),
     ("replay reference a folder", GOOD + "replay_reference: r/.\n", "12: replay_reference: 'r/.' names a folder"),
+    (  # it read "a grid varies one of start.altitude, ...; expected one of: start.altitude, ...": the list twice
+        "grid of an unknown field",
+        GOOD + "grid:\n  nosuch: [1, 2]\n",
+        "13: grid.nosuch: is not a field a grid varies; expected one of: start.altitude, start.calibrated_airspeed,",
+    ),
+    (
+        "grid axis empty",
+        GOOD + "grid:\n  duration: []\n",
+        "13: grid.duration: must be a non-empty list of values, got an empty list",
+    ),
+    (  # validate's traceback: "ValueError: embedded null byte"
+        "reference with a NUL",
+        GOOD + 'reference: "r\\x00.json"\n',
+        "12: reference: 'r\\x00.json' holds a NUL character ('\\x00'), which no path can",
+    ),
     (  # --update-reference --replay replaced the prediction's references with the replay's, and the other way
         "one file for both modes",
         GOOD + "reference: r.json\nreplay_reference: ./r.json\n",
@@ -406,6 +421,17 @@ BAD_CASES = [
 def test_bad_case_files_are_reported_by_line_and_field(tmp_path: Path, text: str, expected: str) -> None:
     lines = problems(tmp_path, text)
     assert any(expected in line for line in lines), lines
+
+
+def test_a_grid_value_given_twice_is_one_problem_at_its_line(tmp_path: Path) -> None:
+    # each point of the repeated value was a line "... and ... give their outputs one name": 10 x 2 of them here
+    weights = ", ".join(f"{2000 + 10 * k} lb" for k in range(10))
+    grid = (
+        f"grid:\n  start.altitude: [500 ft, 1000 ft, 500 ft]\n  start.weight: [{weights}]\n  duration: [60 s, 90 s]\n"
+    )
+    assert problems(tmp_path, GOOD + grid) == [
+        "13: grid.start.altitude[2]: '500 ft' is given twice: give each value once"
+    ]
 
 
 def test_all_problems_of_a_file_are_reported_at_once(tmp_path: Path) -> None:
