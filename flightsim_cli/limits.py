@@ -330,22 +330,35 @@ class RunEstimate:
     figure: bool = True
     compared: bool = False
 
-    def memory_parts(self) -> dict[str, float]:
-        """The parts of the peak memory that grow with the input (bytes), by what they hold."""
+    def item_counts(self) -> dict[str, float]:
+        """The items of the parts of :meth:`memory_parts`: samples, turbulence samples, commands."""
+        return {"samples": self.samples, "gust_samples": self.gust_samples, "commands": self.commands}
+
+    def item_bytes(self) -> dict[str, float]:
+        """What each item of the parts of :meth:`memory_parts` costs (bytes): a sample, a gust sample, a command."""
         per_sample = CONTROLLED_SAMPLE_BYTES if self.controlled else SAMPLE_BYTES
         per_sample += FIGURE_SAMPLE_BYTES if self.figure else 0
-        samples = self.samples * max(per_sample, READ_SAMPLE_BYTES if self.compared else 0)
         return {
-            "samples": samples,
-            "gust_samples": self.gust_samples * GUST_SAMPLE_BYTES,
-            "commands": self.commands * COMMAND_BYTES,
+            "samples": max(per_sample, READ_SAMPLE_BYTES if self.compared else 0),
+            "gust_samples": GUST_SAMPLE_BYTES,
+            "commands": COMMAND_BYTES,
         }
+
+    def memory_parts(self) -> dict[str, float]:
+        """The parts of the peak memory that grow with the input (bytes), by what they hold."""
+        counts = self.item_counts()
+        return {name: counts[name] * cost for name, cost in self.item_bytes().items()}
 
     @property
     def memory_bytes(self) -> float:
         """The estimated peak memory of the flight (bytes), the interpreter and its libraries included."""
         start = BASE_BYTES + COMPILER_BYTES + (FIGURE_BYTES if self.figure else 0)
         return start + sum(self.memory_parts().values())
+
+    @property
+    def logged_events(self) -> float:
+        """The events its log will hold: the start, one a script command or hold, the end (JSBSim's warnings aside)."""
+        return self.commands + 2
 
     @property
     def log_bytes(self) -> float:
@@ -359,16 +372,12 @@ class RunEstimate:
 
     def describe_parts(self) -> str:
         """``1e+07 logged samples at 870 B, ...``: the parts of at least 5% of the estimate, or its fixed part."""
-        parts = self.memory_parts()
-        items = {
-            "samples": ("logged samples", self.samples),
-            "gust_samples": ("turbulence samples", self.gust_samples),
-            "commands": ("script commands", self.commands),
-        }
+        parts, counts, each = self.memory_parts(), self.item_counts(), self.item_bytes()
+        labels = {"samples": "logged samples", "gust_samples": "turbulence samples", "commands": "script commands"}
         shown = [
-            f"{count:.3g} {label} at {format_bytes(parts[name] / count)}"
-            for name, (label, count) in items.items()
-            if count and parts[name] >= 0.05 * self.memory_bytes
+            f"{counts[name]:.3g} {label} at {format_bytes(each[name])}"  # each's cost: an infinite count's too
+            for name, label in labels.items()
+            if counts[name] and parts[name] >= 0.05 * self.memory_bytes
         ]
         fixed = self.memory_bytes - sum(parts.values())
         return ", ".join(shown) or f"mostly the interpreter and its libraries, {format_bytes(fixed)}"
@@ -587,8 +596,9 @@ def calibration_messages(subject: str, estimate: CalibrationEstimate, limits: Li
     messages = []
     if estimate.trims > limits.max_trims:
         sweeps = (
-            f"{estimate.conditions:,} x ({estimate.speeds:,} + {estimate.search_trims}) + 1: every speed at each "
-            f"altitude and weight, up to {estimate.search_trims} more in the stall search below them, and the reference"
+            f"{format_count(estimate.conditions)} x ({format_count(estimate.speeds)} + {estimate.search_trims}) + 1: "
+            f"every speed at each altitude and weight, up to {estimate.search_trims} more in the stall search below "
+            "them, and the reference"
         )
         messages.append(
             too_many(
@@ -600,8 +610,8 @@ def calibration_messages(subject: str, estimate: CalibrationEstimate, limits: Li
         )
     if estimate.memory_bytes > limits.max_memory_bytes:
         parts = (
-            f"{estimate.trims:,} trims at {format_bytes(TRIM_BYTES)}, {estimate.thrusts:,} steady-state thrusts at "
-            f"{format_bytes(THRUST_SAMPLE_BYTES)}"
+            f"{format_count(estimate.trims)} trims at {format_bytes(TRIM_BYTES)}, {format_count(estimate.thrusts)} "
+            f"steady-state thrusts at {format_bytes(THRUST_SAMPLE_BYTES)}"
         )
         messages.append(
             too_large(
@@ -611,10 +621,14 @@ def calibration_messages(subject: str, estimate: CalibrationEstimate, limits: Li
             )
         )
     if estimate.preset_values > INPUT_BASE_VALUES:
-        grid = f"{estimate.throttles} throttles x {estimate.airspeeds:,} airspeeds x {estimate.altitudes:,} altitudes"
+        grid = (
+            f"{estimate.throttles} throttles x {format_count(estimate.airspeeds)} airspeeds x "
+            f"{format_count(estimate.altitudes)} altitudes"
+        )
         messages.append(
-            f"{subject}: the thrust table would hold {estimate.thrusts:,} steady-state thrusts ({grid}), and its "
-            f"preset {estimate.preset_values:,} values, more than the {INPUT_BASE_VALUES:,} that flightsim reads from "
-            "a file: give fewer --table-altitude, or a larger --table-speed-step"
+            f"{subject}: the thrust table would hold {format_count(estimate.thrusts)} steady-state thrusts ({grid}), "
+            f"and its preset {format_count(estimate.preset_values)} values, more than the "
+            f"{format_count(INPUT_BASE_VALUES)} that flightsim reads from a file: give fewer --table-altitude, or a "
+            "larger --table-speed-step"
         )
     return messages

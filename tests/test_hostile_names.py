@@ -174,8 +174,8 @@ LONG_GRID = "".join(
 HOSTILE_CASES = [
     ("c.yaml", "  start.altitude: [3000 ft*s/s]\n", "grid: c[altitude=3000 ft*s/s] gives its outputs the name", "'*'"),
     ("c.yaml", LONG_GRID, "grid: c[altitude=500.000", "is too long"),
-    ("c.yaml", "  start.altitude: [3000 ft, 3000ft]\n", "give their outputs one name, 'c_altitude-3000ft'", ""),
-    ("C.yaml", "  start.altitude: [1e3 ft, 1E3 ft]\n", "give their outputs one name, 'C_altitude-1E3ft'", ""),
+    ("c.yaml", "  start.altitude: [3000 ft, 3000ft]\n", "grid.start.altitude[1]: '3000ft' names its cases as", ""),
+    ("C.yaml", "  start.altitude: [1e3 ft, 1E3 ft]\n", "'1E3 ft' names its cases as '1e3 ft' does: give each", ""),
     ("con.yaml", "", ": the file's name without its suffix, 'con', names its outputs", "reserved by Windows"),
     (".hidden.yaml", "", ": the file's name without its suffix, '.hidden'", "must not start with '.'"),
     ("-x.yaml", "  start.altitude: [3000 ft]\n", ": the file's name without its suffix, '-x'", "'-'"),
@@ -210,6 +210,18 @@ def test_two_case_files_of_one_name_are_told_to_rename_one_not_to_give_a_name(tm
     assert line == (
         f"error: {second}: case file name 'same' is also the case file name of {first}: "
         "their outputs would overwrite each other (rename one of the files)"
+    )
+    assert snapshot(tmp_path) == before
+
+
+def test_three_case_files_of_one_name_are_told_to_rename_all_but_one(tmp_path: Path) -> None:
+    # "rename one of the files" of three left two of one name
+    paths = [case_file(tmp_path / folder, "same.yaml") for folder in ("d1", "d2", "d3")]
+    before = snapshot(tmp_path)
+    result = invoke("validate", *paths, "--report", tmp_path / "report")
+    assert one_line_error(result, 2) == (
+        f"error: {', '.join(map(str, paths))}: case file name 'same' is the case file name of each of these 3: "
+        "their outputs would overwrite each other (rename all but one of the files)"
     )
     assert snapshot(tmp_path) == before
 

@@ -314,6 +314,28 @@ def test_regress_refuses_before_running_or_writing(
     assert (invoke("check", suite / "big.yaml").exit_code == 0) is runs_alone  # flightsim run takes it, or not
 
 
+def test_regress_counts_the_events_of_the_baseline_and_estimates_the_new_logs(tmp_path: Path) -> None:
+    # it wrote "reading 1.2e+03 and 1.2e+03 logged samples (1.2e+05 events)": the baseline's events, as if of both
+    suite = write_suite(tmp_path / "scenarios", {"climb": (SCENARIOS / "climb.yaml").read_text()})
+    time_s = np.linspace(0.0, 60.0, 1201)
+    many = [Event(float(t), "control", "throttle set to 0.5") for t in np.repeat(time_s, 100)]  # 120,100 events
+    baseline = write_trajectory_log(tmp_path / "baselines" / "climb.mcap", flat_trajectory(time_s, many))
+    scenario = load_scenario(suite / "climb.yaml")
+    new_events = len(scenario.commands) + 2  # the start, each command, the end
+    assert scenario.estimate(figure=False, compared=True).memory_bytes < 310 * MB  # the run fits, the reading not
+    out = tmp_path / "out"
+    result = invoke("regress", suite, "--baselines", baseline.parent, "-o", out, "--max-memory", "310MB")
+    assert result.exit_code == 2, describe(result)
+    need = 80 * MB + 1201 * 400 + 1201 * 1_000 + new_events * 400 + 120_100 * 2_000  # the baseline read, the new held
+    assert result.stderr == (
+        f"error: {baseline}, {out / 'climb.mcap'} (not written yet: estimated from its scenario): reading 1.2e+03 "
+        f"and 1.2e+03 logged samples (1.2e+05 and {new_events} events) would need about {format_bytes(need)} of "
+        "memory, more than the limit 310 MB (--max-memory)\n"
+    )
+    assert result.stdout == ""
+    assert not out.exists()
+
+
 def case_file(tmp_path: Path, replace: dict[str, str], source: str = "c172p-level-turns") -> Path:
     """The shipped case file ``source``, changed, as ``tmp_path/case.yaml`` (its reference where it was)."""
     text = (REPO / "validation" / "cases" / f"{source}.yaml").read_text()
@@ -345,6 +367,15 @@ HOSTILE_CASES = {
         {ALTITUDES: f"  start.altitude: [{', '.join(f'{1000 + 100 * k} ft' for k in range(100))}]\n"},
         "17: grid",
         ("the grid holds 1,098 cases (1,200 combinations less grid_exclude)", CASES),
+    ),
+    "a grid of 1,200 points all excluded": (
+        "c172p-level-turns",
+        {
+            ALTITUDES: f"  start.altitude: [{', '.join(f'{1000 + 100 * k} ft' for k in range(100))}]\n",
+            EXCLUDED: "".join(f"  - {{manoeuvre.bank: {bank} deg}}\n" for bank in (15, 30, 45, 60)),
+        },
+        "17: grid",
+        ("grid_exclude excludes every one of its 1,200 points: no case is left to run",),
     ),
     "a case of three hours": (
         "c172p-turn-30",
@@ -382,6 +413,24 @@ def test_validate_refuses_too_many_cases_in_all(tmp_path: Path) -> None:
     assert result.exit_code == 2, describe(result)
     assert result.stderr == "error: the case files hold 39 cases in all, more than the limit 30 (--max-cases)\n"
     assert not (tmp_path / "v.json").exists()
+
+
+def test_validate_writes_the_count_of_all_the_files_cases_with_separators(tmp_path: Path) -> None:
+    # it read "the 1200 cases of the 2 case files would fly ...": the other counts have their separators
+    banks = ", ".join(f"{15 + k * 0.05:.2f} deg" for k in range(600))
+    replace = {
+        "  manoeuvre.bank: [30 deg, 45 deg, 60 deg]\n": f"  manoeuvre.bank: [{banks}]\n",
+        "duration: 180 s\nwindow: {start: 30 s, end: 180 s}": "duration: 2 s\nwindow: {start: 1 s, end: 2 s}",
+    }  # 600 cases of 720 steps (three flights of 240) in each file
+    paths = [case_file(tmp_path, replace, "c172p-long-turns").rename(tmp_path / name) for name in ("a.yaml", "b.yaml")]
+    result = invoke("validate", *paths, "--max-steps", "500000", "--json", tmp_path / "v.json")
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr == (
+        "error: the case files hold 1,200 cases in all, more than the limit 1,000 (--max-cases)\n"
+        "error: the 1,200 cases of the 2 case files would fly 864,000 steps (JSBSim's and our models' flights, "
+        "at 0.008333 s), more than the limit 500,000 (--max-steps)\n"
+    )
+    assert list(tmp_path.glob("*.json")) == []
 
 
 def test_compare_and_plot_refuse_logs_too_large_to_read(tmp_path: Path) -> None:
@@ -453,6 +502,15 @@ def test_the_options_change_the_limits_both_ways(write_scenario: WriteScenario, 
     allowed = invoke("check", huge, "--max-steps", "1e12", "--max-memory", "30TB")
     assert allowed.exit_code == 0, describe(allowed)
     assert "100,000,000,000 steps, 20,000,000,001 logged samples, about" in allowed.stdout
+    # past 2**53 in three figures, as the refusals write it: check printed every one of 303 digits
+    tiny = write_scenario(scenario("120 s", "1e-300 s", "outputs: {log_rate: 1 Hz}\n"))
+    allowed = invoke("check", tiny, "--max-steps", "1e400", "--max-memory", "30TB")
+    assert allowed.exit_code == 0, describe(allowed)
+    assert "1.2e+302 steps, 122 logged samples, about" in allowed.stdout
+    endless = write_scenario(scenario("120 s", "1e-320 s"))  # steps: inf, which 1e400 allows; a sample read "nan B"
+    refused = invoke("check", endless, "--max-steps", "1e400", "--max-memory", "30TB")
+    assert refused.exit_code == 2, describe(refused)
+    assert "more than the limit 30 TB (--max-memory): inf logged samples at 1.12 kB (its log:" in refused.stderr
     for option, value in (("--max-steps", "many"), ("--max-memory", "400 parsecs"), ("--max-commands", "0")):
         bad = invoke("check", huge, option, value)
         assert bad.exit_code == 2, describe(bad)

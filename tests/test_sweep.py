@@ -252,6 +252,29 @@ def test_a_run_jsbsim_refuses_is_refused_at_its_vary_line(tmp_path: Path, vary: 
     assert not (tmp_path / "out").exists()
 
 
+HEADING_HELD = CLIMB.replace(
+    "    - {at: 10 s, pitch_rate: 0 deg/s}\n", "    - {at: 10 s, hold: {bank: {heading: 90 deg}}}\n"
+)
+
+
+def test_a_heading_hold_refused_to_the_paper_model_of_a_varied_model_advises_the_sweep_file(tmp_path: Path) -> None:
+    # it advised "use model: point-mass", which the base scenario already said: the sweep's entry chose paper
+    point_mass = HEADING_HELD.replace("aircraft: {mass", "model: {name: point-mass}\naircraft: {preset: c172p, mass")
+    path = write_sweep(tmp_path, "vary:\n  model.name: [point-mass, paper]\n", point_mass)
+    result = invoke("sweep", path, "-o", tmp_path / "out")
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr == (
+        f"{path}:3: vary.model.name: run 1 (model.name = 'paper'): {tmp_path / 'base.yaml'}:10: "
+        "controls.script[1].hold.bank.heading: the paper's model cannot hold a heading: it has no yaw (vary "
+        "model.name to point-mass only, or remove the heading hold)\n"
+    )
+    assert not (tmp_path / "out").exists()
+    paper = write_sweep(tmp_path, "vary:\n  aircraft.mass: [800 kg, 900 kg]\n", HEADING_HELD)
+    result = invoke("sweep", paper, "-o", tmp_path / "out")  # the base's own model: the base's own problem
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr.endswith("it has no yaw (use model: point-mass)\n"), result.stderr
+
+
 def test_csv_and_parquet_hold_the_same_table_and_repeat_to_the_byte(tmp_path: Path) -> None:
     sweep = (
         "samples: 6\nvary:\n  aircraft.mass: {normal: {mean: 850 kg, sd: 10 kg}}\n  world.atmosphere: [isa, constant]\n"
@@ -871,6 +894,40 @@ def test_a_missing_base_scenario_is_named(tmp_path: Path) -> None:
     result = invoke("sweep", path, "-o", tmp_path / "out")
     assert result.exit_code == 2, describe(result)
     assert result.stderr == f"{path}:1: scenario: {tmp_path / 'nowhere.yaml'}: no such file\n"  # at its line
+
+
+def test_a_sweep_whose_base_scenario_is_itself_is_told_so(tmp_path: Path) -> None:
+    # it was read as its own base: every sweep key an unknown field of a scenario, every required field missing
+    path = tmp_path / "sweep.yaml"
+    path.write_text("scenario: ./sweep.yaml\nvary:\n  aircraft.mass: [1 kg]\n", encoding="utf-8")
+    result = invoke("sweep", path, "-o", tmp_path / "out")
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr == (
+        f"{path}:1: scenario: './sweep.yaml' is this sweep file: name the base scenario file, e.g. base.yaml\n"
+    )
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_base_scenario_named_with_a_nul_is_refused_at_its_line(tmp_path: Path) -> None:
+    path = tmp_path / "sweep.yaml"  # a traceback: "ValueError: embedded null byte"
+    path.write_text('scenario: "base.yaml\\x00"\nvary:\n  aircraft.mass: [1 kg]\n', encoding="utf-8")
+    result = invoke("sweep", path, "-o", tmp_path / "out")
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr == f"{path}:1: scenario: 'base.yaml\\x00' holds a NUL character ('\\x00'), which no path can\n"
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_base_scenario_that_is_a_fifo_is_refused_without_being_opened(tmp_path: Path) -> None:
+    os.mkfifo(tmp_path / "base.yaml")  # opening it waited for a writer: the sweep hung
+    path = tmp_path / "sweep.yaml"
+    path.write_text("scenario: base.yaml\nvary:\n  aircraft.mass: [1 kg]\n", encoding="utf-8")
+    result = invoke("sweep", path, "-o", tmp_path / "out")
+    assert result.exit_code == 2, describe(result)
+    assert result.stderr == (
+        f"{path}:1: scenario: {tmp_path / 'base.yaml'}: is not a regular file (a device, a FIFO): the base scenario "
+        "is a file\n"
+    )
+    assert not (tmp_path / "out").exists()
 
 
 TRIMMED = """\

@@ -37,7 +37,7 @@ from types import MappingProxyType
 from typing import Any, Literal
 
 from flightsim_cli.core.conversions import DEG_TO_RAD, FT_TO_M
-from flightsim_cli.file_names import folder_ending, name_problem, same_file, same_file_key, shown_name
+from flightsim_cli.file_names import folder_ending, name_problem, path_problem, same_file, same_file_key, shown_name
 from flightsim_cli.limits import (
     DEFAULT_LIMITS,
     MAX_CASES,
@@ -236,8 +236,13 @@ class Case:
         """The case's name as a file name: its grid point without spaces or brackets."""
         if not self.grid_point:
             return self.name
-        point = "_".join(f"{key.rsplit('.', 1)[-1]}-{value}".replace(" ", "") for key, value in self.grid_point)
-        return f"{self.path.stem}_{point}".replace("/", "per")
+        point = "_".join(f"{key.rsplit('.', 1)[-1]}-{value_slug(value)}" for key, value in self.grid_point)
+        return f"{self.path.stem}_{point}"
+
+
+def value_slug(text: str) -> str:
+    """A grid value as its cases' names write it: without spaces, ``/`` as ``per`` (``1 ft/s``: ``1ftpers``)."""
+    return text.replace(" ", "").replace("/", "per")
 
 
 @dataclass(frozen=True)
@@ -373,7 +378,9 @@ def _grid_points(
         product = itertools.product(*[values for _, values in grid])
         points = [point for point in product if not _matches_any(grid, point, excluded)]
         estimate = _grid_estimate(root, grid, points, flights)
-        detail = f" ({combinations:,} combinations less grid_exclude)" if len(points) < combinations else detail
+        detail = (
+            f" ({format_count(combinations)} combinations less grid_exclude)" if len(points) < combinations else detail
+        )
     if not grid:
         for message in validation_messages("the case", estimate, limits):
             root.error("duration", message)
@@ -382,7 +389,9 @@ def _grid_points(
     counted = cases_message("the grid holds", estimate.cases, limits, detail)
     messages = [counted] if counted is not None else validation_messages(subject, estimate, limits)
     if estimate.cases == 0:
-        messages.append(f"grid_exclude excludes every one of its {combinations} points: no case is left to run")
+        messages.append(
+            f"grid_exclude excludes every one of its {format_count(combinations)} points: no case is left to run"
+        )
     for message in messages:
         root.error("grid", message)
     if messages:
@@ -452,13 +461,34 @@ def _grid(section: Section) -> list[tuple[str, list[GridValue]]]:
     grid = []
     for key, values in section.data.items():
         if key not in GRID_KEYS:
-            section.error(key, f"a grid varies one of {', '.join(GRID_KEYS)}{_suggest(key, list(GRID_KEYS))}")
+            section.error(key, f"is not a field a grid varies{_suggest(key, list(GRID_KEYS))}")  # the list once
         elif not isinstance(values, list) or not values:
-            section.error(key, f"must be a non-empty list of values, got {describe_value(values)}")
+            given = "an empty list" if values == [] else describe_value(values)  # not "a list"
+            section.error(key, f"must be a non-empty list of values, got {given}")
         else:
-            lines = [section.document.line((*section.path, key, i)) for i in range(len(values))]
-            grid.append((key, [(str(v), v, line) for v, line in zip(values, lines, strict=True)]))
+            grid.append((key, _axis_values(section, key, values)))
     return grid
+
+
+def _axis_values(section: Section, key: str, values: list[Any]) -> list[GridValue]:
+    """The values of the grid's axis ``key`` (as written, the value, its line), each once.
+
+    A value that names its cases as an earlier one does (``3000 ft`` and ``3000ft``, ``1E3 ft`` and ``1e3 ft``)
+    is reported at its line and left out: every point of it was a line of cases of one name, a thousand for
+    a grid of a thousand points in its other axes.
+    """
+    seen: dict[str, str] = {}
+    axis = []
+    for index, value in enumerate(values):
+        text = str(value)
+        named = same_file_key(value_slug(text))
+        if named in seen:
+            earlier = "is given twice" if seen[named] == text else f"names its cases as {seen[named]!r} does"
+            section.document.error((*section.path, key, index), f"{text!r} {earlier}: give each value once")
+            continue
+        seen[named] = text
+        axis.append((text, value, section.document.line((*section.path, key, index))))
+    return axis
 
 
 def _excluded(root: Section, grid: list[tuple[str, list[GridValue]]]) -> list[dict[str, str]]:
@@ -594,6 +624,9 @@ def _file_name(root: Section, key: str, default: str) -> str:
         return written
     if written == "" and not default:  # replay_reference: '' is its default, beside the reference
         return written
+    if (problem := path_problem(written)) is not None:
+        root.error(key, f"{written!r} {problem}")
+        return default
     if Path(os.path.normpath(written)).name in ("", "..") or folder_ending(written):
         what = "is empty" if not written else f"{written!r} names a folder"
         root.error(key, f"{what}: give the file's name, e.g. {root.document.path.stem}.reference.json")
