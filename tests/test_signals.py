@@ -46,16 +46,30 @@ def cpu_seconds(pid: int) -> float:
     return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
-def workers(pid: int) -> list[int]:
-    """The pool's worker processes among the children of ``pid`` (not multiprocessing's resource tracker).
-
-    The children of every thread: Dask's local cluster starts its workers from a thread of its own.
-    """
-    children = []
+def children(pid: int) -> list[int]:
+    """The child processes of every thread of ``pid`` (Dask's local cluster starts processes from a thread)."""
+    found = []
     for task in Path(f"/proc/{pid}/task").iterdir():
         with contextlib.suppress(FileNotFoundError):  # a thread that ended meanwhile
-            children += [int(p) for p in (task / "children").read_text().split()]
-    return [c for c in children if b"spawn_main" in Path(f"/proc/{c}/cmdline").read_bytes()]
+            found += [int(p) for p in (task / "children").read_text().split()]
+    return found
+
+
+def _command_line(pid: int) -> bytes:
+    with contextlib.suppress(FileNotFoundError):  # one that ended meanwhile
+        return Path(f"/proc/{pid}/cmdline").read_bytes()
+    return b""
+
+
+def workers(pid: int) -> list[int]:
+    """The spawned pool's worker processes among the children of ``pid`` (not multiprocessing's resource tracker)."""
+    return [c for c in children(pid) if b"spawn_main" in _command_line(c)]
+
+
+def forked_workers(pid: int) -> list[int]:
+    """A local Dask cluster's workers: the children of the fork server that ``pid`` started (sweep_run)."""
+    servers = [c for c in children(pid) if b"multiprocessing.forkserver" in _command_line(c)]
+    return [worker for server in servers for worker in children(server)]
 
 
 def gone(pid: int) -> bool:
@@ -543,7 +557,7 @@ def test_ctrl_c_stops_a_dask_sweep_with_one_line_keeping_its_finished_chunks(tmp
         )  # fmt: skip
         os.close(terminal)
         shown = read_terminal(master, process, until=chunks_shown)
-        pool = workers(process.pid)
+        pool = forked_workers(process.pid)
         assert process.poll() is None, shown
         os.killpg(process.pid, signal.SIGINT)
         stdout, _ = process.communicate(timeout=120)
