@@ -86,13 +86,18 @@ def quiet_swallowed_interrupts() -> None:
 
     Such an interrupt is reported as "Exception ignored in ..." with a traceback, then dropped: a Ctrl-C or a
     SIGTERM while numba compiles (LLVM calls back into Python) printed one. The signal is noted all the same
-    (:func:`received`), and the command ends as interrupted. Every other unraisable exception is reported as
-    Python reports it. For the ``flightsim`` program and its worker processes, not for a library's caller.
+    (:func:`received`), and the command ends as interrupted. So, once a signal is received, does what the
+    interrupt leaves half made: an llvmlite object whose ``__init__`` it cut short fails in its ``__del__``
+    (``AttributeError: 'PassBuilder' object has no attribute '_as_parameter_'``, a regress worker stopped
+    while numba compiled). Every other unraisable exception is reported as Python reports it. For the
+    ``flightsim`` program and its worker processes, not for a library's caller.
     """
     previous = sys.unraisablehook
 
     def hook(unraisable: Any) -> None:
         if unraisable.exc_type is not None and issubclass(unraisable.exc_type, KeyboardInterrupt):
+            return
+        if received():  # the command ends as stopped: what the interrupt cut short is not its news
             return
         previous(unraisable)
 

@@ -50,7 +50,7 @@ from flightsim_cli.compare import (
     ratio_text,
 )
 from flightsim_cli.core.simulation import SimulationDivergedError
-from flightsim_cli.interruption import HANDLED, quiet_swallowed_interrupts
+from flightsim_cli.interruption import HANDLED, quiet_swallowed_interrupts, record
 from flightsim_cli.junit_report import JunitCase, JunitSuite
 from flightsim_cli.mcap_log import LogError, LoggedFlight, read_log
 from flightsim_cli.output_schemas import FORMATS
@@ -322,7 +322,7 @@ _busy = False  # in a worker process: whether it is running a task
 _interrupted = False  # in a worker process: whether it has been interrupted (it then starts no more tasks)
 
 
-def _worker_interrupt(_signum: int, _frame: Any) -> None:
+def _worker_interrupt(signum: int, _frame: Any) -> None:
     """A worker's SIGINT and SIGTERM handler: stop the task it runs (its temporaries are removed).
 
     One interruption is enough: later ones are ignored while the task unwinds. The main process reports it
@@ -336,6 +336,7 @@ def _worker_interrupt(_signum: int, _frame: Any) -> None:
     if _interrupted:
         return
     _interrupted = True
+    record(signum)  # received(): what the interrupt leaves half made is not reported (quiet_swallowed_interrupts)
     if _busy:
         raise KeyboardInterrupt
 

@@ -630,8 +630,9 @@ def test_a_ctrl_c_however_it_comes_out_is_one_line_and_130(
 
 
 SWALLOWED = """
+import signal
 import weakref
-from flightsim_cli.interruption import quiet_swallowed_interrupts
+from flightsim_cli.interruption import quiet_swallowed_interrupts, record
 
 quiet_swallowed_interrupts()
 
@@ -647,6 +648,11 @@ for error in (KeyboardInterrupt(), ValueError("kept")):  # what Python cannot ra
     held = Held()
     reference = weakref.ref(held, raising(error))
     del held
+
+record(signal.SIGTERM)  # once a signal is received: what the interrupt left half made, an object's __del__
+held = Held()
+reference = weakref.ref(held, raising(AttributeError("'PassBuilder' object has no attribute '_as_parameter_'")))
+del held
 """
 
 
@@ -659,3 +665,4 @@ def test_an_interrupt_python_cannot_raise_passes_unsaid_and_other_errors_are_rep
     assert done.returncode == 0, done.stderr
     assert "KeyboardInterrupt" not in done.stderr
     assert "ValueError: kept" in done.stderr  # every other unraisable exception is reported as Python does
+    assert "PassBuilder" not in done.stderr  # unless a signal has stopped the command
