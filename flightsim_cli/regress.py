@@ -357,13 +357,21 @@ def _init_worker() -> None:
 
 
 def _run_in_worker(task: Task) -> Outcome:
-    """:func:`run_task` in a worker process; a task queued after an interruption is not started."""
+    """:func:`run_task` in a worker process; a task queued after an interruption is not started.
+
+    A task that ends after the worker was interrupted is stopped too, whatever it ended with: the interrupt
+    can be swallowed on its way (raised in a callback of numba's compile) or come out as another failure (an
+    ``OSError`` is an outcome, "could not write the log"), which the main process would count as done.
+    """
     global _busy  # noqa: PLW0603 - per worker process, read by its signal handler
     _busy = True  # before the check: a signal between the two would be noted only, and the task flown whole
     try:
         if _interrupted:
             raise KeyboardInterrupt
-        return run_task(task)
+        outcome = run_task(task)
+        if _interrupted:
+            raise KeyboardInterrupt
+        return outcome
     finally:
         _busy = False
 

@@ -25,6 +25,7 @@ import numpy as np
 import pytest
 from click.testing import Result
 
+from flightsim_cli import regress
 from flightsim_cli.compare import compare_trajectories
 from flightsim_cli.mcap_log import read_log
 from flightsim_cli.regress import failure_line, special_file_problem
@@ -718,3 +719,19 @@ def test_a_stopped_regression_keeps_no_partial_log_and_the_earlier_logs_whole(
     assert stopped.stdout.startswith("a  ok")
     assert sorted(path.name for path in out.iterdir()) == ["a.mcap", "b.mcap"]
     assert {path.name: path.read_bytes() for path in (*out.iterdir(), *baselines.iterdir())} == earlier
+
+
+def test_a_task_that_ends_after_its_worker_was_interrupted_is_stopped(monkeypatch: pytest.MonkeyPatch) -> None:
+    """An interrupt swallowed on its way (numba's compile) or turned into another failure: not an outcome."""
+
+    def interrupted_meanwhile(task: object) -> str:
+        regress._interrupted = True  # what the worker's handler notes, its KeyboardInterrupt then lost
+        return f"an outcome of {task}"
+
+    monkeypatch.setattr(regress, "run_task", interrupted_meanwhile)
+    monkeypatch.setattr(regress, "_interrupted", False)
+    with pytest.raises(KeyboardInterrupt):
+        regress._run_in_worker("a task")  # type: ignore[arg-type]
+    monkeypatch.setattr(regress, "run_task", lambda task: f"an outcome of {task}")
+    monkeypatch.setattr(regress, "_interrupted", False)
+    assert regress._run_in_worker("a task") == "an outcome of a task"  # type: ignore[arg-type]
