@@ -56,7 +56,8 @@ SAMPLE_BYTES = 1_000  # per logged sample of a scripted flight, at the peak: wri
 #   the record of its logged columns (measured 830 B; 660 B building the trajectory)
 CONTROLLED_SAMPLE_BYTES = 2_000  # per logged sample under holds or a throttle, their inputs kept, at the peak
 #   while the log is written (measured 1.8 kB: 316 MB for 60,001 samples held in turbulence)
-FIGURE_SAMPLE_BYTES = 120  # per sample drawn in the report figure (measured 104)
+FIGURE_SAMPLE_BYTES = 120  # per sample drawn in the report figure (measured 104 when every sample was drawn;
+#   less since long lines are thinned, flightsim_cli/drawn_points.py: kept, an estimate on the safe side)
 LOG_SAMPLE_BYTES = 600  # per sample in the MCAP log on disk, at most (measured in log format 1, zstd JSON: 147 B
 #   steady, 550 B in turbulence; format 2 is smaller: 166 B steady)
 GUST_SAMPLE_BYTES = 300  # per sample of a turbulence series while it is generated (measured 280: 2.8 GB for 1e7)

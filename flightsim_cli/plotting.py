@@ -26,6 +26,7 @@ import warnings
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import BinaryIO
 
 import numpy as np
 
@@ -33,6 +34,7 @@ from flightsim_cli.atomic_files import atomic_output
 from flightsim_cli.core.collector import paused_collector
 from flightsim_cli.core.conversions import RAD_TO_DEG
 from flightsim_cli.core.trajectory import COLUMNS, Event, Trajectory, unwrap_angles
+from flightsim_cli.drawn_points import cell_runs, column_envelope
 
 with paused_collector():  # matplotlib's import makes long-lived objects only (see the collector's module)
     import matplotlib.style
@@ -53,9 +55,9 @@ DEFAULT_FORMAT = "png"
 BINARY_FIGURE_FORMATS: dict[str, str] = {"png": "PNG", "pdf": "PDF"}  # not written to a terminal (SVG is text)
 PNG_DPI = 120  # dots per inch: the report figure is 1440 x 1200 px
 
-# What savefig writes besides the drawing: nothing that changes from run to run or version to version.
+# What savefig writes besides the drawing: nothing that changes from run to run or version to version (a PNG
+# is written by _write_png, with no text of its own).
 _METADATA: dict[str, dict[str, str | None]] = {
-    "png": {"Software": None},
     "svg": {"Date": None, "Creator": "flightsim"},
     "pdf": {"CreationDate": None, "ModDate": None, "Creator": "flightsim", "Producer": None},
 }
@@ -283,6 +285,30 @@ def _stack(left_in: float, width_in: float, top_in: float, bottom_in: float, row
     return [_Box(left_in, top_in - (row + 1) * height - row * gap_in, width_in, height) for row in range(rows)]
 
 
+_POINTS_PER_PIXEL = 4  # a long line is thinned to what draws it at four times the figure's resolution
+
+
+def _axes_pixels(axis: Axes) -> int:
+    """The axes' larger side in pixels of the PNG (:data:`PNG_DPI`), whatever the figure's format."""
+    figure = axis.get_figure(root=True)
+    width_in, height_in = figure.get_size_inches()
+    box = axis.get_position()
+    return math.ceil(max(box.width * width_in, box.height * height_in) * PNG_DPI)
+
+
+def _line_points(axis: Axes, x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The points of a line over a growing x (time, distance) that draw it as the whole line draws.
+
+    See :mod:`flightsim_cli.drawn_points`; the figure's resolution is its PNG's, at :data:`_POINTS_PER_PIXEL`.
+    """
+    return column_envelope(x, y, _POINTS_PER_PIXEL * _axes_pixels(axis))
+
+
+def _path_points(axis: Axes, x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The points of a path in the plane (the ground track) that draw it as the whole path."""
+    return cell_runs(x, y, _POINTS_PER_PIXEL * _axes_pixels(axis))
+
+
 def _add_axes(figure: Figure, box: _Box, sharex: Axes | None = None) -> Axes:
     width, height = figure.get_size_inches()
     rect = (box.left / width, box.bottom / height, box.width / width, box.height / height)
@@ -438,7 +464,30 @@ def _render(path: Path, build: Callable[[], Figure]) -> None:
         _check_drawable(path, figure)
         _fit_tick_labels(figure)
         with atomic_output(path) as stream:
-            figure.savefig(stream, format=fmt, dpi=PNG_DPI, metadata=_METADATA[fmt])
+            if fmt == "png":
+                _write_png(figure, stream)
+            else:
+                figure.savefig(stream, format=fmt, dpi=PNG_DPI, metadata=_METADATA[fmt])
+
+
+def _write_png(figure: Figure, stream: BinaryIO) -> None:
+    """The figure as a PNG of its opaque colours (RGB) at :data:`PNG_DPI`, with no text chunk.
+
+    matplotlib's own PNG keeps the canvas's alpha channel, a fourth byte for every pixel of a figure whose
+    every pixel is opaque: zlib took twice as long over it, for a larger file. The canvas is laid over the
+    figure's face colour, as matplotlib does for a JPEG.
+    """
+    from PIL import Image  # noqa: PLC0415 - matplotlib's own dependency, imported with its canvas
+
+    figure.set_dpi(PNG_DPI)
+    canvas = figure.canvas
+    canvas.draw()
+    size = canvas.get_width_height()
+    drawn = Image.frombuffer("RGBA", size, canvas.buffer_rgba(), "raw", "RGBA", 0, 1)
+    face = tuple(round(255 * channel) for channel in figure.get_facecolor()[:3])
+    image = Image.new("RGB", size, face)
+    image.paste(drawn, mask=drawn)
+    image.save(stream, format="png", dpi=(PNG_DPI, PNG_DPI))
 
 
 def _title_axis(axis: Axes, title: str, ylabel: str) -> None:
@@ -527,7 +576,7 @@ def _draw_ground_track(axis: Axes, flights: Sequence[tuple[Trajectory, _Look]]) 
     """North against east (m) at equal scale, each flight in its look with its start and end marked."""
     for trajectory, look in flights:
         east, north = trajectory["east_m"], trajectory["north_m"]
-        axis.plot(east, north, color=look.colour, linewidth=look.linewidth_pt)
+        axis.plot(*_path_points(axis, east, north), color=look.colour, linewidth=look.linewidth_pt)
         _mark_ends(axis, east, north, look.colour)
     axis.set_aspect("equal", adjustable="datalim")
     axis.legend(handles=_end_legend_entries(), loc="best")
@@ -540,7 +589,7 @@ def _draw_side_view(axis: Axes, flights: Sequence[tuple[Trajectory, _Look]]) -> 
     """Altitude (m) against the horizontal distance flown along the track (m)."""
     for trajectory, look in flights:
         distance, altitude = distance_flown_m(trajectory), trajectory["altitude_m"]
-        axis.plot(distance, altitude, color=look.colour, linewidth=look.linewidth_pt)
+        axis.plot(*_line_points(axis, distance, altitude), color=look.colour, linewidth=look.linewidth_pt)
         _mark_ends(axis, distance, altitude, look.colour)
     axis.set_title("side view: altitude along the track")
     axis.set_xlabel(axis_label("distance flown", column_unit("east_m")))
@@ -659,7 +708,7 @@ def report_figure(trajectory: Trajectory, path: Path, *, title: str, subtitle: s
         time_axes, track, side = _map_layout(figure)
         for row, (axis, panel) in enumerate(zip(time_axes, _REPORT_PANELS, strict=True)):
             for series in panel.series:
-                time, values = _series_values(trajectory, series)
+                time, values = _line_points(axis, *_series_values(trajectory, series))
                 axis.plot(time, values, series.linestyle, color=series.colour, label=series.label)
             _mark_events(axis, trajectory.events, in_legend=row == 0)  # the altitude legend explains the marks
             _title_axis(axis, panel.title, panel.ylabel)
@@ -691,7 +740,7 @@ def overlay_figure(flights: list[Flight], path: Path, *, title: str) -> None:
         for axis, panel in zip(time_axes, _OVERLAY_PANELS, strict=True):
             for trajectory, look in drawn:
                 for series in panel.series:
-                    time, values = _series_values(trajectory, series)
+                    time, values = _line_points(axis, *_series_values(trajectory, series))
                     axis.plot(time, values, series.linestyle, color=look.colour, linewidth=look.linewidth_pt)
             _title_axis(axis, panel.title, panel.ylabel)
             if len(panel.series) > 1:  # which line style is which quantity
@@ -729,7 +778,7 @@ def difference_figure(reference: Flight, others: list[Flight], path: Path, *, ti
         for axis, column, per_flight in zip(axes, fields, differences, strict=True):
             axis.axhline(0.0, color="0.3", linewidth=0.8, zorder=1.5)
             for (times, difference), look in zip(per_flight, looks, strict=True):
-                axis.plot(times, difference, color=look.colour, linewidth=look.linewidth_pt)
+                axis.plot(*_line_points(axis, times, difference), color=look.colour, linewidth=look.linewidth_pt)
             _title_axis(axis, quantity_name(column), "Δ " + column_label(column))
         names = [f"{name} − {reference_name}" for name, _ in others]
         _header_legend(figure, [_line(name, look.colour) for name, look in zip(names, looks, strict=True)])

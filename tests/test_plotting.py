@@ -239,7 +239,7 @@ def test_figures_drawn_from_threads_are_identical(tmp_path: Path, flight: Trajec
 
 @pytest.fixture
 def failing_savefig(monkeypatch: pytest.MonkeyPatch) -> list[Path]:
-    """Make ``Figure.savefig`` write half a file and fail, as a crash while saving would; gives the names used."""
+    """Make saving (``Figure.savefig``; a PNG's writer) write half a file and fail, as a crash would; the names used."""
     written: list[Path] = []
 
     def savefig(_figure: Figure, fname: BinaryIO, **_options: object) -> None:
@@ -249,6 +249,7 @@ def failing_savefig(monkeypatch: pytest.MonkeyPatch) -> list[Path]:
         raise RuntimeError("disk full")
 
     monkeypatch.setattr(Figure, "savefig", savefig)
+    monkeypatch.setattr(plotting, "_write_png", savefig)
     return written
 
 
