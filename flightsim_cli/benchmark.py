@@ -38,7 +38,8 @@ at dt 0.01 s with RK4. Measured, in this order:
 
 It is a measurement, not a test: it exits 0 whatever the numbers, unless ``--check`` is given, when a missed
 target exits 1. ``--markdown`` also prints the table as the README shows it, ``--update-readme`` writes it
-there. Only the standard library is imported at the top: ``--jsbsim-flight`` children pay for nothing else.
+there. Only the standard library is imported at the top (and :mod:`flightsim_cli.readme_blocks`, which imports
+nothing): ``--jsbsim-flight`` children pay for nothing else.
 """
 
 from __future__ import annotations
@@ -62,6 +63,8 @@ from dataclasses import dataclass
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 from typing import Any
+
+from flightsim_cli.readme_blocks import block_parts
 
 REPO = Path(__file__).resolve().parent.parent
 README = REPO / "README.md"
@@ -911,12 +914,11 @@ def markdown_block(report: Report, measured_on: list[tuple[str, str]]) -> list[s
 
 
 def update_readme(block: list[str], readme: Path = README) -> None:
-    """Replace the block between the markers of ``readme`` with ``block``."""
-    text = readme.read_text(encoding="utf-8")
-    before, start, rest = text.partition(README_START)
-    _, end, after = rest.partition(README_END)
-    if not (start and end):
-        raise SystemExit(f"{readme}: no benchmark block ({README_START} ... {README_END}) to update")
+    """Replace the block of ``readme``, its markers included, with ``block`` (which begins and ends with them).
+
+    SystemExit unless ``readme`` holds each marker once, the end after the start (:func:`block_parts`).
+    """
+    before, _, after = block_parts(readme.read_text(encoding="utf-8"), README_START, README_END, str(readme))
     readme.write_text(before + "\n".join(block) + after, encoding="utf-8")
 
 

@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
 from pathlib import Path
 
-from flightsim_cli.benchmark import START_PARTS, flight_scenario
+import pytest
+
+from flightsim_cli.benchmark import README_END, README_START, START_PARTS, flight_scenario, update_readme
 
 
 def test_start_costs_prints_one_cpu_time_per_part(tmp_path: Path) -> None:
@@ -62,3 +65,16 @@ def test_the_stepping_loops_fly_the_simulations_steps(tmp_path: Path) -> None:
     np.testing.assert_allclose(alone[0], final, rtol=1e-12, atol=1e-9)
     assert in_turn.tolist() == [alone[0].tolist()] * IN_TURN
     assert set(in_turn_timers(tmp_path)) == {f"{m} {w}" for m in ("paper", "point-mass") for w in ("alone", "in turn")}
+
+
+def test_update_readme_replaces_the_block_markers_included_and_refuses_a_readme_without_one(tmp_path: Path) -> None:
+    """``--update-readme`` writes the block (which begins and ends with the markers) in place of the old one."""
+    readme = tmp_path / "README.md"
+    readme.write_text(f"# x\n\n{README_START}\nold\n{README_END}\n\nmore\n", encoding="utf-8")
+    update_readme([README_START, "new", README_END], readme)
+    assert readme.read_text(encoding="utf-8") == f"# x\n\n{README_START}\nnew\n{README_END}\n\nmore\n"
+    readme.write_text(f"# x\n\n{README_START}\nold\n", encoding="utf-8")
+    refused = f"{readme}: needs one {README_START} and after it one {README_END}"
+    with pytest.raises(SystemExit, match=f"^{re.escape(refused)}$"):
+        update_readme([README_START, "new", README_END], readme)
+    assert readme.read_text(encoding="utf-8") == f"# x\n\n{README_START}\nold\n"

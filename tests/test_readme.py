@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import re
 from pathlib import Path
 
@@ -9,8 +10,10 @@ import click
 import pytest
 
 from flightsim_cli.cli import main
+from flightsim_cli.readme_blocks import block_parts
 from flightsim_cli.scenario_schema import scenario_reference_markdown
 from flightsim_cli.validation.readme_tables import TABLES, Table
+from flightsim_cli.validation.report import _percent, table_number
 from flightsim_cli.validation.runner import load_references, load_validation_file, shipped_case_paths
 from tests.conftest import REPO, invoke
 
@@ -56,6 +59,73 @@ def test_a_drifted_table_is_rewritten_and_one_without_markers_is_refused() -> No
     for broken in (text.replace(table.end, ""), text.replace(table.start, "") + table.start, text + table.end):
         with pytest.raises(SystemExit, match=refused):
             table.updated(broken)
+
+
+BLOCK_START, BLOCK_END = "<!-- block:start -->\n", "<!-- block:end -->"
+BLOCK_TEXT = f"intro\n{BLOCK_START}old\n{BLOCK_END}\noutro\n"
+
+
+def test_the_text_between_a_readmes_markers_is_replaced() -> None:
+    before, block, after = block_parts(BLOCK_TEXT, BLOCK_START, BLOCK_END, "docs/X.md")
+    assert (before, block, after) == ("intro\n", "old\n", "\noutro\n")
+    assert before + BLOCK_START + "new\n" + BLOCK_END + after == f"intro\n{BLOCK_START}new\n{BLOCK_END}\noutro\n"
+
+
+@pytest.mark.parametrize(
+    "broken",
+    [
+        "intro\noutro\n",
+        BLOCK_TEXT.replace(BLOCK_START, ""),
+        BLOCK_TEXT.replace(BLOCK_END, ""),
+        BLOCK_TEXT + BLOCK_START,
+        BLOCK_TEXT + BLOCK_END,
+        f"intro\n{BLOCK_END}\n{BLOCK_START}outro\n",
+    ],
+    ids=["no marker", "no start", "no end", "start twice", "end twice", "end before start"],
+)
+def test_a_block_without_one_start_and_after_it_one_end_is_refused(broken: str) -> None:
+    refused = "docs/X.md: needs one <!-- block:start --> and after it one <!-- block:end -->"
+    with pytest.raises(SystemExit, match=f"^{re.escape(refused)}$"):
+        block_parts(broken, BLOCK_START, BLOCK_END, "docs/X.md")
+
+
+@pytest.mark.parametrize(
+    ("value", "signed", "text"),
+    [
+        (9999.4, False, "9999"),
+        (9999.7, False, "10,000"),  # 4 figures round it to 10,000
+        (10_000.0, False, "10,000"),
+        (10_049.0, False, "10,050"),
+        (20_912.0, False, "20,910"),
+        (99_999.0, False, "100,000"),
+        (1e5, False, "100,000"),
+        (123_456.0, False, "123,500"),
+        (1e6, False, "1,000,000"),
+        (1.234e20, False, "123,400,000,000,000,000,000"),
+        (-9999.4, False, "-9999"),
+        (-20_912.0, False, "-20,910"),
+        (-1_234_567.0, True, "-1,235,000"),
+        (20_912.0, True, "+20,910"),
+        (885.14, True, "+885.1"),
+        (0.0001234, False, "0.0001234"),
+        (math.nan, False, "nan"),
+    ],
+)
+def test_a_table_number_of_10000_or_more_is_written_in_digits_with_separators(
+    value: float, signed: bool, text: str
+) -> None:
+    """At 4 significant figures, as the README's tables write a value (``2.09e+04`` would be ``g``'s)."""
+    assert table_number(value, 4, signed=signed) == text
+
+
+def test_a_percentage_of_10000_or_more_is_written_in_digits_with_separators() -> None:
+    assert [_percent(f) for f in (0.1234, 99.96, 123.4, -1e4, math.inf)] == [
+        "+12.3%",
+        "+10,000%",
+        "+12,300%",
+        "-1,000,000%",
+        "-",
+    ]
 
 
 def test_the_jsbsim_version_the_validation_readme_names_is_the_references() -> None:

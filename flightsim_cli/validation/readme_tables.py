@@ -15,6 +15,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+from flightsim_cli.readme_blocks import block_parts
 from flightsim_cli.validation.report import (
     CaseFigures,
     Relation,
@@ -110,20 +111,12 @@ class Table:
 
     def written(self, readme_text: str) -> str:
         """The table as ``readme_text`` holds it; SystemExit unless its markers are there once each, in order."""
-        return self._parts(readme_text)[1]
+        return block_parts(readme_text, self.start, self.end, self.where)[1]
 
     def updated(self, readme_text: str) -> str:
-        """``readme_text`` with :meth:`text` between the markers."""
-        before, _, after = self._parts(readme_text)
-        return before + self.text() + after
-
-    def _parts(self, readme_text: str) -> tuple[str, str, str]:
-        """The text up to the table (its start marker included), the table, the rest (from its end marker)."""
-        start, end = readme_text.find(self.start), readme_text.find(self.end)
-        if readme_text.count(self.start) != 1 or readme_text.count(self.end) != 1 or end < start:
-            raise SystemExit(f"{self.where}: needs one {self.start.strip()} and after it one {self.end}")
-        first = start + len(self.start)
-        return readme_text[:first], readme_text[first:end], readme_text[end:]
+        """``readme_text`` with :meth:`text` between the markers (SystemExit as :meth:`written`)."""
+        before, _, after = block_parts(readme_text, self.start, self.end, self.where)
+        return before + self.start + self.text() + self.end + after
 
 
 TABLES = (

@@ -11,6 +11,7 @@ import itertools
 import math
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, replace
+from decimal import Decimal
 from pathlib import Path
 from typing import Any
 
@@ -36,6 +37,7 @@ STATUS_WORDS = {"pass": "PASS", "fail": "FAIL", "error": "ERROR"}
 DIFFERENCE_FIELDS = ["altitude_m", "speed_mps", "east_m", "north_m", "track_rad"]
 OUTPUT_RATE_HZ = 20.0  # samples per second in the logs and figures (flightsim's default log rate); checks use all
 MISSING = "-"  # how a figure that could not be measured is shown
+GROUPED_FROM = 10_000  # a table's numbers this large are written in digits with separators (20,900), not 2.09e+04
 
 
 def display_name(flight: str) -> str:
@@ -49,10 +51,22 @@ def _number(value: float, digits: int = 5) -> str:
     return f"{value:.{digits}g}" if abs(value) < 1e6 else f"{value:.4e}"
 
 
+def table_number(value: float, digits: int, *, signed: bool = False) -> str:
+    """``value`` at ``digits`` significant figures as the tables show it; ``signed``: with its sign, ``+`` too.
+
+    Once rounded, below :data:`GROUPED_FROM` as the ``g`` format writes it (``885.1``, ``9999``, ``nan``); from
+    it in plain digits with thousands separators (``20,900``, ``-1,235,000``), where ``g`` writes ``2.09e+04``.
+    """
+    sign = "+" if signed else ""
+    if math.isfinite(value) and abs(rounded := Decimal(f"{value:.{digits}g}")) >= GROUPED_FROM:
+        return f"{rounded:{sign},f}"
+    return f"{value:{sign}.{digits}g}"
+
+
 def _signed(value: float, digits: int = 4) -> str:
     if not math.isfinite(value):
         return MISSING
-    return f"{value:+.{digits}g}"
+    return table_number(value, digits, signed=True)
 
 
 def relative_difference(value: float, reference: float) -> float:
@@ -63,7 +77,7 @@ def relative_difference(value: float, reference: float) -> float:
 
 
 def _percent(fraction: float) -> str:
-    return MISSING if not math.isfinite(fraction) else f"{100.0 * fraction:+.3g}%"
+    return MISSING if not math.isfinite(fraction) else f"{table_number(100.0 * fraction, 3, signed=True)}%"
 
 
 # --- the rows of a case's table (terminal and Markdown share them) -----------------------------------------
@@ -592,8 +606,8 @@ def _span(values: Sequence[float], show: Callable[[float], str]) -> str:
 
 
 def _four_digits(value: float) -> str:
-    """A value in a summary table: 4 significant digits (``885.1``, ``18.77``)."""
-    return _number(value, 4)
+    """A value in a summary table: 4 significant digits (``885.1``, ``18.77``, ``20,910``); ``-`` if not finite."""
+    return MISSING if not math.isfinite(value) else table_number(value, 4)
 
 
 def fidelity_summary_markdown(entries: Sequence[FidelityEntry], *, per_case: bool = False) -> list[str]:
