@@ -561,16 +561,24 @@ def _gone(pid: int) -> bool:
     return not status.exists() or "zombie" in status.read_text()
 
 
-def start_regress_update(suite: Path, baselines: Path, out: Path) -> subprocess.Popen[str]:
+def start_regress_update(suite: Path, baselines: Path, out: Path, *options: str) -> subprocess.Popen[str]:
     """``flightsim regress SUITE --baselines DIR --update -j 2`` started in its own process group, as a shell would."""
     command = [sys.executable, "-m", "flightsim_cli", "regress", str(suite), "--baselines", str(baselines)]
     return subprocess.Popen(
-        [*command, "--update", "-j", "2", "-o", str(out)],
+        [*command, "--update", "-j", "2", "-o", str(out), *options],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
         start_new_session=True,
     )
+
+
+# Flights that must still fly when the test interrupts them: 2500 hours (900 million steps, over a minute on an
+# idle machine), so that one worker's start delayed by a busy machine cannot let the other's flight end first (a
+# run of 250-hour flights, 7 s each, under load on Python 3.12 once said "after 1 of 2 scenarios"). The test
+# interrupts them as soon as they fly, whatever their length; the steps' limit is raised for them.
+LONG_HOURS = 2500
+LONG_OPTIONS = ("--max-steps", "1e10")
 
 
 def long_flight(hours: int) -> str:
@@ -584,13 +592,13 @@ def long_flight(hours: int) -> str:
 @pytest.mark.skipif(not Path("/proc/self/task").exists(), reason="needs Linux /proc to find the worker processes")
 @pytest.mark.parametrize("whom", ["the main process", "the process group"])
 def test_ctrl_c_stops_the_workers_and_leaves_the_baselines_whole(tmp_path: Path, whom: str) -> None:
-    # Two 250-hour flights (90 million steps each, 7 s) in two workers: interrupted while both are
-    # flying. Ctrl-C at a terminal reaches every process of the group; a kill of the main process alone must
-    # stop the workers too, not leave them flying for hours.
-    long_text = long_flight(hours=250)
+    # Two long flights (LONG_HOURS) in two workers: interrupted while both are flying. Ctrl-C at a terminal
+    # reaches every process of the group; a kill of the main process alone must stop the workers too, not leave
+    # them flying for hours.
+    long_text = long_flight(hours=LONG_HOURS)
     suite = write_suite(tmp_path / "scenarios", {n: long_text.replace("name: minimal", f"name: {n}") for n in "ab"})
     baselines = tmp_path / "baselines"
-    process = start_regress_update(suite, baselines, tmp_path / "out")
+    process = start_regress_update(suite, baselines, tmp_path / "out", *LONG_OPTIONS)
     for _ in range(1200):  # up to a minute of polling, until both workers have started and are flying
         workers = _workers(process.pid)
         if len(workers) == 2 and all(_cpu_seconds(w) > 1.0 for w in workers):
@@ -612,12 +620,13 @@ def test_ctrl_c_stops_the_workers_and_leaves_the_baselines_whole(tmp_path: Path,
 @pytest.mark.slow
 @pytest.mark.skipif(not Path("/proc/self/task").exists(), reason="needs Linux /proc to find the worker processes")
 def test_ctrl_c_with_one_worker_idle_stops_the_other_and_ends(tmp_path: Path) -> None:
-    # Scenario a (10 s) is done and its worker idle while b (250 hours) still flies: Ctrl-C of the main process
+    # Scenario a (10 s) is done and its worker idle while b (LONG_HOURS) still flies: Ctrl-C of the main process
     # then once hung for good (the idle worker ended holding the pool's task queue, which b's worker needed).
     short = MINIMAL_SCENARIO.replace("name: minimal", "name: a")
-    suite = write_suite(tmp_path / "scenarios", {"a": short, "b": long_flight(hours=250).replace("minimal", "b")})
+    long_text = long_flight(hours=LONG_HOURS).replace("minimal", "b")
+    suite = write_suite(tmp_path / "scenarios", {"a": short, "b": long_text})
     baselines = tmp_path / "baselines"
-    process = start_regress_update(suite, baselines, tmp_path / "out")
+    process = start_regress_update(suite, baselines, tmp_path / "out", *LONG_OPTIONS)
     for _ in range(1200):  # up to a minute of polling, until a's baseline is written and b flies
         workers = _workers(process.pid)
         if (baselines / "a.mcap").exists() and len(workers) == 2 and max(map(_cpu_seconds, workers)) > 2.0:

@@ -41,6 +41,13 @@ LONG += (
 )
 
 
+# Two flights that must both still fly when they are signalled (a regression's two workers): ten times LONG, so
+# that one worker's start delayed by a busy machine cannot let the other's flight end first; the steps' limit is
+# raised for them. They are signalled as soon as both fly, whatever their length.
+LONG_PAIR = LONG.replace("duration: 250 h", "duration: 2500 h")
+LONG_PAIR_OPTIONS = ("--max-steps", "1e10")
+
+
 def cpu_seconds(pid: int) -> float:
     fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
     return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
@@ -185,16 +192,12 @@ def test_a_sigterm_ignored_by_the_parent_stays_ignored(tmp_path: Path) -> None:
 @pytest.mark.slow
 @pytest.mark.parametrize("whom", ["the main process", "the process group"])
 def test_sigterm_stops_a_regression_and_its_workers(tmp_path: Path, whom: str) -> None:
-    # Two 250-hour flights in two workers, terminated while both fly: by a kill of the main process alone (it
-    # passes the interruption on), or of the whole group, as a CI runner's timeout does.
-    suite = tmp_path / "scenarios"
-    suite.mkdir()
-    for name in "ab":
-        (suite / f"{name}.yaml").write_text(LONG.replace("name: minimal", f"name: {name}"), encoding="utf-8")
+    # Two long flights (LONG_PAIR) in two workers, terminated while both fly: by a kill of the main process alone
+    # (it passes the interruption on), or of the whole group, as a CI runner's timeout does.
+    suite = suite_of(tmp_path, "ab", LONG_PAIR)
     baselines, out = tmp_path / "baselines", tmp_path / "out"
-    process = start(
-        "regress", suite, "--baselines", baselines, "--update", "-j", "2", "-o", out, start_new_session=True
-    )
+    options = ("--update", "-j", "2", "-o", out, *LONG_PAIR_OPTIONS)
+    process = start("regress", suite, "--baselines", baselines, *options, start_new_session=True)
     pool = wait_until_busy(process, pids=2, cpu_s=1.0)
     if whom == "the main process":
         process.send_signal(signal.SIGTERM)
