@@ -23,6 +23,8 @@ is the figure of the whole line to within a few pixels' antialiasing.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 
@@ -39,13 +41,7 @@ def column_envelope(x: np.ndarray, y: np.ndarray, columns: int) -> tuple[np.ndar
     finite = np.isfinite(x) & np.isfinite(y)
     if not finite.any():
         return x, y
-    low, high = float(np.min(x[finite])), float(np.max(x[finite]))
-    span = high - low
-    column = np.zeros(len(x), dtype=np.int64)
-    if span > 0.0:
-        scaled = np.floor((np.where(finite, x, low) - low) / span * columns)
-        column = np.minimum(scaled, columns - 1).astype(np.int64)
-    starts = _group_starts(column, finite)
+    starts = _group_starts(_cell_index(x, finite, columns), finite)
     keep = _ends_and_extremes(y, finite, starts)
     return x[keep], y[keep]
 
@@ -74,11 +70,16 @@ def cell_runs(x: np.ndarray, y: np.ndarray, cells: int) -> tuple[np.ndarray, np.
 
 
 def _cell_index(values: np.ndarray, finite: np.ndarray, cells: int) -> np.ndarray:
-    """Which of ``cells`` equal parts of the finite values' range each value is in (0 where not finite)."""
+    """Which of ``cells`` equal parts of the finite values' range each value is in (0 where not finite).
+
+    A range wider than the largest float (-1e308 to 1e308) is measured in quarters, which do not overflow.
+    """
     low, high = float(np.min(values[finite])), float(np.max(values[finite]))
     if high == low:
         return np.zeros(len(values), dtype=np.int64)
-    scaled = np.floor((np.where(finite, values, low) - low) / (high - low) * cells)
+    scale = 1.0 if math.isfinite(high - low) else 0.25
+    offset = np.where(finite, values, low) * scale - low * scale
+    scaled = np.floor(offset / (high * scale - low * scale) * cells)
     return np.minimum(scaled, cells - 1).astype(np.int64)
 
 

@@ -144,3 +144,17 @@ def test_the_report_figure_of_a_long_flight_is_that_of_its_every_sample(
     monkeypatch.setattr(plotting, "_POINTS_PER_PIXEL", 10**6)  # no panel has that many columns: nothing thinned
     plotting.report_figure(flight, tmp_path / "whole.png", title="a long flight")
     assert_same_ink((tmp_path / "thinned.png").read_bytes(), (tmp_path / "whole.png").read_bytes())
+
+
+def test_a_range_wider_than_the_largest_float_is_thinned_without_overflow() -> None:
+    """-1.7e308 to 1.7e308 spans more than the largest float; the columns are still found (no overflow warning)."""
+    x = 1.7e308 * np.linspace(-1.0, 1.0, 10_000)
+    y = np.sin(np.arange(10_000.0))
+    x_kept, y_kept = column_envelope(x, y, 10)
+    assert 4 <= len(x_kept) <= 40
+    assert (x_kept[0], x_kept[-1]) == (x[0], x[-1])
+    assert y_kept.min() == y.min()
+    assert y_kept.max() == y.max()
+    east, north = cell_runs(x, x[::-1].copy(), 10)
+    assert len(east) == 20  # a diagonal across ten cells: each cell's run kept as its two ends
+    assert (east[0], north[-1]) == (x[0], x[0])
