@@ -17,7 +17,8 @@ at dt 0.01 s with RK4. Measured, in this order:
    with them: the point-mass model's floor (:func:`floor_timer`), and each model's bare RK4 step for one
    flight alone and for four flights in turn in one loop (:func:`in_turn_timers`);
 2. the paper's 10-minute flight logged every step (60 001 samples), a whole ``flightsim run`` without and
-   with its PNG figure; best of ``--runs``. Every command of the benchmark runs with caches of its own
+   with its PNG figure; best of ``--runs``, the two taking turns with JSBSim's 10 minutes (5.) run by run.
+   Every command of the benchmark runs with caches of its own
    (``XDG_CACHE_HOME``, ``NUMBA_CACHE_DIR`` and ``PYTHONPYCACHEPREFIX`` in a temporary folder): the first run
    of each of these two is the cold run of a new user, with empty caches (pint's units, Python's compiled
    modules, numba's compiled loops, matplotlib's fonts),
@@ -26,7 +27,7 @@ at dt 0.01 s with RK4. Measured, in this order:
 4. ``flightsim compare`` of that 10-minute log and the log of the same flight with 1 N more thrust: best of
    ``--runs``, and the largest peak resident memory (``ru_maxrss``) of those runs;
 5. JSBSim flying 10 minutes in a fresh interpreter (``python -m flightsim_cli.benchmark --jsbsim-flight
-   600``: import, load, trim, fly), best of ``--runs``: beside the 10-minute figures, for scale;
+   600``: import, load, trim, fly), best of ``--runs``, in turn with 2.: beside the 10-minute figures, for scale;
 6. a 6-hour flight of each model, no log, no figure, a whole ``flightsim run --no-log --no-plot``, the
    states kept once a second for its summary (at the default 20 Hz the run is past the default memory
    limit), against JSBSim flying 6 hours in a fresh interpreter; each best of ``--runs`` (JSBSim's three
@@ -666,16 +667,24 @@ def integration_rows(repeats: int, folder: Path) -> tuple[list[Row], list[str], 
 
 
 def logged_rows(bench: Bench, logged: Path) -> tuple[list[Row], list[str]]:
-    """The 10-minute flight logged every step, without and with the figure; their cold first runs."""
+    """The 10-minute flight logged every step, without and with the figure; their cold first runs.
+
+    After the cold runs, the two and JSBSim's 10 minutes take turns, run by run: a busy spell of the machine
+    then slows all three, not the one that was being timed (the figure's row once took 1.6 s more than the
+    log's, in a block whose every figure run fell in one).
+    """
     run = bench.flightsim("run", logged, "-q", "-o", "out")
-    cold_log, *log_runs = bench.costs([*run, "--no-plot"], bench.runs + 1).runs
+    commands = {"log": [*run, "--no-plot"], "figure": run, "jsbsim": bench.jsbsim(SHORT_S)}
+    cold_log = bench.costs(commands["log"], 1).runs[0]
     cold_caches = cache_contents(bench.cache)
-    cold_figure, *figure_runs = bench.costs(run, bench.runs + 1).runs
-    log, figure = Costs(tuple(log_runs)), Costs(tuple(figure_runs))
-    jsbsim = f"{bench.costs(bench.jsbsim(SHORT_S)).best_s:.2f} s flying the 10 minutes"
+    cold_figure = bench.costs(commands["figure"], 1).runs[0]
+    turns = [{name: bench.costs(command, 1).runs[0] for name, command in commands.items()} for _ in range(bench.runs)]
+    log, figure, flown = (Costs(tuple(turn[name] for turn in turns)) for name in commands)
+    jsbsim = f"{flown.best_s:.2f} s flying the 10 minutes"
     rows = [Row(LOGGED, log.best_s, jsbsim=jsbsim), Row(FIGURE, figure.best_s, jsbsim=jsbsim)]
     notes = [
-        f"10-minute runs: best of {bench.runs} (median {log.median_s:.2f} s, with the figure {figure.median_s:.2f} s). "
+        f"10-minute runs: best of {bench.runs}, in turn with JSBSim's (median {log.median_s:.2f} s, with the figure "
+        f"{figure.median_s:.2f} s). "
         f"Their first runs, every cache empty: {cold_log.cpu_s:.2f} s (the caches then held: {cold_caches}), "
         f"with the figure {cold_figure.cpu_s:.2f} s (then: {cache_contents(bench.cache)}).",
     ]
