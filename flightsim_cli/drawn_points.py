@@ -18,7 +18,7 @@ decide what is drawn at a resolution finer than the figure's pixels:
 Both keep every non-finite point (a NaN breaks a line where a heading wraps) and the points on either side of
 it, and return the points as they came (the same objects) when there are too few to thin. Pure numpy, no
 matplotlib: ``tests/test_drawn_points.py`` checks what they keep, and that a figure drawn from what they keep
-is the figure of the whole line to within a few pixels' antialiasing.
+inks the pixels the whole line's figure inks, to within one pixel (the shades of antialiasing differ).
 """
 
 from __future__ import annotations

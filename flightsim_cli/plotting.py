@@ -289,7 +289,10 @@ _POINTS_PER_PIXEL = 4  # a long line is thinned to what draws it at four times t
 
 
 def _axes_pixels(axis: Axes) -> int:
-    """The axes' larger side in pixels of the PNG (:data:`PNG_DPI`), whatever the figure's format."""
+    """The axes' larger side in pixels of the PNG (:data:`PNG_DPI`), whatever the figure's format.
+
+    A time panel's width; a tall panel (the side view) gets more columns than its width needs, not fewer.
+    """
     figure = axis.get_figure(root=True)
     width_in, height_in = figure.get_size_inches()
     box = axis.get_position()
@@ -473,9 +476,9 @@ def _render(path: Path, build: Callable[[], Figure]) -> None:
 def _write_png(figure: Figure, stream: BinaryIO) -> None:
     """The figure as a PNG of its opaque colours (RGB) at :data:`PNG_DPI`, with no text chunk.
 
-    matplotlib's own PNG keeps the canvas's alpha channel, a fourth byte for every pixel of a figure whose
-    every pixel is opaque: zlib took twice as long over it, for a larger file. The canvas is laid over the
-    figure's face colour, as matplotlib does for a JPEG.
+    matplotlib's own PNG keeps the canvas's alpha channel, a fourth byte for zlib to compress for every pixel
+    of a figure whose every pixel is opaque, and a larger file. The canvas is laid over the figure's face
+    colour, as matplotlib does for a JPEG.
     """
     from PIL import Image  # noqa: PLC0415 - matplotlib's own dependency, imported with its canvas
 
