@@ -888,45 +888,29 @@ def test_a_logged_runs_file_name_is_checked_before_the_runs_fly(
     assert not (tmp_path / "out").exists()
 
 
-def test_a_missing_base_scenario_is_named(tmp_path: Path) -> None:
+@pytest.mark.parametrize(
+    ("written", "fifo", "problem"),
+    [
+        ("nowhere.yaml", False, "{tmp}/nowhere.yaml: no such file"),
+        # it was read as its own base: every sweep key an unknown field of a scenario, every required one missing
+        ("./sweep.yaml", False, "'./sweep.yaml' is this sweep file: name the base scenario file, e.g. base.yaml"),
+        # a traceback: "ValueError: embedded null byte"
+        ('"base.yaml\\x00"', False, "'base.yaml\\x00' holds a NUL character ('\\x00'), which no path can"),
+        # opening it waited for a writer: the sweep hung
+        ("base.yaml", True, "{tmp}/base.yaml: is not a regular file (a device, a FIFO): the base scenario is a file"),
+    ],
+    ids=["missing", "the sweep file itself", "a NUL in its name", "a FIFO"],
+)
+def test_a_base_scenario_that_cannot_be_read_is_refused_at_its_line(
+    tmp_path: Path, written: str, fifo: bool, problem: str
+) -> None:
+    if fifo:
+        os.mkfifo(tmp_path / "base.yaml")
     path = tmp_path / "sweep.yaml"
-    path.write_text("scenario: nowhere.yaml\nvary:\n  aircraft.mass: [1 kg]\n", encoding="utf-8")
+    path.write_text(f"scenario: {written}\nvary:\n  aircraft.mass: [1 kg]\n", encoding="utf-8")
     result = invoke("sweep", path, "-o", tmp_path / "out")
     assert result.exit_code == 2, describe(result)
-    assert result.stderr == f"{path}:1: scenario: {tmp_path / 'nowhere.yaml'}: no such file\n"  # at its line
-
-
-def test_a_sweep_whose_base_scenario_is_itself_is_told_so(tmp_path: Path) -> None:
-    # it was read as its own base: every sweep key an unknown field of a scenario, every required field missing
-    path = tmp_path / "sweep.yaml"
-    path.write_text("scenario: ./sweep.yaml\nvary:\n  aircraft.mass: [1 kg]\n", encoding="utf-8")
-    result = invoke("sweep", path, "-o", tmp_path / "out")
-    assert result.exit_code == 2, describe(result)
-    assert result.stderr == (
-        f"{path}:1: scenario: './sweep.yaml' is this sweep file: name the base scenario file, e.g. base.yaml\n"
-    )
-    assert not (tmp_path / "out").exists()
-
-
-def test_a_base_scenario_named_with_a_nul_is_refused_at_its_line(tmp_path: Path) -> None:
-    path = tmp_path / "sweep.yaml"  # a traceback: "ValueError: embedded null byte"
-    path.write_text('scenario: "base.yaml\\x00"\nvary:\n  aircraft.mass: [1 kg]\n', encoding="utf-8")
-    result = invoke("sweep", path, "-o", tmp_path / "out")
-    assert result.exit_code == 2, describe(result)
-    assert result.stderr == f"{path}:1: scenario: 'base.yaml\\x00' holds a NUL character ('\\x00'), which no path can\n"
-    assert not (tmp_path / "out").exists()
-
-
-def test_a_base_scenario_that_is_a_fifo_is_refused_without_being_opened(tmp_path: Path) -> None:
-    os.mkfifo(tmp_path / "base.yaml")  # opening it waited for a writer: the sweep hung
-    path = tmp_path / "sweep.yaml"
-    path.write_text("scenario: base.yaml\nvary:\n  aircraft.mass: [1 kg]\n", encoding="utf-8")
-    result = invoke("sweep", path, "-o", tmp_path / "out")
-    assert result.exit_code == 2, describe(result)
-    assert result.stderr == (
-        f"{path}:1: scenario: {tmp_path / 'base.yaml'}: is not a regular file (a device, a FIFO): the base scenario "
-        "is a file\n"
-    )
+    assert result.stderr == f"{path}:1: scenario: {problem.format(tmp=tmp_path)}\n"  # at its line
     assert not (tmp_path / "out").exists()
 
 
